@@ -180,6 +180,15 @@ class _Codim2Problem(ZeroProblem):
         # not from where the other half left them
         self.c, self.b = self._borders0[0].copy(), self._borders0[1].copy()
 
+    def get_state(self) -> dict:
+        """The borders now: ``{"b": b, "c": c}`` (plain arrays)."""
+        return {"b": self.b.copy(), "c": self.c.copy()}
+
+    def set_state(self, state: dict) -> None:
+        """Put the borders where :meth:`get_state` found them."""
+        if state:
+            self.b, self.c = np.array(state["b"], float), np.array(state["c"], float)
+
     def update(self, point: PointData):
         J = point.Ju[: self.ns, : self.ns]
         M = self._matrix(J)

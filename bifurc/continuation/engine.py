@@ -31,6 +31,7 @@ E. Doedel et al., AUTO-07p manual.
 """
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -38,11 +39,13 @@ import numpy as np
 from ..errors import BifurcError, IntegrationError
 from ..newton import NewtonOptions, newton
 from .branch import Branch, BranchStatus, SpecialPoint
+from .checkpoint import CheckpointOptions, load_checkpoint, save_checkpoint
 from .problem import PointData, ZeroProblem
+from .state import ContinuationState, Walk
 from .tests import bp_test, counts_explained, locate_zero, lp_test
 
-__all__ = ["continuation", "PALC", "ContinuationOptions", "correct", "branch_point_directions",
-           "switch_branch"]
+__all__ = ["continuation", "start", "step", "result", "PALC", "ContinuationOptions", "CheckpointOptions",
+           "correct", "branch_point_directions", "switch_branch"]
 
 
 @dataclass(frozen=True)
@@ -102,6 +105,9 @@ class ContinuationOptions:
         half a step of it in ``(u, lam)`` and moving the same way, or where
         the problem's :meth:`~bifurc.continuation.problem.ZeroProblem.closes`
         says so (the same solution modulo a symmetry: angle periods, phase).
+    checkpoint : CheckpointOptions or None
+        Write the engine's state to a file every N points and at the end, so
+        that the run can be resumed (:mod:`bifurc.continuation.checkpoint`).
     """
 
     ds: float = 0.01
@@ -120,6 +126,7 @@ class ContinuationOptions:
     check_counts: bool = True
     max_angle: float = 0.3
     detect_loops: bool = True
+    checkpoint: CheckpointOptions | None = None
 
     def __post_init__(self):
         for name in ("ds", "ds_min", "ds_max", "locate_tol", "max_angle"):
@@ -145,13 +152,16 @@ class ContinuationOptions:
                              "expected an integer >= 1")
         if not isinstance(self.newton, NewtonOptions):
             raise ValueError(f"ContinuationOptions.newton = {self.newton!r}; expected a NewtonOptions")
+        if self.checkpoint is not None and not isinstance(self.checkpoint, CheckpointOptions):
+            raise ValueError(f"ContinuationOptions.checkpoint = {self.checkpoint!r}; "
+                             "expected a CheckpointOptions or None")
 
 
 # ---------------------------------------------------------------------------
 class _Walker:
     """One direction of one continuation (internal state machine)."""
 
-    def __init__(self, problem: ZeroProblem, method: PALC, options: ContinuationOptions):
+    def __init__(self, problem: ZeroProblem, method: PALC, options: ContinuationOptions, warnings=None):
         self.p = problem
         self.m = method
         self.o = options
@@ -160,7 +170,7 @@ class _Walker:
         self.names = ("LP", "BP")
         self.engine_tests = tuple(t for t in self.names if t in problem.engine_tests)
         self.test_names = self.engine_tests + tuple(problem.test_names)
-        self.warnings = []
+        self.warnings = [] if warnings is None else warnings  # the walk's list: appended to
         self.adaptive = type(problem).update is not ZeroProblem.update
         self.own_loops = type(problem).closes is not ZeroProblem.closes
 
@@ -311,10 +321,10 @@ class _Walker:
                 events.append((c, self.p.stability_counts(pt, exclude=c)))
         return counts_explained(cP, cQ, events)
 
-    # -- main loop ---------------------------------------------------------
-    def run(self, u0, lam0, direction, t_orient=None, corrected=False, t_start=None):
+    # -- one walk, one step at a time ---------------------------------------
+    def begin(self, walk, u0, lam0, direction, corrected=False, t_start=None):
+        """Start ``walk`` at ``(u0, lam0)`` (corrected at fixed ``lam0`` unless ``corrected``)."""
         o, p = self.o, self.p
-        rec = _Record(p)
         p.reset()  # every walk starts on the problem's initial footing
         z0 = np.append(np.asarray(u0, float), float(lam0))
         if corrected:
@@ -324,151 +334,112 @@ class _Walker:
             res = newton(None, None, z0[:-1], o.newton,
                          fun_jac=lambda u: self.fj(np.append(u, lam0))[:2])
             if not res.converged:
-                return rec.finish(BranchStatus.START_FAILED, f"starting point: {res.message}", self.warnings)
+                return walk.end(BranchStatus.START_FAILED, f"starting point: {res.message}")
             z = np.append(res.x, lam0)
         bad = self.valid(z)
         if bad:
-            return rec.finish(BranchStatus.START_FAILED, f"starting point: {bad}", self.warnings)
+            return walk.end(BranchStatus.START_FAILED, f"starting point: {bad}")
         if not (o.lam_min <= lam0 <= o.lam_max):
-            return rec.finish(BranchStatus.START_FAILED,
-                              f"starting value {p.param_name} = {lam0!r} outside [{o.lam_min}, {o.lam_max}]",
-                              self.warnings)
+            return walk.end(BranchStatus.START_FAILED,
+                            f"starting value {p.param_name} = {lam0!r} outside [{o.lam_min}, {o.lam_max}]")
         F, Ju, Jl = self.fj(z)
         t = _null_vector(np.column_stack([Ju, Jl])) if t_start is None else np.asarray(t_start, float)
-        if t_orient is not None:
-            if t @ t_orient < 0:
-                t = -t
-        elif t[-1] * direction < 0 or (t[-1] == 0 and direction < 0):
+        if t_start is None and (t[-1] * direction < 0 or (t[-1] == 0 and direction < 0)):
             t = -t
         t = t / np.sqrt(np.sum((self.w * t) ** 2))
         P = PointData(z[:-1].copy(), float(z[-1]), F, Ju, Jl, t)
         P.eigenvalues = p.eigenvalues(P)
         self.adapt(P)
-        TP = self.tests(P) if o.detect else None
-        rec.add(P, 0.0)
-        h = o.ds
-        s = 0.0
-        status, message = BranchStatus.MAX_POINTS, BranchStatus.MAX_POINTS.value
+        walk.TP = self.tests(P) if o.detect else None
+        walk.points.append(P)
+        walk.s.append(0.0)
+        walk.h = o.ds
         # A walk that leaves a branch point along a given tangent starts on a critical
         # eigenvalue (and a zero BP test of either sign): the counts at the start say
         # nothing, so the first step is not refined for them.
-        counts_ok = t_start is not None
-        try:
-            while len(rec) < o.max_points:
-                zP, tP = P.z, P.tangent
-                z_new, res = self.correct(zP + h * tP, tP)
-                bad = None if not res.converged else self.valid(z_new)
-                if not res.converged or bad:
-                    if h <= o.ds_min * (1 + 1e-12):
-                        status = BranchStatus.DOMAIN if bad or res.status.name == "DOMAIN" else BranchStatus.MIN_STEP
-                        message = (f"{status.value} at {p.param_name} = {P.lam:.10g}: "
-                                   f"{bad or res.message}")
-                        break
-                    h = max(h * o.shrink, o.ds_min)
-                    continue
-                Q = self.make_point(z_new, tP, res)
-                if h > o.ds_min * (1 + 1e-12) and self.too_sharp(P, Q):
-                    h = max(h * 0.5, o.ds_min)
-                    continue
-                TQ = self.tests(Q) if o.detect else None
-                # outside the bounds: end at the bound
-                out = None
-                if Q.lam > o.lam_max:
-                    out = o.lam_max
-                elif Q.lam < o.lam_min:
-                    out = o.lam_min
-                found = []
-                if o.detect:
-                    found = self.find_specials(zP, tP, h, TP, TQ, len(rec) - 1)
-                    if out is None and o.check_counts and not counts_ok and not self.explained(P, Q, found):
-                        if h > o.ds_min * (1 + 1e-12):
-                            h = max(h * 0.5, o.ds_min)
-                            continue
-                        self.warnings.append(
-                            f"eigenvalue counts change between {p.param_name} = {P.lam:.10g} and "
-                            f"{Q.lam:.10g} without a located special point (at the minimum step)")
-                if out is not None:
-                    sig, E, ok = self.locate(zP, tP, h, lambda pt, b=out: pt.lam - b, P.lam - out, Q.lam - out)
-                    for sg, name, pt, data in found:
-                        if sg < (sig if E is not None else h):
-                            rec.special(self.special(name, pt, len(rec) - 1, data))
-                    if E is not None:
-                        rec.add(E, s + sig)
-                        rec.special(self.special("EP", E, len(rec) - 1, {"reason": "parameter bound"}))
-                    status = BranchStatus.BOUNDARY
-                    message = f"{status.value} {p.param_name} = {out:.10g}"
-                    break
-                for sg, name, pt, data in found:
-                    rec.special(self.special(name, pt, len(rec) - 1, data))
-                s += h
-                rec.add(Q, s)
-                counts_ok = False
-                # closed curve: back at the start, moving the same way
-                if o.detect_loops and len(rec) > 5 and self.closed(P, Q, rec.pts[0], h):
-                    status = BranchStatus.CLOSED
-                    message = status.value + f" after arclength {s:.6g}"
-                    break
-                if self.adapt(Q) and o.detect:
-                    TQ = self.tests(Q)  # borders/sections changed: test values on the new footing
-                P, TP = Q, TQ
-                if res.iterations <= o.easy_iterations:
-                    h = min(h * o.grow, o.ds_max)
-                elif res.iterations >= o.newton.max_iter - 2:
-                    h = max(h * o.shrink, o.ds_min)
-        except KeyboardInterrupt:
-            status, message = BranchStatus.INTERRUPTED, "interrupted; points so far kept"
-        except (BifurcError, IntegrationError, np.linalg.LinAlgError) as exc:
-            status, message = BranchStatus.MIN_STEP, f"stopped by error: {exc}"
-        if status is BranchStatus.MAX_POINTS:
-            message = f"{status.value} ({o.max_points}) at {p.param_name} = {P.lam:.10g}"
-        return rec.finish(status, message, self.warnings)
+        walk.counts_ok = t_start is not None
+        self.check_length(walk)
 
+    def check_length(self, walk):
+        if len(walk.points) >= self.o.max_points:
+            walk.end(BranchStatus.MAX_POINTS, f"{BranchStatus.MAX_POINTS.value} ({self.o.max_points}) at "
+                                              f"{self.p.param_name} = {walk.points[-1].lam:.10g}")
 
-class _Record:
-    """Accumulates points, then builds the Branch."""
+    def advance(self, walk, counters):
+        """Take one step of ``walk``: one accepted point (retrying shorter steps), or its end.
 
-    def __init__(self, problem):
-        self.p = problem
-        self.pts, self.s, self.sps = [], [], []
-
-    def __len__(self):
-        return len(self.pts)
-
-    @property
-    def z0(self):
-        return self.pts[0].z
-
-    @property
-    def t0(self):
-        return self.pts[0].tangent
-
-    def add(self, pt, s):
-        self.pts.append(pt)
-        self.s.append(s)
-
-    def special(self, sp):
-        self.sps.append(sp)
-
-    def finish(self, status, message, warnings):
-        p = self.p
-        n = p.n
-        k = len(self.pts)
-        u = np.array([q.u for q in self.pts]).reshape(k, n)
-        lam = np.array([q.lam for q in self.pts], float)
-        st = np.array([p.state(q.u) for q in self.pts], float) if k else np.zeros((0, 0))
-        pr = np.array([p.params(q.u, q.lam) for q in self.pts], float) if k else np.zeros((0, len(p.param_names)))
-        ev = None
-        if k and self.pts[0].eigenvalues is not None:
-            ev = np.array([np.asarray(q.eigenvalues, complex) for q in self.pts])
-        stable = None
-        if k:
-            sv = [p.stable(q) for q in self.pts]
-            if any(v is not None for v in sv):
-                stable = np.array([bool(v) if v is not None else False for v in sv])
-        tangents = np.array([q.tangent for q in self.pts]).reshape(k, n + 1)
-        return Branch(u, lam, np.array(self.s, float), st, pr, tuple(p.param_names), p.param_name, ev, stable,
-                      list(self.sps), status, message, warnings=list(warnings),
-                      kind=getattr(p, "kind", ""), meta={"tangent": tangents})
+        The walk changes only once a point is accepted (or the walk ends), so
+        that a KeyboardInterrupt in a correction leaves it as it was.
+        """
+        o, p = self.o, self.p
+        P, TP, h, counts_ok = walk.points[-1], walk.TP, walk.h, walk.counts_ok
+        zP, tP = P.z, P.tangent
+        n_rec = len(walk.points)
+        s = walk.s[-1]
+        while True:
+            counters["corrections"] += 1
+            z_new, res = self.correct(zP + h * tP, tP)
+            bad = None if not res.converged else self.valid(z_new)
+            if not res.converged or bad:
+                if h <= o.ds_min * (1 + 1e-12):
+                    status = BranchStatus.DOMAIN if bad or res.status.name == "DOMAIN" else BranchStatus.MIN_STEP
+                    return walk.end(status, f"{status.value} at {p.param_name} = {P.lam:.10g}: "
+                                            f"{bad or res.message}")
+                counters["rejected"] += 1
+                h = max(h * o.shrink, o.ds_min)
+                continue
+            Q = self.make_point(z_new, tP, res)
+            if h > o.ds_min * (1 + 1e-12) and self.too_sharp(P, Q):
+                counters["rejected"] += 1
+                h = max(h * 0.5, o.ds_min)
+                continue
+            TQ = self.tests(Q) if o.detect else None
+            # outside the bounds: end at the bound
+            out = None
+            if Q.lam > o.lam_max:
+                out = o.lam_max
+            elif Q.lam < o.lam_min:
+                out = o.lam_min
+            found = []
+            if o.detect:
+                found = self.find_specials(zP, tP, h, TP, TQ, n_rec - 1)
+                if out is None and o.check_counts and not counts_ok and not self.explained(P, Q, found):
+                    if h > o.ds_min * (1 + 1e-12):
+                        counters["rejected"] += 1
+                        h = max(h * 0.5, o.ds_min)
+                        continue
+                    self.warnings.append(
+                        f"eigenvalue counts change between {p.param_name} = {P.lam:.10g} and "
+                        f"{Q.lam:.10g} without a located special point (at the minimum step)")
+            break
+        if out is not None:
+            sig, E, ok = self.locate(zP, tP, h, lambda pt, b=out: pt.lam - b, P.lam - out, Q.lam - out)
+            for sg, name, pt, data in found:
+                if sg < (sig if E is not None else h):
+                    walk.specials.append(self.special(name, pt, n_rec - 1, data))
+            if E is not None:
+                walk.points.append(E)
+                walk.s.append(s + sig)
+                walk.specials.append(self.special("EP", E, n_rec, {"reason": "parameter bound"}))
+            return walk.end(BranchStatus.BOUNDARY, f"{BranchStatus.BOUNDARY.value} {p.param_name} = {out:.10g}")
+        for sg, name, pt, data in found:
+            walk.specials.append(self.special(name, pt, n_rec - 1, data))
+        s += h
+        walk.points.append(Q)
+        walk.s.append(s)
+        walk.counts_ok = False
+        # closed curve: back at the start, moving the same way
+        if o.detect_loops and len(walk.points) > 5 and self.closed(P, Q, walk.points[0], h):
+            return walk.end(BranchStatus.CLOSED, BranchStatus.CLOSED.value + f" after arclength {s:.6g}")
+        if self.adapt(Q) and o.detect:
+            TQ = self.tests(Q)  # borders/sections changed: test values on the new footing
+        walk.TP = TQ
+        if res.iterations <= o.easy_iterations:
+            h = min(h * o.grow, o.ds_max)
+        elif res.iterations >= o.newton.max_iter - 2:
+            h = max(h * o.shrink, o.ds_min)
+        walk.h = h
+        self.check_length(walk)
 
 
 def _null_vector(A):
@@ -517,28 +488,35 @@ def _merge(back: Branch, fwd: Branch, shared_start: bool = True) -> Branch:
                   fwd.kind, meta)
 
 
-def continuation(problem: ZeroProblem, method: PALC = PALC(), options: ContinuationOptions = ContinuationOptions(),
-                 *, u0=None, lam0=None) -> Branch:
-    """Follow the solution curve of ``problem`` from ``(u0, lam0)``.
+def _branch_of(problem: ZeroProblem, walk: Walk, interrupted: bool = False) -> Branch:
+    """The Branch of one walk (copies: the walk is left as it was)."""
+    p = problem
+    n = p.n
+    pts = walk.points
+    k = len(pts)
+    status, message = walk.status, walk.message
+    if interrupted:
+        status, message = BranchStatus.INTERRUPTED, "interrupted; points so far kept"
+    u = np.array([q.u for q in pts]).reshape(k, n)
+    lam = np.array([q.lam for q in pts], float)
+    st = np.array([p.state(q.u) for q in pts], float) if k else np.zeros((0, 0))
+    pr = np.array([p.params(q.u, q.lam) for q in pts], float) if k else np.zeros((0, len(p.param_names)))
+    ev = None
+    if k and pts[0].eigenvalues is not None:
+        ev = np.array([np.asarray(q.eigenvalues, complex) for q in pts])
+    stable = None
+    if k:
+        sv = [p.stable(q) for q in pts]
+        if any(v is not None for v in sv):
+            stable = np.array([bool(v) if v is not None else False for v in sv])
+    tangents = np.array([q.tangent for q in pts]).reshape(k, n + 1)
+    sps = [replace(sp, data=dict(sp.data)) for sp in walk.specials]  # _merge renumbers its copies
+    return Branch(u, lam, np.array(walk.s, float), st, pr, tuple(p.param_names), p.param_name, ev, stable,
+                  sps, status, message, warnings=list(walk.warnings),
+                  kind=getattr(p, "kind", ""), meta={"tangent": tangents})
 
-    Parameters
-    ----------
-    problem : ZeroProblem
-        The zero problem (see :class:`~bifurc.continuation.problem.ZeroProblem`).
-    method : PALC
-    options : ContinuationOptions
-    u0 : array_like, shape (n,), optional
-        Starting guess of the unknowns (default ``problem.u0``); it is first
-        corrected at fixed ``lam0``.
-    lam0 : float, optional
-        Starting parameter (default ``problem.lam0``).
 
-    Returns
-    -------
-    Branch
-        Points in arclength order; with ``options.direction == 0`` the backward
-        half comes first (negative ``s``) and ``status_backward`` tells how it ended.
-    """
+def _check_run(problem, method, options, u0, lam0):
     if not isinstance(method, PALC):
         raise ValueError(f"method = {method!r}; expected a PALC instance")
     if not isinstance(options, ContinuationOptions):
@@ -548,14 +526,145 @@ def continuation(problem: ZeroProblem, method: PALC = PALC(), options: Continuat
     u0 = np.asarray(u0, float).reshape(-1)
     if u0.shape != (problem.n,):
         raise ValueError(f"u0 has shape {u0.shape}; expected ({problem.n},)")
-    if options.direction != 0:
-        return _Walker(problem, method, options).run(u0, float(lam0), options.direction)
-    back = _Walker(problem, method, options).run(u0, float(lam0), -1)
-    if back.status in (BranchStatus.INTERRUPTED, BranchStatus.CLOSED):
-        # interrupted: keep what was finished; closed: the loop is complete already
-        return back
-    fwd = _Walker(problem, method, options).run(u0, float(lam0), +1)
-    return _merge(back, fwd)
+    return u0, float(lam0)
+
+
+def _begin_next(problem: ZeroProblem, state: ContinuationState) -> None:
+    """Start the next walk of the plan, or mark the state done."""
+    k = len(state.walks)
+    prev = state.current
+    if k == len(state.starts) or (state.plan == "both" and prev is not None
+                                  and prev.status in (BranchStatus.INTERRUPTED, BranchStatus.CLOSED)):
+        # both ways: a loop closed by the backward walk is complete already
+        state.done = True
+        return
+    spec = state.starts[k]
+    walk = Walk(spec["direction"])
+    state.walks.append(walk)
+    _Walker(problem, state.method, state.options, walk.warnings).begin(
+        walk, spec["u0"], spec["lam0"], spec["direction"], spec["corrected"], spec["t_start"])
+    if not walk.ended:
+        state.accepted += 1  # the start
+    state.problem_state = dict(problem.get_state())
+
+
+def _new_state(problem, method, options, u0, lam0, plan, starts) -> ContinuationState:
+    state = ContinuationState(method, options, u0, lam0, plan, starts)
+    _begin_next(problem, state)
+    while not state.done and state.current.ended:
+        _begin_next(problem, state)
+    return state
+
+
+def start(problem: ZeroProblem, method: PALC = PALC(), options: ContinuationOptions = ContinuationOptions(),
+          *, u0=None, lam0=None) -> ContinuationState:
+    """The state of a continuation of ``problem`` that has computed its starting point.
+
+    Arguments as for :func:`continuation`. Advance it with :func:`step` until
+    ``state.done``; :func:`result` gives the Branch.
+    """
+    u0, lam0 = _check_run(problem, method, options, u0, lam0)
+    dirs = (-1, 1) if options.direction == 0 else (options.direction,)
+    starts = [{"direction": d, "u0": u0.copy(), "lam0": lam0, "corrected": False, "t_start": None} for d in dirs]
+    return _new_state(problem, method, options, u0, lam0, "both" if options.direction == 0 else "one", starts)
+
+
+def step(problem: ZeroProblem, state: ContinuationState) -> ContinuationState:
+    """Advance ``state`` by one accepted point (or end the current walk; start the next one).
+
+    The problem is first put on the footing recorded in the state
+    (``problem.set_state(state.problem_state)``), so any instance of the
+    problem built the same way continues it identically. Returns ``state``
+    (the same object, advanced). A KeyboardInterrupt sets ``state.interrupted``
+    and ``state.done`` (the walk keeps its points; :func:`result` ends it as
+    ``INTERRUPTED``).
+    """
+    if state.done:
+        return state
+    walk = state.current
+    if not walk.ended:
+        problem.set_state(state.problem_state)
+        walker = _Walker(problem, state.method, state.options, walk.warnings)
+        counters = {"corrections": 0, "rejected": 0}
+        n_before = len(walk.points)
+        try:
+            walker.advance(walk, counters)
+        except KeyboardInterrupt:
+            state.interrupted = state.done = True
+            return state
+        except (BifurcError, IntegrationError, np.linalg.LinAlgError) as exc:
+            walk.end(BranchStatus.MIN_STEP, f"stopped by error: {exc}")
+        finally:
+            state.corrections += counters["corrections"]
+            state.rejected += counters["rejected"]
+        state.accepted += len(walk.points) - n_before
+        state.problem_state = dict(problem.get_state())
+    while not state.done and state.current.ended:
+        _begin_next(problem, state)
+    return state
+
+
+def result(problem: ZeroProblem, state: ContinuationState) -> Branch:
+    """The Branch of a state (done or not: the points so far; the state is not changed).
+
+    With two walks from one start (``direction == 0``) the backward walk
+    comes first (negative ``s``); a branch switch's halves are merged the same
+    way, without a shared start.
+    """
+    walks = state.walks
+    last = len(walks) - 1
+    branches = [_branch_of(problem, w, state.interrupted and i == last) for i, w in enumerate(walks)]
+    if state.plan == "one" or len(branches) == 1:
+        return branches[0]
+    return _merge(branches[0], branches[1])
+
+
+def continuation(problem: ZeroProblem, method: PALC = PALC(), options: ContinuationOptions = ContinuationOptions(),
+                 *, u0=None, lam0=None, resume=None) -> Branch:
+    """Follow the solution curve of ``problem`` from ``(u0, lam0)``.
+
+    Parameters
+    ----------
+    problem : ZeroProblem
+        The zero problem (see :class:`~bifurc.continuation.problem.ZeroProblem`).
+    method : PALC
+    options : ContinuationOptions
+        With ``options.checkpoint`` the state is written to its path every
+        ``checkpoint.every`` accepted points and at the end
+        (:mod:`bifurc.continuation.checkpoint`).
+    u0 : array_like, shape (n,), optional
+        Starting guess of the unknowns (default ``problem.u0``); it is first
+        corrected at fixed ``lam0``.
+    lam0 : float, optional
+        Starting parameter (default ``problem.lam0``).
+    resume : str or os.PathLike, optional
+        A checkpoint of this same run (same problem, start, method and
+        options) to continue from; refused with
+        :class:`~bifurc.continuation.checkpoint.CheckpointMismatch` otherwise.
+
+    Returns
+    -------
+    Branch
+        Points in arclength order; with ``options.direction == 0`` the backward
+        half comes first (negative ``s``) and ``status_backward`` tells how it ended.
+    """
+    u0, lam0 = _check_run(problem, method, options, u0, lam0)
+    ck = options.checkpoint
+    if resume is None and ck is not None and ck.resume and os.path.exists(ck.path):
+        resume = ck.path
+    if resume is not None:
+        state = load_checkpoint(resume, problem, method, options, u0, lam0)
+    else:
+        state = start(problem, method, options, u0=u0, lam0=lam0)
+    last = state.accepted
+    while not state.done:
+        step(problem, state)
+        if ck is not None and not state.interrupted and state.accepted - last >= ck.every:
+            save_checkpoint(ck.path, problem, state)
+            last = state.accepted
+    if ck is not None and not state.interrupted:
+        save_checkpoint(ck.path, problem, state)
+    return result(problem, state)
 
 
 def correct(problem: ZeroProblem, z_pred, tangent, newton_options: NewtonOptions = NewtonOptions()):
@@ -609,13 +718,17 @@ def switch_branch(problem: ZeroProblem, sp: SpecialPoint, method: PALC = PALC(),
     if h is not None:
         options = replace(options, ds=float(h), ds_min=min(options.ds_min, float(h)),
                           ds_max=max(options.ds_max, float(h)))
-    halves = []
-    for sgn in (-1.0, 1.0):
-        t = sgn * t_new
-        dirn = 1 if t[-1] >= 0 else -1
-        w = _Walker(problem, method, replace(options, direction=dirn))
-        # both halves start at the branch point itself, leaving it along +-t_new
-        halves.append(w.run(sp.u, sp.lam, dirn, corrected=True, t_start=t))
+    # both halves start at the branch point itself, leaving it along -+t_new
+    starts = [{"direction": 1 if sgn * t_new[-1] >= 0 else -1, "u0": np.asarray(sp.u, float).copy(),
+               "lam0": float(sp.lam), "corrected": True, "t_start": sgn * t_new} for sgn in (-1.0, 1.0)]
+    options = replace(options, checkpoint=None)
+    state = _new_state(problem, method, options, starts[0]["u0"], starts[0]["lam0"], "switch", starts)
+    while not state.done:
+        step(problem, state)
+    halves = [_branch_of(problem, w, state.interrupted and i == len(state.walks) - 1)
+              for i, w in enumerate(state.walks)]
+    if len(halves) < 2:  # interrupted in the first half
+        return halves[0]
     back, fwd = halves
     merged = _merge(back, fwd)
     if len(back) >= 1 and len(fwd) >= 1:

@@ -128,6 +128,19 @@ class ZeroProblem:
         run, each half of a branch switch), so that an adaptive problem
         starts every walk from the footing it was built with, not from where
         the previous walk left it.
+    get_state() -> dict
+        The adaptive data that :meth:`update` moves (border vectors, the
+        phase section), as plain data: numpy arrays, floats, ints, str,
+        None, and lists, tuples and str-keyed dicts of these (default ``{}``).
+        The engine records it after every step, and a checkpoint stores it.
+        Derived caches that the problem can recompute need not be included;
+        everything :meth:`update` changed and the equations depend on must.
+    set_state(state) -> None
+        Put the problem back on the footing ``state`` (from
+        :meth:`get_state` of a problem built the same way, possibly in
+        another process) describes: the equations must then be those the
+        problem had when it returned ``state`` (default: no-op). The engine
+        calls it before every step, so it should be cheap.
     closes(previous, point, start, step) -> bool
         Whether the step ``previous -> point`` (arclength ``step``) has come
         back to ``start``, the first point of the walk, in a way the engine's
@@ -191,6 +204,12 @@ class ZeroProblem:
         return None
 
     def reset(self) -> None:
+        return None
+
+    def get_state(self) -> dict:
+        return {}
+
+    def set_state(self, state: dict) -> None:
         return None
 
     def closes(self, previous: PointData, point: PointData, start: PointData, step: float) -> bool:

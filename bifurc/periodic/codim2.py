@@ -188,6 +188,19 @@ class CycleCurveProblem(ZeroProblem):
     def reset(self):
         self.phase = self.phase0
 
+    def get_state(self) -> dict:
+        """The phase section now and the borders ``b``, ``c`` (None on NS curves), as plain arrays."""
+        copy = (lambda v: None if v is None else np.array(v, float))
+        return {"phase_normal": copy(self.phase[0]), "phase_point": copy(self.phase[1]),
+                "b": copy(self.b), "c": copy(self.c)}
+
+    def set_state(self, state: dict) -> None:
+        """Put the phase section and the borders where :meth:`get_state` found them."""
+        if state:
+            copy = (lambda v: None if v is None else np.array(v, float))
+            self.phase = (copy(state["phase_normal"]), copy(state["phase_point"]))
+            self.b, self.c = copy(state["b"]), copy(state["c"])
+
     def update(self, point: PointData):
         if not self.moving_phase:
             return False

@@ -176,6 +176,15 @@ class CycleContinuationProblem(ZeroProblem):
         self.phase = self.phase0
         self._start_orbit = None
 
+    def get_state(self) -> dict:
+        """The phase section now: ``{"phase_normal": c, "phase_point": x_ref}`` (plain arrays)."""
+        return {"phase_normal": np.array(self.phase[0], float), "phase_point": np.array(self.phase[1], float)}
+
+    def set_state(self, state: dict) -> None:
+        """Put the phase section where :meth:`get_state` found it."""
+        if state:
+            self.phase = (np.array(state["phase_normal"], float), np.array(state["phase_point"], float))
+
     def update(self, point: PointData):
         """Move the phase section through ``x_0`` of the accepted ``point``, normal to the flow there.
 
