@@ -30,7 +30,8 @@ A pickle (protocol 4) of one dict of plain data::
                "accepted", "corrections", "rejected", "done"}}
 
 where each walk is ``{"direction", "points", "s", "specials", "warnings",
-"h", "TP", "counts_ok", "status" (BranchStatus name or None), "message"}``,
+"recovered", "h", "TP", "counts_ok", "status" (BranchStatus name or None),
+"message"}``,
 a point ``{"u", "lam", "F", "Ju", "Jlam", "tangent", "eigenvalues",
 "extra"}`` and a special point ``{"kind", "u", "lam", "state", "params",
 "index", "data"}`` (see :mod:`bifurc.continuation.state`). Only dicts,

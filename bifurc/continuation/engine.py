@@ -250,11 +250,20 @@ class _Walker:
         return self.adaptive
 
     def closed(self, P, Q, start, h):
-        """The step P -> Q (length h) came back to the start: the engine's test, then the problem's."""
+        """The step P -> Q (length h) came back to the start: the engine's test, then the problem's.
+
+        Both require the branch to move the way it left the start: a branch
+        that comes back along itself (tangent reversed) is not a loop. The
+        problem's ``closes`` compares points modulo its symmetries, under
+        which ``u``'s tangent need not match; there the engine compares the
+        ``lam`` component (the parameter is what no symmetry moves).
+        """
         d = np.sqrt(np.sum((self.w * (Q.z - start.z)) ** 2))
         if d < 0.5 * h and (self.w * Q.tangent) @ (self.w * start.tangent) > 0.9:
             return True
-        return self.own_loops and bool(self.p.closes(P, Q, start, h))
+        if not (self.own_loops and self.p.closes(P, Q, start, h)):
+            return False
+        return not (Q.tangent[-1] * start.tangent[-1] < 0)
 
     # -- special points ----------------------------------------------------
     def point_on_step(self, zP, tP, sigma):
@@ -353,12 +362,36 @@ class _Walker:
         walk.TP = self.tests(P) if o.detect else None
         walk.points.append(P)
         walk.s.append(0.0)
+        walk.recovered.append(False)
         walk.h = o.ds
         # A walk that leaves a branch point along a given tangent starts on a critical
         # eigenvalue (and a zero BP test of either sign): the counts at the start say
         # nothing, so the first step is not refined for them.
         walk.counts_ok = t_start is not None
         self.check_length(walk)
+
+    @staticmethod
+    def drop_crowded_tail(walk):
+        """Before a walk ends at the minimum step: keep one point of the run that crowds towards the end.
+
+        Each point of that run was reached only after a longer step had
+        failed, each step shorter than the one before (down to ``ds_min``): the
+        points pile up where the branch cannot go on, and the output would
+        show its last point many times over. The last point (the nearest to
+        the end) is kept, and the last point reached by an ordinary step.
+        """
+        k = len(walk.points) - 1
+        j = k - 1
+        while j >= 1 and walk.recovered[j]:
+            j -= 1
+        if j >= k - 1:
+            return
+        keep = list(range(j + 1)) + [k]
+        for name in ("points", "s", "recovered"):
+            seq = getattr(walk, name)
+            seq[:] = [seq[i] for i in keep]
+        for sp in walk.specials:  # located inside the dropped steps: now between point j and the last
+            sp.index = min(sp.index, j)
 
     def check_length(self, walk):
         if len(walk.points) >= self.o.max_points:
@@ -376,6 +409,7 @@ class _Walker:
         zP, tP = P.z, P.tangent
         n_rec = len(walk.points)
         s = walk.s[-1]
+        failed = False
         while True:
             counters["corrections"] += 1
             z_new, res = self.correct(zP + h * tP, tP)
@@ -383,9 +417,11 @@ class _Walker:
             if not res.converged or bad:
                 if h <= o.ds_min * (1 + 1e-12):
                     status = BranchStatus.DOMAIN if bad or res.status.name == "DOMAIN" else BranchStatus.MIN_STEP
-                    return walk.end(status, f"{status.value} at {p.param_name} = {P.lam:.10g}: "
+                    self.drop_crowded_tail(walk)
+                    return walk.end(status, f"{status.value} at {p.param_name} = {walk.points[-1].lam:.10g}: "
                                             f"{bad or res.message}")
                 counters["rejected"] += 1
+                failed = True
                 h = max(h * o.shrink, o.ds_min)
                 continue
             Q = self.make_point(z_new, tP, res)
@@ -420,6 +456,7 @@ class _Walker:
             if E is not None:
                 walk.points.append(E)
                 walk.s.append(s + sig)
+                walk.recovered.append(failed)
                 walk.specials.append(self.special("EP", E, n_rec, {"reason": "parameter bound"}))
             return walk.end(BranchStatus.BOUNDARY, f"{BranchStatus.BOUNDARY.value} {p.param_name} = {out:.10g}")
         for sg, name, pt, data in found:
@@ -427,6 +464,7 @@ class _Walker:
         s += h
         walk.points.append(Q)
         walk.s.append(s)
+        walk.recovered.append(failed)
         walk.counts_ok = False
         # closed curve: back at the start, moving the same way
         if o.detect_loops and len(walk.points) > 5 and self.closed(P, Q, walk.points[0], h):

@@ -37,6 +37,10 @@ class Walk:
         Accepted points so far; the last is where the next step starts.
     s : list of float
         Arclength of each point from the walk's start.
+    recovered : list of bool
+        Per point: it was reached only after the corrector had failed on a
+        longer step (a walk that ends at the minimum step drops the run of
+        such points before its last one: they crowd towards where it failed).
     specials : list of SpecialPoint
         Special points located so far (``index``: the point just before).
     warnings : list of str
@@ -57,6 +61,7 @@ class Walk:
     s: list = field(default_factory=list)
     specials: list = field(default_factory=list)
     warnings: list = field(default_factory=list)
+    recovered: list = field(default_factory=list)
     h: float = 0.0
     TP: np.ndarray | None = None
     counts_ok: bool = False
@@ -182,13 +187,14 @@ def _special_from_data(d: dict) -> SpecialPoint:
 def _walk_to_data(w: Walk) -> dict:
     return {"direction": w.direction, "points": [_point_to_data(p) for p in w.points], "s": list(w.s),
             "specials": [_special_to_data(sp) for sp in w.specials], "warnings": list(w.warnings),
-            "h": w.h, "TP": w.TP, "counts_ok": w.counts_ok,
+            "recovered": list(w.recovered), "h": w.h, "TP": w.TP, "counts_ok": w.counts_ok,
             "status": None if w.status is None else w.status.name, "message": w.message}
 
 
 def _walk_from_data(d: dict) -> Walk:
     return Walk(d["direction"], [_point_from_data(p) for p in d["points"]], list(d["s"]),
-                [_special_from_data(sp) for sp in d["specials"]], list(d["warnings"]), d["h"], d["TP"],
+                [_special_from_data(sp) for sp in d["specials"]], list(d["warnings"]), list(d["recovered"]),
+                d["h"], d["TP"],
                 d["counts_ok"], None if d["status"] is None else BranchStatus[d["status"]], d["message"])
 
 

@@ -283,3 +283,56 @@ def test_residual_and_jacobian_default_to_residual_jacobian():
         ZeroProblem().residual([0.0], 0.0)
     with pytest.raises(NotImplementedError):
         ZeroProblem().residual_jacobian([0.0], 0.0)
+
+
+class Line(ZeroProblem):
+    """u = lam, defined for lam < 1 only; own test function lam - 0.995 (a special point "X")."""
+    n = 1
+    u0 = [0.0]
+    lam0 = 0.0
+    engine_tests = ()
+    test_names = ("X",)
+
+    def residual(self, u, lam):
+        return np.array([u[0] - lam])
+
+    def jacobian(self, u, lam):
+        return np.array([[1.0]]), np.array([-1.0])
+
+    def test_functions(self, pt):
+        return np.array([pt.lam - 0.995])
+
+    def domain_violation(self, u, lam):
+        return "lam >= 1" if lam >= 1 else None
+
+
+def test_branch_ending_at_the_minimum_step_keeps_one_last_point():
+    """The steps that crowd towards the end of the domain (each shorter than the last) leave one point."""
+    opts = ContinuationOptions(ds=0.05, ds_max=0.1)
+    b = continuation(Line(), options=opts)
+    assert b.status is BranchStatus.DOMAIN and "lam >= 1" in b.message
+    assert 0 < 1 - b.lam[-1] < 1e-6  # the end is where the domain ends, to about the minimum step
+    assert np.sum(b.lam > 1 - opts.ds) == 1  # not several points piled up at lam = 1
+    assert np.all(np.diff(b.lam) > 0) and np.allclose(b.u[:, 0], b.lam, atol=1e-12)
+    assert np.all(np.diff(b.s) > 0) and len(b.s) == len(b.meta["tangent"]) == len(b)
+    x, = b.points_of("X")  # located in a dropped step: its index points to the point kept before it
+    assert x.lam == pytest.approx(0.995, abs=1e-10)
+    assert b.lam[x.index] < 0.995 < b.lam[x.index + 1]
+
+
+class MirrorFold(Fold):
+    """u^2 + lam = 0 with a closes() that sees u and -u as one solution (position only).
+
+    After the fold the branch comes back to lam = -1 at u = -1: the start modulo the
+    symmetry, but moving the other way (tangent reversed): a retraced branch, not a loop.
+    """
+
+    def closes(self, previous, point, start, step):
+        return bool(np.hypot(abs(point.u[0]) - abs(start.u[0]), point.lam - start.lam) < step)
+
+
+def test_a_retraced_branch_is_not_a_closed_loop():
+    b = continuation(MirrorFold(), options=ContinuationOptions(ds=0.05, ds_max=0.1, lam_min=-2, lam_max=2))
+    assert b.status is BranchStatus.BOUNDARY  # went on past the mirror image of its start
+    assert b.lam[-1] == pytest.approx(-2) and b.u[-1, 0] == pytest.approx(-np.sqrt(2), abs=1e-9)
+    assert len(b.points_of("LP")) == 1
