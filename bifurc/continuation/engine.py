@@ -16,14 +16,34 @@ follows the solution curve of ``F(u, lam) = 0`` through ``problem.u0``,
    located special points do not explain rejects the step, which is retried
    at half the length (so that no special point is stepped over);
 6. loop test: back at the start (in ``(u, lam)``, or where the problem's
-   ``closes`` sees the same solution modulo a symmetry) ends the branch as
+   ``closes`` sees the same solution modulo a symmetry) and moving the way it
+   left it (a branch that retraces itself is no loop) ends the branch as
    ``CLOSED``; then ``problem.update(point)`` lets an adaptive problem move
    its auxiliary data (borders, phase section) to the accepted point, and
    ``problem.reset()`` before each walk puts it back to its initial footing.
 
 The engine knows nothing about equilibria or cycles. Failures end the branch
 with a :class:`~bifurc.continuation.branch.BranchStatus` and keep every point
-computed so far (also on KeyboardInterrupt).
+computed so far (also on KeyboardInterrupt); a walk that ends at the minimum
+step keeps one point of the run of ever shorter steps that crowds towards
+where it failed.
+
+Step by step
+------------
+:func:`continuation` is a loop over a step function on an explicit state
+(:class:`~bifurc.continuation.state.ContinuationState`: the walks so far with
+their points, special points, step sizes and ends, the plan of the walks of a
+two-way run, counters, and the problem's ``get_state()``)::
+
+    state = start(problem, method, options)   # the first walk's starting point
+    while not state.done:
+        step(problem, state)                  # one accepted point (or an end)
+    branch = result(problem, state)
+
+Nothing else carries over between steps, so the state can be written to disk
+and the run resumed in another process with the same points
+(``ContinuationOptions(checkpoint=CheckpointOptions(path, every=N))``,
+``continuation(..., resume=path)``; :mod:`bifurc.continuation.checkpoint`).
 
 References: E. Allgower and K. Georg, *Numerical Continuation Methods* (1990);
 H. B. Keller, *Lectures on Numerical Methods in Bifurcation Problems* (1987);

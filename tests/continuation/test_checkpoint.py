@@ -137,6 +137,11 @@ def test_step_loop_and_checkpoint_round_trip(tmp_path):
     continuation(prob, options=full)
     assert load_checkpoint(path, prob, state.method, full, prob.u0, prob.lam0).done
     _same(worker.branch_data(continuation(prob, options=full, resume=path)), ref, tol=0.0)
+    auto = replace(full, checkpoint=CheckpointOptions(str(path), every=1000, resume=True))  # resumes if there
+    _same(worker.branch_data(continuation(prob, options=auto)), ref, tol=0.0)
+    fresh = replace(full, checkpoint=CheckpointOptions(str(tmp_path / "new.ckpt"), resume=True))  # else starts
+    _same(worker.branch_data(continuation(prob, options=fresh)), ref, tol=0.0)
+    assert (tmp_path / "new.ckpt").exists()
 
 
 def test_checkpoint_of_another_problem_is_refused(tmp_path):
@@ -208,3 +213,33 @@ def test_problem_state_carries_the_equations(build):
     # the state is what the equations depend on (at a fold the border scalar is 0 whatever the
     # borders: there its gradient differs)
     assert max(np.max(np.abs(F0 - Fa)), np.max(np.abs(J0 - Ja)), np.max(np.abs(L0 - La))) > 1e-6
+
+
+def test_interrupted_run_resumes_from_its_last_checkpoint(tmp_path):
+    """KeyboardInterrupt: the points so far are returned, the checkpoint stays the last one written."""
+    from bifurc.continuation import BranchStatus, EquilibriumProblem
+
+    class Stops(EquilibriumProblem):
+        limit = None
+
+        def residual_jacobian(self, u, lam):
+            if self.limit is not None:
+                self.limit -= 1
+                if self.limit < 0:
+                    raise KeyboardInterrupt
+            return super().residual_jacobian(u, lam)
+
+    def build(limit=None):
+        prob = Stops(worker.cusp(), "b1", {"b1": 0.0, "b2": 1.0}, [1.0])
+        prob.limit = limit
+        return prob
+
+    _, opts = worker.CASES["cusp"]()
+    ref = worker.branch_data(continuation(build(), options=opts))
+    path = tmp_path / "i.ckpt"
+    ck = replace(opts, checkpoint=CheckpointOptions(str(path), every=4))
+    cut = continuation(build(limit=150), options=ck)
+    assert cut.status is BranchStatus.INTERRUPTED and 4 <= len(cut) < len(ref["lam"])
+    saved = load_checkpoint(path, build(), PALC(), ck, [1.0], 0.0)
+    assert not saved.done and sum(len(w.points) for w in saved.walks) <= len(cut) + 1  # + the shared start
+    _same(worker.branch_data(continuation(build(), options=ck, resume=path)), ref, tol=0.0)
