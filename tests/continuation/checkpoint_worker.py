@@ -13,7 +13,6 @@ import os
 import pickle
 import sys
 
-import numpy as np
 import sympy as sp
 
 from bifurc import load_model
