@@ -16,67 +16,15 @@ Where heyoka is not installed, ``method="taylor"`` runs scipy's DOP853 at
 """
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 
-from .backends import HAVE_HEYOKA, SCIPY_METHODS, Event, Trajectory, get_backend
+from .backends import Event, Trajectory, get_backend
 from .backends.base import time_span
+from .backends.options import resolve_method
 from .errors import ModelError
 from .model import load_model
 
 __all__ = ["integrate", "resolve_method"]
-
-_warned = []
-
-
-def _positive(name, value):
-    """``value`` as a float, or a ValueError naming it unless positive and finite."""
-    if value is None:
-        return None
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} = {value!r}; expected a positive finite number") from None
-    if not (v > 0 and np.isfinite(v)):
-        raise ValueError(f"{name} = {value!r}; expected a positive finite number")
-    return v
-
-
-def resolve_method(method: str, backend: str | None, tol, rtol, atol, h):
-    """Backend name and keyword options for ``method`` (see the module table)."""
-    if not isinstance(method, str):
-        raise ValueError(f"method = {method!r}; expected 'taylor', 'rk4' or one of {sorted(SCIPY_METHODS)}")
-    if backend not in (None, "heyoka", "scipy", "rk4"):
-        raise ValueError(f"backend = {backend!r}; expected 'heyoka', 'scipy' or None")
-    tol, rtol, atol, h = (_positive(n, v) for n, v in (("tol", tol), ("rtol", rtol), ("atol", atol), ("h", h)))
-    m = method.lower()
-    if m == "taylor":
-        if backend in (None, "heyoka") and HAVE_HEYOKA:
-            return "heyoka", {"tol": 1e-15 if tol is None else float(tol)}
-        if backend == "heyoka":
-            raise ImportError("backend='heyoka' requested but heyoka is not installed")
-        if not _warned and backend is None:
-            warnings.warn("heyoka is not installed: method='taylor' falls back to scipy DOP853",
-                          RuntimeWarning, stacklevel=3)
-            _warned.append(1)
-        r = max(1e-15 if tol is None else float(tol), 1e-13)
-        return "scipy", {"method": "dop853", "rtol": r, "atol": r * 1e-2}
-    if m in SCIPY_METHODS:
-        if backend not in (None, "scipy"):
-            raise ValueError(f"method {method!r} runs on backend 'scipy', not {backend!r}")
-        opts = {"method": m}
-        if rtol is not None:
-            opts["rtol"] = float(rtol)
-        if atol is not None:
-            opts["atol"] = float(atol)
-        return "scipy", opts
-    if m == "rk4":
-        if h is None:
-            raise ValueError("method 'rk4' needs a step: h=...")
-        return "rk4", {"h": float(h)}
-    raise ValueError(f"method = {method!r}; expected 'taylor', 'rk4' or one of {sorted(SCIPY_METHODS)}")
-
 
 def integrate(model, x0=None, t_span=100.0, params=None, method="taylor", tol=None, *,
               rtol=None, atol=None, h=None, t_eval=None, events=(), backend=None,

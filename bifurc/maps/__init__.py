@@ -11,9 +11,10 @@
 from .fixed_points import (MapFixedPoint, MapFixedPointProblem, map_fixed_point, map_multipliers,
                            map_return_map_fixed_points)
 from .iterate import MapOrbit, iterate_map, map_return_map
-from .poincare import (Crossings, IntegratorOptions, NoReturnError, PoincareImage, PoincareMap,
-                       PoincareOptions, ReturnMap, ReturnMapOptions, coordinate_values, return_map,
-                       section_crossings)
+from .crossings import Crossings, section_crossings
+from .options import IntegratorOptions, PoincareOptions, ReturnMapOptions
+from .poincare import NoReturnError, PoincareImage, PoincareMap
+from .return_maps import ReturnMap, coordinate_values, return_map
 from .poincare_fixed import PoincareFixedPoint, poincare_fixed_point, return_map_fixed_points
 from .sections import Section, parse_section
 

@@ -157,7 +157,8 @@ def map_return_map(model, coord, x0=None, n=100, params=None, transient=0, lo=No
         Its ``crossings`` hold the orbit (``t`` = iteration number after the
         transient, ``section`` None).
     """
-    from .poincare import Crossings, check_lo, coordinate_values, make_return_map
+    from .crossings import Crossings
+    from .return_maps import check_lo, coordinate_values, make_return_map
     model = load_model(model)
     _check_map(model)
     lo = check_lo(lo)

@@ -20,7 +20,8 @@ import numpy as np
 from ..errors import IntegrationError
 from .fixed_points import MapFixedPoint
 from ..newton import NewtonOptions, newton
-from .poincare import PoincareMap, diagonal_candidates
+from .poincare import PoincareMap
+from .return_maps import diagonal_candidates
 
 __all__ = ["PoincareFixedPoint", "poincare_fixed_point", "SectionChart"]
 

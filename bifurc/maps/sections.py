@@ -30,7 +30,7 @@ Grammar (:func:`parse_section`)
     clause    := expr ("<" | "<=" | ">" | ">=") expr     # a guard; all must hold
                | "up" | "down" | "either"               # crossing direction (default either)
 
-``expr`` is a model expression (:func:`bifurc.model.parser.parse_expression`):
+``expr`` is a model expression (:func:`bifurc.model.expr.parse_expression`):
 numbers, ``pi``, ``E``, the model's states, parameters, constants and
 auxiliary outputs (``psi`` of the capsule is ``theta + phi``), ``+ - * / **``
 and whitelisted functions. Examples: ``"theta=0,alpha>0.2"`` (the capsule's
@@ -49,7 +49,7 @@ import sympy as sp
 
 from ..backends import Event
 from ..errors import ParseError
-from ..model.parser import parse_expression
+from ..model.expr import parse_expression
 
 __all__ = ["Section", "parse_section", "SectionFunctions", "infer_period", "DIRECTIONS"]
 
@@ -139,7 +139,7 @@ def infer_period(model, expr) -> float | None:
     dependence, mixed periods) gives None.
     """
     if isinstance(expr, str):  # parsed safely, never sympify'd (sympify evaluates Python code)
-        from ..model.parser import parse_expression
+        from ..model.expr import parse_expression
         names = {s.name: s for s in model.state_symbols + model.param_symbols + model.constant_symbols}
         expr = parse_expression(expr, names)
     elif not isinstance(expr, sp.Basic):

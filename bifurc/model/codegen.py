@@ -24,7 +24,7 @@ import numpy as np
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-from .model import _clean
+from .expr import without_dirac as _clean
 
 __all__ = ["NumericModel", "cache_dir"]
 

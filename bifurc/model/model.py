@@ -16,6 +16,7 @@ import numpy as np
 import sympy as sp
 
 from ..errors import ModelError, ParameterError
+from .expr import parse_expression, without_dirac as _clean
 
 __all__ = ["Model", "Parameter", "DomainConstraint"]
 
@@ -192,7 +193,7 @@ class Model:
     def _expr(self, value, known, what):
         """A sympy expression from a sympy object, a number, or a string parsed safely.
 
-        Strings go through the whitelisting parser of :mod:`bifurc.model.parser`,
+        Strings go through the whitelisting parser of :mod:`bifurc.model.expr`,
         never through ``sympify`` (which evaluates Python code).
         """
         if isinstance(value, sp.Basic):
@@ -201,7 +202,6 @@ class Model:
             raise ModelError(f"model {self.name!r}: {what} is a {type(value).__name__} ({value!r}); "
                              "expected a sympy expression, a number or an expression string")
         if isinstance(value, str):
-            from .parser import parse_expression
             return parse_expression(value, known)
         return sp.Integer(value) if isinstance(value, int) else sp.Float(value)
 
@@ -450,14 +450,3 @@ class Model:
     def __repr__(self):
         return (f"Model({self.name!r}, kind={self.kind!r}, states={list(self._states)}, "
                 f"params={self.defaults})")
-
-
-def _clean(expr):
-    """Drop DiracDelta terms that differentiating Abs/sign produces.
-
-    They vanish away from the (measure-zero) kinks; the models are only
-    evaluated there where the domain or a symmetry excludes the kink.
-    """
-    if hasattr(expr, "applyfunc"):
-        return expr.applyfunc(_clean)
-    return expr.replace(sp.DiracDelta, lambda *a: sp.S.Zero) if expr.has(sp.DiracDelta) else expr

@@ -2,7 +2,7 @@
 
 Built-in models live in the top-level ``models/`` folder of the source tree,
 installed as the package ``bifurc_models`` (a name no other project claims).
-A model file is either TOML (see :mod:`bifurc.model.parser`) or Python; a
+A model file is either TOML (see :mod:`bifurc.model.toml`) or Python; a
 Python model file defines ``model`` (a :class:`Model`) or ``build_model()``.
 """
 from __future__ import annotations
@@ -12,7 +12,7 @@ from pathlib import Path
 
 from ..errors import ModelError
 from .model import Model
-from .parser import load_toml_model
+from .toml import load_toml_model
 
 __all__ = ["load_model", "available_models", "models_dir"]
 

@@ -258,7 +258,7 @@ def test_flow_many_matches_single_runs_and_reports_failures(backend):
 def test_taylor_falls_back_to_scipy_without_heyoka(sl, monkeypatch):
     """Where heyoka is missing, method='taylor' runs DOP853 (with a warning) and stays accurate."""
     import sys
-    integ = sys.modules["bifurc.integrate"]  # the module (the package re-exports the function)
+    integ = sys.modules["bifurc.backends.options"]  # where the method is resolved
     monkeypatch.setattr(integ, "HAVE_HEYOKA", False)
     monkeypatch.setattr(integ, "_warned", [])
     with pytest.warns(RuntimeWarning, match="falls back to scipy DOP853"):

@@ -1,0 +1,234 @@
+"""Counted crossings of a section along long trajectories: :func:`section_crossings`.
+
+The successive counted crossings of a :class:`~bifurc.maps.sections.Section`
+along one long trajectory, integrated in windows (the policy of
+:class:`~bifurc.backends.search.ChunkPolicy`) with one compiled event set
+(heyoka compiles the section's event once and reuses it from its caches);
+or along an ensemble of trajectories integrated together by heyoka's SIMD
+batch integrator (:mod:`bifurc.backends.heyoka_batch`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..backends.heyoka_batch import parallel_batch_crossings
+from ..backends.search import budget_stop
+from ..errors import IntegrationError
+from ..model import load_model
+from .options import ReturnMapOptions
+from .sections import Section, SectionFunctions, parse_section
+
+__all__ = ["Crossings", "section_crossings", "budget_stop"]
+
+
+@dataclass
+class Crossings:
+    """Counted crossings of a section along one trajectory or an ensemble (plain data).
+
+    Attributes
+    ----------
+    t : numpy.ndarray, shape (k,)
+        Crossing times (every trajectory of an ensemble starts its clock at
+        the end of the transient).
+    x : numpy.ndarray, shape (k, n)
+        States at the crossings (lifts).
+    trajectory : numpy.ndarray of int, shape (k,)
+        Which trajectory of the ensemble each crossing belongs to (all 0 for
+        one trajectory); sorted by trajectory, then time.
+    status : str
+        ``"success"`` (``n`` crossings), ``"no_crossing"``, ``"max_time"``,
+        ``"integration_error"`` or ``"interrupted"``; what was found before
+        the stop is kept.
+    message : str
+    t_end : float
+        Time reached (by the first trajectory).
+    x_end : numpy.ndarray, shape (n,)
+        State at ``t_end`` (a valid state: the last one before any failure;
+        NaN where there is none).
+    section : Section
+    params : dict
+    n_calls : int
+        Integrator calls made.
+    t_ends : numpy.ndarray, shape (B,)
+        Time reached by each trajectory.
+    x_ends : numpy.ndarray, shape (B, n)
+        Their last valid states (NaN where none).
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    trajectory: np.ndarray
+    status: str
+    message: str
+    t_end: float
+    x_end: np.ndarray
+    section: Section
+    params: dict
+    n_calls: int = 0
+    t_ends: np.ndarray | None = None
+    x_ends: np.ndarray | None = None
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "success"
+
+
+def _section(model, section):
+    return parse_section(section, model) if isinstance(section, str) else section
+
+
+def section_crossings(model, section, x0=None, params=None,
+                      options: ReturnMapOptions = ReturnMapOptions()) -> Crossings:
+    """Integrate from ``x0`` and collect ``options.n`` counted crossings of ``section``.
+
+    Parameters
+    ----------
+    model : Model or str
+    section : Section or str
+        A :class:`Section` or a string for :func:`parse_section`.
+    x0 : array_like, shape (n,), optional
+        Initial state (default: the model's).
+    params : dict, optional
+    options : ReturnMapOptions
+
+    Returns
+    -------
+    Crossings
+        Never raises for a failed or interrupted run: the status says why it
+        stopped and the crossings found before are kept (none of them
+        computed from a failed step).
+    """
+    model = load_model(model)
+    sec = _section(model, section)
+    p = model.param_vector(params)
+    x = model.x0 if x0 is None else np.asarray(x0, float)
+    if x.shape != (model.n_states,):
+        raise ValueError(f"x0 has shape {x.shape}; expected ({model.n_states},)")
+    be, opts = options.integrator.resolve(model)
+    fns = SectionFunctions(model, sec)
+    pd = model.param_dict(p)
+    B = int(options.trajectories)
+    calls = 0
+    t = 0.0
+    starts = []
+    try:
+        if options.transient > 0:
+            x = be.flow(x, (0.0, options.transient), p, **opts)
+            t = options.transient
+            calls += 1
+        starts.append(x)
+        for _ in range(B - 1):  # further starts along the same trajectory
+            starts.append(be.flow(starts[-1], (t, t + options.spread), p, **opts))
+            calls += 1
+    except IntegrationError as exc:
+        nan = np.full(model.n_states, np.nan)
+        return Crossings(np.zeros(0), np.zeros((0, model.n_states)), np.zeros(0, int), "integration_error",
+                         f"during the transient: {exc}", t, nan, sec, pd, calls, np.array([t]), nan[None])
+    except KeyboardInterrupt:
+        nan = np.full(model.n_states, np.nan)
+        return Crossings(np.zeros(0), np.zeros((0, model.n_states)), np.zeros(0, int), "interrupted",
+                         "interrupted by the user during the transient", t, nan, sec, pd, calls,
+                         np.array([t]), nan[None])
+    if B > 1 and be.name == "heyoka":
+        r = parallel_batch_crossings(model, SectionSearch(sec), np.array(starts), p, workers=options.workers,
+                                     t0=t, n=int(options.n), policy=options.chunks, max_time=options.max_time,
+                                     max_gap=options.max_gap, tol=opts.get("tol", 1e-15))
+        msg = r.message or (f"{len(r.t)} crossings of {B} trajectories in t = {np.max(r.t_end) - t:g} "
+                            f"each, after a transient of {options.transient:g}")
+        if r.failed and r.status == "success":
+            msg += "; " + "; ".join(m for _, m in r.failed)
+        return Crossings(r.t, r.x, r.traj, r.status, msg, float(r.t_end[0]), r.x_end[0],
+                         sec, pd, calls + r.calls, r.t_end, r.x_end)
+    # one trajectory, or an ensemble run one after the other (scipy)
+    parts, statuses = [], []
+    left = int(options.n)
+    for j, xs0 in enumerate(starts):
+        want = -(-left // (B - j))  # ceil: share what is left among the trajectories left
+        run = _scalar_run(be, opts, fns, (sec.event(),), xs0, t, p, want, options)
+        parts.append(run)
+        left -= len(run[0])
+        statuses.append(run[2:4])
+        if run[2] == "interrupted":
+            break
+    ts = np.concatenate([r[0] for r in parts])
+    xs = np.concatenate([r[1] for r in parts]).reshape(-1, model.n_states)
+    traj = np.concatenate([np.full(len(r[0]), j, int) for j, r in enumerate(parts)])
+    bad = [(st, m) for st, m in statuses if st != "success"]
+    status, message = bad[0] if bad else ("success", "")
+    if not message:
+        message = (f"{len(ts)} crossings in t = {parts[0][4] - t:g} after a transient of {options.transient:g}"
+                   + (f" ({B} trajectories)" if B > 1 else ""))
+    t_ends = np.array([r[4] for r in parts])
+    x_ends = np.array([r[5] for r in parts])
+    return Crossings(ts, xs, traj, status, message, float(t_ends[0]), x_ends[0], sec, pd,
+                     calls + sum(r[6] for r in parts), t_ends, x_ends)
+
+
+def _scalar_run(be, opts, fns, ev, x, t, p, want, options):
+    """One trajectory from ``(t, x)``: (ts, xs, status, message, t_end, x_end, calls)."""
+    policy = options.chunks
+    chunk = policy.first()
+    ts, xs = [], []
+    status, message, calls = "success", "", 0
+    try:
+        t_start = t_last = t  # t_last: time of the last counted crossing (or the start)
+        t_stop = t_start + options.max_time
+        while len(ts) < want:
+            stop = budget_stop(t, t_last, t_stop, options.max_gap, options.max_time)
+            if stop:
+                status, message = stop
+                break
+            t1 = min(t + chunk, t_stop)
+            try:
+                tr = be.trajectory(x, (t, t1), p, t_eval=[t, t1], events=ev, **opts)
+            except IntegrationError as exc:
+                # keep the crossings before the failure: integrate again up to just before it
+                calls += 1
+                if exc.t is not None and t < exc.t <= t1:
+                    t_ok = t + (exc.t - t) * (1 - 1e-9)
+                    try:
+                        tr = be.trajectory(x, (t, t_ok), p, t_eval=[t, t_ok], events=ev, **opts)
+                        _collect(fns, tr, p, ts, xs)
+                        x, t = tr.x[-1].copy(), float(tr.t[-1])
+                    except IntegrationError:
+                        pass
+                raise exc
+            calls += 1
+            if _collect(fns, tr, p, ts, xs):
+                t_last = ts[-1]
+            x, t = tr.x[-1].copy(), float(tr.t[-1])
+            chunk = policy.next(chunk, len(ts), want, t, t_start)
+    except IntegrationError as exc:
+        status, message = "integration_error", str(exc)
+    except KeyboardInterrupt:
+        status, message = "interrupted", "interrupted by the user"
+    n = len(x)
+    return (np.asarray(ts[:want], float), np.asarray(xs[:want], float).reshape(-1, n), status, message, t,
+            np.asarray(x, float), calls)
+
+
+def _collect(fns, tr, p, ts, xs) -> int:
+    """Append the counted crossings of one trajectory's section event; return how many."""
+    rec = tr.events[0]
+    if not len(rec.t):
+        return 0
+    keep = fns.accept(rec.x, p)
+    ts.extend(rec.t[keep].tolist())
+    xs.extend(rec.x[keep])
+    return int(np.count_nonzero(keep))
+
+
+class SectionSearch:
+    """``search(model) -> (event, accept)`` of a section: what a batch worker process rebuilds.
+
+    Picklable (it holds the section, not its compiled functions), for
+    :func:`~bifurc.backends.heyoka_batch.parallel_batch_crossings`.
+    """
+
+    def __init__(self, section: Section):
+        self.section = section
+
+    def __call__(self, model):
+        return self.section.event(), SectionFunctions(model, self.section).accept

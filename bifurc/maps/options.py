@@ -1,0 +1,133 @@
+"""Options of the crossing search, return maps and the Poincaré map.
+
+How trajectories are integrated is :class:`bifurc.backends.IntegratorOptions`
+(re-exported here); how long and in what windows a crossing search runs is
+:class:`ReturnMapOptions`; how a Poincaré map looks for its return is
+:class:`PoincareOptions`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..backends.options import IntegratorOptions
+from ..backends.search import ChunkPolicy
+
+__all__ = ["IntegratorOptions", "ReturnMapOptions", "PoincareOptions"]
+
+
+@dataclass(frozen=True)
+class ReturnMapOptions:
+    """Options of :func:`section_crossings` and :func:`return_map`.
+
+    Parameters
+    ----------
+    n : int
+        Number of counted crossings wanted (>= 1; a return map of ``n``
+        crossings has ``n - 1`` pairs).
+    transient : float
+        Time integrated, and discarded, before counting.
+    chunk : float or None
+        Time per integration call; None: adapted to the crossing rate so
+        that the rest of the ``n`` crossings come in about one call.
+    max_chunk : float
+        Upper bound of adapted chunks (bounds the memory of one call).
+    max_gap : float
+        Stop (status ``"no_crossing"``) after this long without a counted crossing.
+    max_time : float
+        Stop (status ``"max_time"``) after this much time in all.
+    trajectories : int
+        Number of trajectories the ``n`` crossings are collected from. 1 (the
+        default): one long trajectory, as in the paper. ``B > 1``: after the
+        transient, ``B`` states ``spread`` time units apart along the
+        trajectory start ``B`` trajectories that are integrated together
+        (heyoka's SIMD batch integrator, about 4x the crossings per second
+        for B = 4 or 8); pairs are only formed within each trajectory.
+    spread : float
+        Time between the ensemble's starting states.
+    workers : int
+        Processes the ensemble is split over (heyoka only; each process
+        integrates its share of the trajectories as one batch). Worth it from
+        about 1e5 crossings: a process takes about a second to start.
+    integrator : IntegratorOptions
+    """
+
+    n: int = 1000
+    transient: float = 0.0
+    chunk: float | None = None
+    max_chunk: float = 1e6
+    max_gap: float = 1e4
+    max_time: float = math.inf
+    trajectories: int = 1
+    spread: float = 100.0
+    workers: int = 1
+    integrator: IntegratorOptions = field(default_factory=IntegratorOptions)
+
+    def __post_init__(self):
+        if not (isinstance(self.trajectories, (int, np.integer)) and 1 <= self.trajectories <= 64):
+            raise ValueError(f"ReturnMapOptions.trajectories = {self.trajectories!r}; expected an integer "
+                             "from 1 to 64")
+        if not (isinstance(self.workers, (int, np.integer)) and 1 <= self.workers <= self.trajectories):
+            raise ValueError(f"ReturnMapOptions.workers = {self.workers!r}; expected an integer from 1 to "
+                             f"trajectories = {self.trajectories}")
+        if not (self.spread > 0 and math.isfinite(self.spread)):
+            raise ValueError(f"ReturnMapOptions.spread = {self.spread!r}; expected a positive finite number")
+        if not (isinstance(self.n, (int, np.integer)) and self.n >= 1):
+            raise ValueError(f"ReturnMapOptions.n = {self.n!r}; expected an integer >= 1")
+        if not (self.transient >= 0 and math.isfinite(self.transient)):
+            raise ValueError(f"ReturnMapOptions.transient = {self.transient!r}; expected a finite number >= 0")
+        if self.chunk is not None and not (self.chunk > 0 and math.isfinite(self.chunk)):
+            raise ValueError(f"ReturnMapOptions.chunk = {self.chunk!r}; expected a positive number or None")
+        for name in ("max_chunk", "max_gap"):
+            v = getattr(self, name)
+            if not (v > 0 and math.isfinite(v)):
+                raise ValueError(f"ReturnMapOptions.{name} = {v!r}; expected a positive finite number")
+        if not self.max_time > 0:
+            raise ValueError(f"ReturnMapOptions.max_time = {self.max_time!r}; expected a positive number")
+        if not isinstance(self.integrator, IntegratorOptions):
+            raise ValueError(f"ReturnMapOptions.integrator = {self.integrator!r}; expected IntegratorOptions")
+
+    @property
+    def chunks(self) -> ChunkPolicy:
+        """The window policy of the search (:class:`~bifurc.backends.search.ChunkPolicy`)."""
+        return ChunkPolicy(self.chunk, self.max_chunk, self.max_gap)
+
+
+@dataclass(frozen=True)
+class PoincareOptions:
+    """Options of :class:`PoincareMap`.
+
+    Parameters
+    ----------
+    min_return_time : float
+        Crossings sooner than this after the start are not returns (the start
+        itself lies on the section).
+    max_return_time : float
+        Give up (:class:`NoReturnError`) when no counted crossing comes sooner.
+    first_chunk : float
+        Length of the first integration window searched for the return;
+        afterwards the last return time found sets it.
+    integrator : IntegratorOptions
+    """
+
+    min_return_time: float = 1e-8
+    max_return_time: float = 1e4
+    first_chunk: float = 10.0
+    integrator: IntegratorOptions = field(default_factory=IntegratorOptions)
+
+    def __post_init__(self):
+        if not (self.min_return_time >= 0 and math.isfinite(self.min_return_time)):
+            raise ValueError(f"PoincareOptions.min_return_time = {self.min_return_time!r}; expected >= 0")
+        for name in ("max_return_time", "first_chunk"):
+            v = getattr(self, name)
+            if not (v > 0 and math.isfinite(v)):
+                raise ValueError(f"PoincareOptions.{name} = {v!r}; expected a positive finite number")
+        if not self.max_return_time > self.min_return_time:
+            raise ValueError(f"PoincareOptions.max_return_time = {self.max_return_time!r}; expected > "
+                             f"min_return_time = {self.min_return_time!r}")
+        if not isinstance(self.integrator, IntegratorOptions):
+            raise ValueError(f"PoincareOptions.integrator = {self.integrator!r}; expected IntegratorOptions")
+
+
