@@ -6,24 +6,18 @@ convergence criteria, damping and failure reporting are the same everywhere.
 """
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
 
+from .results import Status
+
 __all__ = ["newton", "NewtonOptions", "NewtonResult", "NewtonStatus"]
 
 
-class NewtonStatus(enum.Enum):
-    """Outcome of a Newton solve."""
-
-    CONVERGED = "converged"
-    MAX_ITERATIONS = "maximum number of iterations reached"
-    SINGULAR = "singular Jacobian"
-    NOT_FINITE = "residual or Jacobian not finite"
-    NO_DESCENT = "line search found no decrease of the residual"
-    DOMAIN = "left the domain"
+#: The outcome of a Newton solve is a :class:`bifurc.results.Status` (the old name stays).
+NewtonStatus = Status
 
 
 @dataclass(frozen=True)
@@ -91,7 +85,7 @@ class NewtonResult:
 
     @property
     def message(self) -> str:
-        return f"{self.status.value} after {self.iterations} iterations, residual {self.residual:.3e}"
+        return f"{self.status.message} after {self.iterations} iterations, residual {self.residual:.3e}"
 
 
 def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = NewtonOptions(),

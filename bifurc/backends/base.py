@@ -23,6 +23,7 @@ import numpy as np
 import sympy as sp
 
 from ..errors import IntegrationError
+from ..results import Status
 
 __all__ = ["Backend", "Event", "Trajectory", "EventRecord", "time_span"]
 
@@ -91,12 +92,15 @@ class Trajectory:
     x: np.ndarray
     params: dict
     method: str
-    status: str = "success"
+    status: Status = Status.SUCCESS
     message: str = ""
     nfev: int = 0
     nsteps: int = 0
     events: list = field(default_factory=list)
     state_names: tuple = ()
+
+    def __post_init__(self):
+        self.status = Status(self.status)  # a code or an old message string reads as the one enum
 
     def __getitem__(self, name):
         """Time series of one state by name, e.g. ``traj["phi"]``."""

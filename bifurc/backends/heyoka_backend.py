@@ -30,6 +30,7 @@ import sympy as sp
 
 from .base import Backend, EventRecord, Trajectory
 from .heyoka_expr import model_symbol_map, to_heyoka
+from ..results import Status
 
 import importlib.util
 
@@ -117,7 +118,7 @@ class HeyokaBackend(Backend):
     def _outcome(self, ta, res, t1, p, n):
         oc = res[0]
         if oc == hy.taylor_outcome.time_limit:
-            return "success", ""
+            return Status.SUCCESS, ""
         if oc == hy.taylor_outcome.err_nf_state:
             self._fail("the state became non-finite", ta.time, ta.state[:n], p)
         if oc == hy.taylor_outcome.step_limit:
@@ -127,7 +128,7 @@ class HeyokaBackend(Backend):
             if idx < len(self.model.domain):
                 self._fail(f"left the domain {self.model.domain[idx].description}", ta.time,
                            ta.state[:n], p)
-            return "terminated", "a terminal event was reached"
+            return Status.TERMINATED, "a terminal event was reached"
         self._fail(f"heyoka stopped with outcome {oc}", ta.time, ta.state[:n], p)
 
     def trajectory(self, x0, t_span, p, *, t_eval=None, events=(), tol=1e-15, max_steps=10**7, **_):
@@ -144,7 +145,7 @@ class HeyokaBackend(Backend):
             outcome = self._outcome(ta, res, t1, p, n)
             xs = np.asarray(res[-1]).reshape(-1, n)
             ts = grid[:len(xs)]
-            if outcome[0] != "success" or len(xs) < len(grid):
+            if outcome[0] != Status.SUCCESS or len(xs) < len(grid):
                 xs = xs[np.all(np.isfinite(xs), axis=1)]
                 ts = ts[:len(xs)]
             nsteps = int(res[3]) if len(res) > 3 else 0
@@ -167,7 +168,7 @@ class HeyokaBackend(Backend):
         k_nt = 0
         for ev in events:
             if ev.terminal:
-                if outcome[0] == "terminated":
+                if outcome[0] == Status.TERMINATED:
                     recs.append(EventRecord(np.array([ta.time]), ta.state[:n].copy()[None, :]))
                 else:
                     recs.append(EventRecord(np.zeros(0), np.zeros((0, n))))

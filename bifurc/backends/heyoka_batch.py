@@ -27,6 +27,7 @@ import sympy as sp
 from .heyoka_backend import EVENT_DIRECTIONS, HAVE_HEYOKA, cached_integrator
 from .heyoka_expr import model_symbol_map, to_heyoka
 from .search import ChunkPolicy, budget_stop
+from ..results import Status
 
 __all__ = ["BatchCrossings", "batch_crossings", "parallel_batch_crossings", "batch_available"]
 
@@ -68,9 +69,12 @@ class BatchCrossings:
     t_end: np.ndarray
     x_end: np.ndarray
     failed: list = field(default_factory=list)
-    status: str = "success"
+    status: Status = Status.SUCCESS
     message: str = ""
     calls: int = 0
+
+    def __post_init__(self):
+        self.status = Status(self.status)  # a code or an old message string reads as the one enum
 
 
 class _Recorder:
@@ -159,7 +163,7 @@ def batch_crossings(model, event, accept, starts, p, *, t0, n, max_time, max_gap
     found = {"traj": [], "t": [], "x": []}
     t, t_last = float(t0), float(t0)
     t_stop = t0 + max_time
-    status, message, calls = "success", "", 0
+    status, message, calls = Status.SUCCESS, "", 0
     dom = model.domain
     try:
         while len(found["t"]) < n and alive.any():
@@ -211,9 +215,9 @@ def batch_crossings(model, event, accept, starts, p, *, t0, n, max_time, max_gap
             t = t1
             chunk = policy.next(chunk, len(found["t"]), n, t, t0)
     except KeyboardInterrupt:
-        status, message = "interrupted", "interrupted by the user"
-    if not alive.any() and status == "success" and len(found["t"]) < n:
-        status, message = "integration_error", "; ".join(m for _, m in failed)
+        status, message = Status.INTERRUPTED, "interrupted by the user"
+    if not alive.any() and status == Status.SUCCESS and len(found["t"]) < n:
+        status, message = Status.INTEGRATION_ERROR, "; ".join(m for _, m in failed)
     traj = np.asarray(found["traj"], int)
     ts = np.asarray(found["t"], float)
     xs = np.asarray(found["x"], float).reshape(-1, nst)
@@ -269,7 +273,7 @@ def parallel_batch_crossings(model, search, starts, p, *, workers, t0, n, max_ti
     for g in {len(g) for g in groups}:
         _integrator(model, event, g, tol)
     results = [None] * workers
-    status, message = "success", ""
+    status, message = Status.SUCCESS, ""
     with cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as pool:
         futs = {pool.submit(_job, model.source, model.key, search, np.asarray(p, float),
                             starts[g], t0, -(-n * len(g) // B), policy, max_time, max_gap, tol): k
@@ -280,7 +284,7 @@ def parallel_batch_crossings(model, search, starts, p, *, workers, t0, n, max_ti
         except KeyboardInterrupt:
             for f in futs:
                 f.cancel()
-            status, message = "interrupted", "interrupted by the user"
+            status, message = Status.INTERRUPTED, "interrupted by the user"
     n_st = starts.shape[1]
     parts = [(g, r) for g, r in zip(groups, results) if r is not None]
     traj = np.concatenate([g[r.traj] for g, r in parts]) if parts else np.zeros(0, int)
@@ -297,6 +301,6 @@ def parallel_batch_crossings(model, search, starts, p, *, workers, t0, n, max_ti
         t_end[g], x_end[g] = r.t_end, r.x_end
         failed += [(int(g[i]), m) for i, m in r.failed]
         calls += r.calls
-        if status == "success" and r.status != "success":
+        if status == Status.SUCCESS and r.status != Status.SUCCESS:
             status, message = r.status, r.message
     return BatchCrossings(traj[order], ts[order], xs[order], t_end, x_end, failed, status, message, calls)

@@ -10,6 +10,7 @@ import math
 import numpy as np
 
 from .base import Backend, Trajectory
+from ..results import Status
 
 __all__ = ["RK4Backend", "RK4_TABLEAU"]
 
@@ -79,7 +80,7 @@ class RK4Backend(Backend):
             raise ValueError("method 'rk4' does not locate events; use 'taylor' or 'dop853'")
         t0, t1 = self._span(t_span)
         ts, xs, n = self._run(x0, t0, t1, p, h, t_eval)
-        return Trajectory(ts, xs, self.model.param_dict(p), "rk4", "success", "", 4 * n, n, [],
+        return Trajectory(ts, xs, self.model.param_dict(p), "rk4", Status.SUCCESS, "", 4 * n, n, [],
                           self.model.state_names)
 
     def flow(self, x0, t_span, p, *, h=None, **_):

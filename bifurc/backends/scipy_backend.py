@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from .base import Backend, EventRecord, Trajectory
+from ..results import Status
 
 __all__ = ["ScipyBackend", "SCIPY_METHODS"]
 
@@ -96,7 +97,7 @@ class ScipyBackend(Backend):
         y0 = np.asarray(y0, float)
         self._check_start(t0, y0[:n_chk], p)
         if t1 == t0:
-            return [t0], [y0], 0, 0, [], "success", ""
+            return [t0], [y0], 0, 0, [], Status.SUCCESS, ""
         solver = _solver_class(method)(fun, t0, y0, t1, rtol=rtol, atol=atol, max_step=max_step, **kw)
         direction = np.sign(t1 - t0)
         ts, ys = [t0], [y0.copy()]
@@ -111,7 +112,7 @@ class ScipyBackend(Backend):
         g_old = [fn(y0[:n_chk].tolist(), pl)[0] for fn in ev_fns]
         ev_t = [[] for _ in events]
         ev_x = [[] for _ in events]
-        status, message, steps = "success", "", 0
+        status, message, steps = Status.SUCCESS, "", 0
         y_last = y0.tolist()
         dom = self.model.numeric.raw("domain") if self.model.domain else None
         while True:
@@ -153,7 +154,7 @@ class ScipyBackend(Backend):
                     g_old[k] = ga
             if stop_at is not None:
                 t_end = stop_at
-                status, message = "terminated", "a terminal event was reached"
+                status, message = Status.TERMINATED, "a terminal event was reached"
             else:
                 t_end = t
             if t_eval is not None:
@@ -171,7 +172,7 @@ class ScipyBackend(Backend):
                 self._fail(f"max_steps = {max_steps} reached before t = {t1}", t, y[:n_chk], p)
         if not record_steps and t_eval is None:
             ts, ys = [t_end], [y.copy() if stop_at is None else solver.dense_output()(t_end)]
-        if status == "terminated" and ev_fns:
+        if status == Status.TERMINATED and ev_fns:
             for k, ev in enumerate(events):  # drop crossings beyond the stop
                 keep = [i for i, te in enumerate(ev_t[k]) if (te - t_end) * direction <= 0]
                 ev_t[k] = [ev_t[k][i] for i in keep]; ev_x[k] = [ev_x[k][i] for i in keep]

@@ -12,6 +12,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..results import Status
+
 __all__ = ["ChunkPolicy", "budget_stop"]
 
 
@@ -20,11 +22,12 @@ def budget_stop(t, t_last, t_stop, max_gap, max_time):
 
     It stops when no counted crossing came for ``max_gap`` time units (since
     ``t_last``) or when ``t`` reached ``t_stop`` (the start plus ``max_time``).
+    The status is a :class:`bifurc.results.Status`.
     """
     if t - t_last > max_gap:
-        return "no_crossing", f"no counted crossing for {t - t_last:g} time units (max_gap = {max_gap:g})"
+        return Status.NO_CROSSING, f"no counted crossing for {t - t_last:g} time units (max_gap = {max_gap:g})"
     if t >= t_stop:
-        return "max_time", f"max_time = {max_time:g} reached"
+        return Status.MAX_TIME, f"max_time = {max_time:g} reached"
     return None
 
 

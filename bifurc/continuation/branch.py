@@ -1,24 +1,16 @@
 """Results of a continuation: :class:`Branch` and :class:`SpecialPoint` (plain data)."""
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..results import Status
+
 __all__ = ["Branch", "SpecialPoint", "BranchStatus"]
 
 
-class BranchStatus(enum.Enum):
-    """Why a branch ended."""
-
-    MAX_POINTS = "maximum number of points reached"
-    BOUNDARY = "reached the parameter bound"
-    MIN_STEP = "corrector failed at the minimum step"
-    DOMAIN = "left the domain of the problem"
-    START_FAILED = "the starting point did not converge"
-    CLOSED = "the branch closed on itself"
-    INTERRUPTED = "interrupted"
+BranchStatus = Status  # why a branch ended: the one status enum of bifurc.results
 
 
 @dataclass

@@ -348,7 +348,7 @@ class _Walker:
         rec.add(P, 0.0)
         h = o.ds
         s = 0.0
-        status, message = BranchStatus.MAX_POINTS, BranchStatus.MAX_POINTS.value
+        status, message = BranchStatus.MAX_POINTS, BranchStatus.MAX_POINTS.message
         # A walk that leaves a branch point along a given tangent starts on a critical
         # eigenvalue (and a zero BP test of either sign): the counts at the start say
         # nothing, so the first step is not refined for them.
@@ -406,7 +406,7 @@ class _Walker:
                 # closed curve: back at the start, moving the same way
                 if o.detect_loops and len(rec) > 5 and self.closed(P, Q, rec.pts[0], h):
                     status = BranchStatus.CLOSED
-                    message = status.value + f" after arclength {s:.6g}"
+                    message = status.message + f" after arclength {s:.6g}"
                     break
                 if self.adapt(Q) and o.detect:
                     TQ = self.tests(Q)  # borders/sections changed: test values on the new footing
@@ -420,7 +420,7 @@ class _Walker:
         except (BifurcError, IntegrationError, np.linalg.LinAlgError) as exc:
             status, message = BranchStatus.MIN_STEP, f"stopped by error: {exc}"
         if status is BranchStatus.MAX_POINTS:
-            message = f"{status.value} ({o.max_points}) at {p.param_name} = {P.lam:.10g}"
+            message = f"{status.message} ({o.max_points}) at {p.param_name} = {P.lam:.10g}"
         return rec.finish(status, message, self.warnings)
 
 

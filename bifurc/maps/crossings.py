@@ -19,6 +19,7 @@ from ..errors import IntegrationError
 from ..model import load_model
 from .options import ReturnMapOptions
 from .sections import Section, SectionFunctions, parse_section
+from ..results import Status
 
 __all__ = ["Crossings", "section_crossings", "budget_stop"]
 
@@ -60,7 +61,7 @@ class Crossings:
     t: np.ndarray
     x: np.ndarray
     trajectory: np.ndarray
-    status: str
+    status: Status
     message: str
     t_end: float
     x_end: np.ndarray
@@ -70,9 +71,12 @@ class Crossings:
     t_ends: np.ndarray | None = None
     x_ends: np.ndarray | None = None
 
+    def __post_init__(self):
+        self.status = Status(self.status)  # a code or an old message string reads as the one enum
+
     @property
     def ok(self) -> bool:
-        return self.status == "success"
+        return self.status == Status.SUCCESS
 
 
 def _section(model, section):
@@ -124,11 +128,11 @@ def section_crossings(model, section, x0=None, params=None,
             calls += 1
     except IntegrationError as exc:
         nan = np.full(model.n_states, np.nan)
-        return Crossings(np.zeros(0), np.zeros((0, model.n_states)), np.zeros(0, int), "integration_error",
+        return Crossings(np.zeros(0), np.zeros((0, model.n_states)), np.zeros(0, int), Status.INTEGRATION_ERROR,
                          f"during the transient: {exc}", t, nan, sec, pd, calls, np.array([t]), nan[None])
     except KeyboardInterrupt:
         nan = np.full(model.n_states, np.nan)
-        return Crossings(np.zeros(0), np.zeros((0, model.n_states)), np.zeros(0, int), "interrupted",
+        return Crossings(np.zeros(0), np.zeros((0, model.n_states)), np.zeros(0, int), Status.INTERRUPTED,
                          "interrupted by the user during the transient", t, nan, sec, pd, calls,
                          np.array([t]), nan[None])
     if B > 1 and be.name == "heyoka":
@@ -137,7 +141,7 @@ def section_crossings(model, section, x0=None, params=None,
                                      max_gap=options.max_gap, tol=opts.get("tol", 1e-15))
         msg = r.message or (f"{len(r.t)} crossings of {B} trajectories in t = {np.max(r.t_end) - t:g} "
                             f"each, after a transient of {options.transient:g}")
-        if r.failed and r.status == "success":
+        if r.failed and r.status == Status.SUCCESS:
             msg += "; " + "; ".join(m for _, m in r.failed)
         return Crossings(r.t, r.x, r.traj, r.status, msg, float(r.t_end[0]), r.x_end[0],
                          sec, pd, calls + r.calls, r.t_end, r.x_end)
@@ -150,13 +154,13 @@ def section_crossings(model, section, x0=None, params=None,
         parts.append(run)
         left -= len(run[0])
         statuses.append(run[2:4])
-        if run[2] == "interrupted":
+        if run[2] == Status.INTERRUPTED:
             break
     ts = np.concatenate([r[0] for r in parts])
     xs = np.concatenate([r[1] for r in parts]).reshape(-1, model.n_states)
     traj = np.concatenate([np.full(len(r[0]), j, int) for j, r in enumerate(parts)])
-    bad = [(st, m) for st, m in statuses if st != "success"]
-    status, message = bad[0] if bad else ("success", "")
+    bad = [(st, m) for st, m in statuses if st != Status.SUCCESS]
+    status, message = bad[0] if bad else (Status.SUCCESS, "")
     if not message:
         message = (f"{len(ts)} crossings in t = {parts[0][4] - t:g} after a transient of {options.transient:g}"
                    + (f" ({B} trajectories)" if B > 1 else ""))
@@ -171,7 +175,7 @@ def _scalar_run(be, opts, fns, ev, x, t, p, want, options):
     policy = options.chunks
     chunk = policy.first()
     ts, xs = [], []
-    status, message, calls = "success", "", 0
+    status, message, calls = Status.SUCCESS, "", 0
     try:
         t_start = t_last = t  # t_last: time of the last counted crossing (or the start)
         t_stop = t_start + options.max_time
@@ -201,9 +205,9 @@ def _scalar_run(be, opts, fns, ev, x, t, p, want, options):
             x, t = tr.x[-1].copy(), float(tr.t[-1])
             chunk = policy.next(chunk, len(ts), want, t, t_start)
     except IntegrationError as exc:
-        status, message = "integration_error", str(exc)
+        status, message = Status.INTEGRATION_ERROR, str(exc)
     except KeyboardInterrupt:
-        status, message = "interrupted", "interrupted by the user"
+        status, message = Status.INTERRUPTED, "interrupted by the user"
     n = len(x)
     return (np.asarray(ts[:want], float), np.asarray(xs[:want], float).reshape(-1, n), status, message, t,
             np.asarray(x, float), calls)

@@ -30,6 +30,7 @@ import numpy as np
 from ..continuation.problem import PointData, ZeroProblem
 from ..model import load_model
 from ..newton import NewtonOptions, NewtonResult, newton
+from ..results import Status
 from .iterate import _check_map, map_jacobian_product
 
 __all__ = ["MapFixedPoint", "map_fixed_point", "map_multipliers", "MapFixedPointProblem",
@@ -61,9 +62,12 @@ class MapFixedPoint:
     winding: np.ndarray
     multipliers: np.ndarray
     orbit: np.ndarray
-    status: str
+    status: Status
     message: str
     newton: NewtonResult | None = field(default=None, repr=False)
+
+    def __post_init__(self):
+        self.status = Status(self.status)  # a code or an old message string reads as the one enum
 
     @property
     def converged(self) -> bool:

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model import load_model
+from ..results import Status
 
 __all__ = ["MapOrbit", "iterate_map", "map_jacobian_product", "map_return_map"]
 
@@ -33,13 +34,16 @@ class MapOrbit:
     """
 
     x: np.ndarray
-    status: str
+    status: Status
     message: str
     params: dict
 
+    def __post_init__(self):
+        self.status = Status(self.status)  # a code or an old message string reads as the one enum
+
     @property
     def ok(self) -> bool:
-        return self.status == "success"
+        return self.status == Status.SUCCESS
 
 
 def _check_map(model):
@@ -84,23 +88,23 @@ def iterate_map(model, x0=None, n=100, params=None, transient=0) -> MapOrbit:
     if why:
         raise ValueError(f"x0 = {x.tolist()} is not valid: {why}")
     out = [x]
-    status, message = "success", ""
+    status, message = Status.SUCCESS, ""
     xl = x.tolist()
     try:
         for k in range(transient + n):
             y = f(xl, pl)
             why = model.domain_violation(y, p)
             if why:
-                status = "not_finite" if "finite" in why else "domain"
+                status = Status.NOT_FINITE if "finite" in why else Status.DOMAIN
                 message = f"iterate {k + 1} from x = {xl}: {why}"
                 break
             out.append(y)
             xl = y.tolist()
     except KeyboardInterrupt:
-        status, message = "interrupted", "interrupted by the user"
+        status, message = Status.INTERRUPTED, "interrupted by the user"
     out = out[transient:]
     xs = np.asarray(out, float).reshape(-1, model.n_states)
-    if status == "success":
+    if status == Status.SUCCESS:
         message = f"{len(xs) - 1} iterations after a transient of {transient}"
     return MapOrbit(xs, status, message, model.param_dict(p))
 

@@ -22,6 +22,7 @@ from .fixed_points import MapFixedPoint
 from ..newton import NewtonOptions, newton
 from .poincare import PoincareMap
 from .return_maps import diagonal_candidates
+from ..results import Status
 
 __all__ = ["PoincareFixedPoint", "poincare_fixed_point", "SectionChart"]
 
@@ -109,7 +110,7 @@ class PoincareFixedPoint(MapFixedPoint):
 def _failed(x, k, n, why, res=None):
     nan = np.full(n - 1, np.nan)
     return PoincareFixedPoint(np.asarray(x, float), k, np.zeros(n, int), nan, np.zeros((0, n)),
-                              "failed" if res is None else res.status.value, why, res, return_time=np.nan)
+                              Status.FAILED if res is None else res.status, why, res, return_time=np.nan)
 
 
 def poincare_fixed_point(pmap: PoincareMap, x0, period: int = 1, winding=None,
@@ -177,7 +178,7 @@ def poincare_fixed_point(pmap: PoincareMap, x0, period: int = 1, winding=None,
         mult = mult.real
     orbit = np.array([x] + [im.x for im in imgs[:-1]])
     T = float(sum(im.t for im in imgs))
-    return PoincareFixedPoint(x, int(period), w_int.astype(int), mult, orbit, "converged",
+    return PoincareFixedPoint(x, int(period), w_int.astype(int), mult, orbit, Status.CONVERGED,
                               res.message, res, return_time=T)
 
 

@@ -16,6 +16,7 @@ from ..model.expr import parse_expression
 from .crossings import Crossings, section_crossings
 from .options import ReturnMapOptions
 from .sections import _names, infer_period
+from ..results import Status
 
 __all__ = ["ReturnMap", "return_map", "make_return_map", "coordinate_function", "coordinate_values",
            "diagonal_candidates", "check_lo", "wrap"]
@@ -59,9 +60,12 @@ class ReturnMap:
     pairs: np.ndarray
     lifts: np.ndarray
     crossings: Crossings
-    status: str
+    status: Status
     message: str
     lo: float | None = None
+
+    def __post_init__(self):
+        self.status = Status(self.status)  # a code or an old message string reads as the one enum
 
 
 def coordinate_function(model, coord: str):

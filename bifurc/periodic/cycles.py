@@ -22,6 +22,8 @@ from typing import Mapping
 
 import numpy as np
 
+from ..results import Status
+
 __all__ = ["CycleProblem", "CycleGuess", "PeriodicOrbit", "winding_shift", "winding_dict"]
 
 
@@ -217,16 +219,19 @@ class PeriodicOrbit:
     mesh: np.ndarray
     residual: float
     iterations: int
-    status: str
+    status: Status
     message: str
     method: str
     multipliers: np.ndarray = field(default_factory=lambda: np.zeros(0, complex))
     trivial_multiplier: complex = complex("nan")
     stable: bool | None = None
 
+    def __post_init__(self):
+        self.status = Status(self.status)  # a code or an old message string reads as the one enum
+
     @property
     def converged(self) -> bool:
-        return self.status == "converged"
+        return self.status is Status.CONVERGED
 
     def to_dict(self, model=None) -> dict:
         """The JSON document of ``bifurc cycle --json`` (lists and numbers only)."""

@@ -30,6 +30,7 @@ from ..errors import IntegrationError
 from ..newton import NewtonOptions, newton
 from .cycles import CycleGuess, CycleProblem, PeriodicOrbit
 from .floquet import multipliers as periodic_qr, orbit_factors
+from ..results import Status
 
 __all__ = ["SingleShooting", "MultipleShooting", "ShootingOptions", "ShootingSystem", "solve_cycle"]
 
@@ -300,25 +301,25 @@ def solve_cycle(problem: CycleProblem, guess: CycleGuess, method=SingleShooting(
     try:
         X0 = sysm.initial_mesh(guess)
     except IntegrationError as exc:
-        return failed("domain", f"could not build the initial mesh: {exc}")
+        return failed(Status.DOMAIN, f"could not build the initial mesh: {exc}")
     u0 = sysm.pack(X0, guess.period)
     # A guess outside the domain (or where the field is NaN) is no orbit and no equilibrium:
     # it gets its own status naming the violated constraint.
     for k, xk in enumerate(X0):
         why = model.domain_violation(xk, problem.p)
         if why:
-            return failed("domain", f"the guess (mesh point {k}) is outside the domain: {why}")
+            return failed(Status.DOMAIN, f"the guess (mesh point {k}) is outside the domain: {why}")
     ref = (X0[0].copy(), sysm.f(X0[0]))
     if not np.all(np.isfinite(ref[1])):
-        return failed("domain", f"the vector field is not finite at the guess: f = {ref[1].tolist()}")
+        return failed(Status.DOMAIN, f"the vector field is not finite at the guess: f = {ref[1].tolist()}")
     if np.linalg.norm(ref[1]) == 0:
-        return failed("equilibrium", "the vector field vanishes at the guess; no phase condition")
+        return failed(Status.EQUILIBRIUM, "the vector field vanishes at the guess; no phase condition")
     res = newton(None, None, u0, options.newton, fun_jac=lambda u: sysm.residual_jacobian(u, ref))
     if not res.converged:
-        return failed(res.status.name.lower(), res.message, res.x, res.iterations, res.residual)
+        return failed(res.status, res.message, res.x, res.iterations, res.residual)
     X, T = sysm.unpack(res.x)
     if _collapsed(sysm, X, T, problem.p, options.collapse_tol):
-        return failed("equilibrium", "the solve collapsed onto an equilibrium (f * T ~ 0 on the mesh)",
+        return failed(Status.EQUILIBRIUM, "the solve collapsed onto an equilibrium (f * T ~ 0 on the mesh)",
                       res.x, res.iterations, res.residual)
     try:
         if method.segments == 1 and options.floquet_segments > 1:
@@ -328,10 +329,10 @@ def solve_cycle(problem: CycleProblem, guess: CycleGuess, method=SingleShooting(
             _, factors = sysm.factors_at(res.x)
             pts = X
     except IntegrationError as exc:
-        return failed("domain", f"converged, but the multipliers failed: {exc}", res.x, res.iterations,
+        return failed(Status.DOMAIN, f"converged, but the multipliers failed: {exc}", res.x, res.iterations,
                       res.residual)
     fl = periodic_qr(list(factors), flow_directions=[sysm.f(x) for x in pts])
     stable = bool(np.all(np.abs(fl.multipliers) < 1.0))
     return PeriodicOrbit(X[0].copy(), T, dict(problem.winding_map), params, problem.p.copy(), X.copy(),
-                         res.residual, res.iterations, "converged", res.message, method.name,
+                         res.residual, res.iterations, Status.CONVERGED, res.message, method.name,
                          fl.multipliers, fl.trivial, stable)
