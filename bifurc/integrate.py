@@ -1,26 +1,15 @@
 """The trajectory driver: :func:`integrate`.
 
-One function for every method; the method picks the backend:
-
-========== ========= =================================================
-method     backend   accuracy control
-========== ========= =================================================
-"taylor"   heyoka    ``tol`` (default 1e-15), Taylor order from it
-"dop853"   scipy     ``rtol``, ``atol`` (also "rk45", "radau", "bdf",
-                     "lsoda", "rk23")
-"rk4"      rk4       fixed step ``h``
-========== ========= =================================================
-
-Where heyoka is not installed, ``method="taylor"`` runs scipy's DOP853 at
-``rtol = max(tol, 1e-13)``, ``atol = rtol*1e-2`` and warns once.
+One function for every method; the method picks the backend (the table and
+the validation are :class:`bifurc.backends.options.IntegratorOptions`).
 """
 from __future__ import annotations
 
 import numpy as np
 
-from .backends import Event, Trajectory, get_backend
+from .backends import Event, Trajectory
 from .backends.base import time_span
-from .backends.options import resolve_method
+from .backends.options import IntegratorOptions, resolve_method
 from .errors import ModelError
 from .model import load_model
 
@@ -28,7 +17,7 @@ __all__ = ["integrate", "resolve_method"]
 
 def integrate(model, x0=None, t_span=100.0, params=None, method="taylor", tol=None, *,
               rtol=None, atol=None, h=None, t_eval=None, events=(), backend=None,
-              max_steps=10**7) -> Trajectory:
+              max_steps=10**7, options=None) -> Trajectory:
     """Integrate a flow from ``x0`` over ``t_span``.
 
     Parameters
@@ -59,6 +48,9 @@ def integrate(model, x0=None, t_span=100.0, params=None, method="taylor", tol=No
         Force a backend (``backend="scipy"`` with "taylor" runs DOP853).
     max_steps : int
         Step budget; exceeding it raises.
+    options : IntegratorOptions or dict, optional
+        The same settings as one object; the fields it sets win over the
+        keyword arguments above (a dict with an unknown key is refused).
 
     Returns
     -------
@@ -93,7 +85,9 @@ def integrate(model, x0=None, t_span=100.0, params=None, method="taylor", tol=No
     for ev in events:
         if not isinstance(ev, Event):
             raise TypeError(f"events must be bifurc.Event objects, got {type(ev).__name__}")
-    bname, opts = resolve_method(method, backend, tol, rtol, atol, h)
-    be = get_backend(model, bname)
-    return be.trajectory(x0, (t0, t1), p, t_eval=t_eval, events=tuple(events),
-                         max_steps=max_steps, **opts)
+    if not isinstance(method, str):  # None is "the backend's default" in IntegratorOptions, not here
+        resolve_method(method, backend, tol, rtol, atol, h)  # raises, naming the bad method
+    integ = IntegratorOptions(method, tol, rtol, atol, h, max_steps, backend).merged(
+        IntegratorOptions.coerce(options, "integrate(options=...)"))
+    be, opts = integ.resolve(model)
+    return be.trajectory(x0, (t0, t1), p, t_eval=t_eval, events=tuple(events), **opts)

@@ -143,6 +143,19 @@ class Backend:
         -> (x_final (n,), Phi (n, n)[, dxdp (n, m)])
         The state-transition matrix d x(t1) / d x(t0) from the variational
         equations, and optionally the parameter sensitivities.
+
+    The keyword options of every method are those
+    :meth:`bifurc.backends.options.IntegratorOptions.backend_options` gives
+    for the backend; any other keyword is a TypeError (never ignored).
+
+    Attributes
+    ----------
+    work : dict
+        Work done by this backend object so far: ``calls`` (integrator
+        calls), ``steps`` (accepted steps) and ``evaluations`` (right-hand
+        side evaluations: scipy's ``nfev``, 4 per RK4 step, one Taylor
+        coefficient evaluation per heyoka step). Results that integrate
+        report the difference over their computation (:meth:`work_since`).
     """
 
     name = "base"
@@ -152,6 +165,17 @@ class Backend:
             raise ValueError(f"model {model.name!r} is a {model.kind}; integrators need a flow "
                              "(iterate maps with bifurc.maps)")
         self.model = model
+        self.work = {"calls": 0, "steps": 0, "evaluations": 0}
+
+    def _count(self, steps, evaluations, calls=1):
+        w = self.work
+        w["calls"] += int(calls)
+        w["steps"] += int(steps)
+        w["evaluations"] += int(evaluations)
+
+    def work_since(self, before: dict) -> dict:
+        """The work done since ``before`` (a copy of :attr:`work`)."""
+        return {k: self.work[k] - before.get(k, 0) for k in self.work}
 
     # -- helpers shared by implementations ---------------------------------
     @staticmethod
@@ -176,13 +200,13 @@ class Backend:
         if why:
             self._fail(why, t, x, p)
 
-    def trajectory(self, x0, t_span, p, *, t_eval=None, events=(), **tol):  # pragma: no cover
+    def trajectory(self, x0, t_span, p, *, t_eval=None, events=(), **options):  # pragma: no cover
         raise NotImplementedError
 
-    def flow(self, x0, t_span, p, **tol):  # pragma: no cover
+    def flow(self, x0, t_span, p, **options):  # pragma: no cover
         raise NotImplementedError
 
-    def flow_jacobian(self, x0, t_span, p, *, with_params=False, **tol):  # pragma: no cover
+    def flow_jacobian(self, x0, t_span, p, *, with_params=False, **options):  # pragma: no cover
         raise NotImplementedError
 
     def flow_many(self, X0, t_span, P, **tol):

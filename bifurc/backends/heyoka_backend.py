@@ -131,7 +131,7 @@ class HeyokaBackend(Backend):
             return Status.TERMINATED, "a terminal event was reached"
         self._fail(f"heyoka stopped with outcome {oc}", ta.time, ta.state[:n], p)
 
-    def trajectory(self, x0, t_span, p, *, t_eval=None, events=(), tol=1e-15, max_steps=10**7, **_):
+    def trajectory(self, x0, t_span, p, *, t_eval=None, events=(), tol=1e-15, max_steps=10**7):
         t0, t1 = self._span(t_span)
         n = self.model.n_states
         self._check_start(t0, x0, p)
@@ -149,6 +149,7 @@ class HeyokaBackend(Backend):
                 xs = xs[np.all(np.isfinite(xs), axis=1)]
                 ts = ts[:len(xs)]
             nsteps = int(res[3]) if len(res) > 3 else 0
+            self._count(nsteps, nsteps)
         else:
             res = ta.propagate_until(t1, max_steps=max_steps, c_output=True)
             outcome = self._outcome(ta, res, t1, p, n)
@@ -164,6 +165,7 @@ class HeyokaBackend(Backend):
                 xs = np.vstack([xs, ta.state[:n]])
             xs[-1] = ta.state[:n]
             nsteps = int(res[3])
+        self._count(nsteps, nsteps)
         recs = []
         k_nt = 0
         for ev in events:
@@ -179,16 +181,17 @@ class HeyokaBackend(Backend):
         return Trajectory(ts, xs, self.model.param_dict(p), "taylor", outcome[0], outcome[1],
                           nsteps, nsteps, recs, self.model.state_names)
 
-    def flow(self, x0, t_span, p, *, tol=1e-15, max_steps=10**7, **_):
+    def flow(self, x0, t_span, p, *, tol=1e-15, max_steps=10**7):
         t0, t1 = self._span(t_span)
         self._check_start(t0, x0, p)
         ta = self._integrator(tol)
         self._reset(ta, x0, t0, p)
         res = ta.propagate_until(t1, max_steps=max_steps)
+        self._count(res[3], res[3])
         self._outcome(ta, res, t1, p, self.model.n_states)
         return ta.state[:self.model.n_states].copy()
 
-    def flow_jacobian(self, x0, t_span, p, *, with_params=False, tol=1e-15, max_steps=10**7, **_):
+    def flow_jacobian(self, x0, t_span, p, *, with_params=False, tol=1e-15, max_steps=10**7):
         t0, t1 = self._span(t_span)
         n, m = self.model.n_states, self.model.n_params
         self._check_start(t0, x0, p)
@@ -200,6 +203,7 @@ class HeyokaBackend(Backend):
         S0[:, :n] = np.eye(n)
         ta.state[n:n + n * k] = S0.ravel()
         res = ta.propagate_until(t1, max_steps=max_steps)
+        self._count(res[3], res[3])
         self._outcome(ta, res, t1, p, n)
         S = ta.state[n:n + n * k].reshape(n, k)
         if with_params:
@@ -219,7 +223,7 @@ class HeyokaBackend(Backend):
                                             t_events=t_events)
         return cached_integrator(self.model, "hyb", (float(tol), "batch", bs), build, self.timings)
 
-    def flow_many(self, X0, t_span, P, *, tol=1e-15, max_steps=10**7, **_):
+    def flow_many(self, X0, t_span, P, *, tol=1e-15, max_steps=10**7):
         """Final states of many runs with heyoka's batch mode (see :meth:`Backend.flow_many`)."""
         t0, t1 = self._span(t_span)
         X0 = np.atleast_2d(np.asarray(X0, float))

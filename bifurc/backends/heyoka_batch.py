@@ -61,6 +61,9 @@ class BatchCrossings:
     message : str
     calls : int
         Integrator calls made.
+    steps : int
+        Taylor steps taken, summed over the trajectories (one Taylor
+        coefficient evaluation each).
     """
 
     traj: np.ndarray
@@ -72,6 +75,7 @@ class BatchCrossings:
     status: Status = Status.SUCCESS
     message: str = ""
     calls: int = 0
+    steps: int = 0
 
     def __post_init__(self):
         self.status = Status(self.status)  # a code or an old message string reads as the one enum
@@ -163,7 +167,7 @@ def batch_crossings(model, event, accept, starts, p, *, t0, n, max_time, max_gap
     found = {"traj": [], "t": [], "x": []}
     t, t_last = float(t0), float(t0)
     t_stop = t0 + max_time
-    status, message, calls = Status.SUCCESS, "", 0
+    status, message, calls, steps = Status.SUCCESS, "", 0, 0
     dom = model.domain
     try:
         while len(found["t"]) < n and alive.any():
@@ -181,6 +185,7 @@ def batch_crossings(model, event, accept, starts, p, *, t0, n, max_time, max_gap
                 ta.propagate_until(target, max_steps=max_steps)
                 calls += 1
                 res = ta.propagate_res
+                steps += sum(int(r[3]) for r in res)
                 for i in np.nonzero(pending)[0]:
                     oc = res[i][0]
                     if oc == hy.taylor_outcome.time_limit:
@@ -230,7 +235,7 @@ def batch_crossings(model, event, accept, starts, p, *, t0, n, max_time, max_gap
     for i, _ in failed:  # the frozen state of a failed trajectory is not a valid state
         if not np.all(np.isfinite(x_end[i])) or model.domain_violation(x_end[i], p):
             x_end[i] = np.nan
-    return BatchCrossings(traj[order], ts[order], xs[order], t_end, x_end, failed, status, message, calls)
+    return BatchCrossings(traj[order], ts[order], xs[order], t_end, x_end, failed, status, message, calls, steps)
 
 
 def _job(source, key, search, p, starts, t0, n, policy, max_time, max_gap, tol):
@@ -296,11 +301,12 @@ def parallel_batch_crossings(model, search, starts, p, *, workers, t0, n, max_ti
     order = np.lexsort((ts, traj))
     t_end = np.full(B, np.nan)
     x_end = np.full((B, n_st), np.nan)
-    failed, calls = [], 0
+    failed, calls, steps = [], 0, 0
     for g, r in parts:
         t_end[g], x_end[g] = r.t_end, r.x_end
         failed += [(int(g[i]), m) for i, m in r.failed]
         calls += r.calls
+        steps += r.steps
         if status == Status.SUCCESS and r.status != Status.SUCCESS:
             status, message = r.status, r.message
-    return BatchCrossings(traj[order], ts[order], xs[order], t_end, x_end, failed, status, message, calls)
+    return BatchCrossings(traj[order], ts[order], xs[order], t_end, x_end, failed, status, message, calls, steps)

@@ -25,12 +25,15 @@ class RK4Backend(Backend):
 
     name = "rk4"
 
-    def _run(self, x0, t0, t1, p, h, t_eval=None, record=True):
+    def _run(self, x0, t0, t1, p, h, t_eval=None, record=True, max_steps=None):
         if not (h and h > 0 and np.isfinite(h)):
             raise ValueError(f"rk4 step h = {h!r}; expected a positive finite number")
         f = self.model.numeric.raw("f")
         pl = list(map(float, p))
         nsteps = max(1, int(np.ceil(abs(t1 - t0) / h - 1e-9)))
+        if max_steps is not None and nsteps > max_steps:
+            self._fail(f"max_steps = {max_steps} is fewer than the {nsteps} steps of h = {h:g} to t = {t1}",
+                       t0, x0, p)
         hh = (t1 - t0) / nsteps  # land exactly on t1
         x = np.asarray(x0, float).copy()
         self._check_start(t0, x, p)
@@ -73,16 +76,17 @@ class RK4Backend(Backend):
         x = np.array(xl)
         if not record and grid is None:
             ts, xs = [t1], [x]
+        self._count(nsteps, 4 * nsteps)
         return np.array(ts), np.array(xs).reshape(-1, self.model.n_states), nsteps
 
-    def trajectory(self, x0, t_span, p, *, t_eval=None, events=(), h=None, **_):
+    def trajectory(self, x0, t_span, p, *, t_eval=None, events=(), h=None, max_steps=None):
         if events:
             raise ValueError("method 'rk4' does not locate events; use 'taylor' or 'dop853'")
         t0, t1 = self._span(t_span)
-        ts, xs, n = self._run(x0, t0, t1, p, h, t_eval)
+        ts, xs, n = self._run(x0, t0, t1, p, h, t_eval, max_steps=max_steps)
         return Trajectory(ts, xs, self.model.param_dict(p), "rk4", Status.SUCCESS, "", 4 * n, n, [],
                           self.model.state_names)
 
-    def flow(self, x0, t_span, p, *, h=None, **_):
+    def flow(self, x0, t_span, p, *, h=None, max_steps=None):
         t0, t1 = self._span(t_span)
-        return self._run(x0, t0, t1, p, h, record=False)[1][-1]
+        return self._run(x0, t0, t1, p, h, record=False, max_steps=max_steps)[1][-1]

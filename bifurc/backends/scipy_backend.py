@@ -178,6 +178,7 @@ class ScipyBackend(Backend):
                 ev_t[k] = [ev_t[k][i] for i in keep]; ev_x[k] = [ev_x[k][i] for i in keep]
         recs = [EventRecord(np.array(a), np.array(b).reshape(-1, n_chk)) for a, b in zip(ev_t, ev_x)]
         nfev = solver.nfev
+        self._count(steps, nfev)
         return ts, ys, nfev, steps, recs, status, message
 
     def _locate_exit(self, solver, p, n_chk):
@@ -201,7 +202,7 @@ class ScipyBackend(Backend):
 
     # -- the contract ----------------------------------------------------------
     def trajectory(self, x0, t_span, p, *, t_eval=None, events=(), method="dop853", rtol=1e-10,
-                   atol=1e-12, max_step=np.inf, max_steps=10**7, **_):
+                   atol=1e-12, max_step=np.inf, max_steps=10**7):
         t0, t1 = self._span(t_span)
         ts, ys, nfev, steps, recs, status, message = self._solve(
             self._rhs(p), x0, t0, t1, p, method=method, rtol=rtol, atol=atol, max_step=max_step,
@@ -210,14 +211,14 @@ class ScipyBackend(Backend):
                           self.model.param_dict(p), method, status, message, nfev, steps, recs,
                           self.model.state_names)
 
-    def flow(self, x0, t_span, p, *, method="dop853", rtol=1e-10, atol=1e-12, max_steps=10**7, **_):
+    def flow(self, x0, t_span, p, *, method="dop853", rtol=1e-10, atol=1e-12, max_steps=10**7):
         t0, t1 = self._span(t_span)
         ts, ys, *_r = self._solve(self._rhs(p), x0, t0, t1, p, method=method, rtol=rtol, atol=atol,
                                   max_steps=max_steps, jac=self._jac(p), record_steps=False)
         return np.asarray(ys[-1], float)
 
     def flow_jacobian(self, x0, t_span, p, *, with_params=False, method="dop853", rtol=1e-10,
-                      atol=1e-12, max_steps=10**7, **_):
+                      atol=1e-12, max_steps=10**7):
         t0, t1 = self._span(t_span)
         n, m = self.model.n_states, self.model.n_params
         k = n + (m if with_params else 0)

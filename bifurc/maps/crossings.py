@@ -9,7 +9,7 @@ batch integrator (:mod:`bifurc.backends.heyoka_batch`).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -56,6 +56,9 @@ class Crossings:
         Time reached by each trajectory.
     x_ends : numpy.ndarray, shape (B, n)
         Their last valid states (NaN where none).
+    work : dict
+        ``calls``, ``steps`` and ``evaluations`` (right-hand side or Taylor
+        coefficient evaluations) of the integrations, transient included.
     """
 
     t: np.ndarray
@@ -70,6 +73,7 @@ class Crossings:
     n_calls: int = 0
     t_ends: np.ndarray | None = None
     x_ends: np.ndarray | None = None
+    work: dict = field(default_factory=dict)
 
     def __post_init__(self):
         self.status = Status(self.status)  # a code or an old message string reads as the one enum
@@ -111,6 +115,7 @@ def section_crossings(model, section, x0=None, params=None,
     if x.shape != (model.n_states,):
         raise ValueError(f"x0 has shape {x.shape}; expected ({model.n_states},)")
     be, opts = options.integrator.resolve(model)
+    before = dict(be.work)
     fns = SectionFunctions(model, sec)
     pd = model.param_dict(p)
     B = int(options.trajectories)
@@ -129,12 +134,13 @@ def section_crossings(model, section, x0=None, params=None,
     except IntegrationError as exc:
         nan = np.full(model.n_states, np.nan)
         return Crossings(np.zeros(0), np.zeros((0, model.n_states)), np.zeros(0, int), Status.INTEGRATION_ERROR,
-                         f"during the transient: {exc}", t, nan, sec, pd, calls, np.array([t]), nan[None])
+                         f"during the transient: {exc}", t, nan, sec, pd, calls, np.array([t]), nan[None],
+                         be.work_since(before))
     except KeyboardInterrupt:
         nan = np.full(model.n_states, np.nan)
         return Crossings(np.zeros(0), np.zeros((0, model.n_states)), np.zeros(0, int), Status.INTERRUPTED,
                          "interrupted by the user during the transient", t, nan, sec, pd, calls,
-                         np.array([t]), nan[None])
+                         np.array([t]), nan[None], be.work_since(before))
     if B > 1 and be.name == "heyoka":
         r = parallel_batch_crossings(model, SectionSearch(sec), np.array(starts), p, workers=options.workers,
                                      t0=t, n=int(options.n), policy=options.chunks, max_time=options.max_time,
@@ -143,8 +149,11 @@ def section_crossings(model, section, x0=None, params=None,
                             f"each, after a transient of {options.transient:g}")
         if r.failed and r.status == Status.SUCCESS:
             msg += "; " + "; ".join(m for _, m in r.failed)
+        work = be.work_since(before)
+        work = {"calls": work["calls"] + r.calls, "steps": work["steps"] + r.steps,
+                "evaluations": work["evaluations"] + r.steps}
         return Crossings(r.t, r.x, r.traj, r.status, msg, float(r.t_end[0]), r.x_end[0],
-                         sec, pd, calls + r.calls, r.t_end, r.x_end)
+                         sec, pd, calls + r.calls, r.t_end, r.x_end, work)
     # one trajectory, or an ensemble run one after the other (scipy)
     parts, statuses = [], []
     left = int(options.n)
@@ -167,7 +176,7 @@ def section_crossings(model, section, x0=None, params=None,
     t_ends = np.array([r[4] for r in parts])
     x_ends = np.array([r[5] for r in parts])
     return Crossings(ts, xs, traj, status, message, float(t_ends[0]), x_ends[0], sec, pd,
-                     calls + sum(r[6] for r in parts), t_ends, x_ends)
+                     calls + sum(r[6] for r in parts), t_ends, x_ends, be.work_since(before))
 
 
 def _scalar_run(be, opts, fns, ev, x, t, p, want, options):

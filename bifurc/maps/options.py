@@ -18,6 +18,15 @@ from ..backends.search import ChunkPolicy
 __all__ = ["IntegratorOptions", "ReturnMapOptions", "PoincareOptions"]
 
 
+def _locating(integrator, what) -> IntegratorOptions:
+    """``integrator`` as IntegratorOptions (or a dict of its fields) that can locate section crossings."""
+    integ = IntegratorOptions.coerce(integrator, what)
+    if integ.backend_options()[0] == "rk4":
+        raise ValueError(f"{what}: method 'rk4' (fixed-step RK4) does not locate section crossings; expected "
+                         "method 'taylor' or a scipy method such as 'dop853'")
+    return integ
+
+
 @dataclass(frozen=True)
 class ReturnMapOptions:
     """Options of :func:`section_crossings` and :func:`return_map`.
@@ -51,7 +60,8 @@ class ReturnMapOptions:
         Processes the ensemble is split over (heyoka only; each process
         integrates its share of the trajectories as one batch). Worth it from
         about 1e5 crossings: a process takes about a second to start.
-    integrator : IntegratorOptions
+    integrator : IntegratorOptions or dict
+        How trajectories are integrated (not RK4, which cannot locate crossings).
     """
 
     n: int = 1000
@@ -86,8 +96,7 @@ class ReturnMapOptions:
                 raise ValueError(f"ReturnMapOptions.{name} = {v!r}; expected a positive finite number")
         if not self.max_time > 0:
             raise ValueError(f"ReturnMapOptions.max_time = {self.max_time!r}; expected a positive number")
-        if not isinstance(self.integrator, IntegratorOptions):
-            raise ValueError(f"ReturnMapOptions.integrator = {self.integrator!r}; expected IntegratorOptions")
+        object.__setattr__(self, "integrator", _locating(self.integrator, "ReturnMapOptions.integrator"))
 
     @property
     def chunks(self) -> ChunkPolicy:
@@ -127,7 +136,6 @@ class PoincareOptions:
         if not self.max_return_time > self.min_return_time:
             raise ValueError(f"PoincareOptions.max_return_time = {self.max_return_time!r}; expected > "
                              f"min_return_time = {self.min_return_time!r}")
-        if not isinstance(self.integrator, IntegratorOptions):
-            raise ValueError(f"PoincareOptions.integrator = {self.integrator!r}; expected IntegratorOptions")
+        object.__setattr__(self, "integrator", _locating(self.integrator, "PoincareOptions.integrator"))
 
 

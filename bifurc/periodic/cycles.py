@@ -22,6 +22,7 @@ from typing import Mapping
 
 import numpy as np
 
+from ..backends.options import IntegratorOptions
 from ..results import Status
 
 __all__ = ["CycleProblem", "CycleGuess", "PeriodicOrbit", "winding_shift", "winding_dict"]
@@ -96,8 +97,10 @@ class CycleProblem:
         Parameter values (validated by ``model.param_vector``).
     winding : mapping angle name -> int, sequence, or None
         Rotations of each angle per period (see module docstring).
-    backend : str or None
-        Integrator backend name for :func:`bifurc.get_backend` (default heyoka).
+    backend : str, IntegratorOptions, dict or None
+        How the orbit is integrated: a backend name ("heyoka", the default,
+        or "scipy"), or a full :class:`~bifurc.backends.options.IntegratorOptions`
+        (or a dict of its fields); see :attr:`integrator`.
 
     Attributes
     ----------
@@ -112,7 +115,7 @@ class CycleProblem:
     model: object
     params: object = None
     winding: object = None
-    backend: str | None = None
+    backend: object = None
     p: np.ndarray = field(init=False, repr=False, compare=False)
     shift: np.ndarray = field(init=False, repr=False, compare=False)
     winding_map: dict = field(init=False, repr=False, compare=False)
@@ -121,6 +124,7 @@ class CycleProblem:
         if getattr(self.model, "kind", None) != "flow":
             raise ValueError(f"CycleProblem needs a flow; model {getattr(self.model, 'name', self.model)!r} "
                              f"is a {getattr(self.model, 'kind', type(self.model).__name__)}")
+        IntegratorOptions.coerce(self.backend, "CycleProblem.backend")  # refuse a bad one now
         object.__setattr__(self, "p", np.array(self.model.param_vector(self.params), float))
         object.__setattr__(self, "winding_map", winding_dict(self.model, self.winding))
         object.__setattr__(self, "shift", winding_shift(self.model, self.winding_map))
@@ -133,9 +137,17 @@ class CycleProblem:
         """The same problem at another parameter vector or dict."""
         return CycleProblem(self.model, self.model.param_vector(p), self.winding_map, self.backend)
 
+    @property
+    def integrator(self) -> IntegratorOptions:
+        """:attr:`backend` as IntegratorOptions (a backend name sets only its ``backend``)."""
+        return IntegratorOptions.coerce(self.backend, "CycleProblem.backend")
+
+    def resolve(self, integrator=None):
+        """``(backend object, keyword options)`` of :attr:`integrator` with the fields ``integrator`` sets."""
+        return self.integrator.merged(integrator).resolve(self.model)
+
     def get_backend(self):
-        from ..backends import get_backend
-        return get_backend(self.model, self.backend)
+        return self.resolve()[0]
 
 
 @dataclass
@@ -209,6 +221,9 @@ class PeriodicOrbit:
         The multiplier along the flow (1 for an exact orbit); NaN when not converged.
     stable : bool or None
         All nontrivial multipliers inside the unit circle (None when not converged).
+    work : dict
+        ``calls``, ``steps`` and ``evaluations`` of the integrations of the
+        solve (see :attr:`bifurc.backends.Backend.work`).
     """
 
     x0: np.ndarray
@@ -225,6 +240,7 @@ class PeriodicOrbit:
     multipliers: np.ndarray = field(default_factory=lambda: np.zeros(0, complex))
     trivial_multiplier: complex = complex("nan")
     stable: bool | None = None
+    work: dict = field(default_factory=dict)
 
     def __post_init__(self):
         self.status = Status(self.status)  # a code or an old message string reads as the one enum

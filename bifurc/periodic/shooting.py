@@ -26,11 +26,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..backends.options import IntegratorOptions
 from ..errors import IntegrationError
 from ..newton import NewtonOptions, newton
 from .cycles import CycleGuess, CycleProblem, PeriodicOrbit
-from .floquet import multipliers as periodic_qr, orbit_factors
 from ..results import Status
+from .floquet import multipliers as periodic_qr, orbit_factors
 
 __all__ = ["SingleShooting", "MultipleShooting", "ShootingOptions", "ShootingSystem", "solve_cycle"]
 
@@ -77,9 +78,10 @@ class ShootingOptions:
     ----------
     newton : NewtonOptions
         Newton settings; the default asks for ``max |F| <= 1e-12``.
-    integrator : dict
-        Tolerances passed to the backend (heyoka: ``tol``; scipy: ``rtol``,
-        ``atol``, ``method``).
+    integrator : IntegratorOptions or dict
+        How the shooting integrates, over the problem's own choice
+        (:attr:`CycleProblem.integrator`): the fields set here win. A dict
+        is read by :meth:`IntegratorOptions.coerce` (an unknown key is an error).
     floquet_segments : int
         With single shooting, the orbit is re-integrated in this many slices
         for the periodic QR multipliers (1: the Newton monodromy, eig only).
@@ -89,15 +91,14 @@ class ShootingOptions:
     """
 
     newton: NewtonOptions = NewtonOptions(tol=1e-12, step_tol=1e-9, max_iter=30)
-    integrator: dict = field(default_factory=dict)
+    integrator: IntegratorOptions = field(default_factory=IntegratorOptions)
     floquet_segments: int = 8
     collapse_tol: float = 1e-7
 
     def __post_init__(self):
         if not isinstance(self.newton, NewtonOptions):
             raise ValueError(f"ShootingOptions.newton = {self.newton!r}; expected a NewtonOptions")
-        if not isinstance(self.integrator, dict):
-            raise ValueError(f"ShootingOptions.integrator = {self.integrator!r}; expected a dict of tolerances")
+        object.__setattr__(self, "integrator", IntegratorOptions.coerce(self.integrator, "ShootingOptions.integrator"))
         if not (isinstance(self.floquet_segments, (int, np.integer)) and self.floquet_segments >= 1):
             raise ValueError(f"ShootingOptions.floquet_segments = {self.floquet_segments!r}; "
                              "expected an integer >= 1")
@@ -115,16 +116,24 @@ class ShootingSystem:
     ----------
     problem : CycleProblem
     segments : int
-    integrator : dict
-        Backend tolerances.
+    integrator : IntegratorOptions, dict or None
+        Over the problem's integrator (see :class:`ShootingOptions`).
+
+    Attributes
+    ----------
+    integrator : IntegratorOptions
+        The problem's, with the fields of ``integrator`` over them.
+    backend : Backend
+    tol : dict
+        The keyword options of the backend's methods.
     """
 
     def __init__(self, problem: CycleProblem, segments: int = 1, integrator=None):
         self.problem = problem
         self.N = int(segments)
         self.n = problem.n
-        self.tol = dict(integrator or {})
-        self.backend = problem.get_backend()
+        self.integrator = problem.integrator.merged(IntegratorOptions.coerce(integrator, "integrator"))
+        self.backend, self.tol = self.integrator.resolve(problem.model)
         self._f = problem.model.numeric.raw("f")
         self._last = None  # (key, ends, Phis) of the last evaluation
 
@@ -290,13 +299,15 @@ def solve_cycle(problem: CycleProblem, guess: CycleGuess, method=SingleShooting(
         raise ValueError(f"guess.x0 has shape {guess.x0.shape}; expected ({problem.n},) for model "
                          f"{problem.model.name!r}")
     sysm = ShootingSystem(problem, method.segments, options.integrator)
+    before = dict(sysm.backend.work)
     model = problem.model
     params = model.param_dict(problem.p)
 
     def failed(status, message, u=None, it=0, res=np.inf):
         X, T = (sysm.unpack(u) if u is not None else (guess.x0[None, :], guess.period))
         return PeriodicOrbit(np.array(X[0]), float(T), dict(problem.winding_map), params, problem.p.copy(),
-                             np.array(X), float(res), it, status, message, method.name)
+                             np.array(X), float(res), it, status, message, method.name,
+                             work=sysm.backend.work_since(before))
 
     try:
         X0 = sysm.initial_mesh(guess)
@@ -323,7 +334,8 @@ def solve_cycle(problem: CycleProblem, guess: CycleGuess, method=SingleShooting(
                       res.x, res.iterations, res.residual)
     try:
         if method.segments == 1 and options.floquet_segments > 1:
-            factors, pts = orbit_factors(problem, X[0], T, options.floquet_segments, **options.integrator)
+            same = CycleProblem(model, problem.p, problem.winding_map, sysm.integrator)  # sysm's backend
+            factors, pts = orbit_factors(same, X[0], T, options.floquet_segments, **sysm.tol)
             pts = pts[:-1]
         else:
             _, factors = sysm.factors_at(res.x)
@@ -335,4 +347,4 @@ def solve_cycle(problem: CycleProblem, guess: CycleGuess, method=SingleShooting(
     stable = bool(np.all(np.abs(fl.multipliers) < 1.0))
     return PeriodicOrbit(X[0].copy(), T, dict(problem.winding_map), params, problem.p.copy(), X.copy(),
                          res.residual, res.iterations, Status.CONVERGED, res.message, method.name,
-                         fl.multipliers, fl.trivial, stable)
+                         fl.multipliers, fl.trivial, stable, work=sysm.backend.work_since(before))

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..backends.options import IntegratorOptions
 from .cycles import CycleGuess, winding_dict
 
 __all__ = ["guess_from_integration", "returns_from_integration", "cycle_from_integration", "guess_from_hopf",
@@ -74,7 +75,8 @@ def guess_from_integration(problem, x0=None, transient: float = 1000.0, *, windo
     min_period : float, optional
         Returns closer in time than this are ignored (default: 5 samples).
     **tol
-        Integrator tolerances.
+        Integrator options (fields of :class:`~bifurc.backends.options.IntegratorOptions`,
+        over the problem's; an unknown one is an error).
 
     Returns
     -------
@@ -115,7 +117,7 @@ def _returns(problem, x0, transient, window, samples_per_unit, return_tol, min_p
         raise ValueError(f"window = {window!r}; expected a positive number")
     if not return_tol > 0:
         raise ValueError(f"return_tol = {return_tol!r}; expected a positive number")
-    be = problem.get_backend()
+    be, tol = problem.resolve(IntegratorOptions.coerce(tol, "integrator options"))
     xs = model.x0 if x0 is None else np.asarray(x0, float)
     xa = be.flow(xs, float(transient), problem.p, **tol) if transient > 0 else xs.copy()
     k = max(int(np.ceil(window * samples_per_unit)), 10)
