@@ -207,9 +207,5 @@ def guess_from_integration(model, params=None, T: float = 1000.0, x0=None, metho
     if not (T > 0 and np.isfinite(T)):
         raise ValueError(f"T = {T!r}; expected a positive finite time")
     tr = integrate(model, x0, float(T), model.param_dict(params), method=method)
-    x = np.array(tr.x[-1], float)
-    per = model.periods
-    for i, a in enumerate(model.angle_mask):
-        if a:
-            x[i] = (x[i] + per[i] / 2) % per[i] - per[i] / 2
-    return x
+    from ..angles import reduce_angles
+    return reduce_angles(model, tr.x[-1])

@@ -30,6 +30,7 @@ import numpy as np
 from ..continuation.problem import PointData, ZeroProblem
 from ..model import load_model
 from ..newton import NewtonOptions, NewtonResult, newton
+from ..angles import Winding, same_point
 from ..results import Status
 from .iterate import _check_map, map_jacobian_product
 
@@ -87,13 +88,7 @@ def _sorted_eigs(D):
 
 
 def _winding_shift(model, winding):
-    n = model.n_states
-    w = np.asarray(winding, float)
-    if w.shape != (n,) or np.any(w != np.round(w)):
-        raise ValueError(f"winding = {winding!r}; expected {n} integers (one per state)")
-    if np.any((w != 0) & ~model.angle_mask):
-        raise ValueError(f"winding = {winding!r}: only angle states ({list(model.angles)}) can wind")
-    return w * np.where(model.angle_mask, model.periods, 0.0)
+    return Winding.of(model, winding).shift
 
 
 def map_multipliers(model, x, params=None, period=1) -> np.ndarray:
@@ -133,12 +128,9 @@ def map_fixed_point(model, x0, params=None, period: int = 1, winding=None,
     n = model.n_states
     if x0.shape != (n,):
         raise ValueError(f"x0 has shape {x0.shape}; expected ({n},)")
-    per = np.where(model.angle_mask, model.periods, 1.0)
     if winding is None:
         xs, _ = map_jacobian_product(model, x0, p, period)
-        winding = np.where(model.angle_mask, np.round((xs[-1] - x0) / per), 0.0)
-        if not np.all(np.isfinite(winding)):
-            winding = np.zeros(n)
+        winding = Winding.from_lift(model, xs[-1] - x0).vector()
     w = _winding_shift(model, winding)
 
     def fun_jac(x):
@@ -209,8 +201,7 @@ class MapFixedPointProblem(ZeroProblem):
         self.lam0 = float(self.p0[self.ip])
         if winding is None:
             xs, _ = map_jacobian_product(self.model, self.u0, self.p0, self.period)
-            per = np.where(self.model.angle_mask, self.model.periods, 1.0)
-            winding = np.where(self.model.angle_mask, np.round((xs[-1] - self.u0) / per), 0.0)
+            winding = Winding.from_lift(self.model, xs[-1] - self.u0).vector()
         self.winding = np.asarray(winding, float).astype(int)
         self.w = _winding_shift(self.model, self.winding)
         m = self.model
@@ -296,14 +287,6 @@ class MapFixedPointProblem(ZeroProblem):
         if kind == "PD":
             data["multiplier"] = complex(mu[np.argmin(np.abs(mu + 1))])
         return True, data
-
-
-def same_point(model, x, y, rtol=1e-6) -> bool:
-    """Whether two states are the same point, angles compared modulo their periods."""
-    per = np.where(model.angle_mask, model.periods, 1.0)
-    d = np.asarray(x, float) - np.asarray(y, float)
-    d = np.where(model.angle_mask, (d + per / 2) % per - per / 2, d)
-    return bool(np.max(np.abs(d)) <= rtol * (1 + np.max(np.abs(y))))
 
 
 def map_return_map_fixed_points(rmap, model, params=None, period: int = 1, max_candidates: int = 3,

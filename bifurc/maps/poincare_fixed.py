@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..angles import Winding
 from ..errors import IntegrationError
 from .fixed_points import MapFixedPoint
 from ..newton import NewtonOptions, newton
@@ -140,20 +141,13 @@ def poincare_fixed_point(pmap: PoincareMap, x0, period: int = 1, winding=None,
     n = model.n_states
     if n < 2:
         raise ValueError("a Poincaré map needs a flow with at least 2 states")
-    periods = np.where(model.angle_mask, model.periods, 0.0)
     try:
         chart = SectionChart(pmap.functions, pmap.p, x0)
         imgs, _ = pmap.iterate(chart.base, period)
     except IntegrationError as exc:
         return _failed(x0, period, n, f"the start does not return to the section: {exc}")
-    if winding is None:
-        d = imgs[-1].x - chart.base
-        w_int = np.where(model.angle_mask, np.round(np.divide(d, np.where(periods > 0, periods, 1))), 0)
-    else:
-        w_int = np.asarray(winding, float)
-        if w_int.shape != (n,) or np.any(w_int != np.round(w_int)):
-            raise ValueError(f"winding = {winding!r}; expected {n} integers")
-    w = w_int * periods
+    wind = Winding.from_lift(model, imgs[-1].x - chart.base) if winding is None else Winding.of(model, winding)
+    w_int, w = wind.vector(), wind.shift
 
     def fun_jac(y):
         x = chart.point(y)
@@ -208,7 +202,7 @@ def return_map_fixed_points(rmap, pmap: PoincareMap, period: int = 1, max_candid
     if pmap.model.n_states < 2:  # a 1-D flow's section is a point: nothing to solve
         return []
     cand = diagonal_candidates(rmap, k, max_candidates)
-    from .fixed_points import same_point
+    from ..angles import same_point
     found = []
     for i in cand:
         fp = poincare_fixed_point(pmap, rmap.crossings.x[i], period=k, options=options)

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..angles import modulo as wrap
 from ..model import load_model
 from ..model.expr import parse_expression
 from .crossings import Crossings, section_crossings
@@ -20,13 +21,6 @@ from ..results import Status
 
 __all__ = ["ReturnMap", "return_map", "make_return_map", "coordinate_function", "coordinate_values",
            "diagonal_candidates", "check_lo", "wrap"]
-
-
-def wrap(u, period, lo):
-    """``u`` modulo ``period`` into ``[lo, lo + period)`` (unchanged if period is None)."""
-    if period is None:
-        return np.asarray(u, float)
-    return (np.asarray(u, float) - lo) % period + lo
 
 
 @dataclass
@@ -120,7 +114,7 @@ def diagonal_candidates(rmap, k=1, max_candidates=4) -> list:
         return []
     d = u[k:] - u[:-k]
     if rmap.period is not None:
-        d = (d + rmap.period / 2) % rmap.period - rmap.period / 2
+        d = wrap(d, rmap.period)
     traj = rmap.crossings.trajectory
     d = np.where(traj[k:] == traj[:-k], d, np.inf)  # never pair crossings of two trajectories
     if not np.isfinite(d).any():

@@ -47,6 +47,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import sympy as sp
 
+from ..angles import modulo
 from ..backends import Event
 from ..errors import ParseError
 from ..model.expr import parse_expression
@@ -356,10 +357,7 @@ class SectionFunctions:
 
     def wrap_angles(self, X) -> np.ndarray:
         """Angle states of ``X`` (..., n) wrapped into ``[-P/2, P/2)`` (other states unchanged)."""
-        X = np.array(X, float)
-        P = self._periods[self._amask]
-        X[..., self._amask] = (X[..., self._amask] + P / 2) % P - P / 2
-        return X
+        return modulo(X, np.where(self._amask, self._periods, 0.0))
 
     def accept(self, X, p) -> np.ndarray:
         """Which crossing states ``X`` (k, n) are on the section proper and pass the guards.

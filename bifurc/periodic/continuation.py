@@ -407,7 +407,7 @@ def distance_to_orbit(model, samples, x) -> float:
     The path is taken as straight pieces between consecutive samples (one
     lift, so no wrap inside a piece); the distance is to the nearest piece.
     """
-    from .start import torus_difference
+    from ..angles import lift_difference as torus_difference
     d = torus_difference(model, samples, x)  # samples - x, reduced
     j = int(np.argmin(np.linalg.norm(d, axis=1)))
     best = float(np.linalg.norm(d[j]))

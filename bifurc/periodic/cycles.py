@@ -18,71 +18,14 @@ them); :class:`PeriodicOrbit` the result of a solve (plain data).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Mapping
 
 import numpy as np
 
+from ..angles import winding_dict, winding_shift  # the one winding type: bifurc.angles.Winding
 from ..backends.options import IntegratorOptions
 from ..results import Status
 
 __all__ = ["CycleProblem", "CycleGuess", "PeriodicOrbit", "winding_shift", "winding_dict"]
-
-
-def winding_dict(model, winding=None) -> dict:
-    """Normalise a winding specification to ``{angle name: int}`` (every angle named).
-
-    Parameters
-    ----------
-    model : Model
-    winding : mapping of str to int, sequence of int (one per state, zero on
-        non-angles), or None (all zero)
-
-    Raises
-    ------
-    ValueError
-        A name that is not an angle state of ``model``, a non-integer count, or
-        a nonzero winding on a state that is not an angle.
-    """
-    out = {name: 0 for name in model.angles}
-    if winding is None:
-        return out
-    if isinstance(winding, Mapping):
-        for name, m in winding.items():
-            if name not in model.angles:
-                raise ValueError(f"winding names {name!r}; expected one of the angle states "
-                                 f"{sorted(model.angles)} of model {model.name!r}")
-            out[name] = _as_int(m, name)
-        return out
-    w = list(winding)
-    if len(w) != model.n_states:
-        raise ValueError(f"winding = {winding!r}; expected {model.n_states} integers (one per state) "
-                         "or a mapping angle name -> int")
-    for name, m in zip(model.state_names, w):
-        mi = _as_int(m, name)
-        if name in model.angles:
-            out[name] = mi
-        elif mi != 0:
-            raise ValueError(f"winding {mi} on state {name!r}, which is not an angle; expected 0")
-    return out
-
-
-def _as_int(m, name):
-    try:
-        mf = float(m)
-    except (TypeError, ValueError):
-        raise ValueError(f"winding of {name!r} = {m!r}; expected an integer") from None
-    if not (np.isfinite(mf) and mf == round(mf)):
-        raise ValueError(f"winding of {name!r} = {m!r}; expected an integer")
-    return int(round(mf))
-
-
-def winding_shift(model, winding=None) -> np.ndarray:
-    """The shift ``sum_i m_i P_i e_i`` (shape (n,)) that one period adds to the lift."""
-    w = winding_dict(model, winding)
-    s = np.zeros(model.n_states)
-    for name, m in w.items():
-        s[model.state_index(name)] = m * model.angles[name]
-    return s
 
 
 @dataclass(frozen=True)

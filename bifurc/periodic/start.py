@@ -16,24 +16,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..backends.options import IntegratorOptions
-from .cycles import CycleGuess, winding_dict
+from ..angles import Winding, lift_difference as torus_difference, torus_distance, winding_dict
+from .cycles import CycleGuess
 
 __all__ = ["guess_from_integration", "returns_from_integration", "cycle_from_integration", "guess_from_hopf",
            "solve_from_hopf", "hopf_data", "torus_distance", "torus_difference"]
-
-
-def torus_difference(model, X, x_ref) -> np.ndarray:
-    """``X - x_ref`` (k, n) with angle components reduced to ``[-P/2, P/2)``."""
-    d = np.atleast_2d(np.asarray(X, float)) - np.asarray(x_ref, float)
-    P = model.periods
-    mask = model.angle_mask
-    d[:, mask] = (d[:, mask] + 0.5 * P[mask]) % P[mask] - 0.5 * P[mask]
-    return d
-
-
-def torus_distance(model, X, x_ref) -> np.ndarray:
-    """Euclidean distance of rows of ``X`` (k, n) to ``x_ref``, angles taken modulo their periods."""
-    return np.linalg.norm(torus_difference(model, X, x_ref), axis=1)
 
 
 def _closest_on_polyline(model, X, i, xa):
@@ -145,7 +132,7 @@ def _returns(problem, x0, transient, window, samples_per_unit, return_tol, min_p
         # Linear interpolation between samples: T to O(dt^2); Newton fixes the rest.
         T = float(s_ret * (t[1] - t[0]))
         dx = X[i] - xa
-        w = {name: int(np.round(dx[model.state_index(name)] / per)) for name, per in model.angles.items()}
+        w = Winding.from_lift(model, dx)
         keep = t < T
         out.append(CycleGuess(xa, T, mesh=X[keep], times=t[keep], winding=winding_dict(model, w),
                               source="integration"))
