@@ -10,10 +10,17 @@ definitions, ``pi``, ``E``), ``+ - * / **`` and unary ``+ -``, calls of the
 functions in :data:`FUNCTIONS`, comparisons (only as conditions of
 ``piecewise``/``where``), and ``where(cond, a, b)`` / ``piecewise((a, cond),
 ..., (b, True))`` for piecewise expressions.
+
+Every number, and every constant subexpression (``10**400``, ``1/0``), must
+be finite as a double: an overflow is refused where it is written, not
+discovered later as an infinite right-hand side. ``x^2`` is refused with
+"use ** for powers"; a syntax error names the column and the token where the
+parser stopped.
 """
 from __future__ import annotations
 
 import ast
+import cmath
 import re
 
 import sympy as sp
@@ -57,18 +64,36 @@ def parse_expression(text: str, names: dict, *, path=None, line=None) -> sp.Expr
     if not isinstance(text, str):
         raise ParseError(f"expected an expression string, got {type(text).__name__} {text!r}",
                          path=path, line=line, token=str(text))
+    src = text.strip()
     try:
-        tree = ast.parse(text.strip(), mode="eval")
+        tree = ast.parse(src, mode="eval")
     except SyntaxError as exc:
-        tok = text[exc.offset - 1:] if exc.offset else text
-        raise ParseError(f"syntax error in expression {text!r}", path=path, line=line,
-                         token=tok.strip()[:20] or text) from None
+        col, tok = _syntax_error_token(src, exc)
+        raise ParseError(f"syntax error ({exc.msg}) at column {col} of expression {text!r}", path=path,
+                         line=line, token=tok) from None
+    except (RecursionError, MemoryError):
+        raise ParseError(f"expression nested too deeply ({len(src)} characters)", path=path, line=line,
+                         token=src[:20]) from None
 
     def seg(node):
-        return ast.get_source_segment(text.strip(), node) or type(node).__name__
+        return ast.get_source_segment(src, node) or type(node).__name__
 
     def bad(node, why):
         raise ParseError(f"{why} in expression {text!r}", path=path, line=line, token=seg(node))
+
+    def finite(value, node):
+        """``value``, unless it is a constant that is not finite as a double (then a ParseError)."""
+        if isinstance(value, sp.Basic) and value.is_number and not isinstance(value, (sp.logic.boolalg.Boolean,
+                                                                                       sp.core.relational.Relational)):
+            if value.has(sp.zoo, sp.oo, sp.nan):
+                bad(node, "the constant is not finite (a division by zero or an infinity)")
+            try:
+                z = complex(value.evalf(17))
+            except (TypeError, ValueError):  # not a plain number (e.g. a Piecewise of constants)
+                return value
+            if not (cmath.isfinite(z)):
+                bad(node, "the constant overflows a double (its magnitude exceeds 1.8e308)")
+        return value
 
     def walk(node):
         if isinstance(node, ast.Expression):
@@ -77,10 +102,14 @@ def parse_expression(text: str, names: dict, *, path=None, line=None) -> sp.Expr
             if isinstance(node.value, bool):
                 return sp.true if node.value else sp.false
             if isinstance(node.value, int):
-                return sp.Integer(node.value)
+                return finite(sp.Integer(node.value), node)
             if isinstance(node.value, float):
+                if not (node.value == node.value and abs(node.value) != float("inf")):
+                    bad(node, "the number overflows a double (its magnitude exceeds 1.8e308)")
                 # Keep the decimal text: 0.39 stays exactly what the file says.
                 return sp.Float(seg(node), 17) if re.fullmatch(r"[0-9.eE+-]+", seg(node)) else sp.Float(node.value)
+            if isinstance(node.value, complex):
+                bad(node, "complex literals are not allowed")
             bad(node, "only numbers are allowed as literals")
         if isinstance(node, ast.Name):
             if node.id in names:
@@ -89,7 +118,12 @@ def parse_expression(text: str, names: dict, *, path=None, line=None) -> sp.Expr
                 return _CONSTANTS[node.id]
             bad(node, f"unknown name {node.id!r} (known: {', '.join(sorted(names))})")
         if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
-            return _BINOPS[type(node.op)](walk(node.left), walk(node.right))
+            left, right = walk(node.left), walk(node.right)
+            if isinstance(node.op, ast.Pow) and _too_big_power(left, right):
+                bad(node, "the constant overflows a double (its magnitude exceeds 1.8e308)")
+            return finite(_BINOPS[type(node.op)](left, right), node)
+        if isinstance(node, ast.BinOp) and isinstance(node.op, ast.BitXor):
+            bad(node, "'^' is not a power: use ** for powers (x**2)")
         if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
             v = walk(node.operand)
             return -v if isinstance(node.op, ast.USub) else v
@@ -119,10 +153,38 @@ def parse_expression(text: str, names: dict, *, path=None, line=None) -> sp.Expr
             if fname not in FUNCTIONS:
                 bad(node.func, f"function {fname!r} is not allowed (allowed: "
                                f"{', '.join(sorted(FUNCTIONS))}, where, piecewise)")
-            return FUNCTIONS[fname](*[walk(a) for a in node.args])
+            return finite(FUNCTIONS[fname](*[walk(a) for a in node.args]), node)
         bad(node, f"construct {type(node).__name__} is not allowed")
 
-    return walk(tree)
+    try:
+        return walk(tree)
+    except RecursionError:
+        raise ParseError(f"expression nested too deeply ({len(src)} characters)", path=path, line=line,
+                         token=src[:20]) from None
+
+
+#: One token at a column: a name, a number, a two-character operator, or any other character.
+_TOKEN = re.compile(r"[A-Za-z_][A-Za-z_0-9]*|(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|\*\*|//|[<>=!]=|\S")
+
+
+def _syntax_error_token(src: str, exc: SyntaxError):
+    """``(1-based column, token)`` where the parser stopped (``"end of expression"`` past the end)."""
+    col = exc.offset or 1
+    if exc.lineno and exc.lineno > 1:  # a newline inside the text: count from the start of that line
+        col += sum(len(s) + 1 for s in src.split("\n")[:exc.lineno - 1])
+    rest = src[col - 1:]
+    m = _TOKEN.match(rest.lstrip())
+    return col, m.group(0) if m else "end of expression"
+
+
+def _too_big_power(base, exp) -> bool:
+    """Whether a constant ``base ** exp`` surely overflows (checked before sympy builds a huge integer)."""
+    if not (isinstance(base, sp.Number) and isinstance(exp, sp.Number)) or base == 0:
+        return False
+    try:
+        return float(exp) * cmath.log10(abs(complex(base))).real > 308.3
+    except (TypeError, ValueError, OverflowError):
+        return False
 
 
 

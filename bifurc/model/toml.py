@@ -23,6 +23,7 @@ File format (``kind = "map"`` makes ``[equations]`` give the next value)::
 """
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 
@@ -62,8 +63,16 @@ def _number(value, names, path, line, what):
         e = parse_expression(value, names, path=path, line=line)
         if e.free_symbols:
             raise ParseError(f"{what} must be constant", path=path, line=line, token=value)
-        return float(e)
-    return float(value)
+        try:
+            v = float(e)
+        except (TypeError, ValueError):
+            raise ParseError(f"{what} must be a real number, got {e}", path=path, line=line, token=value) from None
+    else:
+        v = float(value)
+    if not math.isfinite(v):
+        # TOML itself reads 1e999999 as inf, and has nan and inf literals
+        raise ParseError(f"{what} = {value!r} is not a finite double", path=path, line=line, token=str(value))
+    return v
 
 
 def load_toml_model(path) -> Model:

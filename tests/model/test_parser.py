@@ -140,3 +140,38 @@ def test_builtin_models_all_load():
         assert n in names
         m = bifurc.load_model(n)
         assert np.all(np.isfinite(m.rhs(m.x0)))
+
+
+@pytest.mark.parametrize("value", ['"1e999999**99999"', '"10**400"', '1e999999', 'nan', '"exp(1000)"'])
+def test_constant_overflowing_a_double_is_refused_naming_file_and_line(tmp_path, value):
+    # the [constants] table of BRUSSELATOR-like files; the constant's line is line 10 here
+    text = ('name = "c"\n[states]\nx = 1.0\n[parameters]\nA = 1.0\n\n\n\n[constants]\n'
+            f'big = {value}\n[equations]\nx = "A - big*x"\n')
+    p = write(tmp_path, text)
+    with pytest.raises(ParseError) as ei:
+        bifurc.load_model(p)
+    msg = str(ei.value)
+    assert str(p) in msg and "line 10" in msg and ("overflows a double" in msg or "not a finite double" in msg)
+
+
+def test_huge_constant_inside_an_equation_is_refused(tmp_path):
+    p = write(tmp_path, BRUSSELATOR.replace('y = "B*x - x**2*y"', 'y = "B*x - 9**9**9**9*y"'))
+    with pytest.raises(ParseError, match=r"line 14: the constant overflows a double.*'9\*\*9\*\*9'"):
+        bifurc.load_model(p)
+    # what fits in a double stays exact: 2**1000 ~ 1.07e301
+    x = sp.Symbol("x", real=True)
+    assert parse_expression("2**1000*x", {"x": x}) == sp.Integer(2) ** 1000 * x
+
+
+def test_caret_says_use_double_star(tmp_path):
+    p = write(tmp_path, BRUSSELATOR.replace('y = "B*x - x**2*y"', 'y = "B*x - x^2*y"'))
+    with pytest.raises(ParseError, match=r"line 14: '\^' is not a power: use \*\* for powers"):
+        bifurc.load_model(p)
+
+
+@pytest.mark.parametrize("expr,col,token", [("x + * y", 5, "*"), ("x*y )", 5, ")"), ("sin(x", 4, "(")])
+def test_syntax_error_points_at_the_token(expr, col, token):
+    x, y = sp.symbols("x y", real=True)
+    with pytest.raises(ParseError) as ei:
+        parse_expression(expr, {"x": x, "y": y})
+    assert ei.value.token == token and f"at column {col}" in str(ei.value)
