@@ -4,7 +4,9 @@ Public API (each name lives in the submodule given; the heavier ones are
 imported on first use, so ``import bifurc`` stays fast):
 
 - models: :class:`Model`, :class:`Parameter`, :func:`load_model`, :func:`available_models`
-- trajectories: :func:`integrate`, :class:`Trajectory`, :class:`Event`, :func:`get_backend`
+- trajectories: :func:`integrate`, :class:`Trajectory`, :class:`Event`, :func:`get_backend`,
+  :class:`IntegratorOptions` (:mod:`bifurc.backends.options`)
+- angles: :class:`Winding` and the reductions modulo the periods (:mod:`bifurc.angles`)
 - continuation (:mod:`bifurc.continuation`; the engine function itself is
   ``bifurc.continuation.continuation``, as the subpackage has its name): :class:`PALC`,
   :class:`ContinuationOptions`, :func:`continue_equilibrium`, :func:`continue_codim2`,
@@ -14,6 +16,7 @@ imported on first use, so ``import bifurc`` stays fast):
   :func:`multipliers`
 - sections and maps (:mod:`bifurc.maps`): :func:`parse_section`, :func:`return_map`,
   :class:`PoincareMap`, :func:`poincare_fixed_point`, :func:`iterate_map`, :func:`map_fixed_point`
+- statuses: :class:`Status` (:mod:`bifurc.results`), the one status enum of every result
 - results: :class:`BifurcationDiagram` (:mod:`bifurc.diagram`), :func:`save_diagram`,
   :func:`load_diagram`, :func:`save_branch`, :func:`load_branch` (:mod:`bifurc.io`)
 - errors: :class:`IntegrationError`, :class:`ModelError`, :class:`ParameterError`,
@@ -37,6 +40,7 @@ _LAZY = {
     "parse_section": "maps", "return_map": "maps", "PoincareMap": "maps",
     "poincare_fixed_point": "maps", "iterate_map": "maps", "map_fixed_point": "maps",
     "BifurcationDiagram": "diagram",
+    "Status": "results", "Winding": "angles", "IntegratorOptions": "backends",
     "save_diagram": "io", "load_diagram": "io", "save_branch": "io", "load_branch": "io",
 }
 

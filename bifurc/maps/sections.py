@@ -47,7 +47,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import sympy as sp
 
-from ..angles import modulo
+from ..angles import angle_periods, modulo
 from ..backends import Event
 from ..errors import ParseError
 from ..model.expr import parse_expression
@@ -344,8 +344,7 @@ class SectionFunctions:
         vec = lambda exprs: sp.lambdify(args, [sp.sympify(e).xreplace(consts) for e in exprs], modules="numpy")
         self._guard = vec(margins) if margins else None
         self._cos = vec([sp.cos(s.phase)]) if s.period and s.direction else None
-        self._periods = m.periods
-        self._amask = m.angle_mask
+        self._angle_periods = angle_periods(m)
 
     def value(self, x, p) -> float:
         """``h(x, p)`` (on the lift)."""
@@ -357,7 +356,7 @@ class SectionFunctions:
 
     def wrap_angles(self, X) -> np.ndarray:
         """Angle states of ``X`` (..., n) wrapped into ``[-P/2, P/2)`` (other states unchanged)."""
-        return modulo(X, np.where(self._amask, self._periods, 0.0))
+        return modulo(X, self._angle_periods)
 
     def accept(self, X, p) -> np.ndarray:
         """Which crossing states ``X`` (k, n) are on the section proper and pass the guards.
