@@ -238,7 +238,7 @@ def batch_crossings(model, event, accept, starts, p, *, t0, n, max_time, max_gap
     return BatchCrossings(traj[order], ts[order], xs[order], t_end, x_end, failed, status, message, calls, steps)
 
 
-def _job(source, key, search, p, starts, t0, n, policy, max_time, max_gap, tol):
+def _job(source, key, search, p, starts, t0, n, policy, max_time, max_gap, tol, max_steps):
     """One worker process: load the model from its file and run :func:`batch_crossings`."""
     from ..model import load_model
     model = load_model(source)
@@ -246,11 +246,11 @@ def _job(source, key, search, p, starts, t0, n, policy, max_time, max_gap, tol):
         raise RuntimeError(f"model file {source!r} changed since the run started (key {model.key} != {key})")
     event, accept = search(model)
     return batch_crossings(model, event, accept, starts, p, t0=t0, n=n, policy=policy, max_time=max_time,
-                           max_gap=max_gap, tol=tol)
+                           max_gap=max_gap, tol=tol, max_steps=max_steps)
 
 
 def parallel_batch_crossings(model, search, starts, p, *, workers, t0, n, max_time, max_gap,
-                             policy=ChunkPolicy(), tol=1e-15) -> BatchCrossings:
+                             policy=ChunkPolicy(), tol=1e-15, max_steps=10**7) -> BatchCrossings:
     """:func:`batch_crossings` split over ``workers`` processes (same result layout).
 
     ``search`` is a picklable callable, ``search(model) -> (event, accept)``,
@@ -272,7 +272,7 @@ def parallel_batch_crossings(model, search, starts, p, *, workers, t0, n, max_ti
     event, accept = search(model)
     if workers == 1 or not model.source:
         return batch_crossings(model, event, accept, starts, p, t0=t0, n=n, policy=policy, max_time=max_time,
-                               max_gap=max_gap, tol=tol)
+                               max_gap=max_gap, tol=tol, max_steps=max_steps)
     # compile (or load) once here, so that the workers find the integrator in the disk cache
     groups = np.array_split(np.arange(B), workers)
     for g in {len(g) for g in groups}:
@@ -281,7 +281,7 @@ def parallel_batch_crossings(model, search, starts, p, *, workers, t0, n, max_ti
     status, message = Status.SUCCESS, ""
     with cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as pool:
         futs = {pool.submit(_job, model.source, model.key, search, np.asarray(p, float),
-                            starts[g], t0, -(-n * len(g) // B), policy, max_time, max_gap, tol): k
+                            starts[g], t0, -(-n * len(g) // B), policy, max_time, max_gap, tol, max_steps): k
                 for k, g in enumerate(groups)}
         try:
             for f in cf.as_completed(futs):

@@ -144,7 +144,8 @@ def section_crossings(model, section, x0=None, params=None,
     if B > 1 and be.name == "heyoka":
         r = parallel_batch_crossings(model, SectionSearch(sec), np.array(starts), p, workers=options.workers,
                                      t0=t, n=int(options.n), policy=options.chunks, max_time=options.max_time,
-                                     max_gap=options.max_gap, tol=opts.get("tol", 1e-15))
+                                     max_gap=options.max_gap, tol=opts.get("tol", 1e-15),
+                                     max_steps=opts.get("max_steps", 10**7))
         msg = r.message or (f"{len(r.t)} crossings of {B} trajectories in t = {np.max(r.t_end) - t:g} "
                             f"each, after a transient of {options.transient:g}")
         if r.failed and r.status == Status.SUCCESS:

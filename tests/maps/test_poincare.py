@@ -256,3 +256,26 @@ def test_non_finite_lo_is_refused_before_any_work(lo):
         return_map("adler", "psi=1", "psi", [0.3], {"nu": 1.5, "K": 1.0}, lo=lo)
     with pytest.raises(ValueError, match=r"lo = .*expected a finite number"):
         map_return_map("circle_map", "x", [0.1], 5, None, lo=lo)
+
+
+def test_chunk_policy_bounds_every_window():
+    from bifurc.backends.search import ChunkPolicy
+    pol = ChunkPolicy(None, max_chunk=5.0, max_gap=50.0)
+    assert pol.first() == 5.0
+    # no crossing yet: the window doubles, but never beyond max_chunk
+    assert pol.next(4.0, 0, 10, 4.0, 0.0) == 5.0
+    # 1 crossing per time unit, 1000 wanted: the rate asks for ~1100, max_chunk gives 5
+    assert pol.next(5.0, 10, 1000, 10.0, 0.0) == 5.0
+    assert ChunkPolicy(2.0, max_chunk=5.0).next(2.0, 3, 10, 4.0, 0.0) == 2.0  # a fixed chunk stays fixed
+
+
+@pytest.mark.skipif(not bifurc.backends.HAVE_HEYOKA, reason="the SIMD batch path needs heyoka")
+def test_batch_path_honours_max_chunk():
+    # c = 0 on the cycle: one crossing per T = pi; 40 crossings of 2 trajectories take ~20 pi = 63 time units
+    opts = ReturnMapOptions(n=40, trajectories=2, spread=0.3, max_chunk=4.0)
+    cr = section_crossings("stuart_landau", "y=0,x>0,up", [1.0, 0.0], {"mu": 1.0, "omega": 2.0, "c": 0.0}, opts)
+    assert cr.ok and len(cr.t) == 40
+    elapsed = float(np.max(cr.t_ends))
+    # every window is at most 4 time units long, so at least elapsed / 4 batch calls (+1 for the spread)
+    assert cr.n_calls >= math.ceil(elapsed / 4.0)
+    assert cr.work["steps"] > 0
