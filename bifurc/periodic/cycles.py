@@ -67,7 +67,9 @@ class CycleProblem:
         if getattr(self.model, "kind", None) != "flow":
             raise ValueError(f"CycleProblem needs a flow; model {getattr(self.model, 'name', self.model)!r} "
                              f"is a {getattr(self.model, 'kind', type(self.model).__name__)}")
-        IntegratorOptions.coerce(self.backend, "CycleProblem.backend")  # refuse a bad one now
+        integ = IntegratorOptions.coerce(self.backend, "CycleProblem.backend")  # refuse a bad one now
+        if isinstance(self.backend, dict):  # held as the one options object
+            object.__setattr__(self, "backend", integ)
         object.__setattr__(self, "p", np.array(self.model.param_vector(self.params), float))
         object.__setattr__(self, "winding_map", winding_dict(self.model, self.winding))
         object.__setattr__(self, "shift", winding_shift(self.model, self.winding_map))
