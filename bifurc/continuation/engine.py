@@ -415,7 +415,7 @@ class _Walker:
 
     def check_length(self, walk):
         if len(walk.points) >= self.o.max_points:
-            walk.end(BranchStatus.MAX_POINTS, f"{BranchStatus.MAX_POINTS.value} ({self.o.max_points}) at "
+            walk.end(BranchStatus.MAX_POINTS, f"{BranchStatus.MAX_POINTS.message} ({self.o.max_points}) at "
                                               f"{self.p.param_name} = {walk.points[-1].lam:.10g}")
 
     def advance(self, walk, counters):
@@ -438,7 +438,7 @@ class _Walker:
                 if h <= o.ds_min * (1 + 1e-12):
                     status = BranchStatus.DOMAIN if bad or res.status.name == "DOMAIN" else BranchStatus.MIN_STEP
                     self.drop_crowded_tail(walk)
-                    return walk.end(status, f"{status.value} at {p.param_name} = {walk.points[-1].lam:.10g}: "
+                    return walk.end(status, f"{status.message} at {p.param_name} = {walk.points[-1].lam:.10g}: "
                                             f"{bad or res.message}")
                 counters["rejected"] += 1
                 failed = True
@@ -478,7 +478,7 @@ class _Walker:
                 walk.s.append(s + sig)
                 walk.recovered.append(failed)
                 walk.specials.append(self.special("EP", E, n_rec, {"reason": "parameter bound"}))
-            return walk.end(BranchStatus.BOUNDARY, f"{BranchStatus.BOUNDARY.value} {p.param_name} = {out:.10g}")
+            return walk.end(BranchStatus.BOUNDARY, f"{BranchStatus.BOUNDARY.message} {p.param_name} = {out:.10g}")
         for sg, name, pt, data in found:
             walk.specials.append(self.special(name, pt, n_rec - 1, data))
         s += h
@@ -488,7 +488,7 @@ class _Walker:
         walk.counts_ok = False
         # closed curve: back at the start, moving the same way
         if o.detect_loops and len(walk.points) > 5 and self.closed(P, Q, walk.points[0], h):
-            return walk.end(BranchStatus.CLOSED, BranchStatus.CLOSED.value + f" after arclength {s:.6g}")
+            return walk.end(BranchStatus.CLOSED, BranchStatus.CLOSED.message + f" after arclength {s:.6g}")
         if self.adapt(Q) and o.detect:
             TQ = self.tests(Q)  # borders/sections changed: test values on the new footing
         walk.TP = TQ

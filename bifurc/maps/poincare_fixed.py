@@ -17,10 +17,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..angles import Winding
 from ..errors import IntegrationError
 from .fixed_points import MapFixedPoint
 from ..newton import NewtonOptions, newton
-from .poincare import PoincareMap, diagonal_candidates
+from .poincare import PoincareMap
+from .return_maps import diagonal_candidates
+from ..results import Status
 
 __all__ = ["PoincareFixedPoint", "poincare_fixed_point", "SectionChart"]
 
@@ -108,7 +111,7 @@ class PoincareFixedPoint(MapFixedPoint):
 def _failed(x, k, n, why, res=None):
     nan = np.full(n - 1, np.nan)
     return PoincareFixedPoint(np.asarray(x, float), k, np.zeros(n, int), nan, np.zeros((0, n)),
-                              "failed" if res is None else res.status.value, why, res, return_time=np.nan)
+                              Status.FAILED if res is None else res.status, why, res, return_time=np.nan)
 
 
 def poincare_fixed_point(pmap: PoincareMap, x0, period: int = 1, winding=None,
@@ -138,20 +141,13 @@ def poincare_fixed_point(pmap: PoincareMap, x0, period: int = 1, winding=None,
     n = model.n_states
     if n < 2:
         raise ValueError("a Poincaré map needs a flow with at least 2 states")
-    periods = np.where(model.angle_mask, model.periods, 0.0)
     try:
         chart = SectionChart(pmap.functions, pmap.p, x0)
         imgs, _ = pmap.iterate(chart.base, period)
     except IntegrationError as exc:
         return _failed(x0, period, n, f"the start does not return to the section: {exc}")
-    if winding is None:
-        d = imgs[-1].x - chart.base
-        w_int = np.where(model.angle_mask, np.round(np.divide(d, np.where(periods > 0, periods, 1))), 0)
-    else:
-        w_int = np.asarray(winding, float)
-        if w_int.shape != (n,) or np.any(w_int != np.round(w_int)):
-            raise ValueError(f"winding = {winding!r}; expected {n} integers")
-    w = w_int * periods
+    wind = Winding.from_lift(model, imgs[-1].x - chart.base) if winding is None else Winding.of(model, winding)
+    w_int, w = wind.vector(), wind.shift
 
     def fun_jac(y):
         x = chart.point(y)
@@ -176,7 +172,7 @@ def poincare_fixed_point(pmap: PoincareMap, x0, period: int = 1, winding=None,
         mult = mult.real
     orbit = np.array([x] + [im.x for im in imgs[:-1]])
     T = float(sum(im.t for im in imgs))
-    return PoincareFixedPoint(x, int(period), w_int.astype(int), mult, orbit, "converged",
+    return PoincareFixedPoint(x, int(period), w_int.astype(int), mult, orbit, Status.CONVERGED,
                               res.message, res, return_time=T)
 
 
@@ -206,7 +202,7 @@ def return_map_fixed_points(rmap, pmap: PoincareMap, period: int = 1, max_candid
     if pmap.model.n_states < 2:  # a 1-D flow's section is a point: nothing to solve
         return []
     cand = diagonal_candidates(rmap, k, max_candidates)
-    from .fixed_points import same_point
+    from ..angles import same_point
     found = []
     for i in cand:
         fp = poincare_fixed_point(pmap, rmap.crossings.x[i], period=k, options=options)

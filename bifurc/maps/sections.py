@@ -30,7 +30,7 @@ Grammar (:func:`parse_section`)
     clause    := expr ("<" | "<=" | ">" | ">=") expr     # a guard; all must hold
                | "up" | "down" | "either"               # crossing direction (default either)
 
-``expr`` is a model expression (:func:`bifurc.model.parser.parse_expression`):
+``expr`` is a model expression (:func:`bifurc.model.expr.parse_expression`):
 numbers, ``pi``, ``E``, the model's states, parameters, constants and
 auxiliary outputs (``psi`` of the capsule is ``theta + phi``), ``+ - * / **``
 and whitelisted functions. Examples: ``"theta=0,alpha>0.2"`` (the capsule's
@@ -47,9 +47,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import sympy as sp
 
+from ..angles import angle_periods, modulo
 from ..backends import Event
 from ..errors import ParseError
-from ..model.parser import parse_expression
+from ..model.expr import parse_expression
 
 __all__ = ["Section", "parse_section", "SectionFunctions", "infer_period", "DIRECTIONS"]
 
@@ -139,7 +140,7 @@ def infer_period(model, expr) -> float | None:
     dependence, mixed periods) gives None.
     """
     if isinstance(expr, str):  # parsed safely, never sympify'd (sympify evaluates Python code)
-        from ..model.parser import parse_expression
+        from ..model.expr import parse_expression
         names = {s.name: s for s in model.state_symbols + model.param_symbols + model.constant_symbols}
         expr = parse_expression(expr, names)
     elif not isinstance(expr, sp.Basic):
@@ -343,8 +344,7 @@ class SectionFunctions:
         vec = lambda exprs: sp.lambdify(args, [sp.sympify(e).xreplace(consts) for e in exprs], modules="numpy")
         self._guard = vec(margins) if margins else None
         self._cos = vec([sp.cos(s.phase)]) if s.period and s.direction else None
-        self._periods = m.periods
-        self._amask = m.angle_mask
+        self._angle_periods = angle_periods(m)
 
     def value(self, x, p) -> float:
         """``h(x, p)`` (on the lift)."""
@@ -356,10 +356,7 @@ class SectionFunctions:
 
     def wrap_angles(self, X) -> np.ndarray:
         """Angle states of ``X`` (..., n) wrapped into ``[-P/2, P/2)`` (other states unchanged)."""
-        X = np.array(X, float)
-        P = self._periods[self._amask]
-        X[..., self._amask] = (X[..., self._amask] + P / 2) % P - P / 2
-        return X
+        return modulo(X, self._angle_periods)
 
     def accept(self, X, p) -> np.ndarray:
         """Which crossing states ``X`` (k, n) are on the section proper and pass the guards.

@@ -18,68 +18,14 @@ them); :class:`PeriodicOrbit` the result of a solve (plain data).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Mapping
 
 import numpy as np
 
+from ..angles import winding_dict, winding_shift  # the one winding type: bifurc.angles.Winding
+from ..backends.options import IntegratorOptions
+from ..results import Status
+
 __all__ = ["CycleProblem", "CycleGuess", "PeriodicOrbit", "winding_shift", "winding_dict"]
-
-
-def winding_dict(model, winding=None) -> dict:
-    """Normalise a winding specification to ``{angle name: int}`` (every angle named).
-
-    Parameters
-    ----------
-    model : Model
-    winding : mapping of str to int, sequence of int (one per state, zero on
-        non-angles), or None (all zero)
-
-    Raises
-    ------
-    ValueError
-        A name that is not an angle state of ``model``, a non-integer count, or
-        a nonzero winding on a state that is not an angle.
-    """
-    out = {name: 0 for name in model.angles}
-    if winding is None:
-        return out
-    if isinstance(winding, Mapping):
-        for name, m in winding.items():
-            if name not in model.angles:
-                raise ValueError(f"winding names {name!r}; expected one of the angle states "
-                                 f"{sorted(model.angles)} of model {model.name!r}")
-            out[name] = _as_int(m, name)
-        return out
-    w = list(winding)
-    if len(w) != model.n_states:
-        raise ValueError(f"winding = {winding!r}; expected {model.n_states} integers (one per state) "
-                         "or a mapping angle name -> int")
-    for name, m in zip(model.state_names, w):
-        mi = _as_int(m, name)
-        if name in model.angles:
-            out[name] = mi
-        elif mi != 0:
-            raise ValueError(f"winding {mi} on state {name!r}, which is not an angle; expected 0")
-    return out
-
-
-def _as_int(m, name):
-    try:
-        mf = float(m)
-    except (TypeError, ValueError):
-        raise ValueError(f"winding of {name!r} = {m!r}; expected an integer") from None
-    if not (np.isfinite(mf) and mf == round(mf)):
-        raise ValueError(f"winding of {name!r} = {m!r}; expected an integer")
-    return int(round(mf))
-
-
-def winding_shift(model, winding=None) -> np.ndarray:
-    """The shift ``sum_i m_i P_i e_i`` (shape (n,)) that one period adds to the lift."""
-    w = winding_dict(model, winding)
-    s = np.zeros(model.n_states)
-    for name, m in w.items():
-        s[model.state_index(name)] = m * model.angles[name]
-    return s
 
 
 @dataclass(frozen=True)
@@ -94,8 +40,10 @@ class CycleProblem:
         Parameter values (validated by ``model.param_vector``).
     winding : mapping angle name -> int, sequence, or None
         Rotations of each angle per period (see module docstring).
-    backend : str or None
-        Integrator backend name for :func:`bifurc.get_backend` (default heyoka).
+    backend : str, IntegratorOptions, dict or None
+        How the orbit is integrated: a backend name ("heyoka", the default,
+        or "scipy"), or a full :class:`~bifurc.backends.options.IntegratorOptions`
+        (or a dict of its fields); see :attr:`integrator`.
 
     Attributes
     ----------
@@ -110,7 +58,7 @@ class CycleProblem:
     model: object
     params: object = None
     winding: object = None
-    backend: str | None = None
+    backend: object = None
     p: np.ndarray = field(init=False, repr=False, compare=False)
     shift: np.ndarray = field(init=False, repr=False, compare=False)
     winding_map: dict = field(init=False, repr=False, compare=False)
@@ -119,6 +67,9 @@ class CycleProblem:
         if getattr(self.model, "kind", None) != "flow":
             raise ValueError(f"CycleProblem needs a flow; model {getattr(self.model, 'name', self.model)!r} "
                              f"is a {getattr(self.model, 'kind', type(self.model).__name__)}")
+        integ = IntegratorOptions.coerce(self.backend, "CycleProblem.backend")  # refuse a bad one now
+        if isinstance(self.backend, dict):  # held as the one options object
+            object.__setattr__(self, "backend", integ)
         object.__setattr__(self, "p", np.array(self.model.param_vector(self.params), float))
         object.__setattr__(self, "winding_map", winding_dict(self.model, self.winding))
         object.__setattr__(self, "shift", winding_shift(self.model, self.winding_map))
@@ -131,9 +82,17 @@ class CycleProblem:
         """The same problem at another parameter vector or dict."""
         return CycleProblem(self.model, self.model.param_vector(p), self.winding_map, self.backend)
 
+    @property
+    def integrator(self) -> IntegratorOptions:
+        """:attr:`backend` as IntegratorOptions (a backend name sets only its ``backend``)."""
+        return IntegratorOptions.coerce(self.backend, "CycleProblem.backend")
+
+    def resolve(self, integrator=None):
+        """``(backend object, keyword options)`` of :attr:`integrator` with the fields ``integrator`` sets."""
+        return self.integrator.merged(integrator).resolve(self.model)
+
     def get_backend(self):
-        from ..backends import get_backend
-        return get_backend(self.model, self.backend)
+        return self.resolve()[0]
 
 
 @dataclass
@@ -207,6 +166,9 @@ class PeriodicOrbit:
         The multiplier along the flow (1 for an exact orbit); NaN when not converged.
     stable : bool or None
         All nontrivial multipliers inside the unit circle (None when not converged).
+    work : dict
+        ``calls``, ``steps`` and ``evaluations`` of the integrations of the
+        solve (see :attr:`bifurc.backends.Backend.work`).
     """
 
     x0: np.ndarray
@@ -217,16 +179,20 @@ class PeriodicOrbit:
     mesh: np.ndarray
     residual: float
     iterations: int
-    status: str
+    status: Status
     message: str
     method: str
     multipliers: np.ndarray = field(default_factory=lambda: np.zeros(0, complex))
     trivial_multiplier: complex = complex("nan")
     stable: bool | None = None
+    work: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        self.status = Status(self.status)  # a code or an old message string reads as the one enum
 
     @property
     def converged(self) -> bool:
-        return self.status == "converged"
+        return self.status is Status.CONVERGED
 
     def to_dict(self, model=None) -> dict:
         """The JSON document of ``bifurc cycle --json`` (lists and numbers only)."""
