@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-__all__ = ["plot_branch", "plot_diagram", "save_figure"]
+__all__ = ["plot_branch", "plot_diagram", "save_figure", "plot_continuation", "plot_return_map", "plot_orbit_profile"]
 
 _MARKERS = {"LP": "o", "HB": "s", "BP": "^", "EP": "x", "CP": "D", "BT": "P", "GH": "*", "ZH": "h"}
 
@@ -118,3 +118,71 @@ def save_figure(ax, path, dpi=120):
     fig.savefig(path, dpi=dpi)
     plt.close(fig)
     return path
+
+
+def plot_continuation(run, branch_png, curve_png=None, plot_state=None):
+    """The figures of a :class:`~bifurc.run.result.ContinuationRun`.
+
+    ``branch_png``: the one-parameter branches (``plot_state``, default the first state, against the
+    first parameter); ``curve_png``: the two-parameter curves (second against first parameter).
+    """
+    from .diagram import BifurcationDiagram
+    model = run.model
+    y = plot_state or model.state_names[0]
+    one, curves = BifurcationDiagram(), []
+    for b, lab in zip(run.diagram.branches, run.diagram.labels):
+        if b.kind.endswith("curve"):
+            curves.append((b, lab))
+        else:
+            one.branches.append(b)
+            one.labels.append(lab)
+    save_figure(plot_diagram(one, x=run.vary, y=y, state_names=model.state_names), branch_png)
+    if curves and curve_png is not None:
+        _, ax = plt.subplots(figsize=(6, 4))
+        for b, lab in curves:
+            plot_branch(b, x=run.vary, y=run.second.name, ax=ax, label=lab)
+        ax.legend(fontsize=7)
+        save_figure(ax, curve_png)
+
+
+def plot_return_map(run, path):
+    """The return map of a :class:`~bifurc.run.return_map.ReturnMapRun`: the pairs, the diagonal and
+    the fixed points (filled: stable, open: unstable), saved to ``path``."""
+    rm = run.return_map
+    pairs, c, period = rm.pairs, run.coord, rm.period
+    fig, ax = plt.subplots(figsize=(4.5, 4.5), dpi=120)
+    if len(pairs):
+        ax.plot(pairs[:, 0], pairs[:, 1], ".", ms=2, color="C0", label=f"{c}_n -> {c}_(n+1)")
+        lo, hi = float(np.min(pairs)), float(np.max(pairs))
+        if period:
+            lo = min(lo, float(np.floor(lo / period * 2) * period / 2))
+            hi = lo + period if hi - lo <= period else hi
+        ax.plot([lo, hi], [lo, hi], "k--", lw=0.8, label="diagonal")
+        ax.set_xlim(lo, hi)
+        ax.set_ylim(lo, hi)
+    for fp, u in zip(run.fixed_points, run.fixed_values):
+        ax.plot([u], [u], "o", mfc="none", color="C3" if fp.stable else "C1")
+    ax.set_xlabel(f"{c}_n")
+    ax.set_ylabel(f"{c}_(n+1)")
+    ax.set_title(f"{run.model.name}: " + ", ".join(f"{k}={v:g}" for k, v in run.params.items() if np.isfinite(v)),
+                 fontsize=7)
+    if run.section:
+        ax.text(0.02, 0.98, f"section {run.section}", transform=ax.transAxes, va="top", fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def plot_orbit_profile(model, t, x, path, title=""):
+    """Each state of an orbit against time over one period (angles as lifts), saved to ``path``."""
+    n = x.shape[1]
+    fig, axes = plt.subplots(n, 1, figsize=(6, 1.6 * n + 0.6), sharex=True, squeeze=False)
+    for i, ax in enumerate(axes[:, 0]):
+        ax.plot(t, x[:, i], lw=1.2)
+        ax.set_ylabel(model.state_names[i])
+    axes[-1, 0].set_xlabel("t")
+    if title:
+        axes[0, 0].set_title(title, fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

@@ -7,7 +7,8 @@ import math
 
 import numpy as np
 
-__all__ = ["parse_assignments", "parse_floats", "parse_range", "add_model_args", "print_json",
+__all__ = ["parse_assignments", "parse_floats", "parse_range", "parse_winding", "add_model_args", "add_out_arg",
+           "print_json",
            "finite_float", "positive_float", "nonnegative_float", "positive_int", "nonnegative_int"]
 
 
@@ -119,6 +120,25 @@ def parse_range(text: str) -> tuple:
     if not a < b:
         raise argparse.ArgumentTypeError(f"range {text!r}: expected A < B")
     return a, b
+
+
+def parse_winding(text: str | None) -> dict | None:
+    """``"theta=1,phi=0"`` -> ``{"theta": 1, "phi": 0}`` (integers); None when empty."""
+    if not text:
+        return None
+    out = {}
+    for k, v in parse_assignments(text, "--winding").items():
+        if v != round(v):
+            raise argparse.ArgumentTypeError(f"--winding {k}={v:g}: expected an integer number of rotations")
+        out[k] = int(round(v))
+    return out
+
+
+def add_out_arg(p: argparse.ArgumentParser, what: str):
+    """``--out DIR``: checked before computing; the files of the last run there are replaced as a set."""
+    p.add_argument("--out", default=None, metavar="DIR",
+                   help=f"{what}; a new folder or one bifurc wrote (the files of its last run there are "
+                        "replaced as a set; others are left alone)")
 
 
 def add_model_args(p: argparse.ArgumentParser):

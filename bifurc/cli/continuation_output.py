@@ -17,15 +17,16 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 import numpy as np
 
-from .common import parse_floats, print_json
+from .. import run as runs
+from .common import print_json
 
-__all__ = ["split_ranges", "check_parameters", "equilibrium_guess", "second_start", "engine_options",
-           "special_point_doc", "branch_doc", "complex_pairs", "cycle_special_point_doc", "cycle_branch_doc",
-           "print_special_points", "print_branches", "write_files", "emit"]
+__all__ = ["split_ranges", "prepare", "run_doc", "finish", "special_point_doc", "branch_doc", "complex_pairs",
+           "cycle_special_point_doc", "cycle_branch_doc", "print_special_points", "print_branches", "emit"]
+
+CYCLE_KINDS = ("LPC", "PD", "NS")
 
 
 def split_ranges(args):
@@ -40,64 +41,60 @@ def split_ranges(args):
     return rs[0], (rs[1] if len(rs) > 1 else None)
 
 
-def check_parameters(model, args, params, lo, hi, curves, hint=""):
-    """Check --vary, --second, --curve (one of ``curves``), --plot-state and the starting value against
-    --range, before anything is computed.
+def prepare(args):
+    """What is checked before computing: the model, the ranges, --plot-state and --out.
 
-    Raises ``argparse.ArgumentTypeError`` (the CLI's exit status 2) with what was expected.
+    Returns ``(model, (lo, hi), second_range or None)``.
     """
-    model.param_index(args.vary)
-    if args.second is not None:
-        model.param_index(args.second)
-        if args.second == args.vary:
-            raise argparse.ArgumentTypeError("--second must differ from --vary")
-    ps = getattr(args, "plot_state", None)
-    if ps is not None and ps not in model.state_names and ps not in model.param_names:
-        raise argparse.ArgumentTypeError(f"--plot-state {ps!r}: expected a state ({', '.join(model.state_names)}) "
-                                         f"or a parameter ({', '.join(model.param_names)})")
-    if args.curve is not None and args.curve not in curves:
-        raise argparse.ArgumentTypeError(f"--curve {args.curve!r}: expected {hint or ' or '.join(curves)}")
-    if not lo <= params[args.vary] <= hi:
-        raise argparse.ArgumentTypeError(f"starting value {args.vary} = {params[args.vary]:g} (from --set or the "
-                                         f"default) is outside --range {lo:g}:{hi:g}")
+    model = runs.load_model(args.model)
+    first, second = split_ranges(args)
+    runs.check_plot_state(model, getattr(args, "plot_state", None))
+    if args.out:
+        runs.check_out(args.out)
+    return model, first, second
 
 
-def equilibrium_guess(model, params, args):
-    """The starting guess of an equilibrium: --start, the end of --start-from-integration T, or ``model.x0``."""
-    if args.start is not None:
-        x0 = parse_floats(args.start, "--start")
-        if x0.shape != (model.n_states,):
-            raise argparse.ArgumentTypeError(f"--start {args.start!r}: expected {model.n_states} numbers "
-                                             f"({', '.join(model.state_names)})")
-        return x0
-    if args.start_from_integration is not None:
-        from ..continuation.equilibria import guess_from_integration
-        return guess_from_integration(model, params, args.start_from_integration)
-    return model.x0
+def run_doc(result):
+    """The JSON document of a :class:`~bifurc.run.ContinuationRun` (see the module docstring)."""
+    d = result.diagram
+    sps, branches = [], []
+    for bid, (b, lab, col) in enumerate(zip(d.branches, d.labels, result.period_columns)):
+        if col is None:
+            branches.append(branch_doc(b, bid, lab))
+            sps += [special_point_doc(sp, b.param_names, bid) for sp in b.special_points]
+        else:
+            branches.append(cycle_branch_doc(b, bid, lab, col))
+            sps += [cycle_special_point_doc(sp, b.param_names, bid) for sp in b.special_points]
+    doc = {"model": result.model.name, "vary": result.vary,
+           "second": result.second.name if result.second else None}
+    if result.start_orbit is not None:
+        doc.update({"cycle": True, "winding": dict(result.winding)})
+    doc.update({"branches": branches, "special_points": sps, "wall_s": result.wall_s,
+                "failures": [{"branch": i, "message": m} for i, m in result.failures()]})
+    return doc
 
 
-def second_start(model, args, branch, second_range, kinds, where="branch"):
-    """The first special point of ``kinds`` on ``branch`` to follow in --second (checked against its range)."""
-    start = next((sp for sp in branch.special_points if sp.kind in kinds), None)
-    if start is None:
-        raise argparse.ArgumentTypeError(
-            f"no {' or '.join(kinds)} point on the {where} in {args.vary} to follow in {args.second}")
-    lo2, hi2 = second_range
-    value = float(start.params[model.param_index(args.second)])
-    if not lo2 <= value <= hi2:
-        raise argparse.ArgumentTypeError(f"{args.second} = {value:g} at the {start.kind} point is outside "
-                                         f"--range {lo2:g}:{hi2:g}")
-    return start
-
-
-def engine_options(args, lo, hi, **kw):
-    """Engine options over ``[lo, hi]``: ``ds`` range/200 and ``ds_max`` range/25 unless given."""
-    from ..continuation import ContinuationOptions
-    width = hi - lo
-    ds_max = args.ds_max if args.ds_max is not None else max(width / 25, 1e-6)
-    ds = args.ds if args.ds is not None else min(width / 200, ds_max)
-    return ContinuationOptions(ds=ds, ds_max=max(ds_max, ds), ds_min=min(1e-8, ds), lam_min=lo, lam_max=hi,
-                               max_points=args.max_points, **kw)
+def finish(result, args):
+    """Write the files (--out), print the document (--json) or the text; the exit status: 1 when a
+    branch ended by failure (the corrector at its minimum step, a start that did not converge), else 0."""
+    doc = run_doc(result)
+    if args.out:
+        doc["files"] = runs.save_continuation(result, args.out, getattr(args, "plot_state", None))
+    params = result.params
+    header = [f"model {result.model.name}  " + "  ".join(f"{k}={v:g}" for k, v in params.items())]
+    details = []
+    if result.start_orbit is not None:
+        w = ", ".join(f"{k}={v}" for k, v in result.winding.items()) or "none (closed orbit)"
+        header.append(f"cycles with winding {w}; start: period {result.start_orbit.period:.12g}")
+        for sp in doc["special_points"]:
+            if sp["type"] in CYCLE_KINDS:
+                mods = ", ".join(f"{np.hypot(*m):.8f}" for m in sp["data"].get("multipliers", []))
+                details.append(f"  {sp['type']} at {result.vary} = {sp['params'][result.vary]:.10g}: period "
+                               f"{sp['data']['period']:.10g}, |multipliers| {mods}")
+    emit(doc, args, header, result.diagram, result.wall_s, details)
+    for f in doc["failures"]:
+        print(f"bifurc: branch {f['branch']} ended by failure: {f['message']}", file=sys.stderr)
+    return 1 if doc["failures"] else 0
 
 
 def special_point_doc(sp, names, branch_id):
@@ -179,18 +176,6 @@ def print_branches(diagram, out=None):
             print(f"  warning: {w}", file=out)
 
 
-def write_files(diagram, model, args, doc):
-    """With ``--out DIR``: the diagram (JSON + NPZ, :func:`bifurc.io.save_diagram`), branch.png and
-    (with curves) curve.png; their paths go into ``doc["files"]``."""
-    if not args.out:
-        return
-    out = Path(args.out)
-    from ..io import save_diagram
-    save_diagram(diagram, out)
-    _png(diagram, model, args, out)
-    doc["files"] = sorted(str(p) for p in out.iterdir())
-
-
 def emit(doc, args, header, diagram, wall, details=None):
     """Print ``doc`` as JSON (``--json``) or as text: header lines, branches, table, ``details`` lines."""
     if args.json:
@@ -203,25 +188,3 @@ def emit(doc, args, header, diagram, wall, details=None):
     for line in details or ():
         print(line)
     print(f"wall time {wall:.3f} s" + (f"; files in {args.out}" if args.out else ""))
-
-
-def _png(diagram, model, args, out):
-    """branch.png: the one-parameter branches (state against --vary); curve.png: the two-parameter curves."""
-    from ..plot import plot_branch, plot_diagram, save_figure
-    y = args.plot_state or model.state_names[0]
-    one = type(diagram)()
-    curves = []
-    for b, lab in zip(diagram.branches, diagram.labels):
-        if b.kind.endswith("curve"):
-            curves.append((b, lab))
-        else:
-            one.branches.append(b)
-            one.labels.append(lab)
-    save_figure(plot_diagram(one, x=args.vary, y=y, state_names=model.state_names), out / "branch.png")
-    if curves:
-        import matplotlib.pyplot as plt
-        _, ax = plt.subplots(figsize=(6, 4))
-        for b, lab in curves:
-            plot_branch(b, x=args.vary, y=args.second, ax=ax, label=lab)
-        ax.legend(fontsize=7)
-        save_figure(ax, out / "curve.png")

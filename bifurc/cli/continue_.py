@@ -1,28 +1,23 @@
 """``bifurc continue``: continue equilibria (or, with --cycle, periodic orbits) in one or two parameters.
 
     bifurc continue MODEL --set NAME=VALUE,... --vary NAME --range A:B
-        [--start x1,x2,... | --start-from-integration T]
-        [--second NAME --range C:D [--curve LP|HB]] --out DIR [--json]
+        [--start x1,x2,... | --start-from-integration T] [--period K --winding ANGLE=INT,...  (maps)]
+        [--second NAME --range C:D [--curve LP|HB|PD|NS]] --out DIR [--json]
 
-Prints the table of special points, writes the branch files (JSON + NPZ, see
-:mod:`bifurc.io`) and a PNG into DIR; with --json prints one JSON document.
-``--range`` is given once for --vary and a second time for --second
-(``args.range`` is the list of (A, B) pairs, in order). With --cycle the
-parsed arguments go to :func:`bifurc.cli.continue_cycle.run`. Options, JSON,
-text and files are built by :mod:`bifurc.cli.continuation_output` (shared
-with --cycle).
+Parses the arguments, calls :func:`bifurc.run.continue_equilibria` (or, with
+--cycle, :func:`bifurc.run.continue_cycles` through
+:mod:`bifurc.cli.continue_cycle`) and prints the table of special points;
+with --out, writes the run's files (:func:`bifurc.run.save_continuation`).
+``--range`` is given once for --vary and a second time for --second.
 """
 from __future__ import annotations
 
 import argparse
-import importlib
-import sys
-import time
 
-from ..model import load_model
-from .common import add_model_args, parse_assignments, parse_range, positive_float, positive_int
-from .continuation_output import (branch_doc, check_parameters, emit, engine_options, equilibrium_guess,
-                                  second_start, special_point_doc, split_ranges, write_files)
+from .. import run as runs
+from .common import add_model_args, add_out_arg, parse_assignments, parse_floats, parse_range, parse_winding, \
+    positive_float, positive_int
+from .continuation_output import finish, prepare
 
 
 def register(sub):
@@ -40,92 +35,73 @@ def register(sub):
     p.add_argument("--second", default=None, metavar="NAME",
                    help="then follow a special point in (--vary, --second)")
     p.add_argument("--curve", default=None, metavar="KIND",
-                   help="special point to follow with --second: LP or HB (default: the first one found); "
-                        "LPC, PD, NS with --cycle")
-    p.add_argument("--out", default=None, metavar="DIR", help="folder for the branch files and the PNG")
+                   help="(with --second) special point to follow: LP or HB for equilibria, LP, PD or NS for "
+                        "maps, LPC, PD or NS with --cycle (default: the first one found)")
+    add_out_arg(p, "folder for the branch files (diagram.json, branch_<i>.json/.npz) and the PNGs")
     p.add_argument("--json", action="store_true", help="print one JSON document")
     p.add_argument("--ds", type=positive_float, default=None, help="initial step (default: range/200)")
-    p.add_argument("--ds-max", dest="ds_max", type=positive_float, default=None, help="largest step (default: range/25)")
+    p.add_argument("--ds-max", dest="ds_max", type=positive_float, default=None,
+                   help="largest step (default: range/25; cycles: at least 0.05)")
     p.add_argument("--max-points", dest="max_points", type=positive_int, default=2000,
                    help="points per direction (default 2000)")
     p.add_argument("--plot-state", dest="plot_state", default=None, metavar="NAME",
-                   help="state plotted against the parameter (default: the first)")
-    # periodic orbits (handled by bifurc.cli.continue_cycle)
+                   help="state (or parameter) plotted against the parameter (default: the first state)")
+    p.add_argument("--progress", dest="progress", action=argparse.BooleanOptionalAction, default=True,
+                   help="a progress bar on stderr for runs over ~2 s (default on)")
+    # periodic orbits (bifurc.cli.continue_cycle)
     p.add_argument("--cycle", action="store_true", help="continue periodic orbits instead of equilibria")
-    p.add_argument("--guess", default=None, metavar="X1,...,XN[,T]", help="(--cycle) a point on the orbit [and period]")
+    p.add_argument("--guess", default=None, metavar="X1,...,XN,T",
+                   help="(--cycle) a point on the orbit followed by its period")
     p.add_argument("--from-integration", dest="from_integration", type=positive_float, default=None, metavar="T",
                    help="(--cycle) find the orbit after a transient T")
     p.add_argument("--from-hopf", dest="from_hopf", action="store_true",
                    help="(--cycle) continue the equilibrium first and start at its first Hopf point")
-    try:
-        from .cycle import add_cycle_start_args  # --winding, --period, --segments, --x0
-        add_cycle_start_args(p)
-    except (ImportError, argparse.ArgumentError):
-        if not any("--winding" in a.option_strings for a in p._actions):
-            p.add_argument("--winding", default=None, metavar="ANGLE=INT,...",
-                           help="(--cycle) rotations of each angle per period")
+    p.add_argument("--winding", default=None, metavar="ANGLE=INT,...",
+                   help="(--cycle) rotations of each angle per period; (maps) turns of each angle over "
+                        "--period iterates")
+    p.add_argument("--period", type=positive_int, default=None, metavar="K",
+                   help="(maps) continue the fixed points of the K-th iterate (default 1)")
+    p.add_argument("--segments", type=positive_int, default=1, help="(--cycle) shooting segments (1 = single)")
+    p.add_argument("--x0", default=None, metavar="X1,...,XN",
+                   help="(--cycle) initial state of --from-integration (default: the model's)")
     p.set_defaults(func=run)
+
+
+def refuse(args, flags, why):
+    """A ``ValueError`` for the first of ``flags`` (dest names) given in ``args``: it would be ignored."""
+    for dest in flags:
+        v = getattr(args, dest)
+        if v not in (None, False):
+            raise ValueError(f"--{dest.replace('_', '-')} {why}")
+
+
+def steps_of(args):
+    return runs.Steps(ds=args.ds, ds_max=args.ds_max, max_points=args.max_points)
+
+
+def second_of(args, second_range, model):
+    if args.second is None:
+        if args.curve is not None:  # a bad kind is named first, then the missing --second
+            runs.check_curve(model, args.curve, args.cycle)
+        refuse(args, ["curve"], "needs --second NAME --range C:D (the curve follows a point in two parameters)")
+        return None
+    return runs.SecondParameter(args.second, second_range, args.curve)
 
 
 def run(args):
     if args.cycle:
-        try:
-            mod = importlib.import_module(".continue_cycle", __package__)
-        except ModuleNotFoundError as exc:
-            if exc.name == f"{__package__}.continue_cycle":
-                print("bifurc: error: --cycle needs bifurc.cli.continue_cycle, which is not available yet",
-                      file=sys.stderr)
-                return 2
-            raise
-        return mod.run(args)
-    from ..continuation import continuation
-    from ..continuation.equilibria import EquilibriumProblem
-    from ..diagram import BifurcationDiagram
-
-    model = load_model(args.model)
-    (lo, hi), second_range = split_ranges(args)
-    params = model.param_dict(parse_assignments(args.set))
-    check_parameters(model, args, params, lo, hi, ("LP", "HB"),
-                     hint="LP or HB for equilibria (LPC, PD, NS need --cycle)")
-    x0 = equilibrium_guess(model, params, args)
-    t0 = time.perf_counter()
-    if model.kind == "map":
-        try:
-            from ..maps import MapFixedPointProblem
-        except ImportError:
-            raise argparse.ArgumentTypeError(f"model {model.name!r} is a map; fixed-point continuation of maps "
-                                             "(bifurc.maps.MapFixedPointProblem) is not available") from None
-        problem = MapFixedPointProblem(model, args.vary, params, x0)
-    else:
-        problem = EquilibriumProblem(model, args.vary, params, x0)
-    branch = continuation(problem, options=engine_options(args, lo, hi, direction=0))
-    if len(branch) == 0:
-        raise argparse.ArgumentTypeError(f"{branch.message} (at {args.vary} = {params[args.vary]:g} from "
-                                         f"{', '.join(f'{v:g}' for v in x0)}); give a better --start, or "
-                                         "--start-from-integration T for a stable equilibrium")
-    diagram = BifurcationDiagram()
-    diagram.add_branch(branch, f"{problem.kind} in {args.vary}")
-    if args.second is not None:
-        _second(args, model, branch, second_range, diagram, (lo, hi))
-    wall = time.perf_counter() - t0
-
-    sps = []
-    for bid, b in enumerate(diagram.branches):
-        sps += [special_point_doc(sp, b.param_names, bid) for sp in b.special_points]
-    doc = {"model": model.name, "vary": args.vary, "second": args.second,
-           "branches": [branch_doc(b, i, lab) for i, (b, lab) in enumerate(zip(diagram.branches, diagram.labels))],
-           "special_points": sps, "wall_s": wall}
-    write_files(diagram, model, args, doc)
-    emit(doc, args, [f"model {model.name}  " + "  ".join(f"{k}={v:g}" for k, v in params.items())], diagram, wall)
-    return 0 if len(branch) else 1
-
-
-def _second(args, model, branch, second_range, diagram, first_range):
-    from ..continuation.codim2 import continue_codim2
-    start = second_start(model, args, branch, second_range, ("LP", "HB") if args.curve is None else (args.curve,))
-    lo2, hi2 = second_range
-    opts = engine_options(args, lo2, hi2, direction=0)
-    curve = continue_codim2(model, start, args.vary, args.second, options=opts, first_range=first_range)
-    name = {"LP": "fold", "HB": "Hopf"}[start.kind]
-    diagram.add_branch(curve, f"{name} curve in ({args.vary}, {args.second})")
-    return curve
+        from .continue_cycle import run as run_cycle
+        return run_cycle(args)
+    for dest in ("guess", "from_integration", "from_hopf", "x0"):
+        refuse(args, [dest], "needs --cycle (it sets how a periodic orbit starts)")
+    if args.segments != 1:
+        raise ValueError("--segments needs --cycle (shooting segments of a periodic orbit)")
+    model, (lo, hi), second_range = prepare(args)
+    start = runs.EquilibriumStart(None if args.start is None else parse_floats(args.start, "--start"),
+                                  args.start_from_integration)
+    with runs.ProgressBar(args.vary, enabled=args.progress) as bar:
+        result = runs.continue_equilibria(
+            model, args.vary, (lo, hi), params=parse_assignments(args.set), start=start,
+            second=second_of(args, second_range, model), steps=steps_of(args), period=args.period or 1,
+            winding=parse_winding(args.winding), progress=bar)
+    return finish(result, args)

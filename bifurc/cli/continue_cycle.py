@@ -5,117 +5,35 @@
         [--second NAME --range C:D --curve LPC|PD|NS] [--out DIR] [--json]
 
 Called by :mod:`bifurc.cli.continue_` (which parses the arguments) when
-``--cycle`` is given. The JSON document is the equilibria document of
-``bifurc continue`` (branches, points, special points) with point types
+``--cycle`` is given; calls :func:`bifurc.run.continue_cycles`. The JSON
+document is the equilibria document of ``bifurc continue`` with point types
 ``LPC``, ``PD``, ``NS``; every special point's ``data`` holds ``period`` and
 ``multipliers`` (``[[re, im], ...]``, the nontrivial ones), and every branch
 point its ``period``.
 """
 from __future__ import annotations
 
-import argparse
-import time
-
-import numpy as np
-
-from ..model import load_model
-from .common import parse_assignments
-from .continuation_output import (branch_doc, check_parameters, cycle_branch_doc, cycle_special_point_doc, emit,
-                                  engine_options, equilibrium_guess, second_start, special_point_doc,
-                                  split_ranges, write_files)
-
-CURVES = ("LPC", "PD", "NS")
-
-
-def _cycle_options(args, lo, hi, **kw):
-    """Engine options for cycle branches: as for equilibria, but the largest step is at least 0.05.
-
-    The arclength of a cycle branch is dominated by the period and the
-    shooting points, not the parameter, so a cap of range/25 (the equilibria
-    default) would make hundreds of steps where a few tens do.
-    """
-    if args.ds_max is None:
-        args = argparse.Namespace(**{**vars(args), "ds_max": max((hi - lo) / 25, 0.05)})
-    return engine_options(args, lo, hi, **kw)
-
-
-def _start(model, params, args, lo, hi):
-    """(CycleProblem, PeriodicOrbit, phase or None, direction, extra branches)."""
-    from ..periodic.continuation import start_at_hopf
-    from .cycle import make_start
-    if args.from_hopf:
-        if args.guess is not None or args.from_integration is not None:
-            raise argparse.ArgumentTypeError("--from-hopf excludes --guess and --from-integration")
-        from ..continuation import continuation
-        from ..continuation.equilibria import EquilibriumProblem
-        eq = EquilibriumProblem(model, args.vary, params, equilibrium_guess(model, params, args))
-        branch = continuation(eq, options=engine_options(args, lo, hi, direction=0))
-        hb = branch.points_of("HB")
-        if not hb:
-            raise argparse.ArgumentTypeError(f"no Hopf point on the equilibrium branch in {args.vary} "
-                                             f"over {lo:g}:{hi:g}; nothing to start the cycles from")
-        sp = hb[0]
-        problem, orbit, phase, d = start_at_hopf(model, sp.params, args.vary, sp.state,
-                                                 segments=max(1, args.segments))
-        return problem, orbit, phase, d, [(branch, f"equilibrium in {args.vary}")]
-    problem, orbit, _ = make_start(model, args, params)
-    if not orbit.converged:
-        raise argparse.ArgumentTypeError(f"the starting cycle did not converge: {orbit.status}: {orbit.message}")
-    return problem, orbit, None, 0, []
+from .. import run as runs
+from .common import parse_assignments, parse_floats, parse_winding
+from .continuation_output import finish, prepare
 
 
 def run(args):
-    from ..continuation import continuation
-    from ..diagram import BifurcationDiagram
-    from ..periodic.codim2 import continue_cycle_curve
-    from ..periodic.continuation import CycleContinuationProblem, finish_cycle_branch
-
-    model = load_model(args.model)
-    if model.kind != "flow":
-        raise argparse.ArgumentTypeError(f"model {model.name!r} is a {model.kind}; --cycle needs a flow")
-    (lo, hi), second_range = split_ranges(args)
-    params = model.param_dict(parse_assignments(args.set))
-    check_parameters(model, args, params, lo, hi, CURVES, hint=f"one of {', '.join(CURVES)} with --cycle")
-    t0 = time.perf_counter()
-    problem, orbit, phase, direction, extra = _start(model, params, args, lo, hi)
-    prob = CycleContinuationProblem(problem, args.vary, orbit, phase)
-    branch = finish_cycle_branch(continuation(prob, options=_cycle_options(args, lo, hi, direction=direction)))
-    diagram = BifurcationDiagram()
-    cols = []
-    for b, lab in extra:
-        diagram.add_branch(b, lab)
-        cols.append(None)
-    diagram.add_branch(branch, f"periodic orbit in {args.vary}")
-    cols.append(prob.n - 1)
-    if args.second is not None:
-        start = second_start(model, args, branch, second_range, CURVES if args.curve is None else (args.curve,),
-                             where="cycle branch")
-        lo2, hi2 = second_range
-        curve = continue_cycle_curve(prob, start, args.second, first_range=(lo, hi),
-                                     options=_cycle_options(args, lo2, hi2, direction=0, check_counts=False))
-        diagram.add_branch(curve, f"{start.kind} curve in ({args.vary}, {args.second})")
-        cols.append(prob.n - 1)
-    wall = time.perf_counter() - t0
-
-    sps, branches = [], []
-    for bid, (b, lab, col) in enumerate(zip(diagram.branches, diagram.labels, cols)):
-        if col is None:
-            branches.append(branch_doc(b, bid, lab))
-            sps += [special_point_doc(sp, b.param_names, bid) for sp in b.special_points]
-        else:
-            branches.append(cycle_branch_doc(b, bid, lab, col))
-            sps += [cycle_special_point_doc(sp, b.param_names, bid) for sp in b.special_points]
-    doc = {"model": model.name, "vary": args.vary, "second": args.second, "cycle": True,
-           "winding": dict(problem.winding_map), "branches": branches, "special_points": sps, "wall_s": wall}
-    write_files(diagram, model, args, doc)
-    w = ", ".join(f"{k}={v}" for k, v in problem.winding_map.items()) or "none (closed orbit)"
-    header = [f"model {model.name}  " + "  ".join(f"{k}={v:g}" for k, v in params.items()),
-              f"cycles with winding {w}; start: period {orbit.period:.12g}"]
-    details = []
-    for sp in sps:
-        if sp["type"] in CURVES:
-            mods = ", ".join(f"{np.hypot(*m):.8f}" for m in sp["data"].get("multipliers", []))
-            details.append(f"  {sp['type']} at {args.vary} = {sp['params'][args.vary]:.10g}: period "
-                           f"{sp['data']['period']:.10g}, |multipliers| {mods}")
-    emit(doc, args, header, diagram, wall, details)
-    return 0 if len(branch) else 1
+    from .continue_ import refuse, second_of, steps_of
+    refuse(args, ["period"], "is a map's iterate count; a cycle guess takes its period as the last item of --guess")
+    if args.from_hopf:
+        refuse(args, ["guess", "from_integration", "x0"], "excludes --from-hopf (the cycles start at the Hopf point)")
+    else:
+        refuse(args, ["start", "start_from_integration"], "starts the equilibrium branch of --from-hopf; "
+               "a cycle starts from --guess or --from-integration")
+    model, (lo, hi), second_range = prepare(args)
+    eq = runs.EquilibriumStart(None if args.start is None else parse_floats(args.start, "--start"),
+                               args.start_from_integration)
+    start = runs.CycleStart(guess=None if args.guess is None else parse_floats(args.guess, "--guess"),
+                            from_integration=args.from_integration, from_hopf=args.from_hopf,
+                            x0=None if args.x0 is None else parse_floats(args.x0, "--x0"),
+                            winding=parse_winding(args.winding), segments=args.segments, equilibrium=eq)
+    with runs.ProgressBar(args.vary, enabled=args.progress) as bar:
+        result = runs.continue_cycles(model, args.vary, (lo, hi), params=parse_assignments(args.set), start=start,
+                                      second=second_of(args, second_range, model), steps=steps_of(args), progress=bar)
+    return finish(result, args)

@@ -1,0 +1,56 @@
+"""What every run function does first: the model, its parameters, the checks of the choices."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..model import load_model
+
+__all__ = ["model_of", "params_of", "check_choices", "check_curve", "state_vector"]
+
+
+def model_of(model):
+    """A :class:`~bifurc.model.Model` from a model or its name / file."""
+    return load_model(model) if isinstance(model, str) else model
+
+
+def params_of(model, params):
+    """All parameters by name: ``params`` (a mapping, maybe partial) over the model's defaults."""
+    return model.param_dict(dict(params or {}))
+
+
+def state_vector(model, values, what):
+    """``values`` as a state vector of ``model`` (a ``ValueError`` naming ``what`` and the states if not)."""
+    x = np.asarray(values, float).reshape(-1)
+    if x.shape != (model.n_states,):
+        raise ValueError(f"{what} {', '.join(f'{v:g}' for v in x)}: expected {model.n_states} numbers "
+                         f"({', '.join(model.state_names)})")
+    return x
+
+
+def check_curve(model, curve, cycle=False):
+    """``curve`` if it is a kind of point the branches of ``model`` (cycles with ``cycle``) have to follow."""
+    from .options import CYCLE_CURVES, EQUILIBRIUM_CURVES, MAP_CURVES
+    if cycle:
+        curves, hint = CYCLE_CURVES, f"one of {', '.join(CYCLE_CURVES)} with --cycle"
+    elif model.kind == "map":
+        curves, hint = MAP_CURVES, "LP, PD or NS for maps"
+    else:
+        curves, hint = EQUILIBRIUM_CURVES, "LP or HB for equilibria (LPC, PD, NS need --cycle)"
+    if curve is not None and curve not in curves:
+        raise ValueError(f"--curve {curve!r}: expected {hint}")
+    return curve
+
+
+def check_choices(model, params, vary, lam_range, second, cycle=False):
+    """Check ``vary``, ``second`` (its name and curve kind, one of ``curves``) and the starting value of
+    ``vary`` against ``lam_range`` before anything is computed (``ValueError`` saying what was expected)."""
+    model.param_index(vary)
+    if second is not None:
+        model.param_index(second.name)
+        if second.name == vary:
+            raise ValueError("--second must differ from --vary")
+        check_curve(model, second.curve, cycle)
+    lo, hi = lam_range
+    if not lo <= params[vary] <= hi:
+        raise ValueError(f"starting value {vary} = {params[vary]:g} (from --set or the default) is outside "
+                         f"--range {lo:g}:{hi:g}")

@@ -1,0 +1,186 @@
+"""Run: find one periodic orbit; continue cycles in one parameter, then a special point in two."""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..diagram import BifurcationDiagram
+from .common import check_choices, model_of, params_of, state_vector
+from .curves import follow_point
+from .equilibria import continue_equilibria
+from .options import CYCLE_CURVES, CycleStart, Steps, _range
+from .progress import watch
+from .result import ContinuationRun
+
+__all__ = ["CycleRun", "find_cycle", "continue_cycles", "shooting_method", "orbit_profile", "save_cycle"]
+
+
+@dataclass
+class CycleRun:
+    """One periodic orbit and how it was found.
+
+    Attributes
+    ----------
+    model : Model
+    params : dict
+    problem : CycleProblem
+        Model, parameters and winding of the orbit.
+    orbit : PeriodicOrbit
+        Converged or not (``orbit.converged``, ``orbit.status``, ``orbit.message``).
+    detected_winding : dict or None
+        The winding read off the integration (``from_integration`` starts).
+    wall_s : float
+    """
+
+    model: object
+    params: dict
+    problem: object
+    orbit: object
+    detected_winding: dict | None = None
+    wall_s: float = 0.0
+
+
+def shooting_method(segments: int):
+    """Single shooting for 1 segment, multiple shooting otherwise."""
+    from ..periodic import MultipleShooting, SingleShooting
+    return SingleShooting() if segments == 1 else MultipleShooting(segments)
+
+
+def _guess(model, start):
+    g = np.asarray(start.guess, float).reshape(-1)
+    n = model.n_states
+    if len(g) != n + 1:
+        raise ValueError(f"--guess {','.join(f'{v:g}' for v in g)}: expected {n} states "
+                         f"({', '.join(model.state_names)}) followed by the period")
+    if not g[n] > 0:
+        raise ValueError(f"--guess: the period (its last item) is {g[n]:g}; expected a time > 0")
+    return g[:n], float(g[n])
+
+
+def find_cycle(model, params=None, start: CycleStart = CycleStart()) -> CycleRun:
+    """Find one periodic orbit of a flow: from ``start.guess`` (states and period) by shooting, else
+    from an integration of ``start.from_integration`` (default 1000) time units.
+
+    Returns a :class:`CycleRun`; a solve that did not converge is reported in ``orbit.status``.
+    """
+    from ..periodic import CycleGuess, CycleProblem, cycle_from_integration, solve_cycle
+    model = model_of(model)
+    params = params_of(model, params)
+    if model.kind != "flow":
+        raise ValueError(f"model {model.name!r} is a {model.kind}; periodic orbits need a flow "
+                         "(a map's periodic points: --period K)")
+    if start.from_hopf:
+        raise ValueError("from_hopf starts a cycle branch (continue_cycles), not one cycle")
+    winding = dict(start.winding) if start.winding else None
+    method = shooting_method(start.segments)
+    t0 = time.perf_counter()
+    if start.guess is not None:
+        x0, T = _guess(model, start)
+        problem = CycleProblem(model, params, winding)
+        orbit = solve_cycle(problem, CycleGuess(x0, T), method)
+        return CycleRun(model, params, problem, orbit, None, time.perf_counter() - t0)
+    T_tr = 1000.0 if start.from_integration is None else float(start.from_integration)
+    x_start = None if start.x0 is None else state_vector(model, start.x0, "--x0")
+    probe = CycleProblem(model, params, None)
+    orbit, guess = cycle_from_integration(probe, x_start, T_tr, method, winding=winding)
+    return CycleRun(model, params, CycleProblem(model, params, guess.winding), orbit, guess.winding,
+                    time.perf_counter() - t0)
+
+
+def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleStart = CycleStart(),
+                    second=None, steps: Steps = Steps(), progress=None) -> ContinuationRun:
+    """Continue periodic orbits in ``vary`` inside ``lam_range``, started from an integration, a guess or
+    (``start.from_hopf``) the first Hopf point of the equilibrium branch; with ``second``, follow the
+    branch's first LPC, PD or NS point (``second.curve``) in two parameters.
+
+    Returns
+    -------
+    ContinuationRun
+        Branches in order: [the equilibrium branch (Hopf starts)], the cycles, [the curve];
+        ``period_columns`` marks the cycle branches.
+
+    Raises
+    ------
+    ValueError
+        A bad choice, no Hopf point to start at, or a starting cycle that did not converge.
+    """
+    from ..continuation import continuation
+    from ..periodic.continuation import CycleContinuationProblem, finish_cycle_branch, start_at_hopf
+    model = model_of(model)
+    params = params_of(model, params)
+    lam_range = _range("--range", lam_range)
+    if model.kind != "flow":
+        raise ValueError(f"model {model.name!r} is a {model.kind}; --cycle needs a flow")
+    check_choices(model, params, vary, lam_range, second, cycle=True)
+    lo, hi = lam_range
+    t0 = time.perf_counter()
+    diagram, cols = BifurcationDiagram(), []
+    if start.from_hopf:
+        eq = continue_equilibria(model, vary, lam_range, params=params, start=start.equilibrium, steps=steps,
+                                 progress=progress)
+        branch = eq.diagram.branches[0]
+        hb = branch.points_of("HB")
+        if not hb:
+            raise ValueError(f"no Hopf point on the equilibrium branch in {vary} over {lo:g}:{hi:g}; nothing to "
+                             "start the cycles from")
+        problem, orbit, phase, direction = start_at_hopf(model, hb[0].params, vary, hb[0].state,
+                                                         segments=start.segments)
+        diagram.add_branch(branch, f"equilibrium in {vary}")
+        cols.append(None)
+    else:
+        found = find_cycle(model, params, start)
+        problem, orbit, phase, direction = found.problem, found.orbit, None, 0
+        if not orbit.converged:
+            raise ValueError(f"the starting cycle did not converge: {orbit.status}: {orbit.message}")
+    prob = CycleContinuationProblem(problem, vary, orbit, phase)
+    label = f"periodic orbit in {vary}"
+    watch(prob, progress, label)
+    branch = finish_cycle_branch(continuation(prob, options=steps.engine_options(lo, hi, cycle=True,
+                                                                               direction=direction)))
+    diagram.add_branch(branch, label)
+    cols.append(prob.n - 1)
+    if second is not None:
+        lo2, hi2 = second.range
+        sp, curve = follow_point(prob, branch, second, lam_range,
+                                 steps.engine_options(lo2, hi2, cycle=True, direction=0, check_counts=False),
+                                 CYCLE_CURVES, where="cycle branch")
+        diagram.add_branch(curve, f"{sp.kind} curve in ({vary}, {second.name})")
+        cols.append(prob.n - 1)
+    return ContinuationRun(diagram, model, params, vary, lam_range, second, cols, dict(problem.winding_map),
+                           orbit, time.perf_counter() - t0)
+
+
+def orbit_profile(model, params, orbit, n: int = 400):
+    """The orbit over one period on ``n`` equal time steps: ``(t (n+1,), x (n+1, n_states))`` (angles as lifts).
+
+    Integrated from ``orbit.x0`` with the default (Taylor) integrator.
+    """
+    from ..integrate import integrate
+    T = float(orbit.period)
+    t = np.linspace(0.0, T, n + 1)
+    tr = integrate(model, np.asarray(orbit.x0, float), T, params, t_eval=t)
+    return np.asarray(tr.t, float), np.asarray(tr.x, float)
+
+
+def save_cycle(found: CycleRun, folder, doc) -> list:
+    """``cycle.json`` (``doc``), ``cycle.npz`` (``t``, ``x`` over one period, ``state_names``, ``period``,
+    ``multipliers``) and ``cycle.png`` (each state against t) in ``folder``; returns the paths written.
+    A cycle that did not converge gets only its JSON."""
+    import json
+
+    from ..io import to_jsonable
+    from ..plot import plot_orbit_profile
+    from .save import OutputFolder
+    with OutputFolder(folder) as out:
+        if found.orbit.converged:
+            t, x = orbit_profile(found.model, found.params, found.orbit)
+            np.savez(out.path("cycle.npz"), t=t, x=x, state_names=np.array(list(found.model.state_names)),
+                     period=float(found.orbit.period), multipliers=np.asarray(found.orbit.multipliers, complex))
+            plot_orbit_profile(found.model, t, x, out.path("cycle.png"),
+                               title=f"{found.model.name}: period {found.orbit.period:.10g}")
+        p = out.path("cycle.json")
+        p.write_text(json.dumps(to_jsonable({**doc, "files": [str(out.folder / f) for f in sorted(out.files)]}),
+                                indent=1))
+    return out.paths()

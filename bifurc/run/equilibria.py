@@ -1,0 +1,116 @@
+"""Run: continue equilibria (fixed points of maps) in one parameter, then a special point in two."""
+from __future__ import annotations
+
+import time
+
+from ..diagram import BifurcationDiagram
+from .common import check_choices, model_of, params_of, state_vector
+from .curves import follow_point
+from .progress import watch
+from .options import EQUILIBRIUM_CURVES, MAP_CURVES, EquilibriumStart, Steps, _range
+from .result import ContinuationRun
+
+__all__ = ["continue_equilibria", "equilibrium_guess", "equilibrium_problem"]
+
+_CURVE_NAMES = {"LP": "fold", "HB": "Hopf", "PD": "flip", "NS": "Neimark-Sacker"}
+
+
+def equilibrium_guess(model, params, start: EquilibriumStart):
+    """The starting guess: ``start.guess``, the end of an integration, or ``model.x0``."""
+    if start.guess is not None:
+        return state_vector(model, start.guess, "--start")
+    if start.from_integration is not None:
+        from ..continuation.equilibria import guess_from_integration
+        return guess_from_integration(model, params, start.from_integration)
+    return model.x0
+
+
+def equilibrium_problem(model, vary, params, start: EquilibriumStart, period: int = 1, winding=None):
+    """The one-parameter zero problem: equilibria of a flow, fixed points (period, winding) of a map."""
+    x0 = equilibrium_guess(model, params, start)
+    if model.kind == "map":
+        from ..maps import MapFixedPointProblem
+        if winding is not None:
+            winding = [int(dict(winding).get(s, 0)) for s in model.state_names]
+        return MapFixedPointProblem(model, vary, params, x0, period=period, winding=winding), x0
+    from ..continuation.equilibria import EquilibriumProblem
+    return EquilibriumProblem(model, vary, params, x0), x0
+
+
+def continue_equilibria(model, vary: str, lam_range, *, params=None, start: EquilibriumStart = EquilibriumStart(),
+                        second=None, steps: Steps = Steps(), period: int = 1, winding=None,
+                        progress=None) -> ContinuationRun:
+    """Continue equilibria of a flow (fixed points of a map) in ``vary``, both ways inside ``lam_range``;
+    with ``second``, follow the branch's first LP or HB point (``second.curve``) in two parameters.
+
+    Parameters
+    ----------
+    model : Model or str
+    vary : str
+        The continuation parameter.
+    lam_range : (float, float)
+        Its bounds; its starting value (``params`` or the default) must lie inside.
+    params : mapping, optional
+        Parameter values (the others take their defaults).
+    start : EquilibriumStart
+        The starting guess.
+    second : SecondParameter, optional
+    steps : Steps
+    period : int
+        Maps: the iterate whose fixed points are continued.
+    winding : mapping angle -> int, optional
+        Maps: the turns of each angle over ``period`` iterates (default: read off the start).
+    progress : callable, optional
+        ``progress(branch_label, lam)`` after each point (for a progress bar).
+
+    Returns
+    -------
+    ContinuationRun
+        ``diagram.branches[0]`` the branch, ``[1]`` the curve (with ``second``).
+
+    Raises
+    ------
+    ValueError
+        A choice that does not fit the model (named, with what was expected), or a start that
+        did not converge.
+    """
+    model = model_of(model)
+    params = params_of(model, params)
+    lam_range = _range("--range", lam_range)
+    is_map = model.kind == "map"
+    curves = MAP_CURVES if is_map else EQUILIBRIUM_CURVES
+    check_choices(model, params, vary, lam_range, second)
+    if not is_map and (period != 1 or winding):
+        raise ValueError("--period and --winding set a map's periodic point; "
+                         f"model {model.name!r} is a flow (for cycles use --cycle)")
+    _check_winding(model, winding)
+    from ..continuation import continuation
+    t0 = time.perf_counter()
+    problem, x0 = equilibrium_problem(model, vary, params, start, period, winding)
+    lo, hi = lam_range
+    label = f"{problem.kind} in {vary}"
+    watch(problem, progress, label)
+    branch = continuation(problem, options=steps.engine_options(lo, hi, direction=0))
+    if len(branch) == 0:
+        raise ValueError(f"{branch.message} (at {vary} = {params[vary]:g} from {', '.join(f'{v:g}' for v in x0)}); "
+                         "give a better --start, or --start-from-integration T for a stable equilibrium")
+    diagram = BifurcationDiagram()
+    diagram.add_branch(branch, label)
+    cols = [None]
+    if second is not None:
+        lo2, hi2 = second.range
+        sp, curve = follow_point(problem, branch, second, lam_range,
+                                 steps.engine_options(lo2, hi2, direction=0), curves)
+        diagram.add_branch(curve, f"{_CURVE_NAMES.get(sp.kind, sp.kind)} curve in ({vary}, {second.name})")
+        cols.append(None)
+    return ContinuationRun(diagram, model, params, vary, lam_range, second, cols,
+                           wall_s=time.perf_counter() - t0)
+
+
+def _check_winding(model, winding):
+    if not winding:
+        return
+    bad = [k for k in winding if k not in model.angles]
+    if bad:
+        have = ", ".join(model.angles) or "none"
+        raise ValueError(f"--winding {', '.join(bad)}: not an angle of model {model.name!r} (angle states: {have})")

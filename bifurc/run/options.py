@@ -1,0 +1,186 @@
+"""The choices of a run, as frozen validated dataclasses (the same choices the CLI offers).
+
+Each class checks its values when built and raises ``ValueError`` naming the
+bad value and what was expected; :func:`options_from` builds one from a
+mapping and names the valid keys when it meets an unknown one.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Steps", "SecondParameter", "EquilibriumStart", "CycleStart", "options_from",
+           "EQUILIBRIUM_CURVES", "CYCLE_CURVES", "MAP_CURVES"]
+
+#: The special points a two-parameter curve can follow, by what the branch is made of.
+EQUILIBRIUM_CURVES = ("LP", "HB")
+MAP_CURVES = ("LP", "PD", "NS")
+CYCLE_CURVES = ("LPC", "PD", "NS")
+
+
+def options_from(cls, mapping):
+    """``cls(**mapping)``, with an unknown key named beside the valid ones (a ``ValueError``)."""
+    names = [f.name for f in dataclasses.fields(cls)]
+    bad = sorted(set(mapping) - set(names))
+    if bad:
+        raise ValueError(f"{cls.__name__}: unknown option(s) {', '.join(bad)}; valid: {', '.join(names)}")
+    return cls(**mapping)
+
+
+def _positive(name, v, allow_none=True):
+    if v is None and allow_none:
+        return
+    if not (isinstance(v, (int, float, np.floating, np.integer)) and math.isfinite(v) and v > 0):
+        raise ValueError(f"{name} = {v!r}: expected a finite number > 0")
+
+
+def _range(name, r):
+    if r is None:
+        return None
+    try:
+        a, b = (float(v) for v in r)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {r!r}: expected a pair (A, B) of numbers") from None
+    if not (math.isfinite(a) and math.isfinite(b) and a < b):
+        raise ValueError(f"{name} = {r!r}: expected finite numbers A < B")
+    return a, b
+
+
+@dataclass(frozen=True)
+class Steps:
+    """Step control of a branch over its parameter range ``[lo, hi]``.
+
+    Attributes
+    ----------
+    ds : float, optional
+        Initial step (default ``(hi - lo) / 200``).
+    ds_max : float, optional
+        Largest step (default ``(hi - lo) / 25``; for cycles at least 0.05,
+        since their arclength is dominated by the period and the states).
+    max_points : int
+        Points per direction.
+    """
+
+    ds: float | None = None
+    ds_max: float | None = None
+    max_points: int = 2000
+
+    def __post_init__(self):
+        _positive("ds", self.ds)
+        _positive("ds_max", self.ds_max)
+        if not (isinstance(self.max_points, (int, np.integer)) and self.max_points >= 1):
+            raise ValueError(f"max_points = {self.max_points!r}: expected an integer >= 1")
+
+    def engine_options(self, lo, hi, *, cycle=False, **kw):
+        """:class:`~bifurc.continuation.ContinuationOptions` over ``[lo, hi]`` (``kw`` passed on)."""
+        from ..continuation import ContinuationOptions
+        width = hi - lo
+        ds_max = self.ds_max
+        if ds_max is None:
+            ds_max = max(width / 25, 0.05) if cycle else max(width / 25, 1e-6)
+        ds = self.ds if self.ds is not None else min(width / 200, ds_max)
+        return ContinuationOptions(ds=ds, ds_max=max(ds_max, ds), ds_min=min(1e-8, ds), lam_min=lo, lam_max=hi,
+                                   max_points=int(self.max_points), **kw)
+
+
+@dataclass(frozen=True)
+class SecondParameter:
+    """Follow a special point of the first branch in a second parameter.
+
+    Attributes
+    ----------
+    name : str
+        The second parameter (the curve's continuation parameter).
+    range : (float, float)
+        Its bounds.
+    curve : str, optional
+        The kind of point followed (LP, HB for equilibria; LP, PD, NS for
+        maps; LPC, PD, NS for cycles); default the first one found.
+    """
+
+    name: str
+    range: tuple
+    curve: str | None = None
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"second parameter name = {self.name!r}: expected a parameter name")
+        object.__setattr__(self, "range", _range(f"range of {self.name}", self.range))
+        if self.range is None:
+            raise ValueError(f"second parameter {self.name!r} needs a range (A, B)")
+
+
+@dataclass(frozen=True)
+class EquilibriumStart:
+    """How an equilibrium (map: fixed point) branch starts.
+
+    Attributes
+    ----------
+    guess : array (n,), optional
+        A guess of the state at the starting parameters.
+    from_integration : float, optional
+        Integrate for this time from the model's ``x0`` and start from the
+        final state (a stable equilibrium). Default: the model's ``x0``.
+    """
+
+    guess: object = None
+    from_integration: float | None = None
+
+    def __post_init__(self):
+        if self.guess is not None and self.from_integration is not None:
+            raise ValueError("give a guess or from_integration, not both")
+        _positive("from_integration", self.from_integration)
+        if self.guess is not None:
+            g = np.asarray(self.guess, float)
+            if g.ndim != 1 or not np.all(np.isfinite(g)):
+                raise ValueError(f"guess = {self.guess!r}: expected a vector of finite numbers")
+
+
+@dataclass(frozen=True)
+class CycleStart:
+    """How a cycle (periodic orbit) starts: from a guess, an integration or a Hopf point.
+
+    Attributes
+    ----------
+    guess : array (n + 1,), optional
+        A point near the orbit followed by its period.
+    from_integration : float, optional
+        Transient time before the close return is detected (default 1000
+        when neither a guess nor a Hopf start is given).
+    from_hopf : bool
+        Continue the equilibrium first and start at its first Hopf point.
+    x0 : array (n,), optional
+        Initial state of the integration (default the model's).
+    winding : dict, optional
+        Rotations of each angle per period (default: 0, or as detected).
+    segments : int
+        Shooting segments (1 = single shooting).
+    equilibrium : EquilibriumStart
+        The start of the equilibrium branch of ``from_hopf``.
+    """
+
+    guess: object = None
+    from_integration: float | None = None
+    from_hopf: bool = False
+    x0: object = None
+    winding: dict | None = None
+    segments: int = 1
+    equilibrium: EquilibriumStart = EquilibriumStart()
+
+    def __post_init__(self):
+        given = [n for n, v in (("guess", self.guess), ("from_integration", self.from_integration)) if v is not None]
+        if self.from_hopf and given:
+            raise ValueError(f"from_hopf excludes {' and '.join(given)} (--from-hopf excludes --guess and "
+                             "--from-integration)")
+        if len(given) == 2:
+            raise ValueError("give a guess or from_integration, not both")
+        _positive("from_integration", self.from_integration)
+        if not (isinstance(self.segments, (int, np.integer)) and self.segments >= 1):
+            raise ValueError(f"segments = {self.segments!r}: expected an integer >= 1")
+        if self.winding is not None:
+            for k, v in dict(self.winding).items():
+                if v != round(v):
+                    raise ValueError(f"winding {k}={v:g}: expected an integer number of rotations")

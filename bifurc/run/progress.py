@@ -1,0 +1,64 @@
+"""Progress reports of long runs: a callback after each accepted point, and a tqdm bar on stderr."""
+from __future__ import annotations
+
+import sys
+import time
+
+__all__ = ["watch", "ProgressBar"]
+
+
+def watch(problem, progress, label):
+    """Call ``progress(label, lam)`` after each point the engine accepts on ``problem``.
+
+    The engine calls ``problem.update(point)`` after every accepted point; the
+    instance's ``update`` is wrapped (what it returns is passed on), so the
+    problem adapts exactly as before.
+    """
+    if progress is None:
+        return problem
+    inner = problem.update
+
+    def update(point):
+        progress(label, float(point.lam))
+        return inner(point)
+
+    problem.update = update
+    return problem
+
+
+class ProgressBar:
+    """A tqdm bar on stderr that appears only once a run has taken more than ``delay`` seconds.
+
+    Call it as ``bar(label, value)`` (the callback of the run functions): the
+    bar counts points and shows the current branch and parameter value.
+    """
+
+    def __init__(self, name: str, delay: float = 2.0, unit: str = "point", stream=None, enabled: bool = True):
+        self.name, self.delay, self.unit, self.enabled = name, float(delay), unit, bool(enabled)
+        self.stream = sys.stderr if stream is None else stream
+        self.t0 = time.perf_counter()
+        self.bar = None
+
+    def __call__(self, label, value=None):
+        if not self.enabled:
+            return
+        if self.bar is None:
+            from tqdm import tqdm
+            self.bar = tqdm(desc=self.name, unit=self.unit, file=self.stream, delay=self.delay, leave=False,
+                            dynamic_ncols=True, mininterval=0.5)
+        self.bar.update(1)
+        if value is not None:
+            self.bar.set_postfix_str(f"{label}: {self.name} = {value:.8g}", refresh=False)
+        else:
+            self.bar.set_postfix_str(str(label), refresh=False)
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
