@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 
 from ..errors import BifurcError
@@ -29,14 +30,29 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _join_negative_ranges(argv):
-    """``--range -0.6:0.6`` -> ``--range=-0.6:0.6``: argparse would read a value starting with '-' as an
-    option ("expected one argument")."""
+_NEGATIVE = re.compile(r"^-(\d|\.\d|inf|nan)", re.I)
+
+
+def _valued_options(parser) -> set:
+    """Option strings (of every subcommand) that take a value."""
+    out = set()
+    for action in parser._actions:
+        if action.option_strings and action.nargs != 0:
+            out.update(action.option_strings)
+        for sub in getattr(action, "choices", None) or {}:
+            if isinstance(action.choices, dict) and isinstance(action.choices[sub], argparse.ArgumentParser):
+                out |= _valued_options(action.choices[sub])
+    return out
+
+
+def join_negative_values(argv, valued):
+    """``--start -1.2,-0.6`` -> ``--start=-1.2,-0.6`` for the options in ``valued``: argparse reads a value
+    that starts with '-' and is not a plain number as an option ("expected one argument")."""
     out, i = [], 0
     while i < len(argv):
         a = argv[i]
-        if a == "--range" and i + 1 < len(argv) and argv[i + 1].startswith("-") and ":" in argv[i + 1]:
-            out.append(f"--range={argv[i + 1]}")
+        if a in valued and i + 1 < len(argv) and _NEGATIVE.match(argv[i + 1]):
+            out.append(f"{a}={argv[i + 1]}")
             i += 2
             continue
         out.append(a)
@@ -46,7 +62,7 @@ def _join_negative_ranges(argv):
 
 def main(argv=None) -> int:
     parser = build_parser()
-    argv = _join_negative_ranges(list(sys.argv[1:] if argv is None else argv))
+    argv = join_negative_values(list(sys.argv[1:] if argv is None else argv), _valued_options(parser))
     try:
         args = parser.parse_args(argv)
         return int(args.func(args) or 0)

@@ -90,3 +90,24 @@ def test_cycle_guess_beyond_alpha_max_names_the_domain(capsys):
     assert rc == 1
     assert "domain" in cap.err + cap.out and "alpha_max" in cap.err + cap.out
     assert "vanishes" not in cap.err + cap.out
+
+
+def test_negative_comma_lists_are_values(capsys):
+    import json
+    import numpy as np
+    # --start: Lorenz's equilibrium C- = (-q, -q, rho - 1), q = sqrt(beta (rho - 1)), from a negative guess
+    assert main(["continue", "lorenz", "--set", "rho=28", "--vary", "rho", "--range", "27:29",
+                 "--start", "-8.5,-8.5,27", "--json"]) == 0
+    pts = json.loads(capsys.readouterr().out)["branches"][0]["points"]
+    assert len(pts) > 10
+    for p in pts:
+        q = np.sqrt(8 / 3 * (p["params"]["rho"] - 1))
+        assert p["state"] == pytest.approx([-q, -q, p["params"]["rho"] - 1], abs=1e-9)
+    # --x0 -1,1: the final state of x' = y, y' = -x... (vanderpol with mu = 0 is the harmonic oscillator:
+    # from (-1, 1), after T = 2 pi the state is back at (-1, 1))
+    assert main(["integrate", "vanderpol", "--set", "mu=0", "--x0", "-1,1", "--T", str(2 * np.pi), "--json"]) == 0
+    fs = json.loads(capsys.readouterr().out)["final_state"]
+    assert [fs["x"], fs["y"]] == [pytest.approx(-1, abs=1e-9), pytest.approx(1, abs=1e-9)]
+    # --guess with negative items: stuart_landau's circle of radius 1, period 2 pi, from (-1.1, 0)
+    assert main(["cycle", "stuart_landau", "--set", "mu=1,omega=1,c=0", "--guess", "-1.1,-0.1,6", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["period"] == pytest.approx(2 * np.pi, rel=1e-10)
