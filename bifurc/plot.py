@@ -174,7 +174,7 @@ def plot_return_map(run, path):
 
 
 def plot_orbit_profile(model, t, x, path, title=""):
-    """Each state of an orbit against time over one period (angles as lifts), saved to ``path``."""
+    """Each state against time (an orbit over one period, or a trajectory; angles as lifts), saved to ``path``."""
     n = x.shape[1]
     fig, axes = plt.subplots(n, 1, figsize=(6, 1.6 * n + 0.6), sharex=True, squeeze=False)
     for i, ax in enumerate(axes[:, 0]):

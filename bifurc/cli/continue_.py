@@ -89,6 +89,9 @@ def second_of(args, second_range, model):
 
 
 def run(args):
+    if args.plot_state is not None and not args.out:
+        runs.check_plot_state(runs.load_model(args.model), args.plot_state)
+        raise ValueError("--plot-state chooses what branch.png shows; it needs --out DIR")
     if args.cycle:
         from .continue_cycle import run as run_cycle
         return run_cycle(args)

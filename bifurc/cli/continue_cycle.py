@@ -21,11 +21,6 @@ from .continuation_output import finish, prepare
 def run(args):
     from .continue_ import refuse, second_of, steps_of
     refuse(args, ["period"], "is a map's iterate count; a cycle guess takes its period as the last item of --guess")
-    if args.from_hopf:
-        refuse(args, ["guess", "from_integration", "x0"], "excludes --from-hopf (the cycles start at the Hopf point)")
-    else:
-        refuse(args, ["start", "start_from_integration"], "starts the equilibrium branch of --from-hopf; "
-               "a cycle starts from --guess or --from-integration")
     model, (lo, hi), second_range = prepare(args)
     eq = runs.EquilibriumStart(None if args.start is None else parse_floats(args.start, "--start"),
                                args.start_from_integration)

@@ -32,8 +32,6 @@ def run(args):
     model = runs.load_model(args.model)
     if args.out:
         runs.check_out(args.out)
-    if args.guess is not None and args.x0 is not None:
-        raise ValueError("--x0 starts the integration of --from-integration; with --guess it would be ignored")
     start = runs.CycleStart(guess=None if args.guess is None else parse_floats(args.guess, "--guess"),
                             from_integration=args.from_integration,
                             x0=None if args.x0 is None else parse_floats(args.x0, "--x0"),

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from .. import run as runs
-from .common import add_model_args, nonnegative_float, parse_assignments, parse_floats, positive_float, print_json
+from .common import add_model_args, add_out_arg, nonnegative_float, parse_assignments, parse_floats, positive_float, print_json
 
 
 def register(sub):
@@ -17,11 +17,14 @@ def register(sub):
     p.add_argument("--rtol", type=positive_float, default=None, help="scipy relative tolerance (default 1e-10)")
     p.add_argument("--atol", type=positive_float, default=None, help="scipy absolute tolerance (default 1e-12)")
     p.add_argument("--h", type=positive_float, default=None, help="rk4 step (required with --method rk4)")
+    add_out_arg(p, "folder for integrate.json, integrate.npz (t, x) and integrate.png (the states against t)")
     p.add_argument("--json", action="store_true", help="print one JSON document")
     p.set_defaults(func=run)
 
 
 def run(args):
+    if args.out:
+        runs.check_out(args.out)
     res = runs.integrate_model(args.model, args.T, params=parse_assignments(args.set),
                                x0=None if args.x0 is None else parse_floats(args.x0, "--x0"),
                                transient=args.transient, method=args.method, tol=args.tol, rtol=args.rtol,
@@ -30,6 +33,8 @@ def run(args):
     doc = {"model": model.name, "params": params, "T": args.T, "method": tr.method,
            "final_state": dict(zip(model.state_names, tr.x[-1].tolist())),
            "frequencies": freqs, "steps": tr.nsteps, "wall_s": res.wall_s}
+    if args.out:
+        doc["files"] = runs.save_integration(res, args.out, doc)
     if args.json:
         print_json(doc)
         return 0
@@ -40,4 +45,6 @@ def run(args):
         print(f"rotation frequencies (rotations per unit time, after t = {res.transient:g}):")
         for k, v in freqs.items():
             print(f"  f_{k} = {abs(v):.8f}   ({'decreasing' if v < 0 else 'increasing'})")
+    for f in doc.get("files", []):
+        print(f"wrote {f}")
     return 0

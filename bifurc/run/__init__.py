@@ -12,7 +12,7 @@ arguments into the same choices (frozen, validated dataclasses of
 from .common import check_curve, model_of
 from .cycles import CycleRun, continue_cycles, find_cycle, orbit_profile, save_cycle
 from .equilibria import continue_equilibria
-from .integrate import IntegrationRun, integrate_model
+from .integrate import IntegrationRun, integrate_model, save_integration
 from .models import available_models, describe_model, load_model
 from .options import CycleStart, EquilibriumStart, SecondParameter, Steps, options_from
 from .progress import ProgressBar
@@ -21,7 +21,7 @@ from .return_map import ReturnMapRun, compute_return_map, save_return_map
 from .save import check_out, check_plot_state, save_continuation
 
 __all__ = ["continue_equilibria", "continue_cycles", "find_cycle", "compute_return_map", "integrate_model",
-           "save_continuation", "save_return_map", "save_cycle", "orbit_profile", "check_out", "check_plot_state", "describe_model",
+           "save_continuation", "save_return_map", "save_integration", "save_cycle", "orbit_profile", "check_out", "check_plot_state", "describe_model",
            "available_models", "load_model", "model_of", "check_curve", "CycleStart", "EquilibriumStart", "SecondParameter",
            "Steps", "options_from", "ContinuationRun", "CycleRun", "ReturnMapRun", "IntegrationRun", "FAILED",
            "ProgressBar"]

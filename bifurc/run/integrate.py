@@ -6,7 +6,25 @@ from dataclasses import dataclass, field
 
 from .common import model_of, params_of, state_vector
 
-__all__ = ["IntegrationRun", "integrate_model"]
+__all__ = ["IntegrationRun", "integrate_model", "check_integrator", "save_integration"]
+
+
+def check_integrator(method, *, tol=None, rtol=None, atol=None, h=None, allow_rk4=True):
+    """Refuse the integrator settings ``method`` would ignore (a ``ValueError`` naming the flag)."""
+    if method == "rk4":
+        if not allow_rk4:
+            raise ValueError("--method rk4: fixed-step RK4 does not locate section crossings; expected taylor "
+                             "or a scipy method such as dop853")
+        if h is None:
+            raise ValueError("--method rk4 needs a step: give --h H (e.g. --h 0.01)")
+        unused = [f for f, v in (("--tol", tol), ("--rtol", rtol), ("--atol", atol)) if v is not None]
+    elif method == "taylor":
+        unused = [f for f, v in (("--rtol", rtol), ("--atol", atol), ("--h", h)) if v is not None]
+    else:
+        unused = [f for f, v in (("--tol", tol), ("--h", h)) if v is not None]
+    if unused:
+        what = {"rk4": "a step --h", "taylor": "a tolerance --tol"}.get(method, "--rtol and --atol")
+        raise ValueError(f"{', '.join(unused)} with --method {method}: not used ({method} takes {what})")
 
 
 @dataclass
@@ -44,11 +62,31 @@ def integrate_model(model, T: float = 4000.0, *, params=None, x0=None, transient
     if transient is not None and not transient < T:
         raise ValueError(f"--transient {transient:g}: expected a time < --T {T:g} (the frequencies are "
                          "measured after it)")
-    if method == "rk4" and h is None:
-        raise ValueError("--method rk4 needs a step: give --h H (e.g. --h 0.01)")
+    check_integrator(method, tol=tol, rtol=rtol, atol=atol, h=h)
     t0 = time.perf_counter()
     tr = integrate(model, x0, T, params, method=method, tol=tol, rtol=rtol, atol=atol, h=h)
     wall = time.perf_counter() - t0
     transient = T / 4 if transient is None else transient
     freqs = mean_frequencies(model, tr, transient) if model.angles else {}
     return IntegrationRun(model, params, tr, transient, freqs, wall)
+
+
+def save_integration(res: IntegrationRun, folder, doc) -> list:
+    """``integrate.json`` (``doc``), ``integrate.npz`` (``t``, ``x``, ``state_names``) and ``integrate.png``
+    (each state against t) in ``folder``, as one set; returns the paths written."""
+    import json
+
+    import numpy as np
+
+    from ..io import to_jsonable
+    from ..plot import plot_orbit_profile
+    from .save import OutputFolder
+    tr = res.trajectory
+    with OutputFolder(folder) as out:
+        np.savez(out.path("integrate.npz"), t=tr.t, x=tr.x, state_names=np.array(list(res.model.state_names)))
+        plot_orbit_profile(res.model, np.asarray(tr.t), np.asarray(tr.x), out.path("integrate.png"),
+                           title=f"{res.model.name}: {tr.method}")
+        p = out.path("integrate.json")
+        p.write_text(json.dumps(to_jsonable({**doc, "files": [str(out.folder / f) for f in sorted(out.files)]}),
+                                indent=1))
+    return out.paths()

@@ -177,6 +177,14 @@ class CycleStart:
                              "--from-integration)")
         if len(given) == 2:
             raise ValueError("give a guess or from_integration, not both")
+        if self.x0 is not None and (self.guess is not None or self.from_hopf):
+            raise ValueError("x0 (--x0) starts the integration of from_integration; with "
+                             f"{'a guess' if self.guess is not None else 'from_hopf'} it would be ignored")
+        if self.winding and self.from_hopf:
+            raise ValueError("winding (--winding) with from_hopf: the cycles born at a Hopf point do not wind")
+        if (self.equilibrium.guess is not None or self.equilibrium.from_integration is not None) and not self.from_hopf:
+            raise ValueError("equilibrium (--start, --start-from-integration) starts the equilibrium branch "
+                             "of from_hopf (--from-hopf); a cycle starts from a guess or an integration")
         _positive("from_integration", self.from_integration)
         if not (isinstance(self.segments, (int, np.integer)) and self.segments >= 1):
             raise ValueError(f"segments = {self.segments!r}: expected an integer >= 1")

@@ -82,6 +82,13 @@ def compute_return_map(model, coord: str, *, params=None, section=None, x0=None,
     if model.kind == "map":
         if section:
             raise ValueError(f"model {model.name!r} is a map: it is its own return map; drop --section")
+        given = [f for f, v in (("--trajectories", trajectories != 1), ("--workers", workers != 1),
+                                ("--method/--tol/--rtol/--atol", any(v not in (None, "taylor")
+                                                                     for v in dict(integrator or {}).values())))
+                 if v]
+        if given:
+            raise ValueError(f"{', '.join(given)}: model {model.name!r} is a map, whose iterates are not "
+                             "integrated; drop them")
         if transient != int(transient) or transient < 0:
             raise ValueError(f"--transient {transient}: a map's transient is a number of iterations")
         rm = map_return_map(model, coord, x0, n, params, transient=int(transient), lo=lo)
@@ -90,6 +97,8 @@ def compute_return_map(model, coord: str, *, params=None, section=None, x0=None,
         if not section:
             raise ValueError(f"model {model.name!r} is a flow: --section is required "
                              "(e.g. --section \"theta=0,alpha>0.2\")")
+        from .integrate import check_integrator
+        check_integrator(**{"method": "taylor", **dict(integrator or {})}, allow_rk4=False)
         integ = IntegratorOptions(**dict(integrator or {}))
         opts = ReturnMapOptions(n=n, transient=transient, integrator=integ, trajectories=trajectories,
                                 workers=workers)
