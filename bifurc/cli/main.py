@@ -17,7 +17,9 @@ SUBCOMMANDS = ["models", "integrate", "continue_", "cycle", "return_map"]
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from .. import __version__
     parser = argparse.ArgumentParser(prog="bifurc", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"bifurc {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     for name in SUBCOMMANDS:
         try:

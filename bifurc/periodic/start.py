@@ -196,11 +196,12 @@ def cycle_from_integration(problem, x0=None, transient: float = 1000.0, method=N
         raise ValueError(msg)
     if winding is not None:
         want = winding_dict(problem.model, winding)
-        found = sorted({str(g.winding) for g in guesses})
+        first_w = guesses[0].winding  # the earliest return: one period; later ones are its multiples
         guesses = [g for g in guesses if g.winding == want]
         if not guesses:
-            raise ValueError(f"no close return with winding {want} after a transient of {transient:g} "
-                             f"(windings of the returns found: {', '.join(found)})")
+            fmt = lambda w: ",".join(f"{k}={v}" for k, v in w.items())  # noqa: E731
+            raise ValueError(f"no close return with winding {fmt(want)} after a transient of {transient:g}: "
+                             f"the orbit turns {fmt(first_w)} per period; try --winding {fmt(first_w)}")
     first = None
     for g in guesses[:max_tries]:
         orbit = solve_cycle(CycleProblem(problem.model, problem.p, g.winding, problem.backend), g, method, options)
