@@ -31,10 +31,13 @@ def run(args):
     print("states (initial values): " + ", ".join(f"{k} = {v:g}" for k, v in d["states"].items()))
     print("parameters (default, bounds):")
     for p in d["parameters"]:
-        lo = "-inf" if p["min"] is None else f"{p['min']:g}"
-        hi = "inf" if p["max"] is None else f"{p['max']:g}"
+        lo = "(-inf" if p["min"] is None else ("(" if p["strict"][0] else "[") + f"{p['min']:g}"
+        hi = "inf)" if p["max"] is None else f"{p['max']:g}" + (")" if p["strict"][1] else "]")
         desc = f"  {p['description']}" if p["description"] else ""
-        print(f"  {p['name']:12s} {p['default']:<12g} [{lo}, {hi}]{desc}")
+        default = "(none: set it)" if p["default"] is None or p["default"] != p["default"] else f"{p['default']:g}"
+        print(f"  {p['name']:12s} {default:<14s} {lo}, {hi}{desc}")
+    if d["constants"]:
+        print("constants: " + ", ".join(f"{k} = {v:.10g}" for k, v in d["constants"].items()))
     print("angles (period): " + (", ".join(f"{k} mod {v:.10g}" for k, v in d["angles"].items()) or "none"))
     print("domain: " + ("; ".join(d["domain"]) or "all states"))
     if d["outputs"]:

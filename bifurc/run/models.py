@@ -13,7 +13,7 @@ def describe_model(model) -> dict:
     -------
     dict
         ``name, kind, description, states {name: initial value}, parameters [{name, default, min, max}],
-        angles {name: period}, equations {state: text}, domain [text], outputs {name: text}``.
+        angles {name: period}, constants {name: value}, equations {state: text}, domain [text], outputs {name: text}``.
     """
     m = load_model(model) if isinstance(model, str) else model
     params = []
@@ -27,7 +27,7 @@ def describe_model(model) -> dict:
     outputs = {k: str(v) for k, v in m.outputs.items()}
     return {"name": m.name, "kind": m.kind, "description": m.description,
             "states": dict(zip(m.state_names, [float(v) for v in m.x0])), "parameters": params,
-            "angles": angles, "equations": eqs, "domain": domain, "outputs": outputs}
+            "angles": angles, "constants": dict(m.constants), "equations": eqs, "domain": domain, "outputs": outputs}
 
 
 def _num(v):
