@@ -54,6 +54,8 @@ class ProgressBar:
 
     def close(self):
         if self.bar is not None:
+            if time.perf_counter() - self.t0 >= self.delay:
+                self.bar.refresh()  # the last state, once, before the line is cleared
             self.bar.close()
             self.bar = None
 
