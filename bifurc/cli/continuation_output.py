@@ -28,6 +28,11 @@ __all__ = ["split_ranges", "prepare", "run_doc", "finish", "special_point_doc", 
 
 CYCLE_KINDS = ("LPC", "PD", "NS")
 
+#: data printed in the table, under names no model parameter can have ("nf.a": the fold's normal-form
+#: coefficient, which a model with a parameter ``a`` would read as its own)
+PRINTED_DATA = (("omega", "omega"), ("l1", "l1"), ("criticality", "criticality"), ("a", "nf.a"),
+                ("fold", "pitchfork"), ("fold_a", "nf.a"), ("l1_curve", "l1_curve"))
+
 
 def split_ranges(args):
     """``(lo, hi), second_range or None`` from the repeated ``--range`` (one per parameter)."""
@@ -159,10 +164,10 @@ def print_special_points(sps, vary, second, out=None):
         vals = " ".join(f"{sp['params'][c]:16.10g}" for c in cols)
         st = ", ".join(f"{v:.6g}" for v in sp["state"])
         extra = []
-        for k in ("omega", "l1", "criticality", "a", "l1_curve"):
+        for k, name in PRINTED_DATA:
             if k in sp["data"]:
                 v = sp["data"][k]
-                extra.append(f"{k}={v:.6g}" if isinstance(v, float) else f"{k}={v}")
+                extra.append(name if v is True else f"{name}={v:.6g}" if isinstance(v, float) else f"{name}={v}")
         print(f"{sp['type']:<5} {sp['branch']:>6} {vals}  ({st}) {' '.join(extra)}", file=out)
 
 

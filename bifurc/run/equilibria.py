@@ -10,7 +10,7 @@ from .progress import watch
 from .options import EQUILIBRIUM_CURVES, MAP_CURVES, EquilibriumStart, Steps, _range
 from .result import ContinuationRun
 
-__all__ = ["continue_equilibria", "equilibrium_guess", "equilibrium_problem"]
+__all__ = ["continue_equilibria", "equilibrium_guess", "equilibrium_problem", "one_pitchfork_row"]
 
 _CURVE_NAMES = {"LP": "fold", "HB": "Hopf", "PD": "flip", "NS": "Neimark-Sacker"}
 
@@ -94,6 +94,7 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     if len(branch) == 0:
         raise ValueError(f"{branch.message} (at {vary} = {params[vary]:g} from {', '.join(f'{v:g}' for v in x0)}); "
                          "give a better --start, or --start-from-integration T for a stable equilibrium")
+    one_pitchfork_row(branch)
     diagram = BifurcationDiagram()
     diagram.add_branch(branch, label)
     cols = [None]
@@ -105,6 +106,26 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
         cols.append(None)
     return ContinuationRun(diagram, model, params, vary, lam_range, second, cols,
                            wall_s=time.perf_counter() - t0)
+
+
+def one_pitchfork_row(branch):
+    """Drop an LP that is a BP of the same branch (a pitchfork: the bifurcating branch folds there).
+
+    The engine finds both between the same two points (equal ``index``); the BP is kept, with
+    ``data["fold"] = True`` and the LP's normal-form coefficient as ``data["fold_a"]``.
+    """
+    bps = {sp.index: sp for sp in branch.special_points if sp.kind == "BP"}
+    keep = []
+    for sp in branch.special_points:
+        bp = bps.get(sp.index) if sp.kind == "LP" else None
+        if bp is None:
+            keep.append(sp)
+            continue
+        bp.data["fold"] = True
+        if "a" in sp.data:
+            bp.data["fold_a"] = sp.data["a"]
+    branch.special_points = keep
+    return branch
 
 
 def _check_winding(model, winding):
