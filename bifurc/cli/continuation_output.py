@@ -28,10 +28,12 @@ __all__ = ["split_ranges", "prepare", "run_doc", "finish", "special_point_doc", 
 
 CYCLE_KINDS = ("LPC", "PD", "NS")
 
-#: data printed in the table, under names no model parameter can have ("nf.a": the fold's normal-form
-#: coefficient, which a model with a parameter ``a`` would read as its own)
+#: data printed in the table, under names no model parameter or state can have ("nf.a": the fold's
+#: normal-form coefficient, which a model with a parameter ``a`` would read as its own; "ns.theta": the
+#: rotation angle of the NS multipliers exp(+-i theta), "ns.turns" = theta / 2 pi)
 PRINTED_DATA = (("omega", "omega"), ("l1", "l1"), ("criticality", "criticality"), ("a", "nf.a"),
-                ("fold", "pitchfork"), ("fold_a", "nf.a"), ("l1_curve", "l1_curve"))
+                ("fold", "pitchfork"), ("fold_a", "nf.a"), ("l1_curve", "l1_curve"),
+                ("theta", "ns.theta"), ("angle", "ns.theta"), ("rotation_number", "ns.turns"))
 
 
 def split_ranges(args):
@@ -70,10 +72,15 @@ def run_doc(result):
         else:
             branches.append(cycle_branch_doc(b, bid, lab, col))
             sps += [cycle_special_point_doc(sp, b.param_names, bid) for sp in b.special_points]
+    if result.model.angles:  # the angles of every special point reduced into [-P/2, P/2), beside the lifts
+        for sp in sps:
+            sp["state_reduced"] = runs.reduced_state(result.model, sp["state"]).tolist()
     doc = {"model": result.model.name, "vary": result.vary,
            "second": result.second.name if result.second else None}
     if result.start_orbit is not None:
         doc.update({"cycle": True, "winding": dict(result.winding)})
+    elif result.winding:
+        doc["winding"] = dict(result.winding)
     doc.update({"branches": branches, "special_points": sps, "wall_s": result.wall_s,
                 "failures": [{"branch": i, "message": m} for i, m in result.failures()]})
     return doc
@@ -153,8 +160,11 @@ def cycle_branch_doc(b, bid, label, period_col):
     return d
 
 
-def print_special_points(sps, vary, second, out=None):
-    """The text table of special points (documents of :func:`special_point_doc`; EP left out)."""
+def print_special_points(sps, vary, second, out=None, winding=None):
+    """The text table of special points (documents of :func:`special_point_doc`; EP left out).
+
+    Angles are printed reduced (``state_reduced``), with the ``winding`` (turns per period) beside them.
+    """
     out = sys.stdout if out is None else out
     cols = [vary] + ([second] if second else [])
     print(f"{'type':<5} {'branch':>6} " + " ".join(f"{c:>16}" for c in cols) + "  state / data", file=out)
@@ -162,8 +172,10 @@ def print_special_points(sps, vary, second, out=None):
         if sp["type"] == "EP":
             continue
         vals = " ".join(f"{sp['params'][c]:16.10g}" for c in cols)
-        st = ", ".join(f"{v:.6g}" for v in sp["state"])
+        st = ", ".join(f"{v:.6g}" for v in sp.get("state_reduced", sp["state"]))
         extra = []
+        if winding:
+            extra.append("winding " + ",".join(f"{k}={v}" for k, v in winding.items()))
         for k, name in PRINTED_DATA:
             if k in sp["data"]:
                 v = sp["data"][k]
@@ -189,7 +201,7 @@ def emit(doc, args, header, diagram, wall, details=None):
     for line in header:
         print(line)
     print_branches(diagram)
-    print_special_points(doc["special_points"], args.vary, args.second)
+    print_special_points(doc["special_points"], args.vary, args.second, winding=doc.get("winding"))
     for line in details or ():
         print(line)
     print(f"wall time {wall:.3f} s" + (f"; files in {args.out}" if args.out else ""))

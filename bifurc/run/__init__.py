@@ -9,7 +9,7 @@ arguments into the same choices (frozen, validated dataclasses of
 - :func:`find_cycle` (one periodic orbit), :func:`compute_return_map`, :func:`integrate_model`
 - :func:`save_continuation`, :func:`save_return_map`, :func:`save_cycle` (a run's files as one set)
 """
-from .common import check_curve, model_of
+from .common import check_curve, model_of, reduced_state
 from .cycles import CycleRun, continue_cycles, find_cycle, orbit_profile, save_cycle
 from .equilibria import continue_equilibria
 from .integrate import IntegrationRun, integrate_model, save_integration
@@ -22,6 +22,6 @@ from .save import check_out, check_plot_state, save_continuation
 
 __all__ = ["continue_equilibria", "continue_cycles", "find_cycle", "compute_return_map", "integrate_model",
            "save_continuation", "save_return_map", "save_integration", "save_cycle", "orbit_profile", "check_out", "check_plot_state", "describe_model",
-           "available_models", "load_model", "model_of", "check_curve", "CycleStart", "EquilibriumStart", "SecondParameter",
+           "available_models", "load_model", "model_of", "check_curve", "reduced_state", "CycleStart", "EquilibriumStart", "SecondParameter",
            "Steps", "options_from", "ContinuationRun", "CycleRun", "ReturnMapRun", "IntegrationRun", "FAILED",
            "ProgressBar"]

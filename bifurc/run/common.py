@@ -5,7 +5,18 @@ import numpy as np
 
 from ..model import load_model
 
-__all__ = ["model_of", "params_of", "check_choices", "check_curve", "state_vector"]
+__all__ = ["model_of", "params_of", "check_choices", "check_curve", "state_vector", "reduced_state"]
+
+
+def reduced_state(model, x):
+    """``x`` (shape (..., n)) with each angle reduced into ``[-P/2, P/2)`` (the lifts a branch holds can
+    be many turns away)."""
+    from ..maps.poincare import wrap
+    x = np.array(x, float)
+    for i, (is_angle, per) in enumerate(zip(model.angle_mask, model.periods)):
+        if is_angle:
+            x[..., i] = wrap(x[..., i], per, -per / 2)
+    return x
 
 
 def model_of(model):

@@ -104,7 +104,10 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
                                  steps.engine_options(lo2, hi2, direction=0), curves)
         diagram.add_branch(curve, f"{_CURVE_NAMES.get(sp.kind, sp.kind)} curve in ({vary}, {second.name})")
         cols.append(None)
-    return ContinuationRun(diagram, model, params, vary, lam_range, second, cols,
+    turns = {}
+    if is_map:  # the winding of the map's periodic points, per period
+        turns = {s: int(w) for s, w in zip(model.state_names, problem.winding) if s in model.angles}
+    return ContinuationRun(diagram, model, params, vary, lam_range, second, cols, turns,
                            wall_s=time.perf_counter() - t0)
 
 

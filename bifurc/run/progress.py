@@ -47,10 +47,10 @@ class ProgressBar:
             self.bar = tqdm(desc=self.name, unit=self.unit, file=self.stream, delay=self.delay, leave=False,
                             dynamic_ncols=True, mininterval=0.5)
         self.bar.update(1)
+        if label != self.bar.desc:
+            self.bar.set_description_str(str(label), refresh=False)
         if value is not None:
-            self.bar.set_postfix_str(f"{label}: {self.name} = {value:.8g}", refresh=False)
-        else:
-            self.bar.set_postfix_str(str(label), refresh=False)
+            self.bar.set_postfix_str(f"{self.name} = {value:.8g}", refresh=False)
 
     def close(self):
         if self.bar is not None:

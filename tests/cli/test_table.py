@@ -18,7 +18,7 @@ PITCHFORK = FOLD.replace('"fold"', '"pf"').replace('"a - x**2"', '"a*x - x**3"')
 def _rows(argv, capsys, kind):
     assert main(argv) == 0
     out = capsys.readouterr().out
-    return [l for l in out.splitlines() if l.split()[:1] == [kind]], out
+    return [l for l in out.splitlines() if l.startswith(kind + " ")], out
 
 
 def test_lp_row_names_its_coefficient_apart_from_a_parameter_a(tmp_path, capsys):
@@ -39,3 +39,36 @@ def test_a_pitchfork_is_one_row(tmp_path, capsys):
     assert len(rows) == 1 and "pitchfork" in rows[0]
     assert abs(float(rows[0].split()[2])) < 1e-2  # located to the step today (issue 8 item 6)
     assert not [l for l in out.splitlines() if l.split()[:1] == ["LP"]]
+
+
+def test_angles_reduced_with_the_winding_and_the_ns_angle(capsys):
+    import json
+    import numpy as np
+    argv = ["continue", "capsule", "--cycle", "--set", "eta_in=5.7,gamma=1.2,k_e=1", "--vary", "eta_in",
+            "--range", "5.7:5.76", "--from-integration", "300"]
+    (row,), out = _rows(argv, capsys, "NS")
+    state = [float(v) for v in row[row.index("(") + 1:row.index(")")].split(",")]
+    assert all(-np.pi / 2 <= v < np.pi / 2 for v in state[1:])  # theta and phi have period pi (MODEL.md)
+    assert "winding theta=0,phi=-1" in row
+    assert main(argv + ["--json"]) == 0
+    ns, = [s for s in json.loads(capsys.readouterr().out)["special_points"] if s["type"] == "NS"]
+    # the reduced state differs from the lifts by whole periods, and the printed rotation angle is the
+    # argument of the critical multipliers (independent of the printed data: from the multipliers)
+    k = (np.array(ns["state"][1:]) - np.array(ns["state_reduced"][1:])) / np.pi
+    assert k == pytest.approx(np.round(k), abs=1e-9)
+    re, im = max(ns["data"]["multipliers"], key=lambda m: m[1])
+    theta = float(next(t for t in row.split() if t.startswith("ns.theta=")).split("=")[1])
+    assert theta == pytest.approx(abs(np.arctan2(im, re)), abs=1e-5)
+
+
+def test_return_map_says_when_no_fixed_point_is_found(capsys):
+    import numpy as np
+    # circle map x -> x + Omega - K/(2 pi) sin(2 pi x): fixed points iff |Omega| <= K/(2 pi) = 0.0796 at K = 0.5
+    assert main(["return-map", "circle_map", "--set", "Omega=0.3,K=0.5", "--coord", "x", "--n", "50"]) == 0
+    assert "no fixed point found" in capsys.readouterr().out
+    assert main(["return-map", "circle_map", "--set", "Omega=0.01,K=0.5", "--coord", "x", "--n", "50"]) == 0
+    out = capsys.readouterr().out
+    line = next(l for l in out.splitlines() if l.startswith("fixed point"))
+    x = np.arcsin(2 * np.pi * 0.01 / 0.5) / (2 * np.pi)  # the stable one (multiplier 1 - K cos 2 pi x < 1)
+    assert float(line.split("x = ")[1].split()[0]) == pytest.approx(x, abs=1e-9)
+    assert "winding x=0" in line and "no fixed point" not in out

@@ -21,7 +21,7 @@ def test_the_bar_shows_the_branch_and_the_parameter_value():
         for v in (0.5, 0.75, 1.25):
             bar("equilibrium in B", v)
     out = s.getvalue()
-    assert "equilibrium in B: B = 1.25" in out and "3point" in out.replace(" ", "")
+    assert "equilibrium in B:" in out and "B = 1.25" in out and "3point" in out.replace(" ", "")
     s = io.StringIO()
     with run.ProgressBar("B", delay=3600, stream=s) as bar:  # a fast run prints nothing
         bar("equilibrium in B", 0.5)
