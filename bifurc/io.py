@@ -15,7 +15,9 @@ A branch ``NAME`` is two files:
 
 ``NAME.npz``: ``u (k, n)``, ``lam (k,)``, ``s (k,)``, ``state (k, n_states)``,
 ``params (k, n_params)``, and when present ``eigenvalues (k, ne)`` complex,
-``stable (k,)`` bool, ``tangent (k, n+1)``.
+``stable (k,)`` bool, ``tangent (k, n+1)``; ``meta`` arrays of two or more dimensions as
+``meta__NAME`` (cycle branches: ``meta__profile_x (k, m+1, n_states)``, each point's orbit over one
+period at the phases ``profile_phase (m+1,)`` in [0, 1], kept in the JSON's ``meta``).
 
 Inside JSON, arrays are lists; complex arrays are ``{"re": [...], "im": [...]}``;
 non-finite numbers are ``null``.
@@ -45,6 +47,8 @@ from .diagram import BifurcationDiagram
 __all__ = ["save_branch", "load_branch", "save_diagram", "load_diagram", "to_jsonable", "from_jsonable"]
 
 FORMAT_VERSION = 1
+#: NPZ key prefix of a branch's ``meta`` arrays of 2 or more dimensions (``meta__profile_x``)
+META_ARRAY = "meta__"
 
 
 def to_jsonable(o):
@@ -117,6 +121,8 @@ def save_branch(branch: Branch, path) -> Path:
     meta = dict(branch.meta)
     if "tangent" in meta:
         arrays["tangent"] = np.asarray(meta.pop("tangent"), float)
+    for k in [k for k, v in meta.items() if isinstance(v, np.ndarray) and v.ndim >= 2]:
+        arrays[META_ARRAY + k] = meta.pop(k)  # big tables (orbit profiles) go to the NPZ, not the JSON
     np.savez(path.with_suffix(".npz"), **arrays)
     doc = {"format": "bifurc-branch", "version": FORMAT_VERSION, "arrays": path.with_suffix(".npz").name,
            "kind": branch.kind, "param_name": branch.param_name, "param_names": list(branch.param_names),
@@ -151,6 +157,8 @@ def load_branch(path) -> Branch:
     meta = from_jsonable(doc.get("meta", {}))
     if "tangent" in arr:
         meta["tangent"] = arr["tangent"]
+    for k in [k for k in arr if k.startswith(META_ARRAY)]:
+        meta[k[len(META_ARRAY):]] = arr.pop(k)
     sb = doc.get("status_backward")
     return Branch(arr["u"], arr["lam"], arr["s"], arr["state"], arr["params"], names, doc["param_name"],
                   arr.get("eigenvalues"), arr.get("stable"), sps, BranchStatus[doc["status"]], doc["message"],

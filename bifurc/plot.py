@@ -12,7 +12,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-__all__ = ["plot_branch", "plot_diagram", "save_figure", "plot_continuation", "plot_return_map", "plot_orbit_profile"]
+__all__ = ["plot_branch", "plot_diagram", "save_figure", "plot_continuation", "plot_return_map", "plot_orbit_profile", "style_legend",
+           "return_map_axes"]
 
 _MARKERS = {"LP": "o", "HB": "s", "BP": "^", "EP": "x", "CP": "D", "BT": "P", "GH": "*", "ZH": "h"}
 
@@ -88,12 +89,16 @@ def plot_branch(branch, x=None, y=0, ax=None, state_names=None, color=None, labe
             if sp.kind == "EP":
                 continue
             sx, sy = _sp_value(branch, sp, x, state_names), _sp_value(branch, sp, y, state_names)
-            if sx is None or sy is None:
+            k = min(max(int(sp.index), 0), len(X) - 1)
+            sx = X[k] if sx is None else sx  # a callable: the value at the nearest point of the branch
+            sy = Y[k] if sy is None else sy
+            if not (np.isfinite(sx) and np.isfinite(sy)):
                 continue
             ax.plot(sx, sy, _MARKERS.get(sp.kind, "o"), color="k", ms=5)
             ax.annotate(sp.kind, (sx, sy), textcoords="offset points", xytext=(4, 4), fontsize=8)
     ax.set_xlabel(x if isinstance(x, str) else "")
-    ax.set_ylabel(y if isinstance(y, str) else (state_names[y] if state_names is not None else f"x[{y}]"))
+    if not callable(y):
+        ax.set_ylabel(y if isinstance(y, str) else (state_names[y] if state_names is not None else f"x[{y}]"))
     return ax
 
 
@@ -107,7 +112,7 @@ def plot_diagram(diagram, x=None, y=0, ax=None, state_names=None):
             bx = b.param_name
         plot_branch(b, x=bx, y=y, ax=ax, state_names=state_names, label=label)
     if diagram.branches:
-        ax.legend(fontsize=7, loc="best")
+        style_legend(ax)
     return ax
 
 
@@ -120,34 +125,85 @@ def save_figure(ax, path, dpi=120):
     return path
 
 
+def style_legend(ax, hopf=False):
+    """The branch labels, then what solid and dashed mean (on Hopf curves: Hopf / neutral saddle)."""
+    from matplotlib.lines import Line2D
+    handles, labels = ax.get_legend_handles_labels()
+    solid, dashed = ("Hopf", "neutral saddle") if hopf else ("stable", "unstable")
+    handles += [Line2D([], [], color="k", lw=1.2, ls="-"), Line2D([], [], color="k", lw=1.2, ls="--")]
+    labels += [f"solid: {solid}", f"dashed: {dashed}"]
+    ax.legend(handles, labels, fontsize=7, loc="best")
+    return ax
+
+
+def _cycle_values(branch, col, what, state_names):
+    """``[(label suffix, f(branch))]`` of a cycle branch: its period, or max and min of a state over
+    each orbit (``meta["profile_x"]``; the state at the section point if there are no profiles)."""
+    if what == "period":
+        return [("period", lambda b: b.u[:, col])]
+    if what in branch.param_names:
+        return [("", what)]
+    i = list(state_names).index(what)
+    prof = branch.meta.get("profile_x")
+    if prof is None:
+        return [("", what)]
+    with np.errstate(all="ignore"):
+        hi, lo = np.nanmax(prof[:, :, i], axis=1), np.nanmin(prof[:, :, i], axis=1)
+    return [(f"max {what}", lambda b: hi), (f"min {what}", lambda b: lo)]
+
+
 def plot_continuation(run, branch_png, curve_png=None, plot_state=None):
     """The figures of a :class:`~bifurc.run.result.ContinuationRun`.
 
-    ``branch_png``: the one-parameter branches (``plot_state``, default the first state, against the
-    first parameter); ``curve_png``: the two-parameter curves (second against first parameter).
+    ``branch_png``: the one-parameter branches against the first parameter: ``plot_state`` (default
+    the first state; for cycles its max and min over the orbit, as AUTO and MatCont draw them) or
+    ``"period"`` (cycle branches only). ``curve_png``: the two-parameter curves (second against
+    first parameter). Solid: stable (Hopf on Hopf curves), dashed: unstable (neutral saddle).
     """
-    from .diagram import BifurcationDiagram
     model = run.model
-    y = plot_state or model.state_names[0]
-    one, curves = BifurcationDiagram(), []
-    for b, lab in zip(run.diagram.branches, run.diagram.labels):
+    names = model.state_names
+    y = plot_state or names[0]
+    cols = list(run.period_columns) + [None] * (len(run.diagram.branches) - len(run.period_columns))
+    _, ax = plt.subplots(figsize=(6, 4))
+    curves = []
+    for j, (b, lab, col) in enumerate(zip(run.diagram.branches, run.diagram.labels, cols)):
         if b.kind.endswith("curve"):
             curves.append((b, lab))
-        else:
-            one.branches.append(b)
-            one.labels.append(lab)
-    save_figure(plot_diagram(one, x=run.vary, y=y, state_names=model.state_names), branch_png)
+            continue
+        color = f"C{j % 10}"
+        if col is None:
+            if y != "period":
+                plot_branch(b, x=run.vary, y=y, ax=ax, state_names=names, color=color, label=lab)
+            continue
+        values = _cycle_values(b, col, y, names)
+        suffix = " and ".join(sfx for sfx, _ in values).replace(f" and min {y}", f"/min {y}")
+        for k, (_, f) in enumerate(values):
+            plot_branch(b, x=run.vary, y=f, ax=ax, state_names=names, color=color,
+                        label=(f"{lab}: {suffix}" if suffix else lab) if k == 0 else None, annotate=k == 0)
+    ax.set_xlabel(run.vary)
+    ax.set_ylabel(y)
+    style_legend(ax)
+    save_figure(ax, branch_png)
     if curves and curve_png is not None:
         _, ax = plt.subplots(figsize=(6, 4))
-        for b, lab in curves:
-            plot_branch(b, x=run.vary, y=run.second.name, ax=ax, label=lab)
-        ax.legend(fontsize=7)
+        for j, (b, lab) in enumerate(curves):
+            plot_branch(b, x=run.vary, y=run.second.name, ax=ax, label=lab, color=f"C{j % 10}")
+        style_legend(ax, hopf=any("hopf" in b.meta for b, _ in curves))
         save_figure(ax, curve_png)
 
 
 def plot_return_map(run, path):
-    """The return map of a :class:`~bifurc.run.return_map.ReturnMapRun`: the pairs, the diagonal and
-    the fixed points (filled: stable, open: unstable), saved to ``path``."""
+    """The return map of a :class:`~bifurc.run.return_map.ReturnMapRun` (:func:`return_map_axes`),
+    saved to ``path``."""
+    ax = return_map_axes(run)
+    ax.figure.tight_layout()
+    ax.figure.savefig(path)
+    plt.close(ax.figure)
+
+
+def return_map_axes(run):
+    """Axes with the pairs of a return map, the diagonal and the fixed points (filled: stable, open:
+    unstable), each kind keyed in the legend."""
     rm = run.return_map
     pairs, c, period = rm.pairs, run.coord, rm.period
     fig, ax = plt.subplots(figsize=(4.5, 4.5), dpi=120)
@@ -160,17 +216,21 @@ def plot_return_map(run, path):
         ax.plot([lo, hi], [lo, hi], "k--", lw=0.8, label="diagonal")
         ax.set_xlim(lo, hi)
         ax.set_ylim(lo, hi)
+    keyed = set()
     for fp, u in zip(run.fixed_points, run.fixed_values):
-        ax.plot([u], [u], "o", mfc="none", color="C3" if fp.stable else "C1")
+        key = f"{'stable' if fp.stable else 'unstable'} fixed point (period {fp.period})"
+        ax.plot([u], [u], "o", ms=7, mfc="C3" if fp.stable else "none", mec="C3",
+                label=None if key in keyed else key)
+        keyed.add(key)
+    if len(pairs) or run.fixed_points:
+        ax.legend(fontsize=7, loc="lower right")
     ax.set_xlabel(f"{c}_n")
     ax.set_ylabel(f"{c}_(n+1)")
     ax.set_title(f"{run.model.name}: " + ", ".join(f"{k}={v:g}" for k, v in run.params.items() if np.isfinite(v)),
                  fontsize=7)
     if run.section:
         ax.text(0.02, 0.98, f"section {run.section}", transform=ax.transAxes, va="top", fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    return ax
 
 
 def plot_orbit_profile(model, t, x, path, title=""):

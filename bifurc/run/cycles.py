@@ -14,7 +14,7 @@ from .options import CYCLE_CURVES, CycleStart, Steps, _range
 from .progress import watch
 from .result import ContinuationRun
 
-__all__ = ["CycleRun", "find_cycle", "continue_cycles", "shooting_method", "orbit_profile", "save_cycle"]
+__all__ = ["CycleRun", "find_cycle", "continue_cycles", "shooting_method", "orbit_profile", "add_orbit_profiles", "save_cycle"]
 
 
 @dataclass
@@ -139,6 +139,7 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
     watch(prob, progress, label)
     branch = finish_cycle_branch(continuation(prob, options=steps.engine_options(lo, hi, cycle=True,
                                                                                direction=direction)))
+    add_orbit_profiles(model, branch, prob.n - 1)
     diagram.add_branch(branch, label)
     cols.append(prob.n - 1)
     if second is not None:
@@ -150,6 +151,31 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
         cols.append(prob.n - 1)
     return ContinuationRun(diagram, model, params, vary, lam_range, second, cols, dict(problem.winding_map),
                            orbit, time.perf_counter() - t0)
+
+
+def add_orbit_profiles(model, branch, period_col: int, samples: int = 100):
+    """Each point's orbit over one period, in ``branch.meta``: ``profile_phase (samples+1,)`` (t / T in
+    [0, 1]) and ``profile_x (k, samples+1, n_states)`` (lifts; NaN where an integration failed).
+
+    What AUTO and MatCont plot (max and min of a state over the orbit, its norm) is drawn from these;
+    the state at the phase-section point moves with the section and says little.
+    """
+    from ..errors import IntegrationError
+    from ..integrate import integrate
+    n = model.n_states
+    phase = np.linspace(0.0, 1.0, samples + 1)
+    X = np.full((len(branch), samples + 1, n), np.nan)
+    for i in range(len(branch)):
+        T = float(branch.u[i, period_col])
+        try:
+            tr = integrate(model, branch.u[i, :n], T, model.param_dict(branch.params[i]), t_eval=phase * T)
+        except (IntegrationError, ValueError):
+            continue
+        if len(tr.x) == samples + 1:
+            X[i] = tr.x
+    branch.meta["profile_phase"] = phase
+    branch.meta["profile_x"] = X
+    return branch
 
 
 def orbit_profile(model, params, orbit, n: int = 400):
