@@ -10,8 +10,8 @@ from bifurc import run
 from bifurc.cli.main import main
 
 CLI = Path(__file__).resolve().parents[2] / "bifurc" / "cli"
-#: what a CLI module may import from bifurc: the run layer, the error types and the JSON helpers of io
-ALLOWED = ("bifurc.run", "bifurc.errors", "bifurc.io")
+#: what a CLI module may import from bifurc: the run layer, the error types, the JSON helpers of io, the version
+ALLOWED = ("bifurc.run", "bifurc.errors", "bifurc.io", "bifurc.__version__")
 
 
 def _bifurc_imports(path):
