@@ -176,7 +176,7 @@ def plot_continuation(run, branch_png, curve_png=None, plot_state=None):
                 plot_branch(b, x=run.vary, y=y, ax=ax, state_names=names, color=color, label=lab)
             continue
         values = _cycle_values(b, col, y, names)
-        suffix = " and ".join(sfx for sfx, _ in values).replace(f" and min {y}", f"/min {y}")
+        suffix = f"max/min {y}" if len(values) == 2 else values[0][0]
         for k, (_, f) in enumerate(values):
             plot_branch(b, x=run.vary, y=f, ax=ax, state_names=names, color=color,
                         label=(f"{lab}: {suffix}" if suffix else lab) if k == 0 else None, annotate=k == 0)

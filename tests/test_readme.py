@@ -35,3 +35,22 @@ def test_python_example_runs(capsys):
     h = 1e-6
     J = np.array([(f([a + h, th]) - f([a - h, th])) / (2 * h), (f([a, th + h]) - f([a, th - h])) / (2 * h)]).T
     assert abs(np.trace(J)) < 1e-6 * np.abs(J).max() and np.linalg.det(J) > 0
+
+
+def test_run_layer_example_runs(capsys, tmp_path, monkeypatch):
+    """The run-layer example (the README's second Python block) runs, and prints true numbers."""
+    import numpy as np
+    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), re.S)
+    assert len(blocks) >= 2 and "from bifurc import run" in blocks[1]
+    monkeypatch.chdir(tmp_path)
+    ns = {}
+    exec(compile(blocks[1], "README.md", "exec"), ns)
+    # Brusselator: Hopf at B = 1 + A^2 = 2, equilibrium (A, B/A) = (1, 2), omega = sqrt(det J) = 1 there
+    assert abs(ns["hb"].lam - 2.0) < 1e-9 and np.allclose(ns["hb"].state, [1, 2], atol=1e-9)
+    b = ns["branch"]
+    first = int(np.argmin(b.lam))
+    assert abs(b.u[first, -1] - 2 * np.pi) < 10 * (b.lam[first] - 2.0) + 1e-9
+    assert ns["cyc"].failures() == []
+    assert sorted(p.name for p in (tmp_path / "out" / "brusselator").iterdir()) == [
+        "bifurc-files.json", "branch.png", "branch_0.json", "branch_0.npz", "branch_1.json", "branch_1.npz",
+        "diagram.json"]
