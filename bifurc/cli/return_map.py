@@ -95,7 +95,8 @@ def _doc(res, args):
             "coord": args.coord, "period": rm.period, "n_crossings": len(rm.values),
             "trajectories": int(args.trajectories), "time": cr.t_end, "status": rm.status,
             "message": rm.message, "pairs": rm.pairs, "wall_s": res.wall_s,
-            "fixed_points": [_fp_doc(model, fp, u) for fp, u in zip(res.fixed_points, res.fixed_values)],
+            "fixed_points": [dict(_fp_doc(model, fp, u), orbit=g)
+                             for fp, u, g in zip(res.fixed_points, res.fixed_values, res.orbits)],
             "fixed_points_tried": int(args.fixed_points), "fixed_point_period": int(args.period)}
 
 
@@ -109,11 +110,15 @@ def _print_text(doc):
     if doc["fixed_points_tried"] and not doc["fixed_points"]:
         print(f"no fixed point found (period {doc['fixed_point_period']}; Newton from the "
               f"{doc['fixed_points_tried']} crossings nearest the diagonal did not converge)")
-    for fp in doc["fixed_points"]:
+    for g in sorted({fp["orbit"] for fp in doc["fixed_points"]}):
+        pts = [fp for fp in doc["fixed_points"] if fp["orbit"] == g]
+        fp = pts[0]
         mu = ", ".join(f"{re:.6g}{im:+.3g}j" if im else f"{re:.6g}" for re, im in fp["multipliers"])
         extra = f"  T = {fp['return_time']:.10g}" if "return_time" in fp else ""
         w = ",".join(f"{k}={v}" for k, v in fp["winding"].items())
-        print(f"fixed point (period {fp['period']}): {doc['coord']} = {fp['coord']:.10g}{extra}"
-              + (f"  winding {w}" if w else "") + f"  multipliers [{mu}]  {'stable' if fp['stable'] else 'unstable'}")
+        what = "fixed point" if fp["period"] == 1 else f"orbit {g} (period {fp['period']})"
+        where = ", ".join(f"{p['coord']:.10g}" for p in pts)
+        print(f"{what}: {doc['coord']} = {where}{extra}" + (f"  winding {w}" if w else "")
+              + f"  multipliers [{mu}]  {'stable' if fp['stable'] else 'unstable'}")
     for k, v in doc.get("files", {}).items():
         print(f"wrote {v}")

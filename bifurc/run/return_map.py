@@ -8,7 +8,22 @@ import numpy as np
 
 from .common import model_of, params_of, state_vector
 
-__all__ = ["ReturnMapRun", "compute_return_map", "save_return_map"]
+__all__ = ["ReturnMapRun", "compute_return_map", "save_return_map", "orbit_groups"]
+
+
+def orbit_groups(model, fixed_points) -> list:
+    """Which fixed points of ``f^k`` lie on one orbit of ``f``: a group number per point (0, 1, ...).
+
+    Point ``j`` joins the group of an earlier point ``i`` when it is, modulo the angles' periods, one of
+    the points of ``i``'s orbit (``fixed_points[i].orbit``, its ``k`` iterates).
+    """
+    from ..maps.fixed_points import same_point
+    groups = []
+    for j, fp in enumerate(fixed_points):
+        g = next((groups[i] for i in range(j) if any(same_point(model, fp.x, row)
+                                                     for row in np.atleast_2d(fixed_points[i].orbit))), None)
+        groups.append(max(groups, default=-1) + 1 if g is None else g)
+    return groups
 
 
 @dataclass
@@ -28,6 +43,9 @@ class ReturnMapRun:
         Fixed points of the Poincaré map (or the map) of the requested period.
     fixed_values : list of float
         ``coord`` at each fixed point.
+    orbits : list of int
+        The orbit each fixed point belongs to (:func:`orbit_groups`: the points of one periodic orbit
+        share a number).
     wall_s : float
     """
 
@@ -39,6 +57,7 @@ class ReturnMapRun:
     fixed_points: list = field(default_factory=list)
     fixed_values: list = field(default_factory=list)
     wall_s: float = 0.0
+    orbits: list = field(default_factory=list)
 
 
 def compute_return_map(model, coord: str, *, params=None, section=None, x0=None, n: int = 2000,
@@ -109,7 +128,7 @@ def compute_return_map(model, coord: str, *, params=None, section=None, x0=None,
             fps = return_map_fixed_points(rm, pmap, period, fixed_points)
     us = list(coordinate_values(model, coord, [fp.x for fp in fps], params, rm.lo)[0]) if fps else []
     return ReturnMapRun(model, params, section or None, coord, rm, fps, [float(u) for u in us],
-                        time.perf_counter() - t0)
+                        time.perf_counter() - t0, orbit_groups(model, fps))
 
 
 def save_return_map(run: ReturnMapRun, folder) -> dict:

@@ -72,3 +72,22 @@ def test_return_map_says_when_no_fixed_point_is_found(capsys):
     x = np.arcsin(2 * np.pi * 0.01 / 0.5) / (2 * np.pi)  # the stable one (multiplier 1 - K cos 2 pi x < 1)
     assert float(line.split("x = ")[1].split()[0]) == pytest.approx(x, abs=1e-9)
     assert "winding x=0" in line and "no fixed point" not in out
+
+
+def test_periodic_points_of_one_orbit_are_one_group():
+    import numpy as np
+    from bifurc import map_fixed_point
+    from bifurc.model import load_model
+    from bifurc.run.return_map import orbit_groups
+    m = load_model("circle_map")
+    p = {"Omega": 0.5, "K": 0.5}
+    f = lambda x: x + 0.5 - 0.5 / (2 * np.pi) * np.sin(2 * np.pi * x)  # the circle map by hand
+    fps = [map_fixed_point(m, [x0], p, period=2) for x0 in (0.02, 0.49, 0.3, 0.8)]
+    assert all(fp.converged for fp in fps)
+    g = orbit_groups(m, fps)
+    for i in range(4):
+        for j in range(4):
+            xi, xj = fps[i].x[0], fps[j].x[0]
+            d = (f(xi) - xj + 0.5) % 1 - 0.5, (xi - xj + 0.5) % 1 - 0.5
+            assert (g[i] == g[j]) == (min(abs(d[0]), abs(d[1])) < 1e-8), (i, j, xi, xj, g)
+    assert g[0] == g[1] and len(set(g)) == 2  # 0 <-> 0.5 is one orbit; the unstable pair is the other
