@@ -203,10 +203,15 @@ def plot_return_map(run, path):
 
 def return_map_axes(run):
     """Axes with the pairs of a return map, the diagonal and the fixed points (filled: stable, open:
-    unstable), each kind keyed in the legend."""
+    unstable), each kind keyed in the legend. A 1-D map (``run.graph``) gets a second panel beside it:
+    the graph of the map, the diagonal and a cobweb of the first iterates."""
     rm = run.return_map
     pairs, c, period = rm.pairs, run.coord, rm.period
-    fig, ax = plt.subplots(figsize=(4.5, 4.5), dpi=120)
+    if run.graph is not None:
+        fig, (ax, ax2) = plt.subplots(1, 2, figsize=(9, 4.5), dpi=120)
+        _cobweb(ax2, run)
+    else:
+        fig, ax = plt.subplots(figsize=(4.5, 4.5), dpi=120)
     if len(pairs):
         ax.plot(pairs[:, 0], pairs[:, 1], ".", ms=2, color="C0", label=f"{c}_n -> {c}_(n+1)")
         lo, hi = float(np.min(pairs)), float(np.max(pairs))
@@ -246,3 +251,22 @@ def plot_orbit_profile(model, t, x, path, title=""):
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def _cobweb(ax, run, steps: int = 40):
+    """The graph of a 1-D map, the diagonal and the cobweb of its first ``steps`` iterates."""
+    u, fu = run.graph
+    c = run.coord
+    ax.plot(u, fu, color="C2", lw=1.2, label=f"graph {c} -> f({c})")
+    ax.plot([u[0], u[-1]], [u[0], u[-1]], "k--", lw=0.8, label="diagonal")
+    v = run.return_map.values[: steps + 1]
+    if len(v) > 1:
+        xs, ys = [v[0]], [v[0]]
+        for a, b in zip(v[:-1], v[1:]):
+            xs += [a, b]
+            ys += [b, b]
+        ax.plot(xs, ys, color="C0", lw=0.6, alpha=0.8, label=f"cobweb of {len(v) - 1} iterates")
+    ax.set_xlim(u[0], u[-1])
+    ax.set_xlabel(c)
+    ax.set_ylabel(f"f({c})")
+    ax.legend(fontsize=7, loc="lower right")

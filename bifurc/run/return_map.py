@@ -8,7 +8,7 @@ import numpy as np
 
 from .common import model_of, params_of, state_vector
 
-__all__ = ["ReturnMapRun", "compute_return_map", "save_return_map", "orbit_groups"]
+__all__ = ["ReturnMapRun", "compute_return_map", "save_return_map", "orbit_groups", "map_graph"]
 
 
 def orbit_groups(model, fixed_points) -> list:
@@ -46,6 +46,9 @@ class ReturnMapRun:
     orbits : list of int
         The orbit each fixed point belongs to (:func:`orbit_groups`: the points of one periodic orbit
         share a number).
+    graph : (ndarray, ndarray) or None
+        A 1-D map's graph ``(u, f(u))`` over one period (or the range of the iterates), ``f(u)``
+        reduced like the values (NaN where it wraps), for a cobweb; None otherwise.
     wall_s : float
     """
 
@@ -58,6 +61,7 @@ class ReturnMapRun:
     fixed_values: list = field(default_factory=list)
     wall_s: float = 0.0
     orbits: list = field(default_factory=list)
+    graph: tuple | None = None
 
 
 def compute_return_map(model, coord: str, *, params=None, section=None, x0=None, n: int = 2000,
@@ -127,8 +131,33 @@ def compute_return_map(model, coord: str, *, params=None, section=None, x0=None,
             pmap = PoincareMap(model, rm.crossings.section, params, PoincareOptions(integrator=integ))
             fps = return_map_fixed_points(rm, pmap, period, fixed_points)
     us = list(coordinate_values(model, coord, [fp.x for fp in fps], params, rm.lo)[0]) if fps else []
+    graph = map_graph(model, params, rm) if model.kind == "map" and model.n_states == 1 \
+        and coord == model.state_names[0] else None
     return ReturnMapRun(model, params, section or None, coord, rm, fps, [float(u) for u in us],
-                        time.perf_counter() - t0, orbit_groups(model, fps))
+                        time.perf_counter() - t0, orbit_groups(model, fps), graph)
+
+
+def map_graph(model, params, rm, samples: int = 801):
+    """``(u, f(u))`` of a 1-D map over ``[lo, lo + period)`` (angles) or the iterates' range, ``f(u)``
+    reduced like the return map's values, NaN where the reduction jumps (so a line is not drawn across)."""
+    from ..maps.poincare import wrap
+    if rm.period:
+        u = np.linspace(rm.lo, rm.lo + rm.period, samples)
+    else:
+        v = rm.values[np.isfinite(rm.values)]
+        if not len(v):
+            return None
+        a, b = float(v.min()), float(v.max())
+        pad = 0.05 * (b - a) + 1e-12
+        u = np.linspace(a - pad, b + pad, samples)
+    p = model.param_dict(params)
+    fu = np.array([model.rhs([x], p)[0] if model.domain_violation([x], model.param_vector(p)) is None
+                   else np.nan for x in u], float)
+    if rm.period:
+        fu = wrap(fu, rm.period, rm.lo)
+        jump = np.abs(np.diff(fu)) > rm.period / 2
+        fu[1:][jump] = np.nan
+    return u, fu
 
 
 def save_return_map(run: ReturnMapRun, folder) -> dict:

@@ -49,3 +49,23 @@ def test_legends_say_what_lines_mean_and_key_the_fixed_points():
     texts = [t.get_text() for t in ax.get_legend().get_texts()]
     assert "diagonal" in texts and "stable fixed point (period 1)" in texts
     plt.close(ax.figure)
+
+
+def test_a_1d_map_gets_its_graph_and_a_cobweb():
+    import matplotlib.pyplot as plt
+
+    from bifurc import run
+    from bifurc.plot import return_map_axes
+    rm = run.compute_return_map("circle_map", "x", params={"Omega": 0.3, "K": 0.9}, n=100, fixed_points=0)
+    u, fu = rm.graph
+    # the circle map by hand, reduced into [-1/2, 1/2)
+    f = (u + 0.3 - 0.9 / (2 * np.pi) * np.sin(2 * np.pi * u) + 0.5) % 1 - 0.5
+    ok = np.isfinite(fu)
+    assert ok.mean() > 0.99 and fu[ok] == pytest.approx(f[ok], abs=1e-12)
+    ax = return_map_axes(rm)
+    assert len(ax.figure.axes) == 2
+    texts = [t.get_text() for t in ax.figure.axes[1].get_legend().get_texts()]
+    assert texts[0] == "graph x -> f(x)" and texts[1] == "diagonal" and texts[2].startswith("cobweb")
+    plt.close(ax.figure)
+    flow = run.compute_return_map("adler", "psi", params={"nu": 1.5, "K": 1}, section="psi=1", n=4, fixed_points=0)
+    assert flow.graph is None
