@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 __all__ = ["plot_branch", "plot_diagram", "save_figure", "plot_continuation", "plot_return_map", "plot_orbit_profile", "style_legend",
-           "return_map_axes"]
+           "return_map_axes", "continuation_axes"]
 
 _MARKERS = {"LP": "o", "HB": "s", "BP": "^", "EP": "x", "CP": "D", "BT": "P", "GH": "*", "ZH": "h"}
 
@@ -152,14 +152,30 @@ def _cycle_values(branch, col, what, state_names):
     return [(f"max {what}", lambda b: hi), (f"min {what}", lambda b: lo)]
 
 
-def plot_continuation(run, branch_png, curve_png=None, plot_state=None):
-    """The figures of a :class:`~bifurc.run.result.ContinuationRun`.
+def _mark_failures(ax, run, y, cols):
+    """A red cross, keyed "ended by failure", at each end where a branch's corrector failed."""
+    from .run.result import FAILED
+    keyed = False
+    for b, col in zip(run.diagram.branches, cols):
+        if b.kind.endswith("curve") or not len(b) or (col is None and y == "period"):
+            continue
+        for st, end in ((b.status, -1), (b.status_backward, 0)):
+            if st not in FAILED:
+                continue
+            if col is not None and y == "period":
+                yv = b.u[end, col]
+            elif y in b.param_names:
+                yv = b.param(y)[end]
+            else:
+                yv = b.state[end, list(run.model.state_names).index(y)]
+            ax.plot([b.lam[end]], [yv], "x", color="red", ms=9, mew=2,
+                    label=None if keyed else "ended by failure")
+            keyed = True
 
-    ``branch_png``: the one-parameter branches against the first parameter: ``plot_state`` (default
-    the first state; for cycles its max and min over the orbit, as AUTO and MatCont draw them) or
-    ``"period"`` (cycle branches only). ``curve_png``: the two-parameter curves (second against
-    first parameter). Solid: stable (Hopf on Hopf curves), dashed: unstable (neutral saddle).
-    """
+
+def continuation_axes(run, plot_state=None):
+    """``(axes of the one-parameter branches, [(curve, label), ...])`` of a ContinuationRun (see
+    :func:`plot_continuation`); a failed end is marked by a red cross."""
     model = run.model
     names = model.state_names
     y = plot_state or names[0]
@@ -180,9 +196,22 @@ def plot_continuation(run, branch_png, curve_png=None, plot_state=None):
         for k, (_, f) in enumerate(values):
             plot_branch(b, x=run.vary, y=f, ax=ax, state_names=names, color=color,
                         label=(f"{lab}: {suffix}" if suffix else lab) if k == 0 else None, annotate=k == 0)
+    _mark_failures(ax, run, y, cols)
     ax.set_xlabel(run.vary)
     ax.set_ylabel(y)
     style_legend(ax)
+    return ax, curves
+
+
+def plot_continuation(run, branch_png, curve_png=None, plot_state=None):
+    """The figures of a :class:`~bifurc.run.result.ContinuationRun`.
+
+    ``branch_png``: the one-parameter branches against the first parameter: ``plot_state`` (default
+    the first state; for cycles its max and min over the orbit, as AUTO and MatCont draw them) or
+    ``"period"`` (cycle branches only). ``curve_png``: the two-parameter curves (second against
+    first parameter). Solid: stable (Hopf on Hopf curves), dashed: unstable (neutral saddle).
+    """
+    ax, curves = continuation_axes(run, plot_state)
     save_figure(ax, branch_png)
     if curves and curve_png is not None:
         _, ax = plt.subplots(figsize=(6, 4))

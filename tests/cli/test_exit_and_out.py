@@ -73,3 +73,25 @@ def test_a_run_replaces_the_files_of_the_last_run(tmp_path, capsys):
                      "notes.txt"]
     assert sorted(json.loads(o)["files"]) == sorted(str(out / n) for n in names
                                                     if n not in ("notes.txt", "bifurc-files.json"))
+
+
+def test_the_plot_marks_where_a_branch_failed(gap):
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from bifurc import run
+    from bifurc.plot import continuation_axes
+    res = run.continue_equilibria(gap, "lam", (-1, 2))
+    ax, _ = continuation_axes(res)
+    assert "ended by failure" in [t.get_text() for t in ax.get_legend().get_texts()]
+    cross = next(l for l in ax.get_lines() if l.get_label() == "ended by failure")
+    assert np.allclose(cross.get_xydata(), [[0.0, 0.0]], atol=1e-6)  # the end of the solutions x = lam <= 0
+    plt.close(ax.figure)
+
+
+def test_out_where_nothing_can_be_written_exits_2(gap, capsys):
+    import os
+    if not os.path.isdir("/proc/self"):
+        pytest.skip("no /proc")
+    rc, _, err = _run(["continue", gap, "--vary", "lam", "--range=-1:-0.1", "--out", "/proc/bifurc-out"], capsys)
+    assert rc == 2 and "cannot write" in err
