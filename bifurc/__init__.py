@@ -16,6 +16,8 @@ imported on first use, so ``import bifurc`` stays fast):
   :class:`PoincareMap`, :func:`poincare_fixed_point`, :func:`iterate_map`, :func:`map_fixed_point`
 - results: :class:`BifurcationDiagram` (:mod:`bifurc.diagram`), :func:`save_diagram`,
   :func:`load_diagram`, :func:`save_branch`, :func:`load_branch` (:mod:`bifurc.io`)
+- runs, what a user asks for, the CLI's choices (:mod:`bifurc.run`, ``from bifurc import run``):
+  ``run.continue_equilibria``, ``run.continue_cycles``, ``run.find_cycle``, ``run.compute_return_map``
 - errors: :class:`IntegrationError`, :class:`ModelError`, :class:`ParameterError`,
   :class:`ParseError`
 """
