@@ -10,7 +10,7 @@ from ..diagram import BifurcationDiagram
 from .common import check_choices, model_of, params_of, state_vector
 from .curves import follow_point
 from .equilibria import continue_equilibria
-from .options import CYCLE_CURVES, CycleStart, Steps, _range
+from .options import CYCLE_CURVES, CycleStart, Steps, check_range
 from .progress import watch
 from .result import ContinuationRun
 
@@ -110,7 +110,7 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
     from ..periodic.continuation import CycleContinuationProblem, finish_cycle_branch, start_at_hopf
     model = model_of(model)
     params = params_of(model, params)
-    lam_range = _range("--range", lam_range)
+    lam_range = check_range("--range", lam_range)
     if model.kind != "flow":
         raise ValueError(f"model {model.name!r} is a {model.kind}; --cycle needs a flow")
     check_choices(model, params, vary, lam_range, second, cycle=True)

@@ -7,7 +7,7 @@ from ..diagram import BifurcationDiagram
 from .common import check_choices, model_of, params_of, state_vector
 from .curves import follow_point
 from .progress import watch
-from .options import EQUILIBRIUM_CURVES, MAP_CURVES, EquilibriumStart, Steps, _range
+from .options import EQUILIBRIUM_CURVES, MAP_CURVES, EquilibriumStart, Steps, check_range
 from .result import ContinuationRun
 
 __all__ = ["continue_equilibria", "equilibrium_guess", "equilibrium_problem", "one_pitchfork_row"]
@@ -76,7 +76,7 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     """
     model = model_of(model)
     params = params_of(model, params)
-    lam_range = _range("--range", lam_range)
+    lam_range = check_range("--range", lam_range)
     is_map = model.kind == "map"
     curves = MAP_CURVES if is_map else EQUILIBRIUM_CURVES
     check_choices(model, params, vary, lam_range, second)

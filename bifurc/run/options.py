@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Steps", "SecondParameter", "EquilibriumStart", "CycleStart", "options_from",
+__all__ = ["Steps", "SecondParameter", "EquilibriumStart", "CycleStart", "options_from", "check_range",
            "EQUILIBRIUM_CURVES", "CYCLE_CURVES", "MAP_CURVES"]
 
 #: The special points a two-parameter curve can follow, by what the branch is made of.
@@ -37,7 +37,7 @@ def _positive(name, v, allow_none=True):
         raise ValueError(f"{name} = {v!r}: expected a finite number > 0")
 
 
-def _range(name, r):
+def check_range(name, r):
     if r is None:
         return None
     try:
@@ -108,7 +108,7 @@ class SecondParameter:
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name:
             raise ValueError(f"second parameter name = {self.name!r}: expected a parameter name")
-        object.__setattr__(self, "range", _range(f"range of {self.name}", self.range))
+        object.__setattr__(self, "range", check_range(f"range of {self.name}", self.range))
         if self.range is None:
             raise ValueError(f"second parameter {self.name!r} needs a range (A, B)")
 
