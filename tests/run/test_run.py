@@ -121,3 +121,22 @@ def test_bad_choices_are_named_before_computing():
                                 second=run.SecondParameter("K", (0.2, 1), "HB"))
     with pytest.raises(ValueError, match=r"--guess 2,0: expected 2 states \(x, y\) followed by the period"):
         run.find_cycle("vanderpol", None, run.CycleStart(guess=[2, 0]))
+
+
+def test_map_fold_curve_goes_to_the_one_two_parameter_call(capsys):
+    """--second on a map follows its fixed point's fold with the map's own problem (f(x) = x), through
+    bifurc.continuation.curves.continue_curve; until that lands, a clear refusal (not the flow's system)."""
+    import importlib.util
+    argv = ["continue", "circle_map", "--set", "Omega=0,K=0.5", "--vary", "Omega", "--range=-0.2:0.2",
+            "--start", "0", "--max-points", "300", "--second", "K", "--range", "0.2:1", "--curve", "LP", "--json"]
+    rc = main(argv)
+    cap = capsys.readouterr()
+    if importlib.util.find_spec("bifurc.continuation.curves") is None:
+        assert rc == 2 and "continue_curve" in cap.err and "not available yet" in cap.err
+        return
+    assert rc == 0
+    pts = json.loads(cap.out)["branches"][1]["points"]
+    # the 0/1 tongue's edges of the circle map: Omega = +-K / (2 pi) (a closed form)
+    assert len(pts) > 5
+    for p in pts:
+        assert abs(p["params"]["Omega"]) == pytest.approx(p["params"]["K"] / (2 * np.pi), abs=1e-10)
