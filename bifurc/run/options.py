@@ -49,6 +49,19 @@ def check_range(name, r):
     return a, b
 
 
+def _vector(name, v):
+    """``v`` as a tuple of finite floats (so that the options compare and hash as values); None stays."""
+    if v is None:
+        return None
+    try:
+        g = np.asarray(v, float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {v!r}: expected a vector of finite numbers") from None
+    if g.ndim != 1 or not len(g) or not np.all(np.isfinite(g)):
+        raise ValueError(f"{name} = {v!r}: expected a vector of finite numbers")
+    return tuple(float(x) for x in g)
+
+
 @dataclass(frozen=True)
 class Steps:
     """Step control of a branch over its parameter range ``[lo, hi]``.
@@ -120,7 +133,7 @@ class EquilibriumStart:
     Attributes
     ----------
     guess : array (n,), optional
-        A guess of the state at the starting parameters.
+        A guess of the state at the starting parameters (kept as a tuple of floats).
     from_integration : float, optional
         Integrate for this time from the model's ``x0`` and start from the
         final state (a stable equilibrium). Default: the model's ``x0``.
@@ -133,10 +146,7 @@ class EquilibriumStart:
         if self.guess is not None and self.from_integration is not None:
             raise ValueError("give a guess or from_integration, not both")
         _positive("from_integration", self.from_integration)
-        if self.guess is not None:
-            g = np.asarray(self.guess, float)
-            if g.ndim != 1 or not np.all(np.isfinite(g)):
-                raise ValueError(f"guess = {self.guess!r}: expected a vector of finite numbers")
+        object.__setattr__(self, "guess", _vector("guess", self.guess))
 
 
 @dataclass(frozen=True)
@@ -182,12 +192,14 @@ class CycleStart:
                              f"{'a guess' if self.guess is not None else 'from_hopf'} it would be ignored")
         if self.winding and self.from_hopf:
             raise ValueError("winding (--winding) with from_hopf: the cycles born at a Hopf point do not wind")
-        if (self.equilibrium.guess is not None or self.equilibrium.from_integration is not None) and not self.from_hopf:
+        if self.equilibrium != EquilibriumStart() and not self.from_hopf:
             raise ValueError("equilibrium (--start, --start-from-integration) starts the equilibrium branch "
                              "of from_hopf (--from-hopf); a cycle starts from a guess or an integration")
         _positive("from_integration", self.from_integration)
         if not (isinstance(self.segments, (int, np.integer)) and self.segments >= 1):
             raise ValueError(f"segments = {self.segments!r}: expected an integer >= 1")
+        object.__setattr__(self, "guess", _vector("guess", self.guess))
+        object.__setattr__(self, "x0", _vector("x0", self.x0))
         if self.winding is not None:
             for k, v in dict(self.winding).items():
                 if v != round(v):

@@ -140,3 +140,10 @@ def test_map_fold_curve_goes_to_the_one_two_parameter_call(capsys):
     assert len(pts) > 5
     for p in pts:
         assert abs(p["params"]["Omega"]) == pytest.approx(p["params"]["K"] / (2 * np.pi), abs=1e-10)
+
+
+def test_starts_are_values():
+    assert run.CycleStart(guess=np.array([1.0, 0, 6])) == run.CycleStart(guess=[1, 0, 6])
+    assert hash(run.EquilibriumStart([1, 2])) == hash(run.EquilibriumStart((1.0, 2.0)))
+    with pytest.raises(ValueError, match=r"guess = .*: expected a vector of finite numbers"):
+        run.EquilibriumStart([1, float("nan")])
