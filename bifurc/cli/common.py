@@ -8,6 +8,7 @@ import math
 import numpy as np
 
 __all__ = ["parse_assignments", "parse_floats", "parse_range", "parse_winding", "add_model_args", "add_out_arg",
+           "format_state",
            "print_json",
            "finite_float", "positive_float", "nonnegative_float", "positive_int", "nonnegative_int"]
 
@@ -132,6 +133,21 @@ def parse_winding(text: str | None) -> dict | None:
             raise argparse.ArgumentTypeError(f"--winding {k}={v:g}: expected an integer number of rotations")
         out[k] = int(round(v))
     return out
+
+
+def format_state(model, x, reduced, winding=None, digits=15):
+    """``"alpha = 0.31  theta = -0.05  phi = 1.11 (mod 3.14159, winding -1)"``: angles reduced (``reduced``,
+    from :func:`bifurc.run.reduced_state`), with the winding (turns per period) or the turns of the lift."""
+    out = []
+    for i, name in enumerate(model.state_names):
+        v = f"{name} = {reduced[i]:.{digits}g}"
+        if name in model.angles:
+            per = model.angles[name]
+            turns = winding.get(name) if winding else round((x[i] - reduced[i]) / per)
+            what = "winding" if winding else "lift at turn"
+            v += f" (mod {per:.6g}, {what} {turns})"
+        out.append(v)
+    return "  ".join(out)
 
 
 def add_out_arg(p: argparse.ArgumentParser, what: str):

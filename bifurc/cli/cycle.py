@@ -4,7 +4,7 @@ from __future__ import annotations
 import sys
 
 from .. import run as runs
-from .common import add_model_args, add_out_arg, parse_assignments, parse_floats, parse_winding, positive_float, \
+from .common import add_model_args, add_out_arg, format_state, parse_assignments, parse_floats, parse_winding, positive_float, \
     positive_int, print_json
 
 
@@ -40,6 +40,8 @@ def run(args):
     orbit, params = found.orbit, found.params
     doc = orbit.to_dict(model)
     doc["model"] = model.name
+    if model.angles and orbit.x0 is not None:  # the angles reduced into [-P/2, P/2), beside the lifts
+        doc["state_reduced"] = runs.reduced_state(model, orbit.x0).tolist()
     if found.detected_winding is not None:
         doc["detected_winding"] = found.detected_winding
     if args.out:
@@ -55,7 +57,8 @@ def run(args):
     print(f"{orbit.method}: {orbit.message}")
     print(f"period T = {orbit.period:.15g}")
     print(f"winding: {w}")
-    print("state: " + "  ".join(f"{k} = {v:.15g}" for k, v in zip(model.state_names, orbit.x0)))
+    reduced = doc.get("state_reduced", list(orbit.x0))
+    print("state: " + format_state(model, orbit.x0, reduced, orbit.winding))
     print(f"residual = {orbit.residual:.3e}")
     print(f"trivial multiplier = {orbit.trivial_multiplier.real:.15g}")
     print("multipliers (|mu|):")

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from .. import run as runs
-from .common import add_model_args, add_out_arg, nonnegative_float, parse_assignments, parse_floats, positive_float, print_json
+from .common import add_model_args, add_out_arg, format_state, nonnegative_float, parse_assignments, parse_floats, positive_float, print_json
 
 
 def register(sub):
@@ -33,6 +33,8 @@ def run(args):
     doc = {"model": model.name, "params": params, "T": args.T, "method": tr.method,
            "final_state": dict(zip(model.state_names, tr.x[-1].tolist())),
            "frequencies": freqs, "steps": tr.nsteps, "wall_s": res.wall_s}
+    if model.angles:  # the angles reduced into [-P/2, P/2) (final_state keeps the lifts)
+        doc["final_state_reduced"] = runs.reduced_state(model, tr.x[-1]).tolist()
     if args.out:
         doc["files"] = runs.save_integration(res, args.out, doc)
     if args.json:
@@ -40,7 +42,7 @@ def run(args):
         return 0
     print(f"model {model.name}  " + "  ".join(f"{k}={v:g}" for k, v in params.items()))
     print(f"integrated to T = {args.T:g} with {tr.method} in {res.wall_s:.3f} s ({tr.nsteps} steps)")
-    print("final state: " + "  ".join(f"{k} = {v:.12g}" for k, v in zip(model.state_names, tr.x[-1])))
+    print("final state: " + format_state(model, tr.x[-1], doc.get("final_state_reduced", tr.x[-1]), digits=12))
     if freqs:
         print(f"rotation frequencies (rotations per unit time, after t = {res.transient:g}):")
         for k, v in freqs.items():

@@ -91,3 +91,20 @@ def test_periodic_points_of_one_orbit_are_one_group():
             d = (f(xi) - xj + 0.5) % 1 - 0.5, (xi - xj + 0.5) % 1 - 0.5
             assert (g[i] == g[j]) == (min(abs(d[0]), abs(d[1])) < 1e-8), (i, j, xi, xj, g)
     assert g[0] == g[1] and len(set(g)) == 2  # 0 <-> 0.5 is one orbit; the unstable pair is the other
+
+
+def test_cycle_and_integrate_print_angles_reduced(capsys):
+    import json
+    import numpy as np
+    argv = ["cycle", "capsule", "--set", "eta_in=5.5,gamma=1.2,k_e=1", "--from-integration", "300"]
+    assert main(argv + ["--json"]) == 0
+    lift = json.loads(capsys.readouterr().out)["state"][2]
+    assert main(argv) == 0
+    line = next(l for l in capsys.readouterr().out.splitlines() if l.startswith("state:"))
+    phi = float(line.split("phi = ")[1].split()[0])
+    assert -np.pi / 2 <= phi < np.pi / 2 and "winding -1" in line.split("phi = ")[1]
+    k = (lift - phi) / np.pi  # the same point: the lift minus whole periods (pi, MODEL.md)
+    assert k == pytest.approx(round(k), abs=1e-9) and abs(lift) > np.pi  # the lift is many turns away
+    assert main(["integrate", "capsule", "--set", "eta_in=5.5,gamma=1.2,k_e=1", "--T", "300"]) == 0
+    line = next(l for l in capsys.readouterr().out.splitlines() if l.startswith("final state:"))
+    assert -np.pi / 2 <= float(line.split("phi = ")[1].split()[0]) < np.pi / 2
