@@ -136,9 +136,9 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
             raise ValueError(f"the starting cycle did not converge: {orbit.status}: {orbit.message}")
     prob = CycleContinuationProblem(problem, vary, orbit, phase)
     label = f"periodic orbit in {vary}"
-    watch(prob, progress, label)
-    branch = finish_cycle_branch(continuation(prob, options=steps.engine_options(lo, hi, cycle=True,
-                                                                               direction=direction)))
+    with watch(prob, progress, label):
+        branch = finish_cycle_branch(continuation(prob, options=steps.engine_options(lo, hi, cycle=True,
+                                                                                   direction=direction)))
     add_orbit_profiles(model, branch, prob.n - 1)
     diagram.add_branch(branch, label)
     cols.append(prob.n - 1)

@@ -89,8 +89,8 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     problem, x0 = equilibrium_problem(model, vary, params, start, period, winding)
     lo, hi = lam_range
     label = f"{problem.kind} in {vary}"
-    watch(problem, progress, label)
-    branch = continuation(problem, options=steps.engine_options(lo, hi, direction=0))
+    with watch(problem, progress, label):
+        branch = continuation(problem, options=steps.engine_options(lo, hi, direction=0))
     if len(branch) == 0:
         raise ValueError(f"{branch.message} (at {vary} = {params[vary]:g} from {', '.join(f'{v:g}' for v in x0)}); "
                          "give a better --start, or --start-from-integration T for a stable equilibrium")

@@ -3,19 +3,23 @@ from __future__ import annotations
 
 import sys
 import time
+from contextlib import contextmanager
 
 __all__ = ["watch", "ProgressBar"]
 
 
+@contextmanager
 def watch(problem, progress, label):
-    """Call ``progress(label, lam)`` after each point the engine accepts on ``problem``.
+    """While open, call ``progress(label, lam)`` after each point the engine accepts on ``problem``.
 
     The engine calls ``problem.update(point)`` after every accepted point; the
-    instance's ``update`` is wrapped (what it returns is passed on), so the
-    problem adapts exactly as before.
+    instance's ``update`` is wrapped (what it returns is passed on, so the
+    problem adapts exactly as before) and restored on exit, so the problem
+    holds no reference to the callback afterwards (it stays picklable).
     """
     if progress is None:
-        return problem
+        yield problem
+        return
     inner = problem.update
 
     def update(point):
@@ -23,7 +27,10 @@ def watch(problem, progress, label):
         return inner(point)
 
     problem.update = update
-    return problem
+    try:
+        yield problem
+    finally:
+        del problem.update
 
 
 class ProgressBar:

@@ -26,3 +26,13 @@ def test_the_bar_shows_the_branch_and_the_parameter_value():
     with run.ProgressBar("B", delay=3600, stream=s) as bar:  # a fast run prints nothing
         bar("equilibrium in B", 0.5)
     assert s.getvalue() == ""
+
+
+def test_the_problem_is_left_as_it_was():
+    from bifurc.continuation.equilibria import EquilibriumProblem
+    from bifurc.model import load_model
+    from bifurc.run.progress import watch
+    p = EquilibriumProblem(load_model("brusselator"), "B", {"A": 1, "B": 1}, [1, 1])
+    with watch(p, lambda *a: None, "x"):
+        assert "update" in vars(p)
+    assert "update" not in vars(p) and type(p).update is EquilibriumProblem.update
