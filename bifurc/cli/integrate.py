@@ -1,54 +1,52 @@
 """``bifurc integrate``: integrate a model and print its rotation frequencies."""
 from __future__ import annotations
 
-import time
-
-from ..integrate import integrate
-from ..model import load_model
-from ..rotation import mean_frequencies
-from .common import add_model_args, nonnegative_float, parse_assignments, parse_floats, positive_float, print_json
+from .. import run as runs
+from .common import add_model_args, add_out_arg, format_state, nonnegative_float, parse_assignments, parse_floats, positive_float, print_json
 
 
 def register(sub):
     p = sub.add_parser("integrate", help="integrate a flow; print final state and rotation frequencies")
     add_model_args(p)
-    p.add_argument("--x0", default=None, help="initial state x1,x2,... (default: the model's)")
+    p.add_argument("--x0", default=None, metavar="X1,...,XN", help="initial state (default: the model's)")
     p.add_argument("--T", type=positive_float, default=4000.0, help="final time (default 4000)")
     p.add_argument("--transient", type=nonnegative_float, default=None,
                    help="time discarded before measuring frequencies (default T/4)")
-    p.add_argument("--method", default="taylor", help="taylor (default), dop853, ..., rk4")
+    p.add_argument("--method", default="taylor", help="taylor (default), dop853 or another scipy method, rk4")
     p.add_argument("--tol", type=positive_float, default=None, help="Taylor tolerance (default 1e-15)")
-    p.add_argument("--rtol", type=positive_float, default=None)
-    p.add_argument("--atol", type=positive_float, default=None)
-    p.add_argument("--h", type=positive_float, default=None, help="rk4 step")
+    p.add_argument("--rtol", type=positive_float, default=None, help="scipy relative tolerance (default 1e-10)")
+    p.add_argument("--atol", type=positive_float, default=None, help="scipy absolute tolerance (default 1e-12)")
+    p.add_argument("--h", type=positive_float, default=None, help="rk4 step (required with --method rk4)")
+    add_out_arg(p, "folder for integrate.json, integrate.npz (t, x) and integrate.png (the states against t)")
     p.add_argument("--json", action="store_true", help="print one JSON document")
     p.set_defaults(func=run)
 
 
 def run(args):
-    model = load_model(args.model)
-    params = model.param_dict(parse_assignments(args.set))
-    x0 = None if args.x0 is None else parse_floats(args.x0, "--x0")
-    if args.transient is not None and not args.transient < args.T:
-        raise ValueError(f"--transient {args.transient:g}: expected a time < --T {args.T:g} (the "
-                         "frequencies are measured after it)")
-    t0 = time.perf_counter()
-    tr = integrate(model, x0, args.T, params, method=args.method, tol=args.tol, rtol=args.rtol,
-                   atol=args.atol, h=args.h)
-    wall = time.perf_counter() - t0
-    transient = args.T / 4 if args.transient is None else args.transient
-    freqs = mean_frequencies(model, tr, transient) if model.angles else {}
+    if args.out:
+        runs.check_out(args.out)
+    res = runs.integrate_model(args.model, args.T, params=parse_assignments(args.set),
+                               x0=None if args.x0 is None else parse_floats(args.x0, "--x0"),
+                               transient=args.transient, method=args.method, tol=args.tol, rtol=args.rtol,
+                               atol=args.atol, h=args.h)
+    model, tr, params, freqs = res.model, res.trajectory, res.params, res.frequencies
     doc = {"model": model.name, "params": params, "T": args.T, "method": tr.method,
            "final_state": dict(zip(model.state_names, tr.x[-1].tolist())),
-           "frequencies": freqs, "steps": tr.nsteps, "wall_s": wall}
+           "frequencies": freqs, "steps": tr.nsteps, "wall_s": res.wall_s}
+    if model.angles:  # the angles reduced into [-P/2, P/2) (final_state keeps the lifts)
+        doc["final_state_reduced"] = runs.reduced_state(model, tr.x[-1]).tolist()
+    if args.out:
+        doc["files"] = runs.save_integration(res, args.out, doc)
     if args.json:
         print_json(doc)
         return 0
     print(f"model {model.name}  " + "  ".join(f"{k}={v:g}" for k, v in params.items()))
-    print(f"integrated to T = {args.T:g} with {tr.method} in {wall:.3f} s ({tr.nsteps} steps)")
-    print("final state: " + "  ".join(f"{k} = {v:.12g}" for k, v in zip(model.state_names, tr.x[-1])))
+    print(f"integrated to T = {args.T:g} with {tr.method} in {res.wall_s:.3f} s ({tr.nsteps} steps)")
+    print("final state: " + format_state(model, tr.x[-1], doc.get("final_state_reduced", tr.x[-1]), digits=12))
     if freqs:
-        print(f"rotation frequencies (rotations per unit time, after t = {transient:g}):")
+        print(f"rotation frequencies (rotations per unit time, after t = {res.transient:g}):")
         for k, v in freqs.items():
             print(f"  f_{k} = {abs(v):.8f}   ({'decreasing' if v < 0 else 'increasing'})")
+    for f in doc.get("files", []):
+        print(f"wrote {f}")
     return 0
