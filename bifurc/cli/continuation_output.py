@@ -36,6 +36,27 @@ PRINTED_DATA = (("omega", "omega"), ("l1", "l1"), ("criticality", "criticality")
                 ("theta", "ns.theta"), ("angle", "ns.theta"), ("rotation_number", "ns.turns"))
 
 
+def refuse(args, flags, why):
+    """A ``ValueError`` for the first of ``flags`` (dest names) given in ``args``: it would be ignored."""
+    for dest in flags:
+        v = getattr(args, dest)
+        if v not in (None, False):
+            raise ValueError(f"--{dest.replace('_', '-')} {why}")
+
+
+def steps_of(args):
+    return runs.Steps(ds=args.ds, ds_max=args.ds_max, max_points=args.max_points)
+
+
+def second_of(args, second_range, model):
+    if args.second is None:
+        if args.curve is not None:  # a bad kind is named first, then the missing --second
+            runs.check_curve(model, args.curve, args.cycle)
+        refuse(args, ["curve"], "needs --second NAME --range C:D (the curve follows a point in two parameters)")
+        return None
+    return runs.SecondParameter(args.second, second_range, args.curve)
+
+
 def split_ranges(args):
     """``(lo, hi), second_range or None`` from the repeated ``--range`` (one per parameter)."""
     rs = list(args.range)

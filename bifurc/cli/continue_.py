@@ -17,7 +17,7 @@ import argparse
 from .. import run as runs
 from .common import add_model_args, add_out_arg, parse_assignments, parse_floats, parse_range, parse_winding, \
     positive_float, positive_int
-from .continuation_output import finish, prepare
+from .continuation_output import finish, prepare, refuse, second_of, steps_of
 
 
 def register(sub):
@@ -65,27 +65,6 @@ def register(sub):
     p.add_argument("--x0", default=None, metavar="X1,...,XN",
                    help="(--cycle) initial state of --from-integration (default: the model's)")
     p.set_defaults(func=run)
-
-
-def refuse(args, flags, why):
-    """A ``ValueError`` for the first of ``flags`` (dest names) given in ``args``: it would be ignored."""
-    for dest in flags:
-        v = getattr(args, dest)
-        if v not in (None, False):
-            raise ValueError(f"--{dest.replace('_', '-')} {why}")
-
-
-def steps_of(args):
-    return runs.Steps(ds=args.ds, ds_max=args.ds_max, max_points=args.max_points)
-
-
-def second_of(args, second_range, model):
-    if args.second is None:
-        if args.curve is not None:  # a bad kind is named first, then the missing --second
-            runs.check_curve(model, args.curve, args.cycle)
-        refuse(args, ["curve"], "needs --second NAME --range C:D (the curve follows a point in two parameters)")
-        return None
-    return runs.SecondParameter(args.second, second_range, args.curve)
 
 
 def run(args):

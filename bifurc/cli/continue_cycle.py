@@ -15,11 +15,10 @@ from __future__ import annotations
 
 from .. import run as runs
 from .common import parse_assignments, parse_floats, parse_winding
-from .continuation_output import finish, prepare
+from .continuation_output import finish, prepare, refuse, second_of, steps_of
 
 
 def run(args):
-    from .continue_ import refuse, second_of, steps_of
     refuse(args, ["period"], "is a map's iterate count; a cycle guess takes its period as the last item of --guess")
     model, (lo, hi), second_range = prepare(args)
     eq = runs.EquilibriumStart(None if args.start is None else parse_floats(args.start, "--start"),
