@@ -136,8 +136,8 @@ def cycle_special_point_doc(sp, names, bid):
         data["multipliers"] = complex_pairs(sp.data["multipliers"])
     if sp.data.get("trivial_multiplier") is not None:
         data["trivial_multiplier"] = complex_pairs(sp.data["trivial_multiplier"])[0]
-    if "critical_multiplier" in sp.data:
-        data["critical_multiplier"] = complex_pairs(sp.data["critical_multiplier"])[0]
+    if "multiplier" in sp.data:
+        data["multiplier"] = complex_pairs(sp.data["multiplier"])[0]
     return d
 
 

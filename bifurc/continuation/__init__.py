@@ -15,9 +15,10 @@ from .engine import (PALC, ContinuationOptions, branch_point_directions, continu
 from .problem import PointData, ZeroProblem
 from .equilibria import EquilibriumProblem, continue_equilibrium  # noqa: E402  (after the engine)
 from .codim2 import FoldCurveProblem, HopfCurveProblem, continue_codim2  # noqa: E402
+from .curves import continue_curve  # noqa: E402
 from .normal_forms import first_lyapunov  # noqa: E402
 
 __all__ = ["continuation", "PALC", "ContinuationOptions", "correct", "switch_branch",
            "branch_point_directions", "ZeroProblem", "PointData", "Branch", "SpecialPoint",
            "BranchStatus", "EquilibriumProblem", "continue_equilibrium", "FoldCurveProblem",
-           "HopfCurveProblem", "continue_codim2", "first_lyapunov"]
+           "HopfCurveProblem", "continue_codim2", "continue_curve", "first_lyapunov"]

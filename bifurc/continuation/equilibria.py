@@ -28,20 +28,12 @@ import numpy as np
 from ..errors import ModelError
 from .branch import Branch
 from .engine import PALC, ContinuationOptions, continuation
-from .normal_forms import critical_pair, first_lyapunov, fold_coefficient
+from .. import spectrum
+from ..spectrum import IMAG_TOL, hopf_test
+from .normal_forms import first_lyapunov, fold_coefficient
 from .problem import PointData, ZeroProblem, basic_violation
 
 __all__ = ["EquilibriumProblem", "continue_equilibrium", "hopf_test", "guess_from_integration"]
-
-
-def hopf_test(eigs) -> float:
-    """``prod_{i<j} (lambda_i + lambda_j)`` (real; 1.0 for n < 2)."""
-    eigs = np.asarray(eigs, complex)
-    val = 1.0 + 0j
-    for i in range(len(eigs)):
-        for j in range(i + 1, len(eigs)):
-            val *= eigs[i] + eigs[j]
-    return float(val.real)
 
 
 class EquilibriumProblem(ZeroProblem):
@@ -60,14 +52,14 @@ class EquilibriumProblem(ZeroProblem):
         Starting guess of the equilibrium (default ``model.x0``).
     imag_tol : float
         A pair counts as complex (a Hopf pair rather than a neutral saddle)
-        when its imaginary part exceeds ``imag_tol * (1 + max |lambda|)``.
+        when ``|Im lambda| > imag_tol * (1 + |lambda|)`` (:mod:`bifurc.spectrum`'s policy).
     """
 
     kind = "equilibrium"
     engine_tests = ("LP", "BP")
     crossings = {"LP": 1, "BP": 1, "HB": 2}
 
-    def __init__(self, model, param: str, params=None, x0=None, imag_tol: float = 1e-7):
+    def __init__(self, model, param: str, params=None, x0=None, imag_tol: float = IMAG_TOL):
         if model.kind != "flow":
             raise ModelError(f"model {model.name!r} is a {model.kind}; equilibria need a flow "
                              "(fixed points of maps live in bifurc.maps)")
@@ -126,13 +118,10 @@ class EquilibriumProblem(ZeroProblem):
         return np.linalg.eigvals(point.Ju).astype(complex)
 
     def stable(self, point: PointData):
-        return bool(np.all(point.eigenvalues.real < 0))
+        return spectrum.is_stable(point.eigenvalues, "flow")
 
     def stability_counts(self, point: PointData, exclude: int = 0):
-        re = np.real(point.eigenvalues)
-        if exclude:
-            re = re[np.argsort(np.abs(re))][exclude:]
-        return int(np.sum(re > 0)), int(np.sum(re <= 0))
+        return spectrum.stability_counts(point.eigenvalues, "flow", exclude)
 
     def test_functions(self, point: PointData):
         return np.array([hopf_test(point.eigenvalues)]) if self.test_names else np.zeros(0)
@@ -141,12 +130,10 @@ class EquilibriumProblem(ZeroProblem):
     def accept_special(self, kind, point: PointData):
         x, p = point.u, self.params(point.u, point.lam)
         if kind == "HB":
-            ev = point.eigenvalues
-            i, j = critical_pair(ev)
-            scale = 1.0 + float(np.max(np.abs(ev)))
-            omega = 0.5 * (abs(ev[i].imag) + abs(ev[j].imag))
-            if omega <= self.imag_tol * scale or abs(ev[i] - np.conj(ev[j])) > 1e-6 * scale:
+            hd = spectrum.hopf_data(point.eigenvalues, self.imag_tol)
+            if hd is None:
                 return False, {"neutral_saddle": True}  # real pair +-mu: not a Hopf point
+            omega = hd["omega"]
             try:
                 l1, omega = first_lyapunov(self.model, x, p, A=point.Ju, omega=omega)
             except np.linalg.LinAlgError:

@@ -17,19 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["hopf_eigenvectors", "first_lyapunov", "fold_coefficient", "critical_pair", "null_vectors"]
+from ..spectrum import critical_pair
 
-
-def critical_pair(eigs):
-    """Indices ``(i, j)`` of the eigenvalue pair with the smallest ``|lambda_i + lambda_j|``."""
-    eigs = np.asarray(eigs, complex)
-    best, ij = np.inf, None
-    for i in range(len(eigs)):
-        for j in range(i + 1, len(eigs)):
-            v = abs(eigs[i] + eigs[j])
-            if v < best:
-                best, ij = v, (i, j)
-    return ij
+__all__ = ["hopf_eigenvectors", "eigenvectors", "first_lyapunov", "fold_coefficient", "critical_pair", "null_vectors"]
 
 
 def hopf_eigenvectors(A, omega):
@@ -47,12 +37,24 @@ def hopf_eigenvectors(A, omega):
     q, p : complex ndarrays, shape (n,)
         ``A q = i w q``, ``A^T p = -i w p``, ``conj(q) . q = 1``, ``conj(p) . q = 1``.
     """
+    return eigenvectors(A, 1j * omega)
+
+
+def eigenvectors(A, value):
+    """Right and adjoint eigenvectors for the eigenvalue of ``A`` nearest ``value`` (complex).
+
+    Returns
+    -------
+    q, p : complex ndarrays, shape (n,)
+        ``A q = mu q``, ``A^T p = conj(mu) p``, ``conj(q) . q = 1``, ``conj(p) . q = 1``
+        (Kuznetsov 2004's normalisation of the critical eigenvectors).
+    """
     ev, V = np.linalg.eig(A)
-    k = int(np.argmin(np.abs(ev - 1j * omega)))
+    k = int(np.argmin(np.abs(ev - value)))
     q = V[:, k]
     q = q / np.linalg.norm(q)
-    evl, W = np.linalg.eig(A.T)
-    k = int(np.argmin(np.abs(evl + 1j * omega)))
+    evl, W = np.linalg.eig(np.asarray(A).T)
+    k = int(np.argmin(np.abs(evl - np.conj(value))))
     p = W[:, k]
     p = p / np.conj(np.vdot(p, q))  # makes vdot(p, q) = conj(p) . q = 1
     return q, p

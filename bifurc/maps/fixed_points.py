@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import spectrum
 from ..continuation.problem import PointData, ZeroProblem
 from ..model import load_model
 from ..newton import NewtonOptions, NewtonResult, newton
@@ -71,7 +72,7 @@ class MapFixedPoint:
 
     @property
     def stable(self) -> bool:
-        return bool(self.converged and np.all(np.abs(self.multipliers) < 1))
+        return bool(self.converged and spectrum.is_stable(self.multipliers, "map"))
 
 
 def _sorted_eigs(D):
@@ -255,42 +256,25 @@ class MapFixedPointProblem(ZeroProblem):
         return mu[np.argsort(-np.abs(mu), kind="stable")].astype(complex)
 
     def stable(self, point: PointData):
-        return bool(np.all(np.abs(point.eigenvalues) < 1))
+        return spectrum.is_stable(point.eigenvalues, "map")
 
     def stability_counts(self, point: PointData, exclude: int = 0):
-        mu = np.asarray(point.eigenvalues, complex)
-        d = np.abs(mu) - 1
-        keep = np.ones(len(mu), bool)
-        if exclude:
-            keep[np.argsort(np.abs(d))[:exclude]] = False
-        return int(np.sum(d[keep] > 0)), int(np.sum(d[keep] < 0))
+        return spectrum.stability_counts(point.eigenvalues, "map", exclude)
 
     def test_functions(self, point: PointData):
-        mu = np.asarray(point.eigenvalues, complex)
-        pd = float(np.real(np.prod(1 + mu)))  # det(D + I)
-        ns = 1.0
-        for i in range(len(mu)):
-            for j in range(i + 1, len(mu)):
-                ns *= mu[i] * mu[j] - 1
-        return np.array([pd, float(np.real(ns)) if len(mu) > 1 else 1.0])
+        mu = point.eigenvalues
+        return np.array([spectrum.flip_test(mu), spectrum.ns_test(mu)])
 
     def accept_special(self, kind, point: PointData):
         mu = np.asarray(point.eigenvalues, complex)
         data = {"multipliers": mu.copy()}
         if kind == "NS":
-            # the pair whose product is nearest 1 must be complex, on the unit circle
-            best, pair = np.inf, None
-            for i in range(len(mu)):
-                for j in range(i + 1, len(mu)):
-                    v = abs(mu[i] * mu[j] - 1)
-                    if v < best:
-                        best, pair = v, (i, j)
-            a = mu[pair[0]]
-            if abs(a.imag) <= 1e-8 * max(1.0, abs(a)):
-                return False, data  # neutral saddle: real mu_i mu_j = 1
-            data["angle"] = float(abs(np.angle(a)))
+            nd = spectrum.ns_data(mu)
+            if nd is None:
+                return False, {"neutral_saddle": True}  # real mu_i mu_j = 1
+            data.update(nd)
         if kind == "PD":
-            data["multiplier"] = complex(mu[np.argmin(np.abs(mu + 1))])
+            data["multiplier"] = complex(mu[spectrum.critical_index(mu, "PD")])
         return True, data
 
 

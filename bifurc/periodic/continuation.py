@@ -38,14 +38,15 @@ nontrivial multipliers ``mu_i``, the trivial one split off exactly):
   with ``mu_i mu_j = 1`` (neutral saddles) are rejected.
 
 Every special point's ``data`` has ``period`` and ``multipliers``
-(nontrivial, complex); NS also ``theta`` (the argument of the critical
-multiplier, radians: ``theta / 2 pi`` is the rotation number of the torus
-born there).
+(nontrivial, complex); NS also ``multiplier`` and ``angle`` (the argument
+of the critical multiplier, radians: ``angle / 2 pi`` is the rotation number
+of the torus born there), PD ``multiplier`` (:mod:`bifurc.spectrum`'s keys).
 """
 from __future__ import annotations
 
 import numpy as np
 
+from .. import spectrum
 from ..continuation import (PALC, Branch, ContinuationOptions, PointData, SpecialPoint, ZeroProblem,
                             continuation, switch_branch)
 from ..continuation.problem import basic_violation
@@ -127,7 +128,6 @@ class CycleContinuationProblem(ZeroProblem):
         self.phase0 = (np.asarray(phase[0], float).copy(), np.asarray(phase[1], float).copy())
         self.phase = self.phase0
         self.moving_phase = bool(moving_phase)
-        self.imag_tol = 1e-7
         self._start_orbit = None  # (start point, samples of its orbit) for closes()
 
     # -- the zero problem -------------------------------------------------------
@@ -238,23 +238,14 @@ class CycleContinuationProblem(ZeroProblem):
         return fl.multipliers
 
     def stable(self, point: PointData):
-        return bool(np.all(np.abs(point.eigenvalues) < 1.0))
+        return spectrum.is_stable(point.eigenvalues, "map")
 
     def stability_counts(self, point: PointData, exclude: int = 0):
-        a = np.abs(np.asarray(point.eigenvalues))
-        if exclude:
-            a = a[np.argsort(np.abs(np.log(np.maximum(a, 1e-300))))][exclude:]
-        return int(np.sum(a > 1.0)), int(np.sum(a <= 1.0))
+        return spectrum.stability_counts(point.eigenvalues, "map", exclude)
 
     def test_functions(self, point: PointData):
-        mu = np.asarray(point.eigenvalues, complex)
-        lpc = float(point.tangent[-1])
-        pd = float(np.real(np.prod(mu + 1.0)))
-        ns = 1.0 + 0j
-        for i in range(len(mu)):
-            for j in range(i + 1, len(mu)):
-                ns *= mu[i] * mu[j] - 1.0
-        return np.array([lpc, pd, float(ns.real)])
+        mu = point.eigenvalues
+        return np.array([float(point.tangent[-1]), spectrum.flip_test(mu), spectrum.ns_test(mu)])
 
     def accept_special(self, kind, point: PointData):
         mu = np.asarray(point.eigenvalues, complex)
@@ -274,22 +265,19 @@ class CycleContinuationProblem(ZeroProblem):
         if kind == "NS":
             if len(mu) < 2:
                 return False, {}
-            # critical pair: the product closest to 1
-            pairs = [(abs(mu[i] * mu[j] - 1), i, j) for i in range(len(mu)) for j in range(i + 1, len(mu))]
-            _, i, j = min(pairs)
-            if abs(mu[i].imag) <= self.imag_tol * (1 + abs(mu[i])):
+            nd = spectrum.ns_data(mu)
+            if nd is None:
                 return False, {"neutral_saddle": True}
-            data["theta"] = float(abs(np.angle(mu[i])))
-            data["rotation_number"] = data["theta"] / (2 * np.pi)
+            data.update(nd)
         if kind == "LPC" and (len(mu) == 0 or np.min(np.abs(mu - 1.0)) > 1e-3):
             # The tangent turned back without a multiplier 1: not a fold of the
             # orbit but of its intersection with the phase section (tangency).
             return False, {"section_tangency": True}
         if kind == "PD":
-            k = int(np.argmin(np.abs(mu + 1)))
+            k = spectrum.critical_index(mu, "PD")
             if abs(mu[k].imag) > 1e-6:
                 return False, {}
-            data["critical_multiplier"] = complex(mu[k])
+            data["multiplier"] = complex(mu[k])
         return True, data
 
     def orbit_at(self, u, lam) -> PeriodicOrbit:
@@ -302,7 +290,7 @@ class CycleContinuationProblem(ZeroProblem):
         return PeriodicOrbit(X[0].copy(), T, dict(prob.winding_map), self.model.param_dict(prob.p), prob.p.copy(),
                              X.copy(), float(np.max(np.abs(F[:-1]))), 0, "converged", "on a branch",
                              f"shooting ({self.N})", mu, pt.extra["trivial_multiplier"],
-                             bool(np.all(np.abs(mu) < 1)))
+                             spectrum.is_stable(mu, "map"))
 
 
 def finish_cycle_branch(branch: Branch) -> Branch:

@@ -37,7 +37,7 @@ def test_capsule_ns_is_the_tt_sw_boundary(capsule):
     ns, = br.points_of("NS")
     assert ns.lam == pytest.approx(5.7484, abs=1e-4)
     assert np.abs(ns.data["multipliers"]) == pytest.approx([1.0, 1.0], abs=1e-8)
-    assert 0 < ns.data["theta"] < np.pi and ns.data["period"] > 0
+    assert 0 < ns.data["angle"] < np.pi and ns.data["period"] > 0
     # located to 1e-8 in eta: independent solves just either side straddle |mu| = 1
     lo = _max_mod(capsule, pr, o, eta_in=ns.lam - 2e-8)
     hi = _max_mod(capsule, pr, o, eta_in=ns.lam + 2e-8)
@@ -76,7 +76,7 @@ def test_rossler_period_doubling_and_switch(rossler):
     pr, o = _orbit(rossler, {"c": 2.5}, transient=300)
     br = continue_cycle(pr, o, "c", lam_range=(2.5, 3.5), direction=1)
     pd, = br.points_of("PD")
-    assert pd.data["critical_multiplier"].real == pytest.approx(-1.0, abs=1e-8)
+    assert pd.data["multiplier"].real == pytest.approx(-1.0, abs=1e-8)
     lo = _max_mod(rossler, pr, o, c=pd.lam - 1e-8)
     hi = _max_mod(rossler, pr, o, c=pd.lam + 1e-8)
     assert lo.multipliers[0].real > -1 > hi.multipliers[0].real  # located to 1e-8 in c

@@ -1,0 +1,596 @@
+"""Two-parameter curves of codimension-one points: one minimally augmented formulation.
+
+A curve of fold, Hopf, flip or Neimark-Sacker points of a zero problem
+``F(y, p1, p2) = 0`` whose spectrum matrix ``A`` (the Jacobian of a flow, the
+Jacobian ``D(f^k)`` of a map's k-th iterate) and its derivatives are known is
+the zero set of ``[F; g]`` in ``u = (y, p1)``, ``lam = p2``, with ``g`` the
+scalar of a bordered system on a defining matrix ``M(A)``
+(:mod:`bifurc.continuation.defining`; Govaerts, *Numerical Methods for
+Bifurcations of Dynamical Equilibria*, 2000, ch. 4; Kuznetsov, *Elements of
+Applied Bifurcation Theory*, 3rd ed., 2004, sec. 10.2-10.3; MatCont and
+MatContM):
+
+========  =====================  ==========================================
+point     ``M``                  codimension-two points on the curve
+========  =====================  ==========================================
+flow LP   ``A``                  CP, BT, ZH (n >= 3)
+flow HB   ``2 A (.) I``          GH (``l1``; data ``l2``), BT, ZH (n >= 3)
+map LP    ``A - I``              CP, R1, LPPD, LPNS (n >= 3)
+map PD    ``A + I``              GPD, R2, LPPD, PDNS (n >= 3)
+map NS    ``A (.) A - I``        R1, R2, R3, R4, CH, LPNS, PDNS (n >= 3)
+========  =====================  ==========================================
+
+The gradient of ``g`` is exact, ``g_z = -w^T M_z v``: ``A_z`` from the
+model's generated second derivatives (chain rule along the orbit for maps)
+and the mixed ``f_xp`` compiled once from sympy. The borders follow the
+null vectors point by point (:meth:`CurveProblem.update`) and are part of
+the problem's saved state (:meth:`CurveProblem.get_state`).
+
+Codimension-two test functions (``v, w`` the bordered null vectors, ``mu``
+the multipliers, "rest" the values other than the critical ones):
+
+- CP: ``w . B(v, v)`` (the fold's quadratic coefficient); BT / R1 / R2:
+  ``w . v`` (the critical eigenvalue becomes double);
+- GPD: the flip's cubic coefficient ``c = 1/6 <p, C(q,q,q)> + 1/2 <p, B(q,
+  (I - A)^-1 B(q,q))>`` (Kuznetsov 2004, sec. 5.4);
+- CH: the NS coefficient ``d = 1/2 Re{e^{-i theta} [<p, C(q,q,qb)> + 2 <p,
+  B(q, (I - A)^-1 B(q,qb))> + <p, B(qb, (e^{2 i theta} - A)^-1 B(q,q))>]}``
+  (Kuznetsov 2004, eq. 5.? of sec. 5.4 "the multidimensional case");
+- R1-R4 on NS curves: ``t - 2, t + 2, t + 1, t`` with ``t = mu_1 + mu_2 =
+  2 cos theta`` of the critical pair;
+- LPPD, LPNS, PDNS: the fold / flip / NS tests of :mod:`bifurc.spectrum` on
+  the rest.
+
+Each problem also reports stability counts of the non-critical values (the
+critical ones are left out by identity), so the engine's count check guards
+every curve against stepping over a codimension-two point.
+
+Periodic orbits (LPC, PD, NS curves) go to
+:class:`bifurc.periodic.codim2.CycleCurveProblem` through the same
+:func:`continue_curve`.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import spectrum
+from .branch import Branch
+from .defining import Borders, bialternate, compound2, compound2_derivative
+from .engine import PALC, ContinuationOptions, continuation
+from .normal_forms import eigenvectors, first_lyapunov
+from .problem import PointData, ZeroProblem, basic_violation, range_violation
+
+__all__ = ["CurveProblem", "FlowPoints", "MapPoints", "continue_curve", "FoldCurveProblem",
+           "HopfCurveProblem", "CURVE_NAMES"]
+
+#: curve names by the kind of point followed
+CURVE_NAMES = {"LP": "fold", "HB": "Hopf", "PD": "flip", "NS": "Neimark-Sacker"}
+
+_MIXED: dict = {}
+
+
+def mixed_derivatives(model, i1, i2):
+    """Compiled ``d(f_x)/dp`` for two parameters: ``g(x_list, p_list) -> (2 n n,)``.
+
+    Built from sympy once per model and parameter pair (the generated module
+    is also cached on disk), since the symbolic differentiation costs ~0.1 s.
+    """
+    key = (model.key, id(model), i1, i2)
+    if key not in _MIXED:
+        n = model.n_states
+        J = model.symbolic_jacobian()
+        ps = model.param_symbols
+        exprs = [J[i, j].diff(ps[k]) for k in (i1, i2) for i in range(n) for j in range(n)]
+        _MIXED[key] = model.numeric.function(exprs, name="jac_param_derivs")
+    return _MIXED[key]
+
+
+class _Points:
+    """What a curve needs of the underlying points: ``F``, its derivatives, ``A`` and ``A_z``."""
+
+    where = "flow"
+    kinds = ()
+
+    def __init__(self, model, i1, i2):
+        self.model = model
+        self.i1, self.i2 = i1, i2
+        self.ny = model.n_states
+        num = model.numeric
+        self._f, self._J, self._Jp = num.raw("f"), num.raw("J"), num.raw("Jp")
+        self._d2 = num.raw("d2")
+        self._Jpp = mixed_derivatives(model, i1, i2)
+
+    def _local(self, x, pl):
+        """f, J, f_(p1, p2), d2 (n, n, n), J_(p1, p2) (2, n, n) at one state."""
+        n = self.ny
+        xl = np.asarray(x, float).tolist()
+        return (np.asarray(self._f(xl, pl), float), np.asarray(self._J(xl, pl), float).reshape(n, n),
+                np.asarray(self._Jp(xl, pl), float).reshape(n, -1)[:, [self.i1, self.i2]],
+                np.asarray(self._d2(xl, pl), float).reshape(n, n, n),
+                np.asarray(self._Jpp(xl, pl), float).reshape(2, n, n))
+
+
+class FlowPoints(_Points):
+    """Equilibria ``f(x, p) = 0``: ``A = f_x``."""
+
+    where = "flow"
+    kinds = ("LP", "HB")
+
+    def evaluate(self, y, p):
+        """``F (n,), F_y (n, n), F_(p1,p2) (n, 2), A (n, n), A_z (n + 2, n, n)`` for z = (y, p1, p2)."""
+        f, J, Jp, d2, Jpp = self._local(y, np.asarray(p, float).tolist())
+        dA = np.concatenate((np.moveaxis(d2, 2, 0), Jpp))
+        return f, J, Jp, J, dA
+
+    def spectrum_matrix(self, Fy):
+        return Fy
+
+    def bilinear(self, y, p, u, v):
+        return np.asarray(self.model.numeric.B(y, p, u, v), complex)
+
+    def trilinear(self, y, p, u, v, w):
+        return np.asarray(self.model.numeric.C(y, p, u, v, w), complex)
+
+    def domain_violation(self, y, p):
+        return self.model.domain_violation(np.asarray(y, float), p)
+
+
+class MapPoints(_Points):
+    """Points of period ``k`` of a map: ``F = f^k(x) - x - shift``, ``A = D(f^k)``.
+
+    Parameters
+    ----------
+    model : Model
+    i1, i2 : int
+        Indices of the two parameters.
+    period : int
+    shift : ndarray, shape (n,)
+        ``winding * period of each angle`` (0 for other states).
+    """
+
+    where = "map"
+    kinds = ("LP", "PD", "NS")
+
+    def __init__(self, model, i1, i2, period=1, shift=None):
+        super().__init__(model, i1, i2)
+        self.period = int(period)
+        self.shift = np.zeros(self.ny) if shift is None else np.asarray(shift, float)
+        self._num = model.numeric
+
+    def evaluate(self, y, p):
+        """As :meth:`FlowPoints.evaluate`, by the chain rule along ``x_0 .. x_{k-1}``.
+
+        ``x_{j+1} = f(x_j)``, ``X_{j+1} = J_j X_j + [0, f_p]`` (``X = dx/dz``),
+        ``D_{j+1} = J_j D_j``, ``dD_{j+1} = dJ_j D_j + J_j dD_j`` with
+        ``dJ_j/dz_m = f_xx(x_j)[., ., X_j e_m] + f_xp`` (the latter for p1, p2).
+        """
+        n = self.ny
+        pl = np.asarray(p, float).tolist()
+        x = np.asarray(y, float)
+        X = np.zeros((n, n + 2))
+        X[:, :n] = np.eye(n)
+        D = np.eye(n)
+        dD = np.zeros((n + 2, n, n))
+        for _ in range(self.period):
+            f, J, Jp, d2, Jpp = self._local(x, pl)
+            dJ = np.einsum("abl,lm->mab", d2, X)
+            dJ[n:] += Jpp
+            dD = np.einsum("ab,mbc->mac", J, dD) + np.einsum("mab,bc->mac", dJ, D)
+            D = J @ D
+            X = J @ X
+            X[:, n:] += Jp
+            x = f
+        return x - np.asarray(y, float) - self.shift, D - np.eye(n), X[:, n:], D, dD
+
+    def spectrum_matrix(self, Fy):
+        return Fy + np.eye(self.ny)
+
+    def _orbit(self, y, p):
+        pl = np.asarray(p, float).tolist()
+        x = np.asarray(y, float)
+        for _ in range(self.period):
+            xl = x.tolist()
+            yield x, np.asarray(self._J(xl, pl), float).reshape(self.ny, self.ny)
+            x = np.asarray(self._f(xl, pl), float)
+
+    def bilinear(self, y, p, u, v):
+        """Second derivative of ``f^k`` at ``y`` on ``(u, v)``: ``B_{g o h} = B_g(Dh u, Dh v) + Dg B_h``."""
+        u, v = np.asarray(u, complex), np.asarray(v, complex)
+        b = np.zeros(self.ny, complex)
+        for x, J in self._orbit(y, p):
+            b = np.asarray(self._num.B(x, p, u, v), complex) + J @ b
+            u, v = J @ u, J @ v
+        return b
+
+    def trilinear(self, y, p, u, v, w):
+        """Third derivative of ``f^k`` on ``(u, v, w)`` (Faa di Bruno for a composition)."""
+        B, C = self._num.B, self._num.C
+        u, v, w = (np.asarray(a, complex) for a in (u, v, w))
+        z = np.zeros(self.ny, complex)
+        buv, buw, bvw, c = z, z, z, z
+        for x, J in self._orbit(y, p):
+            Bc = lambda a, b_: np.asarray(B(x, p, a, b_), complex)
+            c = (np.asarray(C(x, p, u, v, w), complex) + Bc(u, bvw) + Bc(v, buw) + Bc(w, buv) + J @ c)
+            buv, buw, bvw = Bc(u, v) + J @ buv, Bc(u, w) + J @ buw, Bc(v, w) + J @ bvw
+            u, v, w = J @ u, J @ v, J @ w
+        return c
+
+    def domain_violation(self, y, p):
+        return self.model.domain_violation(np.asarray(y, float), p)
+
+
+def _defining_matrix(where, kind, A):
+    n = A.shape[0]
+    if where == "flow":
+        return A if kind == "LP" else bialternate(A)
+    if kind == "LP":
+        return A - np.eye(n)
+    if kind == "PD":
+        return A + np.eye(n)
+    return compound2(A) - np.eye(n * (n - 1) // 2)
+
+
+def _defining_matrix_derivative(where, kind, A, dA):
+    if where == "flow":
+        return dA if kind == "LP" else bialternate(dA)
+    if kind in ("LP", "PD"):
+        return dA
+    return compound2_derivative(A, dA)
+
+
+# names and number of values crossing the boundary at each codimension-two point
+_CODIM2 = {
+    ("flow", "LP"): (("CP", 0), ("BT", 1), ("ZH", 2)),
+    ("flow", "HB"): (("GH", 0), ("BT", 0), ("ZH", 1)),
+    ("map", "LP"): (("CP", 0), ("R1", 1), ("LPPD", 1), ("LPNS", 2)),
+    ("map", "PD"): (("GPD", 0), ("R2", 1), ("LPPD", 1), ("PDNS", 2)),
+    ("map", "NS"): (("R1", 0), ("R2", 0), ("R3", 0), ("R4", 0), ("CH", 0), ("LPNS", 1), ("PDNS", 1)),
+}
+# tests that need n >= 3 (another pair besides the critical value(s))
+_NEEDS3 = {"ZH", "LPNS", "PDNS"}
+
+
+class CurveProblem(ZeroProblem):
+    """A curve of ``kind`` points (LP, HB; LP, PD, NS for maps) in ``(p1, p2)``.
+
+    Parameters
+    ----------
+    points : FlowPoints or MapPoints
+        The underlying points (model, parameter indices, period of a map).
+    kind : str
+        ``"LP"`` or ``"HB"`` (flows), ``"LP"``, ``"PD"`` or ``"NS"`` (maps).
+    p1, p2 : str
+        ``p1`` joins the unknowns, ``p2`` is the continuation parameter.
+    params : mapping or array
+        All parameter values at the starting point.
+    y0 : array_like, shape (n,)
+        The point (equilibrium, or first point of the map's orbit).
+    first_range : (float, float), optional
+        Bounds of ``p1``; the curve ends where it leaves them.
+
+    Notes
+    -----
+    Unknowns ``u = (y, p1)`` (n + 1,), ``lam = p2``. Eigenvalues reported to
+    the engine are those of ``A`` (multipliers for maps).
+    """
+
+    engine_tests = ()
+
+    def __init__(self, points, kind: str, p1: str, p2: str, params, y0, first_range=None):
+        model = points.model
+        if kind not in points.kinds:
+            raise ValueError(f"curve kind = {kind!r}; expected one of {points.kinds} for a {points.where}")
+        self.points, self.model, self.where, self.kind_name = points, model, points.where, kind
+        self.kind = f"{CURVE_NAMES[kind]} curve"
+        self.i1, self.i2 = model.param_index(p1), model.param_index(p2)
+        if self.i1 == self.i2:
+            raise ValueError(f"the two parameters must differ (both {p1!r})")
+        self.p1_name, self.param_name = p1, p2
+        self.p0 = model.param_vector(params)
+        self.param_names = tuple(model.param_names)
+        self.ns = points.ny
+        if kind in ("HB", "NS") and self.ns < 2:
+            raise ValueError(f"{CURVE_NAMES[kind]} curves need at least two states")
+        self.n = self.ns + 1
+        self.u0 = np.append(np.asarray(y0, float), self.p0[self.i1])
+        self.lam0 = float(self.p0[self.i2])
+        self.first_range = None if first_range is None else (float(first_range[0]), float(first_range[1]))
+        self._params = (model.parameters[self.i1], model.parameters[self.i2])
+        tests = [(name, c) for name, c in _CODIM2[(self.where, kind)] if self.ns >= 3 or name not in _NEEDS3]
+        self.test_names = tuple(name for name, _ in tests)
+        self.crossings = dict(tests)
+        A = points.evaluate(self.u0[:-1], self.p0)[3]
+        self.borders = Borders(self._matrix(A))
+
+    # -- pieces ---------------------------------------------------------------
+    def _p(self, u, lam):
+        p = self.p0.copy()
+        p[self.i1] = u[-1]
+        p[self.i2] = lam
+        return p
+
+    def params(self, u, lam):
+        return self._p(np.asarray(u, float), lam)
+
+    def state(self, u):
+        return np.asarray(u, float)[: self.ns]
+
+    def _matrix(self, A):
+        return _defining_matrix(self.where, self.kind_name, A)
+
+    def spectrum_matrix(self, point: PointData):
+        """``A`` at a point (from its stored Jacobian)."""
+        return self.points.spectrum_matrix(point.Ju[: self.ns, : self.ns])
+
+    def defining_gradient(self, A, dA, v, w) -> np.ndarray:
+        """``dg/dz = -w^T M_z v`` for ``z = (y, p1, p2)``, shape (n + 2,)."""
+        return np.array([-(w @ (_defining_matrix_derivative(self.where, self.kind_name, A, D) @ v)) for D in dA])
+
+    # -- the zero problem -------------------------------------------------------
+    def residual_jacobian(self, u, lam):
+        u = np.asarray(u, float)
+        F, Fy, Fp, A, dA = self.points.evaluate(u[: self.ns], self._p(u, lam))
+        v, w, g = self.borders.solve(self._matrix(A))
+        gz = self.defining_gradient(A, dA, v, w)
+        Ju = np.zeros((self.n, self.n))
+        Ju[: self.ns, : self.ns] = Fy
+        Ju[: self.ns, self.ns] = Fp[:, 0]
+        Ju[self.ns, :] = gz[: self.n]
+        return np.append(F, g), Ju, np.append(Fp[:, 1], gz[self.n])
+
+    def update(self, point: PointData):
+        # new borders: the current approximate null vectors (the point stays a solution to
+        # the corrector's tolerance; the equations elsewhere are better conditioned)
+        self.borders.adapt(self._matrix(self.spectrum_matrix(point)))
+
+    def reset(self):
+        # each walk (each half of a two-way run) starts from the borders of the starting point
+        self.borders.reset()
+
+    def get_state(self) -> dict:
+        return {"borders": self.borders.get_state()}
+
+    def set_state(self, state: dict) -> None:
+        if state:
+            self.borders.set_state(state["borders"])
+
+    def domain_violation(self, u, lam):
+        why = (basic_violation(u, lam, zip(self._params, (u[-1], lam)))
+               or range_violation(self.p1_name, u[-1], self.first_range))
+        if why:
+            return why
+        return self.points.domain_violation(self.state(u), self._p(np.asarray(u, float), lam))
+
+    # -- spectrum -------------------------------------------------------------
+    def eigenvalues(self, point: PointData):
+        ev = np.linalg.eigvals(self.spectrum_matrix(point)).astype(complex)
+        return ev[np.argsort(-np.abs(ev), kind="stable")] if self.where == "map" else ev
+
+    def critical(self, ev):
+        """Indices of the critical values of ``ev`` on this curve (1 for LP, PD; 2 for HB, NS)."""
+        if self.kind_name in ("HB", "NS"):
+            return list(spectrum.critical_pair(ev, self.where))
+        k = {("flow", "LP"): "LP", ("map", "LP"): "LPm", ("map", "PD"): "PD"}[(self.where, self.kind_name)]
+        return [spectrum.critical_index(ev, k)]
+
+    def _rest(self, ev):
+        return np.delete(np.asarray(ev, complex), self.critical(ev))
+
+    def stable(self, point: PointData):
+        return spectrum.is_stable(self._rest(point.eigenvalues), self.where)
+
+    def stability_counts(self, point: PointData, exclude: int = 0):
+        return spectrum.stability_counts(self._rest(point.eigenvalues), self.where, exclude)
+
+    # -- codimension-two points --------------------------------------------------
+    def _vw(self, point):
+        v, w, _ = self.borders.solve(self._matrix(self.spectrum_matrix(point)))
+        return v, w
+
+    def test_functions(self, point: PointData):
+        ev = np.asarray(point.eigenvalues, complex)
+        rest = self._rest(ev)
+        x, p = self.state(point.u), self._p(point.u, point.lam)
+        A = self.spectrum_matrix(point)
+        out = {}
+        names = set(self.test_names)
+        if self.kind_name in ("LP", "PD"):
+            v, w = self._vw(point)
+            out["BT" if self.where == "flow" else ("R1" if self.kind_name == "LP" else "R2")] = float(w @ v)
+        if "CP" in names:
+            out["CP"] = float(np.real(w @ self.points.bilinear(x, p, v, v)))
+        if "GPD" in names:
+            out["GPD"] = _flip_coefficient(self.points, x, p, A)
+        if self.kind_name == "NS":
+            i, j = spectrum.critical_pair(ev, "map")
+            t = float(np.real(ev[i] + ev[j]))
+            out.update({"R1": t - 2.0, "R2": t + 2.0, "R3": t + 1.0, "R4": t})
+            nd = spectrum.ns_data(ev)
+            out["CH"] = _ns_coefficient(self.points, x, p, A, nd["multiplier"]) if nd else float("nan")
+        if self.kind_name == "HB":
+            kappa, _ = _kappa(ev)
+            out["BT"] = kappa
+            out["GH"] = _l1(self.model, x, p, A, kappa)
+            if "ZH" in names:
+                out["ZH"] = float(np.linalg.det(A))
+        elif "ZH" in names:
+            out["ZH"] = spectrum.hopf_test(rest)
+        if "LPPD" in names:
+            out["LPPD"] = spectrum.flip_test(rest) if self.kind_name == "LP" else spectrum.fold_test(rest, "map")
+        if "LPNS" in names:
+            out["LPNS"] = spectrum.ns_test(rest) if self.kind_name == "LP" else spectrum.fold_test(rest, "map")
+        if "PDNS" in names:
+            out["PDNS"] = spectrum.ns_test(rest) if self.kind_name == "PD" else spectrum.flip_test(rest)
+        return np.array([out[name] for name in self.test_names])
+
+    def accept_special(self, kind, point: PointData):
+        ev = point.eigenvalues
+        data = {"eigenvalues" if self.where == "flow" else "multipliers": ev, "curve": self.kind_name}
+        if self.kind_name == "HB":
+            kappa, _ = _kappa(ev)
+            data["kappa"] = kappa
+            if kappa > 0:
+                data["omega"] = float(np.sqrt(kappa))
+        elif self.kind_name == "NS":
+            nd = spectrum.ns_data(ev)
+            if nd:
+                data.update(nd)
+        return True, data
+
+
+def _kappa(ev):
+    """Product of the critical pair (``omega^2`` on a Hopf curve, ``-mu^2`` past BT) and ``|Im|``."""
+    i, j = spectrum.critical_pair(ev, "flow")
+    return float((ev[i] * ev[j]).real), float(abs(ev[i].imag))
+
+
+def _l1(model, x, p, A, kappa):
+    if not kappa > 0:
+        return float("nan")
+    try:
+        return first_lyapunov(model, x, p, A=A, omega=np.sqrt(kappa))[0]
+    except np.linalg.LinAlgError:
+        return float("nan")
+
+
+def _flip_coefficient(points, x, p, A):
+    """``c = 1/6 <p, C(q,q,q)> + 1/2 <p, B(q, (I - A)^-1 B(q,q))>`` at a flip (``A q = -q``)."""
+    q, pl = eigenvectors(A, -1.0)
+    q, pl = np.real(q), np.real(pl)  # a real eigenvalue -1: real vectors, conj(p) . q = 1
+    n = A.shape[0]
+    try:
+        h = np.linalg.solve(np.eye(n) - A, np.real(points.bilinear(x, p, q, q)))
+    except np.linalg.LinAlgError:
+        return float("nan")
+    c = np.real(pl @ points.trilinear(x, p, q, q, q)) / 6 + np.real(pl @ points.bilinear(x, p, q, h)) / 2
+    return float(c)
+
+
+def _ns_coefficient(points, x, p, A, mu):
+    """The NS normal-form coefficient ``d`` (its zero: a Chenciner point), ``A q = mu q``, ``|mu| = 1``."""
+    q, pl = eigenvectors(A, mu)
+    qb = np.conj(q)
+    n = A.shape[0]
+    try:
+        h11 = np.linalg.solve(np.eye(n) - A, points.bilinear(x, p, q, qb))
+        h20 = np.linalg.solve(mu ** 2 * np.eye(n) - A, points.bilinear(x, p, q, q))
+    except np.linalg.LinAlgError:
+        return float("nan")
+    c = (np.vdot(pl, points.trilinear(x, p, q, q, qb)) + 2 * np.vdot(pl, points.bilinear(x, p, q, h11))
+         + np.vdot(pl, points.bilinear(x, p, qb, h20)))
+    return float(0.5 * np.real(np.conj(mu) * c))
+
+
+class FoldCurveProblem(CurveProblem):
+    """Fold curve of equilibria in ``(p1, p2)``; tests CP, BT (and ZH for n >= 3).
+
+    Parameters
+    ----------
+    model : Model
+    p1, p2 : str
+    params : mapping or array
+        All parameter values at the starting fold point.
+    x0 : array_like, shape (n,)
+        The equilibrium at the starting fold point.
+    first_range : (float, float), optional
+    """
+
+    def __init__(self, model, p1, p2, params, x0, first_range=None):
+        i1, i2 = model.param_index(p1), model.param_index(p2)
+        super().__init__(FlowPoints(model, i1, i2), "LP", p1, p2, params, x0, first_range)
+
+
+class HopfCurveProblem(CurveProblem):
+    """Hopf curve of equilibria in ``(p1, p2)``; tests GH, BT (and ZH for n >= 3).
+
+    Same parameters as :class:`FoldCurveProblem`. Past a BT point the curve
+    continues as a neutral-saddle curve (``kappa < 0``, no ``l1``).
+    """
+
+    def __init__(self, model, p1, p2, params, x0, first_range=None):
+        if model.n_states < 2:
+            raise ValueError("Hopf curves need at least two states")
+        i1, i2 = model.param_index(p1), model.param_index(p2)
+        super().__init__(FlowPoints(model, i1, i2), "HB", p1, p2, params, x0, first_range)
+
+    def _kappa(self, ev):
+        return _kappa(ev)
+
+
+def curve_problem(problem, sp, second: str, kind=None, first_range=None):
+    """The two-parameter :class:`ZeroProblem` through ``sp`` of a one-parameter ``problem``."""
+    kind = sp.kind if kind is None else kind
+    from .equilibria import EquilibriumProblem
+    from ..maps.fixed_points import MapFixedPointProblem
+    if isinstance(problem, EquilibriumProblem):
+        model = problem.model
+        pts = FlowPoints(model, problem.index, model.param_index(second))
+        return CurveProblem(pts, kind, problem.param_name, second, sp.params, sp.state, first_range)
+    if isinstance(problem, MapFixedPointProblem):
+        model = problem.model
+        pts = MapPoints(model, problem.ip, model.param_index(second), problem.period, problem.w)
+        return CurveProblem(pts, kind, problem.param_name, second, sp.params, sp.state, first_range)
+    from ..periodic.continuation import CycleContinuationProblem
+    if isinstance(problem, CycleContinuationProblem):
+        from ..periodic.codim2 import CycleCurveProblem
+        return CycleCurveProblem(problem, sp, second, kind, first_range=first_range)
+    raise TypeError(f"problem is a {type(problem).__name__}; expected an EquilibriumProblem, "
+                    "MapFixedPointProblem or CycleContinuationProblem")
+
+
+def continue_curve(problem, sp, second: str, *, kind=None, first_range=None, second_range=None,
+                   options: ContinuationOptions | None = None, method: PALC = PALC()) -> Branch:
+    """Follow the special point ``sp`` of a one-parameter branch of ``problem`` in two parameters.
+
+    Parameters
+    ----------
+    problem : EquilibriumProblem, MapFixedPointProblem or CycleContinuationProblem
+        The one-parameter problem whose branch holds ``sp`` (its parameter
+        becomes ``p1``; a map keeps its period and winding).
+    sp : SpecialPoint
+        ``LP`` or ``HB`` (equilibria), ``LP``, ``PD`` or ``NS`` (maps), ``LPC``,
+        ``PD`` or ``NS`` (cycles).
+    second : str
+        The second parameter, the curve's continuation parameter.
+    kind : str, optional
+        The kind of curve (default ``sp.kind``).
+    first_range, second_range : (float, float), optional
+        Bounds of the two parameters; the curve ends where it leaves them.
+    options : ContinuationOptions, optional
+        Default: both ways, the engine's steps (``ds = 0.005``,
+        ``ds_max = 0.05``, 200 points for cycles), ``second_range`` as
+        ``lam_min``/``lam_max``.
+    method : PALC
+
+    Returns
+    -------
+    Branch
+        ``u = (y, p1)``, ``lam = p2`` (cycles: ``u = (x.., T, p1)``); special
+        points the codimension-two points of the curve (see the module notes).
+        Hopf curves carry ``meta["kappa"]``, ``meta["l1"]`` and ``meta["hopf"]``
+        per point.
+    """
+    prob = curve_problem(problem, sp, second, kind, first_range)
+    if options is None:
+        kw = {"direction": 0}
+        if not isinstance(prob, CurveProblem):
+            kw.update(ds=0.005, ds_max=0.05, max_points=200, check_counts=False)
+        if second_range is not None:
+            kw["lam_min"], kw["lam_max"] = float(second_range[0]), float(second_range[1])
+        options = ContinuationOptions(**kw)
+    branch = continuation(prob, method, options)
+    branch.kind = prob.kind
+    if isinstance(prob, CurveProblem) and prob.kind_name == "HB" and len(branch):
+        _hopf_meta(prob, branch)
+    return branch
+
+
+def _hopf_meta(prob, branch):
+    # per point: kappa (omega^2 on the Hopf part, < 0 on the neutral-saddle part) and l1
+    kap, l1 = np.full(len(branch), np.nan), np.full(len(branch), np.nan)
+    for i in range(len(branch)):
+        kap[i], _ = _kappa(branch.eigenvalues[i])
+        A = prob.model.numeric.J(branch.state[i], branch.params[i])
+        l1[i] = _l1(prob.model, branch.state[i], branch.params[i], A, kap[i])
+    branch.meta["kappa"], branch.meta["l1"] = kap, l1
+    branch.meta["hopf"] = kap > 0

@@ -1,0 +1,147 @@
+"""Defining functions of minimally augmented systems: matrix products and the bordered solve.
+
+A codimension-one condition "``M(z)`` is singular" becomes one smooth scalar
+equation ``g(z) = 0`` through the bordered system (Govaerts, *Numerical
+Methods for Bifurcations of Dynamical Equilibria*, 2000, sec. 4.4; Kuznetsov,
+*Elements of Applied Bifurcation Theory*, 3rd ed., 2004, sec. 10.2)::
+
+    [[M, b], [c^T, 0]] [v; g] = [0; 1],    [[M^T, c], [b^T, 0]] [w; h] = [0; 1]
+
+``g = h``, and ``dg/dz_k = -w^T (dM/dz_k) v``. The matrices ``M``:
+
+- ``A`` (fold of a flow), ``A - I`` (fold of a map), ``A + I`` (flip);
+- ``2 A (.) I`` (:func:`bialternate`, eigenvalues ``lambda_i + lambda_j``:
+  Hopf);
+- ``A (.) A - I`` (:func:`compound2`, eigenvalues ``mu_i mu_j``: Neimark-Sacker).
+
+:class:`Borders` holds ``b, c`` and moves them to the current null vectors
+after every accepted point (so ``M`` stays far from the bordered system's
+own singularity), with ``get_state``/``set_state`` for checkpoints.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["bialternate", "compound2", "compound2_derivative", "bordered_solve", "Borders"]
+
+
+def _pairs(n):
+    return [(p, q) for p in range(1, n) for q in range(p)]
+
+
+def bialternate(A):
+    """``2 A (.) I``, shape (m, m) with m = n (n - 1) / 2 (Kuznetsov 2004, eq. 10.42).
+
+    Rows and columns are indexed by pairs ``(p, q)``, ``p > q``; its eigenvalues
+    are ``lambda_i + lambda_j`` (i < j) for the eigenvalues of ``A``. Linear in
+    ``A``, so ``d(2 A (.) I) = 2 dA (.) I``.
+    """
+    A = np.asarray(A)
+    n = A.shape[0]
+    P = _pairs(n)
+    G = np.zeros((len(P), len(P)), dtype=A.dtype)
+    for a, (p, q) in enumerate(P):
+        for b, (r, s) in enumerate(P):
+            if r == q:
+                G[a, b] = -A[p, s]
+            elif r != p and s == q:
+                G[a, b] = A[p, r]
+            elif r == p and s == q:
+                G[a, b] = A[p, p] + A[q, q]
+            elif r == p and s != q:
+                G[a, b] = A[q, s]
+            elif s == p:
+                G[a, b] = -A[q, r]
+    return G
+
+
+def compound2(A):
+    """``A (.) A``, the second compound matrix (2 x 2 minors), shape (m, m), m = n (n - 1) / 2.
+
+    ``(A (.) A)_{(p,q),(r,s)} = A_pr A_qs - A_ps A_qr`` for pairs ``p > q``,
+    ``r > s``; its eigenvalues are ``mu_i mu_j`` (i < j) (Govaerts 2000,
+    sec. 2.4; the matrix of ``A`` acting on ``e_r ^ e_s``).
+    """
+    A = np.asarray(A)
+    P = np.array(_pairs(A.shape[0]), int).reshape(-1, 2)
+    p, q = P[:, 0][:, None], P[:, 1][:, None]
+    r, s = P[:, 0][None, :], P[:, 1][None, :]
+    return A[p, r] * A[q, s] - A[p, s] * A[q, r]
+
+
+def compound2_derivative(A, dA):
+    """Derivative of :func:`compound2` at ``A`` along ``dA`` (product rule on the minors)."""
+    A, dA = np.asarray(A), np.asarray(dA)
+    P = np.array(_pairs(A.shape[0]), int).reshape(-1, 2)
+    p, q = P[:, 0][:, None], P[:, 1][:, None]
+    r, s = P[:, 0][None, :], P[:, 1][None, :]
+    return (dA[p, r] * A[q, s] + A[p, r] * dA[q, s]) - (dA[p, s] * A[q, r] + A[p, s] * dA[q, r])
+
+
+def bordered_solve(M, b, c):
+    """``v, w, g`` of the bordered systems above (raises LinAlgError when they are singular).
+
+    Parameters
+    ----------
+    M : ndarray, shape (m, m)
+    b, c : ndarray, shape (m,)
+        Borders (column ``b``, row ``c^T``).
+
+    Returns
+    -------
+    v, w : ndarray, shape (m,)
+        ``M v = -g b`` (``c . v = 1``) and ``M^T w = -g c`` (``b . w = 1``).
+    g : float
+    """
+    m = M.shape[0]
+    A = np.zeros((m + 1, m + 1))
+    A[:m, :m] = M
+    A[:m, m] = b
+    A[m, :m] = c
+    rhs = np.zeros(m + 1)
+    rhs[m] = 1.0
+    vg = np.linalg.solve(A, rhs)
+    wg = np.linalg.solve(A.T, rhs)
+    return vg[:m], wg[:m], float(vg[m])
+
+
+class Borders:
+    """Border vectors ``b`` (column) and ``c`` (row) of a bordered system, adapted per point.
+
+    Parameters
+    ----------
+    M : ndarray, shape (m, m)
+        The (nearly singular) matrix at the starting point: the borders start
+        as its singular vectors of the smallest singular value.
+    """
+
+    def __init__(self, M):
+        U, s, Vt = np.linalg.svd(np.asarray(M, float))
+        self.b, self.c = U[:, -1].copy(), Vt[-1].copy()
+        self._start = (self.b.copy(), self.c.copy())
+
+    def solve(self, M):
+        """:func:`bordered_solve` with the current borders."""
+        return bordered_solve(M, self.b, self.c)
+
+    def adapt(self, M) -> bool:
+        """Move the borders to the current approximate null vectors of ``M`` (oriented as before)."""
+        try:
+            v, w, _ = self.solve(M)
+        except np.linalg.LinAlgError:
+            return False
+        v, w = v / np.linalg.norm(v), w / np.linalg.norm(w)
+        self.c = v if v @ self.c >= 0 else -v
+        self.b = w if w @ self.b >= 0 else -w
+        return True
+
+    def reset(self) -> None:
+        """Back to the borders of the starting point."""
+        self.b, self.c = self._start[0].copy(), self._start[1].copy()
+
+    def get_state(self) -> dict:
+        return {"b": self.b.copy(), "c": self.c.copy()}
+
+    def set_state(self, state: dict) -> None:
+        self.b = np.array(state["b"], float)
+        self.c = np.array(state["c"], float)
