@@ -57,7 +57,7 @@ from .. import spectrum
 from .branch import Branch
 from .defining import Borders, bialternate, compound2, compound2_derivative
 from .engine import PALC, ContinuationOptions, continuation
-from .normal_forms import eigenvectors, first_lyapunov
+from .normal_forms import eigenvectors, first_lyapunov, null_vectors
 from .problem import PointData, ZeroProblem, basic_violation, range_violation
 
 __all__ = ["CurveProblem", "FlowPoints", "MapPoints", "continue_curve", "FoldCurveProblem",
@@ -400,7 +400,7 @@ class CurveProblem(ZeroProblem):
         if "CP" in names:
             out["CP"] = float(np.real(w @ self.points.bilinear(x, p, v, v)))
         if "GPD" in names:
-            out["GPD"] = _flip_coefficient(self.points, x, p, A)
+            out["GPD"] = _flip_coefficient(self.points, x, p, A, v, w)
         if self.kind_name == "NS":
             i, j = spectrum.critical_pair(ev, "map")
             t = float(np.real(ev[i] + ev[j]))
@@ -437,6 +437,22 @@ class CurveProblem(ZeroProblem):
                 data.update(nd)
         return True, data
 
+    def coefficient(self, point: PointData) -> float:
+        """The normal-form coefficient at a point of the curve, in Kuznetsov's normalisation.
+
+        ``a`` (fold of a flow or map: ``1/2 <p, B(q, q)>``), ``c`` (flip), ``d`` (NS), ``l1`` (Hopf).
+        """
+        x, p, A = self.state(point.u), self._p(point.u, point.lam), self.spectrum_matrix(point)
+        if self.kind_name == "PD":
+            return _flip_coefficient(self.points, x, p, A)
+        if self.kind_name == "NS":
+            nd = spectrum.ns_data(point.eigenvalues)
+            return _ns_coefficient(self.points, x, p, A, nd["multiplier"]) if nd else float("nan")
+        if self.kind_name == "HB":
+            return _l1(self.model, x, p, A, _kappa(point.eigenvalues)[0])
+        q, pl = null_vectors(A if self.where == "flow" else A - np.eye(self.ns))
+        return float(0.5 * np.real(pl @ self.points.bilinear(x, p, q, q)))
+
 
 def _kappa(ev):
     """Product of the critical pair (``omega^2`` on a Hopf curve, ``-mu^2`` past BT) and ``|Im|``."""
@@ -453,10 +469,17 @@ def _l1(model, x, p, A, kappa):
         return float("nan")
 
 
-def _flip_coefficient(points, x, p, A):
-    """``c = 1/6 <p, C(q,q,q)> + 1/2 <p, B(q, (I - A)^-1 B(q,q))>`` at a flip (``A q = -q``)."""
-    q, pl = eigenvectors(A, -1.0)
-    q, pl = np.real(q), np.real(pl)  # a real eigenvalue -1: real vectors, conj(p) . q = 1
+def _flip_coefficient(points, x, p, A, q=None, pl=None):
+    """The flip's cubic coefficient ``c = 1/6 <p, C(q,q,q)> + 1/2 <p, B(q, (I - A)^-1 B(q,q))>``.
+
+    With ``q, pl`` omitted: Kuznetsov's normalisation (``A q = -q``, ``|q| = 1``, ``p . q = 1``),
+    ``c`` itself. Given (the bordered null vectors ``v, w`` of ``A + I``): the same expression
+    unnormalised, ``c |q|^2 (p . q)`` up to a positive factor, smooth through R2 (where
+    ``p . q`` vanishes and the normalised ``c`` passes through infinity): the GPD test.
+    """
+    if q is None:
+        q, pl = eigenvectors(A, -1.0)
+        q, pl = np.real(q), np.real(pl)  # a real eigenvalue -1: real vectors, p . q = 1
     n = A.shape[0]
     try:
         h = np.linalg.solve(np.eye(n) - A, np.real(points.bilinear(x, p, q, q)))

@@ -250,6 +250,26 @@ class MapFixedPointProblem(ZeroProblem):
             return str(exc)
         return self.model.domain_violation(np.asarray(u, float), p)
 
+    def closes(self, previous: PointData, point: PointData, start: PointData, step: float) -> bool:
+        """The step crosses the starting parameter the way the start left it, on the starting orbit.
+
+        A family of period-k points of a circle map (a tongue at fixed
+        parameters: node and saddle joined at two folds) is a closed loop on
+        the torus that comes back through another lift, or another point of
+        the orbit, which the engine's test in ``u`` does not see. Here the
+        step's crossing of ``lam0`` is interpolated; it closes the loop when
+        it lies within a quarter step of a point of the starting orbit
+        (angles modulo their periods).
+        """
+        t0 = float(start.tangent[-1])
+        g0, g1 = previous.lam - start.lam, point.lam - start.lam
+        if t0 == 0 or g0 == g1 or g0 * g1 > 0 or (g1 - g0) * t0 <= 0 or g0 == 0:
+            return False
+        w = g0 / (g0 - g1)
+        u = (1 - w) * np.asarray(previous.u, float) + w * np.asarray(point.u, float)
+        xs, _ = map_jacobian_product(self.model, start.u, self.params(start.u, start.lam), self.period)
+        return bool(min(np.linalg.norm(_difference(self.model, u, x)) for x in xs[:-1]) < 0.25 * step)
+
     # -- stability and tests -------------------------------------------------
     def eigenvalues(self, point: PointData):
         mu = np.linalg.eigvals(point.Ju + np.eye(self.n))
@@ -278,12 +298,16 @@ class MapFixedPointProblem(ZeroProblem):
         return True, data
 
 
-def same_point(model, x, y, rtol=1e-6) -> bool:
-    """Whether two states are the same point, angles compared modulo their periods."""
+def _difference(model, x, y) -> np.ndarray:
+    """``x - y`` with angle components reduced into ``[-P/2, P/2)``."""
     per = np.where(model.angle_mask, model.periods, 1.0)
     d = np.asarray(x, float) - np.asarray(y, float)
-    d = np.where(model.angle_mask, (d + per / 2) % per - per / 2, d)
-    return bool(np.max(np.abs(d)) <= rtol * (1 + np.max(np.abs(y))))
+    return np.where(model.angle_mask, (d + per / 2) % per - per / 2, d)
+
+
+def same_point(model, x, y, rtol=1e-6) -> bool:
+    """Whether two states are the same point, angles compared modulo their periods."""
+    return bool(np.max(np.abs(_difference(model, x, y))) <= rtol * (1 + np.max(np.abs(y))))
 
 
 def map_return_map_fixed_points(rmap, model, params=None, period: int = 1, max_candidates: int = 3,
