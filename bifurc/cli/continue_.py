@@ -85,8 +85,10 @@ def run(args):
     model = load_model(args.model)
     (lo, hi), second_range = split_ranges(args)
     params = model.param_dict(parse_assignments(args.set))
-    check_parameters(model, args, params, lo, hi, ("LP", "HB"),
-                     hint="LP or HB for equilibria (LPC, PD, NS need --cycle)")
+    curves = ("LP", "PD", "NS") if model.kind == "map" else ("LP", "HB")
+    check_parameters(model, args, params, lo, hi, curves,
+                     hint="LP, PD or NS for maps" if model.kind == "map" else
+                     "LP or HB for equilibria (LPC, PD, NS need --cycle)")
     x0 = equilibrium_guess(model, params, args)
     t0 = time.perf_counter()
     if model.kind == "map":
@@ -95,7 +97,7 @@ def run(args):
         except ImportError:
             raise argparse.ArgumentTypeError(f"model {model.name!r} is a map; fixed-point continuation of maps "
                                              "(bifurc.maps.MapFixedPointProblem) is not available") from None
-        problem = MapFixedPointProblem(model, args.vary, params, x0)
+        problem = MapFixedPointProblem(model, args.vary, params, x0, **_map_point_args(model, args))
     else:
         problem = EquilibriumProblem(model, args.vary, params, x0)
     branch = continuation(problem, options=engine_options(args, lo, hi, direction=0))
@@ -106,7 +108,7 @@ def run(args):
     diagram = BifurcationDiagram()
     diagram.add_branch(branch, f"{problem.kind} in {args.vary}")
     if args.second is not None:
-        _second(args, model, branch, second_range, diagram, (lo, hi))
+        _second(args, model, branch, second_range, diagram, (lo, hi), problem, curves)
     wall = time.perf_counter() - t0
 
     sps = []
@@ -120,12 +122,26 @@ def run(args):
     return 0 if len(branch) else 1
 
 
-def _second(args, model, branch, second_range, diagram, first_range):
-    from ..continuation.codim2 import continue_codim2
-    start = second_start(model, args, branch, second_range, ("LP", "HB") if args.curve is None else (args.curve,))
+def _map_point_args(model, args):
+    """``period`` and ``winding`` of a map's point from --period and --winding."""
+    from .cycle import parse_winding
+    period = 1 if args.period is None else args.period
+    if period != int(period):
+        raise argparse.ArgumentTypeError(f"--period {period:g}: a map's period is an integer number of iterations")
+    w = parse_winding(args.winding)
+    if w is not None and set(w) - set(model.state_names):
+        raise argparse.ArgumentTypeError(f"--winding {args.winding!r}: expected angles of {model.name!r} "
+                                         f"({', '.join(model.state_names)})")
+    winding = None if w is None else [w.get(name, 0) for name in model.state_names]
+    return {"period": int(period), "winding": winding}
+
+
+def _second(args, model, branch, second_range, diagram, first_range, problem, curves):
+    from ..continuation.curves import CURVE_NAMES, continue_curve
+    start = second_start(model, args, branch, second_range, curves if args.curve is None else (args.curve,))
     lo2, hi2 = second_range
     opts = engine_options(args, lo2, hi2, direction=0)
-    curve = continue_codim2(model, start, args.vary, args.second, options=opts, first_range=first_range)
-    name = {"LP": "fold", "HB": "Hopf"}[start.kind]
+    curve = continue_curve(problem, start, args.second, options=opts, first_range=first_range)
+    name = CURVE_NAMES[start.kind]
     diagram.add_branch(curve, f"{name} curve in ({args.vary}, {args.second})")
     return curve

@@ -263,3 +263,26 @@ def test_map_curve_jacobians_against_finite_differences(tmp_path):
         prob, sps = _start(m, {"a": a0, "b": b0}, list(states.values()), -0.6, 0.6, kind)
         cp = curve_problem(prob, sps[0], "b")
         _fd_check(cp, cp.u0 + np.linspace(0.01, 0.03, len(cp.u0)), cp.lam0 + 0.02)
+
+
+def test_cli_map_curves(capsys, tmp_path):
+    """``bifurc continue`` on maps: --period/--winding, --second, --curve LP/PD (the issue's command line)."""
+    import json
+    from bifurc.cli.main import main
+    argv = ["continue", "circle_map", "--set", "Omega=0.5,K=1", "--vary", "Omega", "--range", "0.4:0.6",
+            "--period", "2", "--winding", "x=1", "--second", "K", "--range", "0.2:1", "--curve", "LP",
+            "--out", str(tmp_path / "a"), "--json"]
+    assert main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    lps = [s for s in doc["special_points"] if s["type"] == "LP"]
+    assert lps[0]["params"]["Omega"] == pytest.approx(_mp_edge(1, 2, 1.0, lps[0]["params"]["Omega"],
+                                                               lps[0]["state"][0]), abs=1e-10)
+    assert doc["branches"][1]["label"].startswith("fold curve")
+    argv = ["continue", "henon", "--set", "a=0.2,b=0.3", "--vary", "a", "--range=-0.5:1", "--second", "b",
+            "--range=-0.9:0.9", "--curve", "PD", "--max-points", "300", "--out", str(tmp_path / "b"), "--json"]
+    assert main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["branches"][1]["label"].startswith("flip curve")
+    assert main(["continue", "henon", "--vary", "a", "--range=-0.5:1", "--second", "b", "--range=-0.9:0.9",
+                 "--curve", "HB"]) == 2
+    assert "expected LP, PD or NS for maps" in capsys.readouterr().err
