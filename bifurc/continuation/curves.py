@@ -368,10 +368,11 @@ class CurveProblem(ZeroProblem):
 
     def critical(self, ev):
         """Indices of the critical values of ``ev`` on this curve (1 for LP, PD; 2 for HB, NS)."""
-        if self.kind_name in ("HB", "NS"):
-            return list(spectrum.critical_pair(ev, self.where))
-        k = {("flow", "LP"): "LP", ("map", "LP"): "LPm", ("map", "PD"): "PD"}[(self.where, self.kind_name)]
-        return [spectrum.critical_index(ev, k)]
+        if self.where == "map":
+            return critical_multipliers(self.kind_name, ev)
+        if self.kind_name == "HB":
+            return list(spectrum.critical_pair(ev, "flow"))
+        return [spectrum.critical_index(ev, "LP")]
 
     def _rest(self, ev):
         return np.delete(np.asarray(ev, complex), self.critical(ev))
@@ -402,9 +403,6 @@ class CurveProblem(ZeroProblem):
         if "GPD" in names:
             out["GPD"] = _flip_coefficient(self.points, x, p, A, v, w)
         if self.kind_name == "NS":
-            i, j = spectrum.critical_pair(ev, "map")
-            t = float(np.real(ev[i] + ev[j]))
-            out.update({"R1": t - 2.0, "R2": t + 2.0, "R3": t + 1.0, "R4": t})
             nd = spectrum.ns_data(ev)
             out["CH"] = _ns_coefficient(self.points, x, p, A, nd["multiplier"]) if nd else float("nan")
         if self.kind_name == "HB":
@@ -413,14 +411,11 @@ class CurveProblem(ZeroProblem):
             out["GH"] = _l1(self.model, x, p, A, kappa)
             if "ZH" in names:
                 out["ZH"] = float(np.linalg.det(A))
-        elif "ZH" in names:
-            out["ZH"] = spectrum.hopf_test(rest)
-        if "LPPD" in names:
-            out["LPPD"] = spectrum.flip_test(rest) if self.kind_name == "LP" else spectrum.fold_test(rest, "map")
-        if "LPNS" in names:
-            out["LPNS"] = spectrum.ns_test(rest) if self.kind_name == "LP" else spectrum.fold_test(rest, "map")
-        if "PDNS" in names:
-            out["PDNS"] = spectrum.ns_test(rest) if self.kind_name == "PD" else spectrum.flip_test(rest)
+        elif self.where == "flow":
+            if "ZH" in names:
+                out["ZH"] = spectrum.hopf_test(rest)
+        else:
+            out.update(multiplier_tests(self.kind_name, ev, names))
         return np.array([out[name] for name in self.test_names])
 
     def accept_special(self, kind, point: PointData):
@@ -452,6 +447,40 @@ class CurveProblem(ZeroProblem):
             return _l1(self.model, x, p, A, _kappa(point.eigenvalues)[0])
         q, pl = null_vectors(A if self.where == "flow" else A - np.eye(self.ns))
         return float(0.5 * np.real(pl @ self.points.bilinear(x, p, q, q)))
+
+
+def critical_multipliers(kind, mu):
+    """Indices of the critical multipliers on a ``kind`` ("LP"/"LPC", "PD", "NS") curve of a map or cycle."""
+    mu = np.asarray(mu, complex)
+    if kind == "NS":
+        return list(spectrum.critical_pair(mu, "map"))
+    return [spectrum.critical_index(mu, "PD" if kind == "PD" else "LPm")]
+
+
+def multiplier_tests(kind, mu, names=None) -> dict:
+    """Codimension-two tests from the multipliers on a ``kind`` curve of a map or cycle.
+
+    - NS curves (critical pair ``mu_1 mu_2 = 1``, trace ``t = 2 cos theta``): ``R1: t - 2``,
+      ``R2: t + 2``, ``R3: t + 1``, ``R4: t``; ``LPNS``: fold test of the rest, ``PDNS``: flip test.
+    - fold curves (``LP`` of maps, ``LPC`` of cycles): ``LPPD``: flip test of the rest, ``LPNS``: NS test.
+    - flip curves: ``LPPD``: fold test of the rest, ``PDNS``: NS test.
+
+    ``mu`` are the nontrivial multipliers (a cycle's trivial 1 split off). Returns the tests in
+    ``names`` (default: all of the kind).
+    """
+    mu = np.asarray(mu, complex)
+    crit = critical_multipliers(kind, mu)
+    rest = np.delete(mu, crit)
+    out = {}
+    if kind == "NS":
+        t = float(np.real(mu[crit].sum()))
+        out.update({"R1": t - 2.0, "R2": t + 2.0, "R3": t + 1.0, "R4": t,
+                    "LPNS": spectrum.fold_test(rest, "map"), "PDNS": spectrum.flip_test(rest)})
+    elif kind == "PD":
+        out.update({"LPPD": spectrum.fold_test(rest, "map"), "PDNS": spectrum.ns_test(rest)})
+    else:
+        out.update({"LPPD": spectrum.flip_test(rest), "LPNS": spectrum.ns_test(rest)})
+    return out if names is None else {k: v for k, v in out.items() if k in names}
 
 
 def _kappa(ev):
@@ -555,7 +584,7 @@ def curve_problem(problem, sp, second: str, kind=None, first_range=None):
         return CurveProblem(pts, kind, problem.param_name, second, sp.params, sp.state, first_range)
     from ..periodic.continuation import CycleContinuationProblem
     if isinstance(problem, CycleContinuationProblem):
-        from ..periodic.codim2 import CycleCurveProblem
+        from .cycle_curves import CycleCurveProblem
         return CycleCurveProblem(problem, sp, second, kind, first_range=first_range)
     raise TypeError(f"problem is a {type(problem).__name__}; expected an EquilibriumProblem, "
                     "MapFixedPointProblem or CycleContinuationProblem")
@@ -597,7 +626,7 @@ def continue_curve(problem, sp, second: str, *, kind=None, first_range=None, sec
     if options is None:
         kw = {"direction": 0}
         if not isinstance(prob, CurveProblem):
-            kw.update(ds=0.005, ds_max=0.05, max_points=200, check_counts=False)
+            kw.update(ds=0.005, ds_max=0.05, max_points=200)
         if second_range is not None:
             kw["lam_min"], kw["lam_max"] = float(second_range[0]), float(second_range[1])
         options = ContinuationOptions(**kw)

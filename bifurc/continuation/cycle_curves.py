@@ -1,0 +1,300 @@
+"""Two-parameter curves of LPC, PD and NS points of periodic orbits (the cycle part of the one formulation).
+
+:class:`CycleCurveProblem` is a :class:`~bifurc.continuation.problem.ZeroProblem`
+with unknowns ``u = [x_0 .. x_{N-1}, T, p1]`` and ``lam = p2``: the shooting
+system of :class:`~bifurc.periodic.continuation.CycleContinuationProblem`
+plus one scalar defining condition ``g = 0`` (a minimally augmented system,
+Govaerts 2000; Kuznetsov 2004, sec. 10.3), as :mod:`bifurc.continuation.curves`
+does for equilibria and maps:
+
+- ``LPC``: ``g`` is the border scalar of the bordered system
+  (:mod:`bifurc.continuation.defining`) on ``A``, the phase-conditioned
+  shooting Jacobian in ``(x, T)`` (singular at a fold of cycles);
+- ``PD``: the same with ``A`` the cyclic matrix ``Phi_k``/``-I`` closed by
+  ``+I`` (``M + I`` for single shooting), singular when a multiplier is -1;
+- ``NS``: ``g = prod_{i<j} (mu_i mu_j - 1)`` over the nontrivial multipliers
+  (:func:`bifurc.spectrum.ns_test`; a symmetric polynomial of the deflated
+  monodromy, so smooth).
+
+The borders start as the singular vectors of the smallest singular value at
+the starting point and follow the null vectors point by point; the phase
+section starts through the special point and moves with the curve (the
+moving Poincaré section of :mod:`bifurc.periodic.continuation`). Both are the
+problem's saved state (:meth:`CycleCurveProblem.get_state`). The shooting
+rows have exact derivatives (variational equations with parameter
+sensitivities); ``g``'s gradient is by forward differences of ``g`` in
+:meth:`CycleCurveProblem.defining_gradient`, the one place that exact
+second-order variational equations replace.
+
+Codimension-two points (:func:`bifurc.continuation.curves.multiplier_tests`):
+strong resonances R1-R4, LPNS and PDNS on NS curves; LPPD and LPNS on LPC
+curves; LPPD and PDNS on PD curves. Their ``data``: ``period``,
+``multipliers``, ``curve`` (and ``multiplier``, ``angle`` on NS curves).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import spectrum
+from ..errors import IntegrationError
+from ..periodic.continuation import CycleContinuationProblem, move_section, phase_functional
+from ..periodic.floquet import multipliers as periodic_qr
+from .branch import Branch, SpecialPoint
+from .curves import critical_multipliers, multiplier_tests
+from .defining import Borders
+from .engine import PALC, ContinuationOptions, continuation
+from .problem import PointData, ZeroProblem, basic_violation, range_violation
+
+__all__ = ["CycleCurveProblem", "continue_cycle_curve", "codim2_tests", "CURVES"]
+
+CURVES = ("LPC", "PD", "NS")
+
+
+class CycleCurveProblem(ZeroProblem):
+    """A curve of ``kind`` ("LPC", "PD" or "NS") in the parameters ``(p1, p2)``.
+
+    Parameters
+    ----------
+    base : CycleContinuationProblem
+        The one-parameter problem the special point was found on (``p1`` is
+        its parameter).
+    sp : SpecialPoint
+        The located special point of ``kind`` on ``base``'s branch.
+    second : str
+        Name of ``p2``, the continuation parameter of the curve.
+    kind : {"LPC", "PD", "NS"}
+    fd_step : float
+        Relative step of the forward differences of ``g``.
+    first_range : (float, float), optional
+        Bounds of ``p1``; the curve ends where it leaves them.
+    moving_phase : bool
+        Move the phase section through every accepted point (as
+        :class:`~bifurc.periodic.continuation.CycleContinuationProblem` does;
+        the row of ``g`` in the stored Jacobian is not refreshed, only the
+        phase row and the tangent).
+    """
+
+    engine_tests = ()
+    #: codimension-two points detected on each kind of curve, and how many multipliers cross there
+    CODIM2 = {"LPC": {"LPPD": 1, "LPNS": 2}, "PD": {"LPPD": 1, "PDNS": 2},
+              "NS": {"R1": 0, "R2": 0, "R3": 0, "R4": 0, "LPNS": 1, "PDNS": 1}}
+
+    def __init__(self, base: CycleContinuationProblem, sp: SpecialPoint, second: str, kind: str,
+                 fd_step: float = 1e-7, first_range=None, moving_phase: bool = True):
+        if kind not in CURVES:
+            raise ValueError(f"curve kind = {kind!r}; expected one of {CURVES}")
+        if second == base.param_name:
+            raise ValueError(f"second parameter {second!r} is the first one; expected another parameter")
+        self.base = base
+        self.model = base.model
+        self.kind_name = kind
+        self.kind = f"{kind} curve"
+        self.test_names = tuple(self.CODIM2[kind])
+        self.crossings = dict(self.CODIM2[kind])
+        self.i1 = base.index
+        self.i2 = self.model.param_index(second)
+        self.param_name = second
+        self.first_name = base.param_name
+        self.param_names = base.param_names
+        self._params = (self.model.parameters[self.i1], self.model.parameters[self.i2])
+        self.m = base.n  # shooting unknowns (x's and T)
+        self.n = self.m + 1
+        self.p_fixed = np.asarray(sp.params, float).copy()
+        self.u0 = np.append(np.asarray(sp.u, float), sp.params[self.i1])
+        self.lam0 = float(sp.params[self.i2])
+        self.fd_step = float(fd_step)
+        self.first_range = None if first_range is None else (float(first_range[0]), float(first_range[1]))
+        # Its own phase section, through the special point (the base problem's
+        # section moves along the base branch and may be anywhere by now).
+        X = np.asarray(sp.u[:-1], float).reshape(base.N, base.n_states)
+        self.phase0 = phase_functional(base.cycle.with_params(self.p_fixed), X[0])
+        self.phase = self.phase0
+        self.moving_phase = bool(moving_phase)
+        self.borders = None
+        if kind in ("LPC", "PD"):
+            e = self._eval(self.u0, self.lam0)
+            self.borders = Borders(self._matrix(e["Phis"], self._shoot_jac(e)))
+
+    # -- pieces -------------------------------------------------------------
+    def _p(self, p1, lam):
+        p = self.p_fixed.copy()
+        p[self.i1], p[self.i2] = float(p1), float(lam)
+        return p
+
+    def _eval(self, u, lam, params=False):
+        """Shooting residual pieces at ``u`` = [x.., T, p1]."""
+        b = self.base
+        p = self._p(u[-1], lam)
+        w = np.asarray(u[:-1], float)
+        why = basic_violation(u, lam, zip(self._params, (u[-1], lam)))
+        if why:  # outside a parameter's bounds: a failed step, not an error
+            raise IntegrationError(why)
+        X, T = b.sys.unpack(w)
+        ends, Phis, *dp = b.sys.segments_eval(w, p, params=params)
+        return {"p": p, "X": X, "T": T, "ends": ends, "Phis": Phis, "dp": dp[0] if dp else None, "w": w}
+
+    def _shoot_jac(self, e):
+        """Phase-conditioned shooting Jacobian in (x, T), (m, m)."""
+        return self.base.sys.jacobian(e["ends"], e["Phis"], e["p"], self.phase[0])
+
+    def _matrix(self, Phis, shoot_jac):
+        """The defining matrix: the shooting Jacobian (LPC) or the cyclic ``Phi_k``/``-I`` closed by ``+I`` (PD)."""
+        if self.kind_name == "LPC":
+            return shoot_jac
+        b = self.base
+        n, N = b.n_states, b.N
+        A = np.zeros((N * n, N * n))
+        for k in range(N):
+            r = slice(k * n, (k + 1) * n)
+            A[r, k * n:(k + 1) * n] += Phis[k]
+            k1 = (k + 1) % N
+            A[r, k1 * n:(k1 + 1) * n] += np.eye(n) if k == N - 1 else -np.eye(n)
+        return A
+
+    def _g(self, e):
+        if self.borders is not None:
+            return self.borders.solve(self._matrix(e["Phis"], self._shoot_jac(e)))[2]
+        mu = periodic_qr(list(e["Phis"]), flow_directions=[self.base.sys.f(x, e["p"]) for x in e["X"]]).multipliers
+        return spectrum.ns_test(mu)
+
+    def defining_gradient(self, u, lam, g0):
+        """Gradient of ``g`` in ``(u, lam)``: ``(dg/du (n,), dg/dlam)``, by forward differences.
+
+        Each difference needs the flow's Jacobian at a shifted point (n + 1 extra
+        variational integrations per Jacobian); exact second-order variational
+        equations replace this method.
+        """
+        z = np.append(np.asarray(u, float), lam)
+        grad = np.zeros(self.n + 1)
+        for j in range(self.n + 1):
+            h = self.fd_step * (1.0 + abs(z[j])) if j >= self.m - 1 else self.fd_step
+            zj = z.copy()
+            zj[j] += h
+            grad[j] = (self._g(self._eval(zj[:-1], zj[-1])) - g0) / h
+        return grad[:-1], float(grad[-1])
+
+    # -- the zero problem -----------------------------------------------------
+    def residual_jacobian(self, u, lam):
+        u = np.asarray(u, float)
+        b = self.base
+        e = self._eval(u, lam, params=True)
+        c, x_ref = self.phase
+        g = self._g(e)
+        F = np.concatenate((b.sys.matching(e["w"], e["ends"]), [c @ (e["X"][0] - x_ref)], [g]))
+        J = np.zeros((self.n, self.n))
+        J[:self.m, :self.m] = self._shoot_jac(e)
+        J[:self.m - 1, self.m] = e["dp"][:, :, self.i1].reshape(-1)
+        Jl = np.zeros(self.n)
+        Jl[:self.m - 1] = e["dp"][:, :, self.i2].reshape(-1)
+        J[-1], Jl[-1] = self.defining_gradient(u, lam, g)
+        return F, J, Jl
+
+    def reset(self):
+        self.phase = self.phase0
+        if self.borders is not None:
+            self.borders.reset()
+
+    def update(self, point: PointData):
+        moved = False
+        if self.moving_phase:
+            phase = move_section(self.base.sys, point, self.params(point.u, point.lam), self.m - 1)
+            if phase is not None:
+                self.phase, moved = phase, True
+        if self.borders is not None:
+            # borders at the current null vectors (point.Ju holds the phase row of the new section)
+            Phis = self.base.sys.factors_from_jacobian(point.Ju[:self.m, :self.m])
+            self.borders.adapt(self._matrix(Phis, point.Ju[:self.m, :self.m]))
+        return moved
+
+    def get_state(self) -> dict:
+        state = {"phase": [np.array(self.phase[0], float), np.array(self.phase[1], float)]}
+        if self.borders is not None:
+            state["borders"] = self.borders.get_state()
+        return state
+
+    def set_state(self, state: dict) -> None:
+        if not state:
+            return
+        self.phase = (np.array(state["phase"][0], float), np.array(state["phase"][1], float))
+        if self.borders is not None and "borders" in state:
+            self.borders.set_state(state["borders"])
+
+    def domain_violation(self, u, lam):
+        return (basic_violation(u, lam, zip(self._params, (u[-1], lam)))
+                or range_violation(self.first_name, u[-1], self.first_range)
+                or self.base.sys.orbit_violation(u[:-1], self._p(u[-1], lam)))
+
+    def state(self, u):
+        return np.asarray(u[:self.base.n_states], float)
+
+    def params(self, u, lam):
+        return self._p(u[-1], lam)
+
+    # -- spectrum and codimension-two points ---------------------------------------
+    def eigenvalues(self, point: PointData):
+        b = self.base
+        n, N = b.n_states, b.N
+        Phis = b.sys.factors_from_jacobian(point.Ju)
+        X = np.asarray(point.u[:N * n]).reshape(N, n)
+        p = self.params(point.u, point.lam)
+        return periodic_qr(Phis, flow_directions=[b.sys.f(x, p) for x in X]).multipliers
+
+    def stability_counts(self, point: PointData, exclude: int = 0):
+        mu = np.asarray(point.eigenvalues, complex)
+        rest = np.delete(mu, critical_multipliers(self.kind_name, mu))
+        return spectrum.stability_counts(rest, "map", exclude)
+
+    def test_functions(self, point: PointData):
+        vals = codim2_tests(self.kind_name, point.eigenvalues)
+        return np.array([vals[name] for name in self.test_names])
+
+    def accept_special(self, kind, point: PointData):
+        mu = np.asarray(point.eigenvalues, complex)
+        data = {"period": float(point.u[-2]), "multipliers": mu.copy(), "curve": self.kind_name}
+        if self.kind_name == "NS":
+            data.update(spectrum.ns_data(mu) or {})
+        return True, data
+
+
+def codim2_tests(kind, mu) -> dict:
+    """Codimension-two tests on a ``kind`` ("LPC", "PD", "NS") curve from the nontrivial multipliers.
+
+    See :func:`bifurc.continuation.curves.multiplier_tests` (LPC curves are fold curves of the
+    cycles' Poincaré map). Cusp of cycles and generalised flip need normal-form coefficients
+    and are not detected on cycle curves.
+    """
+    return multiplier_tests("LP" if kind == "LPC" else kind, mu)
+
+
+def continue_cycle_curve(base: CycleContinuationProblem, sp: SpecialPoint, second: str, *,
+                         first_range=None, second_range=None, method: PALC = PALC(),
+                         options: ContinuationOptions | None = None, **option_kw) -> Branch:
+    """Continue the LPC, PD or NS point ``sp`` (its ``kind``) in ``(base.param_name, second)``.
+
+    Parameters
+    ----------
+    base : CycleContinuationProblem
+        The problem whose branch holds ``sp``.
+    sp : SpecialPoint
+    second : str
+        The second parameter (the curve's continuation parameter ``lam``).
+    first_range, second_range : (float, float), optional
+        Bounds of the two parameters (the curve ends where it leaves them).
+    method, options
+        Default options: both directions, ``ds = 0.005``, ``ds_max = 0.05``,
+        200 points; ``option_kw`` override them.
+
+    Returns
+    -------
+    Branch
+        ``kind`` ``"LPC curve"`` etc.; ``params`` hold both parameters along
+        the curve, ``u[:, -2]`` the period, ``u[:, -1]`` the first parameter.
+    """
+    if options is None:
+        kw = {"direction": 0, "ds": 0.005, "ds_max": 0.05, "max_points": 200}
+        if second_range is not None:
+            kw["lam_min"], kw["lam_max"] = float(second_range[0]), float(second_range[1])
+        kw.update(option_kw)
+        options = ContinuationOptions(**kw)
+    from .curves import continue_curve
+    return continue_curve(base, sp, second, first_range=first_range, options=options, method=method)
