@@ -41,7 +41,7 @@ import numpy as np
 
 __all__ = ["IMAG_TOL", "fold_test", "hopf_test", "flip_test", "ns_test", "critical_pair",
            "critical_index", "is_complex_pair", "distance_to_boundary", "stability_counts", "is_stable",
-           "hopf_data", "ns_data", "pair_sums", "pair_products"]
+           "hopf_data", "ns_data", "pair_sums", "pair_products", "EigenvalueStability", "MultiplierStability"]
 
 #: a pair counts as complex when ``|Im| > IMAG_TOL * (1 + |value|)`` (else: neutral saddle)
 IMAG_TOL = 1e-7
@@ -168,3 +168,27 @@ def ns_data(values, tol: float = IMAG_TOL):
         return None
     a = a if a.imag > 0 else np.conj(a)
     return {"multiplier": complex(a), "angle": float(abs(np.angle(a)))}
+
+
+class _Stability:
+    """Mixin: ``stable`` and ``stability_counts`` of a zero problem from ``point.eigenvalues``."""
+
+    where = "flow"
+
+    def stable(self, point):
+        return is_stable(point.eigenvalues, self.where)
+
+    def stability_counts(self, point, exclude: int = 0):
+        return stability_counts(point.eigenvalues, self.where, exclude)
+
+
+class EigenvalueStability(_Stability):
+    """Stability of equilibria: the eigenvalues' half planes."""
+
+    where = "flow"
+
+
+class MultiplierStability(_Stability):
+    """Stability of map points and cycles: the multipliers' unit circle."""
+
+    where = "map"

@@ -624,17 +624,21 @@ def continue_curve(problem, sp, second: str, *, kind=None, first_range=None, sec
     """
     prob = curve_problem(problem, sp, second, kind, first_range)
     if options is None:
-        kw = {"direction": 0}
-        if not isinstance(prob, CurveProblem):
-            kw.update(ds=0.005, ds_max=0.05, max_points=200)
-        if second_range is not None:
-            kw["lam_min"], kw["lam_max"] = float(second_range[0]), float(second_range[1])
-        options = ContinuationOptions(**kw)
+        from .cycle_curves import CYCLE_STEPS
+        options = default_options(second_range, {} if isinstance(prob, CurveProblem) else CYCLE_STEPS)
     branch = continuation(prob, method, options)
     branch.kind = prob.kind
     if isinstance(prob, CurveProblem) and prob.kind_name == "HB" and len(branch):
         _hopf_meta(prob, branch)
     return branch
+
+
+def default_options(second_range=None, steps=None) -> ContinuationOptions:
+    """Both ways, ``second_range`` as ``lam_min``/``lam_max``, the ``steps`` given (else the engine's)."""
+    kw = {"direction": 0, **(steps or {})}
+    if second_range is not None:
+        kw.update(lam_min=float(second_range[0]), lam_max=float(second_range[1]))
+    return ContinuationOptions(**kw)
 
 
 def _hopf_meta(prob, branch):

@@ -42,12 +42,14 @@ from ..periodic.floquet import multipliers as periodic_qr
 from .branch import Branch, SpecialPoint
 from .curves import critical_multipliers, multiplier_tests
 from .defining import Borders
-from .engine import PALC, ContinuationOptions, continuation
+from .engine import PALC, ContinuationOptions
 from .problem import PointData, ZeroProblem, basic_violation, range_violation
 
 __all__ = ["CycleCurveProblem", "continue_cycle_curve", "codim2_tests", "CURVES"]
 
 CURVES = ("LPC", "PD", "NS")
+#: default steps of cycle curves (each point costs integrations)
+CYCLE_STEPS = {"ds": 0.005, "ds_max": 0.05, "max_points": 200}
 
 
 class CycleCurveProblem(ZeroProblem):
@@ -290,11 +292,7 @@ def continue_cycle_curve(base: CycleContinuationProblem, sp: SpecialPoint, secon
         ``kind`` ``"LPC curve"`` etc.; ``params`` hold both parameters along
         the curve, ``u[:, -2]`` the period, ``u[:, -1]`` the first parameter.
     """
+    from .curves import continue_curve, default_options
     if options is None:
-        kw = {"direction": 0, "ds": 0.005, "ds_max": 0.05, "max_points": 200}
-        if second_range is not None:
-            kw["lam_min"], kw["lam_max"] = float(second_range[0]), float(second_range[1])
-        kw.update(option_kw)
-        options = ContinuationOptions(**kw)
-    from .curves import continue_curve
+        options = default_options(second_range, dict(CYCLE_STEPS, **option_kw))
     return continue_curve(base, sp, second, first_range=first_range, options=options, method=method)

@@ -36,7 +36,7 @@ from .problem import PointData, ZeroProblem, basic_violation
 __all__ = ["EquilibriumProblem", "continue_equilibrium", "hopf_test", "guess_from_integration"]
 
 
-class EquilibriumProblem(ZeroProblem):
+class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
     """Equilibria of ``model`` continued in the parameter ``param``.
 
     Parameters
@@ -116,12 +116,6 @@ class EquilibriumProblem(ZeroProblem):
     # -- stability ------------------------------------------------------------
     def eigenvalues(self, point: PointData):
         return np.linalg.eigvals(point.Ju).astype(complex)
-
-    def stable(self, point: PointData):
-        return spectrum.is_stable(point.eigenvalues, "flow")
-
-    def stability_counts(self, point: PointData, exclude: int = 0):
-        return spectrum.stability_counts(point.eigenvalues, "flow", exclude)
 
     def test_functions(self, point: PointData):
         return np.array([hopf_test(point.eigenvalues)]) if self.test_names else np.zeros(0)

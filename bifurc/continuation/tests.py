@@ -23,7 +23,7 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["lp_test", "bp_test", "locate_zero", "counts_explained"]
+__all__ = ["lp_test", "bp_test", "locate_zero", "counts_explained", "start_crossing"]
 
 
 def lp_test(Ju, Jlam, tangent) -> float:
@@ -122,3 +122,19 @@ def counts_explained(before, after, events) -> bool:
         else:
             return False
     return cur == tuple(after)
+
+
+def start_crossing(previous, point, start):
+    """Where the step ``previous -> point`` crosses the starting ``lam`` the way the start left it.
+
+    For problems whose branches are closed loops modulo symmetries
+    (:meth:`~bifurc.continuation.problem.ZeroProblem.closes`): the unknowns
+    ``u`` interpolated linearly at ``lam = start.lam``, or None when the step
+    does not cross it, or crosses it the other way.
+    """
+    t0 = float(start.tangent[-1])
+    g0, g1 = previous.lam - start.lam, point.lam - start.lam
+    if t0 == 0 or g0 == g1 or g0 * g1 > 0 or (g1 - g0) * t0 <= 0 or g0 == 0:
+        return None
+    w = g0 / (g0 - g1)
+    return (1 - w) * np.asarray(previous.u, float) + w * np.asarray(point.u, float)

@@ -29,6 +29,7 @@ import numpy as np
 
 from .. import spectrum
 from ..continuation.problem import PointData, ZeroProblem
+from ..continuation.tests import start_crossing
 from ..model import load_model
 from ..newton import NewtonOptions, NewtonResult, newton
 from .iterate import _check_map, map_jacobian_product
@@ -157,7 +158,7 @@ def map_fixed_point(model, x0, params=None, period: int = 1, winding=None,
                          res.message, res)
 
 
-class MapFixedPointProblem(ZeroProblem):
+class MapFixedPointProblem(spectrum.MultiplierStability, ZeroProblem):
     """Fixed points (period ``k``, winding ``m``) of a map in one parameter: a ZeroProblem.
 
     Parameters
@@ -261,12 +262,9 @@ class MapFixedPointProblem(ZeroProblem):
         it lies within a quarter step of a point of the starting orbit
         (angles modulo their periods).
         """
-        t0 = float(start.tangent[-1])
-        g0, g1 = previous.lam - start.lam, point.lam - start.lam
-        if t0 == 0 or g0 == g1 or g0 * g1 > 0 or (g1 - g0) * t0 <= 0 or g0 == 0:
+        u = start_crossing(previous, point, start)
+        if u is None:
             return False
-        w = g0 / (g0 - g1)
-        u = (1 - w) * np.asarray(previous.u, float) + w * np.asarray(point.u, float)
         xs, _ = map_jacobian_product(self.model, start.u, self.params(start.u, start.lam), self.period)
         return bool(min(np.linalg.norm(_difference(self.model, u, x)) for x in xs[:-1]) < 0.25 * step)
 
@@ -274,12 +272,6 @@ class MapFixedPointProblem(ZeroProblem):
     def eigenvalues(self, point: PointData):
         mu = np.linalg.eigvals(point.Ju + np.eye(self.n))
         return mu[np.argsort(-np.abs(mu), kind="stable")].astype(complex)
-
-    def stable(self, point: PointData):
-        return spectrum.is_stable(point.eigenvalues, "map")
-
-    def stability_counts(self, point: PointData, exclude: int = 0):
-        return spectrum.stability_counts(point.eigenvalues, "map", exclude)
 
     def test_functions(self, point: PointData):
         mu = point.eigenvalues

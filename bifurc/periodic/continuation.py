@@ -50,6 +50,7 @@ from .. import spectrum
 from ..continuation import (PALC, Branch, ContinuationOptions, PointData, SpecialPoint, ZeroProblem,
                             continuation, switch_branch)
 from ..continuation.problem import basic_violation
+from ..continuation.tests import start_crossing
 from ..errors import IntegrationError
 from .cycles import CycleProblem, PeriodicOrbit
 from .floquet import multipliers as periodic_qr, orbit_factors
@@ -76,7 +77,7 @@ def phase_functional(problem: CycleProblem, x_ref, hopf_q=None):
     return c / np.linalg.norm(c), x_ref.copy()
 
 
-class CycleContinuationProblem(ZeroProblem):
+class CycleContinuationProblem(spectrum.MultiplierStability, ZeroProblem):
     """Periodic orbits of ``problem.model`` continued in the parameter ``param``.
 
     Parameters
@@ -202,12 +203,9 @@ class CycleContinuationProblem(ZeroProblem):
         when its period and its ``x_0``, as a point on the torus, lie within a
         quarter step of the starting orbit (sampled once per walk).
         """
-        t0 = float(start.tangent[-1])
-        g0, g1 = previous.lam - start.lam, point.lam - start.lam
-        if t0 == 0 or g0 == g1 or g0 * g1 > 0 or (g1 - g0) * t0 <= 0 or g0 == 0:
+        u = start_crossing(previous, point, start)
+        if u is None:
             return False
-        w = g0 / (g0 - g1)
-        u = (1 - w) * np.asarray(previous.u, float) + w * np.asarray(point.u, float)
         tol = 0.25 * step
         dT = float(u[-1] - start.u[-1])
         if abs(dT) >= tol:
@@ -236,12 +234,6 @@ class CycleContinuationProblem(ZeroProblem):
         fl = periodic_qr(self.factors(point), flow_directions=[self.sys.f(x, p) for x in X])
         point.extra["trivial_multiplier"] = fl.trivial
         return fl.multipliers
-
-    def stable(self, point: PointData):
-        return spectrum.is_stable(point.eigenvalues, "map")
-
-    def stability_counts(self, point: PointData, exclude: int = 0):
-        return spectrum.stability_counts(point.eigenvalues, "map", exclude)
 
     def test_functions(self, point: PointData):
         mu = point.eigenvalues
