@@ -32,6 +32,7 @@ from .. import spectrum
 from ..spectrum import IMAG_TOL, hopf_test
 from .normal_forms import first_lyapunov, fold_coefficient
 from .problem import PointData, ZeroProblem, basic_violation
+from .tests import refine_bp, refined_data
 
 __all__ = ["EquilibriumProblem", "continue_equilibrium", "hopf_test", "guess_from_integration"]
 
@@ -121,6 +122,9 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
         return np.array([hopf_test(point.eigenvalues)]) if self.test_names else np.zeros(0)
 
     # -- special points -------------------------------------------------------
+    def refine_special(self, kind, point: PointData):
+        return refine_bp(self, kind, point)
+
     def accept_special(self, kind, point: PointData):
         x, p = point.u, self.params(point.u, point.lam)
         if kind == "HB":
@@ -141,7 +145,7 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
                 return True, {"a": fold_coefficient(self.model, x, p, A=point.Ju)}
             except np.linalg.LinAlgError:
                 return True, {}
-        return True, {}
+        return True, refined_data(self, kind, point)
 
 
 def continue_equilibrium(model, param: str, params=None, x0=None, *, lam_range=None,

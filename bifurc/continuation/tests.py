@@ -23,7 +23,8 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["lp_test", "bp_test", "locate_zero", "counts_explained", "start_crossing"]
+__all__ = ["lp_test", "bp_test", "locate_zero", "counts_explained", "start_crossing", "refine_branch_point",
+           "refine_bp", "refined_data"]
 
 
 def lp_test(Ju, Jlam, tangent) -> float:
@@ -138,3 +139,109 @@ def start_crossing(previous, point, start):
         return None
     w = g0 / (g0 - g1)
     return (1 - w) * np.asarray(previous.u, float) + w * np.asarray(point.u, float)
+
+
+def _bp_system(problem, z):
+    u, lam = z[:-1], z[-1]
+    F, Ju, Jl = problem.residual_jacobian(u, lam)
+    return np.asarray(F, float), np.column_stack([Ju, Jl])
+
+
+def refine_branch_point(problem, z, *, tol: float = 1e-12, max_iter: int = 30, fd_step: float = 1e-7):
+    """A simple branch point near ``z`` by Newton on a regular extended system.
+
+    Unknowns ``(z, beta, p)`` (``z = (u, lam)`` of shape (n + 1,), ``p`` of
+    shape (n,)), equations ``F(z) + beta p = 0``, ``F_z(z)^T p = 0``,
+    ``p . p = 1`` (2 n + 2 of each): regular at a simple branch point, where
+    ``beta = 0`` and ``p`` spans the left null space of ``F_z`` (Govaerts,
+    *Numerical Methods for Bifurcations of Dynamical Equilibria*, 2000,
+    sec. 3.5; MatCont's BP locator). Secant location on the branch cannot do
+    this: the corrector's bordered Jacobian is singular at the branch point
+    itself, so the test function is located only to the step size there.
+
+    The Newton Jacobian of ``F_z^T p`` is by central differences of ``F_z``
+    (the zero problem gives no second derivatives); it sets the convergence
+    rate only, the residual being exact.
+
+    Parameters
+    ----------
+    problem : ZeroProblem
+    z : ndarray, shape (n + 1,)
+        A point near the branch point (the secant's best).
+
+    Returns
+    -------
+    ndarray, shape (n + 1,), or None
+        The branch point, or None when Newton did not converge to one
+        (``|beta|`` and the residual below ``tol``).
+    """
+    z = np.asarray(z, float).copy()
+    n = len(z) - 1
+    F, Fz = _bp_system(problem, z)
+    U, _, _ = np.linalg.svd(Fz)
+    y = np.concatenate([z, [0.0], U[:, -1]])
+
+    def G(y):
+        zz, beta, p = y[:n + 1], y[n + 1], y[n + 2:]
+        F, Fz = _bp_system(problem, zz)
+        return np.concatenate([F + beta * p, Fz.T @ p, [p @ p - 1.0]]), F, Fz
+
+    for _ in range(max_iter):
+        r, F, Fz = G(y)
+        if not np.all(np.isfinite(r)):
+            return None
+        p = y[n + 2:]
+        J = np.zeros((2 * n + 2, 2 * n + 2))
+        J[:n, :n + 1], J[:n, n + 1], J[:n, n + 2:] = Fz, p, y[n + 1] * np.eye(n)
+        J[n:2 * n + 1, n + 2:] = Fz.T
+        J[2 * n + 1, n + 2:] = 2 * p
+        for j in range(n + 1):  # d(F_z^T p)/dz_j by central differences of F_z
+            h = fd_step * (1.0 + abs(y[j]))
+            e = np.zeros(n + 1)
+            e[j] = h
+            J[n:2 * n + 1, j] = (_bp_system(problem, y[:n + 1] + e)[1] - _bp_system(problem, y[:n + 1] - e)[1]).T @ p / (2 * h)
+        try:
+            dy = np.linalg.solve(J, -r)
+        except np.linalg.LinAlgError:
+            return None
+        y = y + dy
+        if np.max(np.abs(dy[:n + 1])) <= tol * (1.0 + np.max(np.abs(y[:n + 1]))):
+            r, F, _ = G(y)
+            if np.max(np.abs(F)) <= 1e3 * tol * (1.0 + np.max(np.abs(y[:n + 1]))) and abs(y[n + 1]) <= 1e3 * tol:
+                return y[:n + 1]
+            return None
+    return None
+
+
+def refine_bp(problem, kind, point):
+    """``refine_special`` of a problem for ``BP``: :func:`refine_branch_point` from the located point.
+
+    A refined point more than ``0.1 (1 + |z|)`` from the located one is rejected (Newton went to
+    another branch point). Remembers it for :func:`refined_data`.
+    """
+    problem._refined_bp = None
+    if kind != "BP":
+        return None
+    z0 = np.append(np.asarray(point.u, float), float(point.lam))
+    z = refine_branch_point(problem, z0)
+    if z is None or np.linalg.norm(z - z0) > 0.1 * (1.0 + np.linalg.norm(z0)):
+        return None
+    # the direction of the branch being followed, for branch switching: the secant point's
+    # tangent projected on the null plane at the branch point (the tangent the engine computes
+    # at the branch point itself is any vector of that plane)
+    _, Fz = _bp_system(problem, z)
+    N = np.linalg.svd(Fz)[2][-2:].T
+    t = N @ (N.T @ np.asarray(point.tangent, float))
+    problem._refined_bp = (z, t / np.linalg.norm(t))
+    return z[:-1], float(z[-1])
+
+
+def refined_data(problem, kind, point) -> dict:
+    """``{"located": True, "refined": True, "tangent"}`` when ``point`` is the branch point :func:`refine_bp` found.
+
+    ``tangent``: the followed branch's direction there (see :func:`refine_bp`).
+    """
+    ref = getattr(problem, "_refined_bp", None)
+    if kind == "BP" and ref is not None and np.array_equal(np.append(point.u, point.lam), ref[0]):
+        return {"located": True, "refined": True, "tangent": ref[1].copy()}
+    return {}

@@ -29,7 +29,7 @@ import numpy as np
 
 from .. import spectrum
 from ..continuation.problem import PointData, ZeroProblem
-from ..continuation.tests import start_crossing
+from ..continuation.tests import refine_bp, refined_data, start_crossing
 from ..model import load_model
 from ..newton import NewtonOptions, NewtonResult, newton
 from .iterate import _check_map, map_jacobian_product
@@ -277,9 +277,12 @@ class MapFixedPointProblem(spectrum.MultiplierStability, ZeroProblem):
         mu = point.eigenvalues
         return np.array([spectrum.flip_test(mu), spectrum.ns_test(mu)])
 
+    def refine_special(self, kind, point: PointData):
+        return refine_bp(self, kind, point)
+
     def accept_special(self, kind, point: PointData):
         mu = np.asarray(point.eigenvalues, complex)
-        data = {"multipliers": mu.copy()}
+        data = {"multipliers": mu.copy(), **refined_data(self, kind, point)}
         if kind == "NS":
             nd = spectrum.ns_data(mu)
             if nd is None:
