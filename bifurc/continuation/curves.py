@@ -10,15 +10,15 @@ Bifurcations of Dynamical Equilibria*, 2000, ch. 4; Kuznetsov, *Elements of
 Applied Bifurcation Theory*, 3rd ed., 2004, sec. 10.2-10.3; MatCont and
 MatContM):
 
-========  =====================  ==========================================
+========  =====================  ==================================================
 point     ``M``                  codimension-two points on the curve
-========  =====================  ==========================================
+========  =====================  ==================================================
 flow LP   ``A``                  CP, BT, ZH (n >= 3)
 flow HB   ``2 A (.) I``          GH (``l1``; data ``l2``), BT, ZH (n >= 3)
 map LP    ``A - I``              CP, R1, LPPD, LPNS (n >= 3)
 map PD    ``A + I``              GPD, R2, LPPD, PDNS (n >= 3)
 map NS    ``A (.) A - I``        R1, R2, R3, R4, CH, LPNS, PDNS (n >= 3)
-========  =====================  ==========================================
+========  =====================  ==================================================
 
 The gradient of ``g`` is exact, ``g_z = -w^T M_z v``: ``A_z`` from the
 model's generated second derivatives (chain rule along the orbit for maps)
@@ -29,13 +29,16 @@ the problem's saved state (:meth:`CurveProblem.get_state`).
 Codimension-two test functions (``v, w`` the bordered null vectors, ``mu``
 the multipliers, "rest" the values other than the critical ones):
 
+- GH: the first Lyapunov coefficient ``l1``; the located point carries the
+  second, ``l2`` (:func:`~bifurc.continuation.normal_forms.second_lyapunov`);
 - CP: ``w . B(v, v)`` (the fold's quadratic coefficient); BT / R1 / R2:
   ``w . v`` (the critical eigenvalue becomes double);
 - GPD: the flip's cubic coefficient ``c = 1/6 <p, C(q,q,q)> + 1/2 <p, B(q,
-  (I - A)^-1 B(q,q))>`` (Kuznetsov 2004, sec. 5.4);
+  (I - A)^-1 B(q,q))>`` (Kuznetsov 2004, sec. 5.4), unnormalised (``v, w``
+  for ``q, p``) so that it stays finite through R2;
 - CH: the NS coefficient ``d = 1/2 Re{e^{-i theta} [<p, C(q,q,qb)> + 2 <p,
   B(q, (I - A)^-1 B(q,qb))> + <p, B(qb, (e^{2 i theta} - A)^-1 B(q,q))>]}``
-  (Kuznetsov 2004, eq. 5.? of sec. 5.4 "the multidimensional case");
+  (Kuznetsov 2004, sec. 5.4, the multidimensional case);
 - R1-R4 on NS curves: ``t - 2, t + 2, t + 1, t`` with ``t = mu_1 + mu_2 =
   2 cos theta`` of the critical pair;
 - LPPD, LPNS, PDNS: the fold / flip / NS tests of :mod:`bifurc.spectrum` on
@@ -57,7 +60,7 @@ from .. import spectrum
 from .branch import Branch
 from .defining import Borders, bialternate, compound2, compound2_derivative
 from .engine import PALC, ContinuationOptions, continuation
-from .normal_forms import eigenvectors, first_lyapunov, null_vectors
+from .normal_forms import eigenvectors, first_lyapunov, null_vectors, second_lyapunov
 from .problem import PointData, ZeroProblem, basic_violation, range_violation
 
 __all__ = ["CurveProblem", "FlowPoints", "MapPoints", "continue_curve", "FoldCurveProblem",
@@ -426,6 +429,13 @@ class CurveProblem(ZeroProblem):
             data["kappa"] = kappa
             if kappa > 0:
                 data["omega"] = float(np.sqrt(kappa))
+                if kind == "GH":
+                    try:
+                        data["l2"] = second_lyapunov(self.model, self.state(point.u),
+                                                     self._p(point.u, point.lam), A=self.spectrum_matrix(point),
+                                                     omega=data["omega"])
+                    except np.linalg.LinAlgError:
+                        data["l2"] = float("nan")
         elif self.kind_name == "NS":
             nd = spectrum.ns_data(ev)
             if nd:

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..spectrum import critical_pair
 
-__all__ = ["hopf_eigenvectors", "eigenvectors", "first_lyapunov", "fold_coefficient", "critical_pair", "null_vectors"]
+__all__ = ["hopf_eigenvectors", "eigenvectors", "second_lyapunov", "first_lyapunov", "fold_coefficient", "critical_pair", "null_vectors"]
 
 
 def hopf_eigenvectors(A, omega):
@@ -127,3 +127,110 @@ def null_vectors(A):
     if abs(d) > 1e-14:
         pl = pl / d
     return q, pl
+
+
+_HIGHER: dict = {}
+
+
+def _derivative_tensor(model, order):
+    """``x, p -> T`` (n,) + (n,) * order: the ``order``-th derivative of ``f`` in ``x`` (symmetric).
+
+    Compiled from sympy once per model and order (unique index multisets only; cached on disk
+    like the model's own functions). For the fourth and fifth derivatives of the second
+    Lyapunov coefficient, which the generated ``B`` and ``C`` do not reach.
+    """
+    import itertools
+    key = (model.key, id(model), order)
+    if key not in _HIGHER:
+        n = model.n_states
+        xs = model.state_symbols
+        combos = list(itertools.combinations_with_replacement(range(n), order))
+        exprs = []
+        for i, e in enumerate(model.equations):
+            for c in combos:
+                exprs.append(e.diff(*[xs[k] for k in c]))
+        fn = model.numeric.function(exprs, name=f"d{order}_f")
+        index = {c: j for j, c in enumerate(combos)}
+
+        def tensor(x, p, _fn=fn):
+            vals = np.asarray(_fn(np.asarray(x, float).tolist(), np.asarray(p, float).tolist()), float)
+            vals = vals.reshape(n, len(combos))
+            T = np.empty((n,) + (n,) * order)
+            for idx in itertools.product(range(n), repeat=order):
+                T[(slice(None),) + idx] = vals[:, index[tuple(sorted(idx))]]
+            return T
+        _HIGHER[key] = tensor
+    return _HIGHER[key]
+
+
+def _apply(T, *vs):
+    out = T.astype(complex)
+    for v in reversed(vs):
+        out = out @ np.asarray(v, complex)
+    return out
+
+
+def second_lyapunov(model, x, p, A=None, omega=None):
+    """Second Lyapunov coefficient ``l2 = Re(c2) / omega`` at a generalised Hopf (Bautin) point.
+
+    The normal form on the centre manifold ``w' = i omega w + c1 w|w|^2 + c2 w|w|^4`` by the
+    homological equations (Kuznetsov 2004, sec. 8.7; Kuznetsov, SIAM J. Numer. Anal. 36, 1104
+    (1999), sec. 3.4), with ``x = q w + conj(q w) + sum h_jk w^j wb^k / (j! k!)``::
+
+        h20 = (2 i w - A)^-1 B(q, q),   h11 = -A^-1 B(q, qb)
+        c1  = 1/2 <p, C(q,q,qb) + B(qb,h20) + 2 B(q,h11)>
+        h30 = (3 i w - A)^-1 [C(q,q,q) + 3 B(q,h20)]
+        (i w - A) h21 = C(q,q,qb) + B(qb,h20) + 2 B(q,h11) - 2 c1 q,   <p, h21> = 0
+        h31 = (2 i w - A)^-1 [D(q,q,q,qb) + 3 C(q,q,h11) + 3 C(q,qb,h20) + 3 B(h20,h11)
+                              + B(qb,h30) + 3 B(q,h21) - 6 c1 h20]
+        h22 = -A^-1 [D(q,q,qb,qb) + 4 C(q,qb,h11) + C(qb,qb,h20) + C(q,q,h02) + 2 B(h11,h11)
+                     + 2 B(q,h12) + 2 B(qb,h21) + B(h20,h02) - 8 Re(c1) h11]
+        c2  = 1/12 <p, E(q,q,q,qb,qb) + D(q,q,q,h02) + 6 D(q,q,qb,h11) + 3 D(q,qb,qb,h20)
+                       + 3 C(q,q,h12) + 6 C(q,qb,h21) + C(qb,qb,h30) + 6 C(q,h11,h11)
+                       + 3 C(q,h20,h02) + 6 C(qb,h20,h11) + 3 B(q,h22) + 2 B(qb,h31)
+                       + 6 B(h11,h21) + 3 B(h20,h12) + B(h30,h02)>
+
+    (``h02 = conj(h20)``, ``h12 = conj(h21)``; ``<p, q> = 1``, ``|q| = 1``). ``l1 = Re(c1)/omega``
+    is :func:`first_lyapunov`; ``l2`` is meaningful where ``l1 = 0``.
+
+    Returns
+    -------
+    l2 : float
+    """
+    x = np.asarray(x, float)
+    p = np.asarray(p, float)
+    A = model.numeric.J(x, p) if A is None else np.asarray(A, float)
+    if omega is None:
+        ev = np.linalg.eigvals(A)
+        i, _ = critical_pair(ev)
+        omega = abs(ev[i].imag)
+    n = A.shape[0]
+    I = np.eye(n)
+    q, pl = hopf_eigenvectors(A, omega)
+    qb = np.conj(q)
+    B = lambda u, v: np.asarray(model.numeric.B(x, p, u, v), complex)
+    C = lambda u, v, w: np.asarray(model.numeric.C(x, p, u, v, w), complex)
+    T4, T5 = _derivative_tensor(model, 4)(x, p), _derivative_tensor(model, 5)(x, p)
+    D = lambda *v: _apply(T4, *v)
+    E = lambda *v: _apply(T5, *v)
+    iw = 1j * omega
+    h20 = np.linalg.solve(2 * iw * I - A, B(q, q))
+    h11 = -np.linalg.solve(A, B(q, qb))
+    r21 = C(q, q, qb) + B(qb, h20) + 2 * B(q, h11)
+    c1 = 0.5 * np.vdot(pl, r21)
+    h30 = np.linalg.solve(3 * iw * I - A, C(q, q, q) + 3 * B(q, h20))
+    # (i w - A) h21 = r21 - 2 c1 q is singular but consistent; bordered with <p, h21> = 0
+    K = np.zeros((n + 1, n + 1), complex)
+    K[:n, :n], K[:n, n], K[n, :n] = iw * I - A, q, np.conj(pl)
+    h21 = np.linalg.solve(K, np.append(r21 - 2 * c1 * q, 0.0))[:n]
+    h02, h12 = np.conj(h20), np.conj(h21)
+    h31 = np.linalg.solve(2 * iw * I - A, D(q, q, q, qb) + 3 * C(q, q, h11) + 3 * C(q, qb, h20)
+                          + 3 * B(h20, h11) + B(qb, h30) + 3 * B(q, h21) - 6 * c1 * h20)
+    h22 = -np.linalg.solve(A, D(q, q, qb, qb) + 4 * C(q, qb, h11) + C(qb, qb, h20) + C(q, q, h02)
+                           + 2 * B(h11, h11) + 2 * B(q, h12) + 2 * B(qb, h21) + B(h20, h02)
+                           - 8 * np.real(c1) * h11)
+    c2 = np.vdot(pl, E(q, q, q, qb, qb) + D(q, q, q, h02) + 6 * D(q, q, qb, h11) + 3 * D(q, qb, qb, h20)
+                 + 3 * C(q, q, h12) + 6 * C(q, qb, h21) + C(qb, qb, h30) + 6 * C(q, h11, h11)
+                 + 3 * C(q, h20, h02) + 6 * C(qb, h20, h11) + 3 * B(q, h22) + 2 * B(qb, h31)
+                 + 6 * B(h11, h21) + 3 * B(h20, h12) + B(h30, h02)) / 12
+    return float(np.real(c2) / omega)
