@@ -7,7 +7,8 @@ imported on first use, so ``import bifurc`` stays fast):
 - trajectories: :func:`integrate`, :class:`Trajectory`, :class:`Event`, :func:`get_backend`
 - continuation (:mod:`bifurc.continuation`; the engine function itself is
   ``bifurc.continuation.continuation``, as the subpackage has its name): :class:`PALC`,
-  :class:`ContinuationOptions`, :func:`continue_equilibrium`, :func:`continue_codim2`,
+  :class:`ContinuationOptions`, :func:`continue_equilibrium`, :func:`continue_curve` (two-parameter
+  curves of equilibria, map points and cycles), :func:`continue_codim2`,
   :class:`Branch`, :class:`SpecialPoint`
 - periodic orbits (:mod:`bifurc.periodic`): :class:`CycleProblem`, :func:`solve_cycle`,
   :func:`cycle_from_integration`, :func:`continue_cycle`, :func:`continue_cycle_curve`,
@@ -30,7 +31,7 @@ __version__ = "0.1.0"
 
 _LAZY = {
     "PALC": "continuation", "ContinuationOptions": "continuation",
-    "continue_equilibrium": "continuation", "continue_codim2": "continuation",
+    "continue_equilibrium": "continuation", "continue_codim2": "continuation", "continue_curve": "continuation",
     "Branch": "continuation", "SpecialPoint": "continuation",
     "CycleProblem": "periodic", "solve_cycle": "periodic", "cycle_from_integration": "periodic",
     "continue_cycle": "periodic", "continue_cycle_curve": "periodic", "multipliers": "periodic",

@@ -5,8 +5,9 @@
 - :class:`Branch`, :class:`SpecialPoint`, :class:`BranchStatus` (results)
 - :func:`switch_branch`, :func:`branch_point_directions` (branch switching)
 - :class:`EquilibriumProblem`, :func:`continue_equilibrium` (equilibria: LP, BP, HB)
-- :class:`FoldCurveProblem`, :class:`HopfCurveProblem`, :func:`continue_codim2`
-  (two-parameter curves: CP, BT, GH, ZH)
+- :func:`continue_curve` (:mod:`.curves`: the one two-parameter formulation, for
+  equilibria, map points and cycles); :class:`FoldCurveProblem`,
+  :class:`HopfCurveProblem`, :func:`continue_codim2` (its equilibrium part)
 - :func:`first_lyapunov` (Hopf normal form)
 """
 from .branch import Branch, BranchStatus, SpecialPoint

@@ -423,6 +423,8 @@ class CurveProblem(ZeroProblem):
 
     def accept_special(self, kind, point: PointData):
         ev = point.eigenvalues
+        if pair_event(self.where, self.kind_name, kind) and not pair_is_complex(self.where, self._rest(ev)):
+            return False, {"neutral_saddle": True}  # a real pair of the rest: mu mu' = 1 or lambda = -lambda'
         data = {"eigenvalues" if self.where == "flow" else "multipliers": ev, "curve": self.kind_name}
         if self.kind_name == "HB":
             kappa, _ = _kappa(ev)
@@ -491,6 +493,20 @@ def multiplier_tests(kind, mu, names=None) -> dict:
     else:
         out.update({"LPPD": spectrum.flip_test(rest), "LPNS": spectrum.ns_test(rest)})
     return out if names is None else {k: v for k, v in out.items() if k in names}
+
+
+def pair_event(where, curve, kind) -> bool:
+    """Whether ``kind`` on a ``curve`` curve is a second pair reaching the boundary (ZH on folds
+    of flows, LPNS on folds and PDNS on flips of maps and cycles), whose test also vanishes at
+    a neutral saddle of the other values."""
+    if where == "flow":
+        return curve == "LP" and kind == "ZH"
+    return (curve in ("LP", "LPC") and kind == "LPNS") or (curve == "PD" and kind == "PDNS")
+
+
+def pair_is_complex(where, rest) -> bool:
+    """A genuine Hopf (flow) or NS (map) pair among ``rest`` by :mod:`bifurc.spectrum`'s policy."""
+    return (spectrum.hopf_data(rest) if where == "flow" else spectrum.ns_data(rest)) is not None
 
 
 def _kappa(ev):

@@ -40,7 +40,7 @@ from ..errors import IntegrationError
 from ..periodic.continuation import CycleContinuationProblem, move_section, phase_functional
 from ..periodic.floquet import multipliers as periodic_qr
 from .branch import Branch, SpecialPoint
-from .curves import critical_multipliers, multiplier_tests
+from .curves import critical_multipliers, multiplier_tests, pair_event, pair_is_complex
 from .defining import Borders
 from .engine import PALC, ContinuationOptions
 from .problem import PointData, ZeroProblem, basic_violation, range_violation
@@ -252,6 +252,9 @@ class CycleCurveProblem(ZeroProblem):
 
     def accept_special(self, kind, point: PointData):
         mu = np.asarray(point.eigenvalues, complex)
+        if pair_event("map", self.kind_name, kind) and not pair_is_complex(
+                "map", np.delete(mu, critical_multipliers(self.kind_name, mu))):
+            return False, {"neutral_saddle": True}
         data = {"period": float(point.u[-2]), "multipliers": mu.copy(), "curve": self.kind_name}
         if self.kind_name == "NS":
             data.update(spectrum.ns_data(mu) or {})

@@ -60,6 +60,21 @@ def eigenvectors(A, value):
     return q, p
 
 
+def _hopf_setup(model, x, p, A, omega):
+    """Arrays, the Jacobian, ``omega``, the critical eigenvectors ``q, p`` and the forms ``B, C``."""
+    x = np.asarray(x, float)
+    p = np.asarray(p, float)
+    A = model.numeric.J(x, p) if A is None else np.asarray(A, float)
+    if omega is None:
+        ev = np.linalg.eigvals(A)
+        i, _ = critical_pair(ev)
+        omega = abs(ev[i].imag)
+    q, pl = hopf_eigenvectors(A, omega)
+    B = lambda u, v: np.asarray(model.numeric.B(x, p, u, v), complex)
+    C = lambda u, v, w: np.asarray(model.numeric.C(x, p, u, v, w), complex)
+    return x, p, A, float(omega), q, pl, B, C
+
+
 def first_lyapunov(model, x, p, A=None, omega=None):
     """First Lyapunov coefficient of an equilibrium at a Hopf point.
 
@@ -82,18 +97,8 @@ def first_lyapunov(model, x, p, A=None, omega=None):
         In Kuznetsov's normalisation (time scaled with ``1/omega``).
     omega : float
     """
-    x = np.asarray(x, float)
-    p = np.asarray(p, float)
-    A = model.numeric.J(x, p) if A is None else np.asarray(A, float)
-    if omega is None:
-        ev = np.linalg.eigvals(A)
-        i, j = critical_pair(ev)
-        omega = abs(ev[i].imag)
-    n = A.shape[0]
-    q, pl = hopf_eigenvectors(A, omega)
-    qb = np.conj(q)
-    B = lambda u, v: np.asarray(model.numeric.B(x, p, u, v), complex)
-    C = lambda u, v, w: np.asarray(model.numeric.C(x, p, u, v, w), complex)
+    x, p, A, omega, q, pl, B, C = _hopf_setup(model, x, p, A, omega)
+    n, qb = A.shape[0], np.conj(q)
     h11 = np.linalg.solve(A, B(q, qb))
     h20 = np.linalg.solve(2j * omega * np.eye(n) - A, B(q, q))
     c = np.vdot(pl, C(q, q, qb)) - 2 * np.vdot(pl, B(q, h11)) + np.vdot(pl, B(qb, h20))
@@ -197,19 +202,9 @@ def second_lyapunov(model, x, p, A=None, omega=None):
     -------
     l2 : float
     """
-    x = np.asarray(x, float)
-    p = np.asarray(p, float)
-    A = model.numeric.J(x, p) if A is None else np.asarray(A, float)
-    if omega is None:
-        ev = np.linalg.eigvals(A)
-        i, _ = critical_pair(ev)
-        omega = abs(ev[i].imag)
-    n = A.shape[0]
+    x, p, A, omega, q, pl, B, C = _hopf_setup(model, x, p, A, omega)
+    n, qb = A.shape[0], np.conj(q)
     I = np.eye(n)
-    q, pl = hopf_eigenvectors(A, omega)
-    qb = np.conj(q)
-    B = lambda u, v: np.asarray(model.numeric.B(x, p, u, v), complex)
-    C = lambda u, v, w: np.asarray(model.numeric.C(x, p, u, v, w), complex)
     T4, T5 = _derivative_tensor(model, 4)(x, p), _derivative_tensor(model, 5)(x, p)
     D = lambda *v: _apply(T4, *v)
     E = lambda *v: _apply(T5, *v)

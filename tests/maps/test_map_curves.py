@@ -286,3 +286,20 @@ def test_cli_map_curves(capsys, tmp_path):
     assert main(["continue", "henon", "--vary", "a", "--range=-0.5:1", "--second", "b", "--range=-0.9:0.9",
                  "--curve", "HB"]) == 2
     assert "expected LP, PD or NS for maps" in capsys.readouterr().err
+
+
+def test_count_check_on_curves_finds_two_crossings_in_one_step(tmp_path):
+    """Two multipliers pass -1 within one step of a fold curve (at b = 0.003 and 0.013): LPPD's
+    test, prod (mu + 1) over the rest, does not change sign over the step, the multiplier counts
+    do; the engine refines the step until both points are located. (Their product passes 1 in
+    between: a neutral saddle, not an LPNS point.)"""
+    m = _model(tmp_path, "two_flips", {"x": 0.5, "y": 0.0, "z": 0.0},
+               ["x + a + x**2", "-(1 + b - 0.003)*y", "-(1 + b - 0.013)*z"], -0.25, -0.5)
+    prob, sps = _start(m, {"a": -0.25, "b": -0.5}, [0.5, 0.0, 0.0], -0.6, 0.6, "LP")
+    kw = dict(direction=1, lam_min=-0.5, lam_max=0.5, ds=0.05, ds_max=0.05, ds_min=1e-6)
+    c = continue_curve(prob, sps[0], "b", options=ContinuationOptions(**kw))
+    assert [s.kind for s in c.special_points] == ["LPPD", "LPPD", "EP"]
+    assert [s.lam for s in c.special_points[:2]] == pytest.approx([0.003, 0.013], abs=1e-9)
+    # without the check the same steps see no sign change
+    c = continue_curve(prob, sps[0], "b", options=ContinuationOptions(check_counts=False, **kw))
+    assert not [s for s in c.special_points if s.kind == "LPPD"]
