@@ -303,3 +303,25 @@ def test_count_check_on_curves_finds_two_crossings_in_one_step(tmp_path):
     # without the check the same steps see no sign change
     c = continue_curve(prob, sps[0], "b", options=ContinuationOptions(check_counts=False, **kw))
     assert not [s for s in c.special_points if s.kind == "LPPD"]
+
+
+def test_henon_ns_curve_strong_resonances_closed_form():
+    """b = -1 (det D = -b = 1) is the Henon map's NS curve; there the trace at the fixed point
+    x = (sqrt(1 + a) - 1)/a is t = -2 a x = 2 - 2 sqrt(1 + a): R1 (t = 2) at a = -1, where the
+    curve meets the fold curve and goes on as a neutral-saddle curve on the other fixed point,
+    R4 (t = 0) at a = 0, R3 (t = -1) at a = 5/4, R2 (t = -2) at a = 3, where it meets the flip
+    curve. (The map is area-preserving there, so the NS coefficient d vanishes identically and
+    the CH test is rounding noise on this curve: not checked.)"""
+    m = bifurc.load_model("henon")
+    a, b = 0.5, -0.5
+    x = (-(1 - b) + math.sqrt((1 - b) ** 2 + 4 * a)) / (2 * a)
+    prob = MapFixedPointProblem(m, "b", {"a": a, "b": b}, [x, b * x])
+    br = continuation(prob, options=ContinuationOptions(direction=0, lam_min=-1.5, lam_max=0.0))
+    ns, = [s for s in br.special_points if s.kind == "NS"]
+    assert ns.lam == pytest.approx(-1, abs=1e-12)
+    assert ns.data["angle"] == pytest.approx(math.acos(1 - math.sqrt(1.5)), abs=1e-10)
+    c = continue_curve(prob, ns, "a", first_range=(-2, 0), second_range=(-1.5, 3.5))
+    assert np.max(np.abs(c.param("b") + 1)) < 1e-12
+    r = [(s.kind, s.params[0]) for s in c.special_points if s.kind in ("R1", "R2", "R3", "R4")]
+    assert [k for k, _ in r] == ["R1", "R4", "R3", "R2"]
+    assert [v for _, v in r] == pytest.approx([-1.0, 0.0, 1.25, 3.0], abs=1e-9)
