@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import spectrum
 from ..errors import IntegrationError
 from ..newton import NewtonOptions, newton
 from .cycles import CycleGuess, CycleProblem, PeriodicOrbit
@@ -331,7 +332,7 @@ def solve_cycle(problem: CycleProblem, guess: CycleGuess, method=SingleShooting(
         return failed("domain", f"converged, but the multipliers failed: {exc}", res.x, res.iterations,
                       res.residual)
     fl = periodic_qr(list(factors), flow_directions=[sysm.f(x) for x in pts])
-    stable = bool(np.all(np.abs(fl.multipliers) < 1.0))
+    stable = spectrum.is_stable(fl.multipliers, "map")
     return PeriodicOrbit(X[0].copy(), T, dict(problem.winding_map), params, problem.p.copy(), X.copy(),
                          res.residual, res.iterations, "converged", res.message, method.name,
                          fl.multipliers, fl.trivial, stable)
