@@ -3,6 +3,7 @@
     bifurc continue MODEL --set NAME=VALUE,... --vary NAME --range A:B
         [--start x1,x2,... | --start-from-integration T]
         [--second NAME --range C:D [--curve LP|HB]] --out DIR [--json]
+    bifurc continue MAP ... [--period K --winding ANGLE=M] [--second NAME --range C:D [--curve LP|PD|NS]]
 
 Prints the table of special points, writes the branch files (JSON + NPZ, see
 :mod:`bifurc.io`) and a PNG into DIR; with --json prints one JSON document.
@@ -41,7 +42,7 @@ def register(sub):
                    help="then follow a special point in (--vary, --second)")
     p.add_argument("--curve", default=None, metavar="KIND",
                    help="special point to follow with --second: LP or HB (default: the first one found); "
-                        "LPC, PD, NS with --cycle")
+                        "LP, PD, NS for maps (with --period, --winding); LPC, PD, NS with --cycle")
     p.add_argument("--out", default=None, metavar="DIR", help="folder for the branch files and the PNG")
     p.add_argument("--json", action="store_true", help="print one JSON document")
     p.add_argument("--ds", type=positive_float, default=None, help="initial step (default: range/200)")
