@@ -77,10 +77,9 @@ def test_circle_map_tongues_against_mpmath(p, q, Omega):
         c = continue_curve(prob, sp, "K", second_range=(0.2, 1.0))
         K = c.param("K")
         assert K.min() == pytest.approx(0.2, abs=1e-10) and K.max() == pytest.approx(1.0, abs=1e-10)
-        for Kv in (1.0, 0.2):
-            i = int(np.argmin(np.abs(K - Kv)))
+        for i in (int(np.argmin(np.abs(K - 1.0))), int(np.argmin(K)), len(K) // 2):  # K = 1, 0.2, between
             ref = _mp_edge(p, q, K[i], c.param("Omega")[i], c.state[i][0])
-            assert c.param("Omega")[i] == pytest.approx(ref, abs=1e-11)
+            assert c.param("Omega")[i] == pytest.approx(ref, abs=1e-12)
         # every point: a period-q point with winding p and a multiplier 1 (plain float iteration)
         for x0, (Om, Kv) in zip(c.state[:, 0], c.params):
             x, d = x0, 1.0
