@@ -324,3 +324,16 @@ def test_henon_ns_curve_strong_resonances_closed_form():
     r = [(s.kind, s.params[0]) for s in c.special_points if s.kind in ("R1", "R2", "R3", "R4")]
     assert [k for k, _ in r] == ["R1", "R4", "R3", "R2"]
     assert [v for _, v in r] == pytest.approx([-1.0, 0.0, 1.25, 3.0], abs=1e-9)
+
+
+def test_continue_curve_bad_input():
+    m = bifurc.load_model("henon")
+    a, b = 0.2, 0.3
+    x = (-(1 - b) + math.sqrt((1 - b) ** 2 + 4 * a)) / (2 * a)
+    prob, sps = _start(m, {"a": a, "b": b}, [x, b * x], -0.5, 1.0, "LP")
+    with pytest.raises(ValueError, match=r"curve kind = 'HB'; expected one of \('LP', 'PD', 'NS'\)"):
+        continue_curve(prob, sps[0], "b", kind="HB")
+    with pytest.raises(ValueError, match="must differ"):
+        continue_curve(prob, sps[0], "a")
+    with pytest.raises(TypeError, match="expected an EquilibriumProblem, MapFixedPointProblem"):
+        continue_curve(object(), sps[0], "b")
