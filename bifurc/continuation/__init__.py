@@ -7,8 +7,9 @@
 - :class:`Branch`, :class:`SpecialPoint`, :class:`BranchStatus` (results)
 - :func:`switch_branch`, :func:`branch_point_directions` (branch switching)
 - :class:`EquilibriumProblem`, :func:`continue_equilibrium` (equilibria: LP, BP, HB)
-- :class:`FoldCurveProblem`, :class:`HopfCurveProblem`, :func:`continue_codim2`
-  (two-parameter curves: CP, BT, GH, ZH)
+- :func:`continue_curve` (:mod:`.curves`: the one two-parameter formulation, for
+  equilibria, map points and cycles); :class:`FoldCurveProblem`,
+  :class:`HopfCurveProblem`, :func:`continue_codim2` (its equilibrium part)
 - :func:`first_lyapunov` (Hopf normal form)
 """
 from .branch import Branch, BranchStatus, SpecialPoint
@@ -18,10 +19,11 @@ from .checkpoint import CheckpointMismatch, CheckpointOptions
 from .problem import PointData, ZeroProblem
 from .equilibria import EquilibriumProblem, continue_equilibrium  # noqa: E402  (after the engine)
 from .codim2 import FoldCurveProblem, HopfCurveProblem, continue_codim2  # noqa: E402
+from .curves import continue_curve  # noqa: E402
 from .normal_forms import first_lyapunov  # noqa: E402
 
 __all__ = ["continuation", "PALC", "ContinuationOptions", "CheckpointOptions", "CheckpointMismatch",
            "correct", "switch_branch",
            "branch_point_directions", "ZeroProblem", "PointData", "Branch", "SpecialPoint",
            "BranchStatus", "EquilibriumProblem", "continue_equilibrium", "FoldCurveProblem",
-           "HopfCurveProblem", "continue_codim2", "first_lyapunov"]
+           "HopfCurveProblem", "continue_codim2", "continue_curve", "first_lyapunov"]

@@ -112,7 +112,7 @@ def test_equilibria_with_hopf_resume(tmp_path):
 
 def test_fold_curve_with_borders_resumes(tmp_path):
     prob, state, ref = _kill_and_resume(tmp_path, "fold_curve", 10, 0)
-    assert set(state.problem_state) == {"b", "c"}
+    assert set(state.problem_state["borders"]) == {"b", "c"}  # the borders travel with the state
     b1, b2 = ref["u"][:, 1], ref["lam"]
     assert np.allclose(27 * b1 ** 2, 4 * b2 ** 3, atol=1e-9)  # the cusp's fold curve
 
@@ -195,14 +195,24 @@ def test_problem_state_carries_the_equations(build):
     """get_state/set_state of the adaptive problems: plain data that fixes the equations."""
     from bifurc.continuation.state import plain
     a, fresh = build(), build()
-    moved = {k: (None if v is None else v + 0.01 * (1 + np.arange(v.size)).reshape(v.shape))
-             for k, v in a.get_state().items()}
+    def leaves(tree, f):
+        """``tree`` (dicts / lists of arrays, nested) with ``f`` applied to every array."""
+        if isinstance(tree, dict):
+            return {k: leaves(v, f) for k, v in tree.items()}
+        if isinstance(tree, (list, tuple)):
+            return [leaves(v, f) for v in tree]
+        return None if tree is None else f(tree)
+
+    moved = leaves(a.get_state(), lambda v: v + 0.01 * (1 + np.arange(v.size)).reshape(v.shape))
     a.set_state(moved)
     snapshot = a.get_state()
     plain(snapshot)  # raises on anything but plain data
-    for v in snapshot.values():
-        if v is not None:
-            v[...] = 0.0  # a copy: the problem is not changed through it
+
+    def zero(v):
+        v[...] = 0.0  # a copy: the problem is not changed through it
+        return v
+
+    leaves(snapshot, zero)
     b = build()
     b.set_state(a.get_state())
     z = (np.asarray(a.u0, float), float(a.lam0))
