@@ -14,6 +14,7 @@ from ..errors import BifurcError
 #: Subcommand modules, in help order. Each must define register(subparsers).
 SUBCOMMANDS = ["models", "integrate", "continue_", "cycle", "return_map"]
 SUBCOMMANDS.append("rotation")
+SUBCOMMANDS.append("staircase")
 
 
 def build_parser() -> argparse.ArgumentParser:

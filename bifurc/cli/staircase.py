@@ -1,0 +1,89 @@
+"""``bifurc staircase``: the Devil's staircase over one parameter, every plateau edge a located fold."""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..model import load_model
+from ..rotation.staircase import StaircaseOptions, staircase
+from .common import add_model_args, parse_assignments, parse_floats, parse_range, positive_int, print_json
+from .rotation import add_rotation_args, parse_angles, rotation_options
+
+
+def add_staircase_args(p: argparse.ArgumentParser):
+    """Sampling arguments shared with ``bifurc tongues``."""
+    p.add_argument("--samples", type=positive_int, default=12, help="initial uniform samples (default 12)")
+    p.add_argument("--max-samples", dest="max_samples", type=positive_int, default=60,
+                   help="budget of samples, bisections included (default 60)")
+    p.add_argument("--bisections", type=int, default=3, help="bisection steps per edge before the fold (default 3)")
+    p.add_argument("--no-follow", dest="follow", action="store_false",
+                   help="start each sample only from --x0, not also from its neighbours' end states")
+
+
+def staircase_options(args) -> StaircaseOptions:
+    if args.bisections < 0:
+        raise argparse.ArgumentTypeError(f"--bisections {args.bisections}: expected an integer >= 0")
+    if args.samples < 2:
+        raise argparse.ArgumentTypeError(f"--samples {args.samples}: expected an integer >= 2")
+    return StaircaseOptions(rotation=rotation_options(args), samples=args.samples,
+                            max_samples=max(args.max_samples, args.samples), bisections=args.bisections,
+                            follow=args.follow)
+
+
+def register(sub):
+    p = sub.add_parser("staircase", help="Devil's staircase over one parameter; plateau edges located as folds",
+                       description="Ratios of the angles' frequencies over --range of --vary (adaptive "
+                                   "sampling), plateaus p:q whose edges are the folds (LPC / LP) of the "
+                                   "continued locked orbit, gaps, coexisting attractors; PNG in --out.")
+    add_model_args(p)
+    p.add_argument("--vary", required=True, help="the parameter varied")
+    p.add_argument("--range", required=True, type=parse_range, metavar="A:B", help="its range")
+    add_rotation_args(p, sections=False)
+    add_staircase_args(p)
+    p.add_argument("--out", default=None, help="folder for staircase.png and staircase.json")
+    p.add_argument("--json", action="store_true", help="print one JSON document")
+    p.set_defaults(func=run)
+
+
+def run(args):
+    from tqdm import tqdm
+    model = load_model(args.model)
+    given = parse_assignments(args.set)
+    if args.vary not in model.param_names:
+        raise argparse.ArgumentTypeError(f"--vary {args.vary!r}: not a parameter of {model.name!r}; expected one "
+                                         f"of {', '.join(model.param_names)}")
+    lo, hi = args.range
+    if args.vary in given and not lo <= given[args.vary] <= hi:
+        raise argparse.ArgumentTypeError(f"--range {lo:g}:{hi:g} does not contain the sample "
+                                         f"{args.vary}={given[args.vary]:g} given with --set")
+    params = model.param_dict(given)
+    angles = parse_angles(model, args.angles)
+    if not model.angles:
+        raise ValueError(f"model {model.name!r} has no angle states; a staircase needs one")
+    starts = None if args.x0 is None else [parse_floats(args.x0, "--x0")]
+    opts = staircase_options(args)
+    with tqdm(total=opts.max_samples, desc="staircase samples", file=sys.stderr, leave=False) as bar:
+        st = staircase(model, params, args.vary, (lo, hi), angles=angles, starts=starts, options=opts,
+                       progress=bar)
+    doc = st.to_dict()
+    doc["model"] = model.name
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        from ..rotation.plots import plot_staircase
+        plot_staircase(st, out / "staircase.png")
+        import json
+        from .common import _clean
+        (out / "staircase.json").write_text(json.dumps(_clean(doc), indent=1))
+    if args.json:
+        print_json(doc)
+        return 0
+    print(f"model {model.name}: {st.message} over {args.vary} in [{lo:g}, {hi:g}] ({st.seconds:.1f} s)")
+    for pl in st.plateaus:
+        print(f"  {pl.p}:{pl.q}  [{pl.lo:.10g}, {pl.hi:.10g}]  edges: {pl.lo_end} / {pl.hi_end}")
+    for g in st.gaps:
+        print(f"  gap ({g['lo']:.8g}, {g['hi']:.8g}): {', '.join(g['statuses']) or 'no sample'}")
+    for c in st.coexistence:
+        print(f"  coexisting at {args.vary} = {c['value']:.8g}: ratios {c['ratios']}")
+    return 0
