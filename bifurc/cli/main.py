@@ -15,6 +15,7 @@ from ..errors import BifurcError
 SUBCOMMANDS = ["models", "integrate", "continue_", "cycle", "return_map"]
 SUBCOMMANDS.append("rotation")
 SUBCOMMANDS.append("staircase")
+SUBCOMMANDS.append("tongues")
 
 
 def build_parser() -> argparse.ArgumentParser:

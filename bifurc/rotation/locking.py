@@ -92,7 +92,7 @@ def name_ratio(fa, ea, fb=None, eb=None, *, max_q=50, sigma=3.0, rel_floor=1e-11
     """
     A, B = abs(fa), (None if fb is None else abs(fb))
     if B is None:
-        h = sigma * ea + rel_floor * max(A, 1e-300)
+        h = sigma * ea + rel_floor * max(A, 1.0)  # one angle: turns per iteration or unit time, O(1)
         return simplest_fraction(A - h, A + h, max_q, max_q), A, ea
     ha = sigma * ea + rel_floor * max(A, B)
     hb = sigma * eb + rel_floor * max(A, B)

@@ -49,7 +49,7 @@ def plot_tongues(tm, path):
     fig, ax = plt.subplots(figsize=(6.5, 5))
     for i, t in enumerate(tm.tongues):
         col = _COLORS[i % len(_COLORS)]
-        curves = [np.asarray(e, float) for e in t.edges if len(e)]
+        curves = [np.asarray(e.points, float) for e in t.edges if len(e.points) >= 2]
         for c in curves:
             ax.plot(c[:, 0], c[:, 1], "-", color="k", lw=0.8)
         if len(curves) == 2:

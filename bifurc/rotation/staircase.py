@@ -293,16 +293,16 @@ def _farey(sm: _Sampler, max_q: int, lo, hi):
     width = sm.opt.min_width * (hi - lo)
     tried = set()
     while sm.left > 0:
-        runs = _runs(sm.sorted())
+        ss = sm.sorted()
+        runs = [(r, ss[i].value, ss[j].value) for r, i, j in _runs(ss)]  # values: indices move as samples come
         found = False
-        for (r1, i1, j1), (r2, i2, j2) in zip(runs, runs[1:]):
+        for (r1, _, x1), (r2, x2, _) in zip(runs, runs[1:]):
             (a, b), (c, d) = r1, r2
             med = (a + c, b + d)
             if med[1] > max_q or med[0] > max_q or (r1, r2) in tried or abs(a * d - b * c) != 1:
                 continue
             tried.add((r1, r2))
-            ss = sm.sorted()
-            x_lo, x_hi = ss[j1].value, ss[i2].value
+            x_lo, x_hi = x1, x2
             # which way the estimate moves across the gap: from r1 to r2
             up = _cmp(r2, (a / b) if b else math.inf) > 0
             for _ in range(16):
@@ -402,7 +402,7 @@ def staircase(model, params, name: str, value_range, *, angles=None, starts=None
     plateaus = []
     for ratio, i, j in _runs(ss):
         plateaus.append(_plateau(sm, ss, ratio, i, j, lo, hi))
-    plateaus.sort(key=lambda p: p.lo)
+    plateaus = _merge(sorted(plateaus, key=lambda p: p.lo))
     gaps = [{"lo": a.hi, "hi": b.lo, "between": [[a.p, a.q], [b.p, b.q]],
              "statuses": sorted({s.main.status for s in sm.sorted() if a.hi < s.value < b.lo})}
             for a, b in zip(plateaus, plateaus[1:]) if b.lo > a.hi]
@@ -411,6 +411,23 @@ def staircase(model, params, name: str, value_range, *, angles=None, starts=None
     return Staircase(name, (lo, hi), tuple(angles), sm.sorted(), plateaus, gaps, coex,
                      model.param_dict(sm.base), "ok", f"{len(sm.samples)} samples, {len(plateaus)} plateaus",
                      time.perf_counter() - t0)
+
+
+def _merge(plateaus):
+    """One plateau per ratio and interval: runs split by an undecided sample but with the same located
+    folds (or overlapping intervals) are one plateau."""
+    out = []
+    for pl in plateaus:
+        prev = out[-1] if out else None
+        if prev is not None and (prev.p, prev.q) == (pl.p, pl.q) and pl.lo <= prev.hi + 1e-9 * (1 + abs(prev.hi)):
+            prev.hi, prev.hi_point, prev.hi_end, prev.hi_bracket, prev.hi_sp = (
+                max(prev.hi, pl.hi), pl.hi_point if pl.hi >= prev.hi else prev.hi_point,
+                pl.hi_end if pl.hi >= prev.hi else prev.hi_end, pl.hi_bracket if pl.hi >= prev.hi else prev.hi_bracket,
+                pl.hi_sp if pl.hi >= prev.hi else prev.hi_sp)
+            prev.samples += pl.samples
+            continue
+        out.append(pl)
+    return out
 
 
 def _plateau(sm, ss, ratio, i, j, lo, hi) -> Plateau:

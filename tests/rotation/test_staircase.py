@@ -6,11 +6,11 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from scipy.optimize import brentq, minimize_scalar
 
 from bifurc.cli.main import main
 from bifurc.rotation import AverageOptions, RotationOptions
 from bifurc.rotation.staircase import StaircaseOptions, staircase
+from rotation.circle_by_hand import edge_by_hand
 
 
 def _opts(T, transient, max_q, **kw):
@@ -33,27 +33,6 @@ def test_adler_plateau_edges_are_folds_at_plus_minus_K():
             assert err < 3 * s.main.errors["psi"] + 1e-12 and s.main.errors["psi"] < 1e-4
 
 
-def _edge_by_hand(p, q, K, lo, hi, side):
-    """Independent edge of the p/q tongue of x -> x + W - K/(2 pi) sin(2 pi x): g(x) = F^q(x) - x - p is
-    increasing in W; the tongue is min_x g <= 0 <= max_x g. Lower edge: max_x g = 0; upper: min_x g = 0."""
-    def g(x, W):
-        y = x
-        for _ in range(q):
-            y = y + W - K / (2 * np.pi) * np.sin(2 * np.pi * y)
-        return y - x - p
-
-    xs = np.linspace(0, 1, 4001)
-
-    def extreme(W):
-        v = g(xs, W)
-        i = int(np.argmax(v) if side == "lo" else np.argmin(v))
-        sgn = -1 if side == "lo" else 1
-        r = minimize_scalar(lambda x: sgn * g(x, W), bounds=(xs[max(i - 1, 0)], xs[min(i + 1, 4000)]),
-                            method="bounded", options={"xatol": 1e-13})
-        return sgn * r.fun
-    return brentq(extreme, lo, hi, xtol=1e-14)
-
-
 def test_circle_map_tongues_against_closed_form_and_second_method():
     K = 0.9
     st = staircase("circle_map", {"K": K}, "Omega", (-0.2, 0.6), options=_opts(600, 100, 4, samples=8,
@@ -67,8 +46,8 @@ def test_circle_map_tongues_against_closed_form_and_second_method():
         if q == 1:
             continue
         assert pl.lo_end == pl.hi_end == "fold"
-        assert pl.lo == pytest.approx(_edge_by_hand(p, q, K, pl.lo - 0.01, (pl.lo + pl.hi) / 2, "lo"), abs=1e-9)
-        assert pl.hi == pytest.approx(_edge_by_hand(p, q, K, (pl.lo + pl.hi) / 2, pl.hi + 0.01, "hi"), abs=1e-9)
+        assert pl.lo == pytest.approx(edge_by_hand(p, q, K, pl.lo - 0.01, (pl.lo + pl.hi) / 2, "lo"), abs=1e-9)
+        assert pl.hi == pytest.approx(edge_by_hand(p, q, K, (pl.lo + pl.hi) / 2, pl.hi + 0.01, "hi"), abs=1e-9)
         for s in st.samples:  # samples inside a plateau are locked at its ratio
             if pl.lo + 1e-6 < s.value < pl.hi - 1e-6:
                 assert s.ratio == (p, q)

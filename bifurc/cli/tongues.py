@@ -1,0 +1,85 @@
+"""``bifurc tongues``: Arnold tongues in a parameter plane, each edge a fold curve of its p:q orbit."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from ..model import load_model
+from ..rotation.tongues import TongueOptions, tongues
+from .common import _clean, add_model_args, finite_float, parse_assignments, parse_floats, parse_range, \
+    positive_int, print_json
+from .rotation import add_rotation_args, parse_angles
+from .staircase import add_staircase_args, staircase_options
+
+
+def register(sub):
+    p = sub.add_parser("tongues", help="Arnold tongues in (x, y): edges traced as fold curves from a staircase",
+                       description="A staircase over --y at one value of --x (--at, default the --set value), "
+                                   "then each plateau's two edges continued as fold curves (LPC of the p:q "
+                                   "cycle, LP of the period-q point) in (--x, --y); tongues in Stern-Brocot "
+                                   "order up to --max-q; PNG in --out.")
+    add_model_args(p)
+    p.add_argument("--x", required=True, help="the first parameter (the edge curves run along it)")
+    p.add_argument("--x-range", dest="x_range", required=True, type=parse_range, metavar="A:B")
+    p.add_argument("--y", required=True, help="the second parameter (the staircase's)")
+    p.add_argument("--y-range", dest="y_range", required=True, type=parse_range, metavar="C:D")
+    p.add_argument("--at", type=finite_float, default=None,
+                   help="value of --x where the staircase is taken (default: its --set or default value)")
+    p.add_argument("--max-points", dest="max_points", type=positive_int, default=60,
+                   help="points per direction of each edge curve (default 60)")
+    add_rotation_args(p, sections=False)
+    add_staircase_args(p)
+    p.add_argument("--out", default=None, help="folder for tongues.png and tongues.json")
+    p.add_argument("--json", action="store_true", help="print one JSON document")
+    p.set_defaults(func=run)
+
+
+def run(args):
+    from tqdm import tqdm
+    model = load_model(args.model)
+    given = parse_assignments(args.set)
+    for flag, name in (("--x", args.x), ("--y", args.y)):
+        if name not in model.param_names:
+            raise argparse.ArgumentTypeError(f"{flag} {name!r}: not a parameter of {model.name!r}; expected one "
+                                             f"of {', '.join(model.param_names)}")
+    if args.max_q is None:
+        raise argparse.ArgumentTypeError("--max-q Q is required: the largest p and q of a tongue (>= 1)")
+    if args.max_q < 1:
+        raise argparse.ArgumentTypeError(f"--max-q {args.max_q}: expected an integer >= 1")
+    params = model.param_dict(given)
+    at = params[args.x] if args.at is None else args.at
+    lo, hi = args.x_range
+    if not lo <= at <= hi:
+        raise argparse.ArgumentTypeError(f"--x-range {lo:g}:{hi:g} does not contain the sample {args.x}={at:g} "
+                                         "where the staircase is taken (give --at or --set it inside)")
+    if args.y in given and not args.y_range[0] <= given[args.y] <= args.y_range[1]:
+        raise argparse.ArgumentTypeError(f"--y-range {args.y_range[0]:g}:{args.y_range[1]:g} does not contain "
+                                         f"the sample {args.y}={given[args.y]:g} given with --set")
+    angles = parse_angles(model, args.angles)
+    if not model.angles:
+        raise ValueError(f"model {model.name!r} has no angle states; tongues need one")
+    starts = None if args.x0 is None else [parse_floats(args.x0, "--x0")]
+    opts = TongueOptions(staircase=staircase_options(args), max_points=args.max_points)
+    with tqdm(total=opts.staircase.max_samples, desc="staircase samples", file=sys.stderr, leave=False) as bar:
+        tm = tongues(model, params, args.x, args.x_range, args.y, args.y_range, at=at, angles=angles,
+                     starts=starts, options=opts, progress=bar)
+    doc = tm.to_dict()
+    doc["model"] = model.name
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        from ..rotation.plots import plot_tongues
+        plot_tongues(tm, out / "tongues.png")
+        (out / "tongues.json").write_text(json.dumps(_clean(doc), indent=1))
+    if args.json:
+        print_json(doc)
+        return 0
+    print(f"model {model.name}: {len(tm.tongues)} tongues in ({args.x}, {args.y}), staircase at "
+          f"{args.x} = {at:g} ({tm.seconds:.1f} s)")
+    for t in tm.tongues:
+        print(f"  {t.p}:{t.q}  edges of {', '.join(str(len(e.points)) for e in t.edges)} points")
+        for e in t.ends:
+            print(f"      {e}")
+    return 0

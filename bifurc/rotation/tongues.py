@@ -1,0 +1,406 @@
+"""Arnold tongues in a parameter plane: each tongue's two edges as fold curves of its p:q orbit.
+
+Steps (:func:`tongues`):
+
+1. The staircase (:func:`~bifurc.rotation.staircase.staircase`) over the
+   second parameter ``y`` at one value ``at`` of the first, ``x``, with
+   ratios up to ``max_q``: its plateaus and their edges, located as folds.
+2. The tongues in Farey / Stern-Brocot order (:func:`farey_tree`, a networkx
+   graph: shallower fractions first).
+3. Each edge continued in two parameters from its fold:
+
+   - flows: the LPC curve of the ``p:q`` cycle,
+     :func:`bifurc.periodic.continue_cycle_curve` (the minimally augmented
+     shooting system);
+   - maps: :func:`map_fold_curve`, the one adapter: it calls
+     ``bifurc.continuation.curves.continue_curve`` on the
+     :class:`~bifurc.maps.MapFixedPointProblem` when that module exists, and
+     otherwise traces the fold curve itself: natural-parameter continuation in
+     ``x`` with Newton on ``(u, y)`` for ``f^q(u) = u + w``,
+     ``det(D(f^q)(u) - I) = 0`` (for a 1-D map ``(f^q)'(u) = 1``), exact
+     residuals, a central-difference Jacobian, secant predictor and step
+     halving.
+
+Each edge says where it ends: at a bound of the plane, at a codimension-two
+point located on the curve, where the corrector lost it, or where the
+tongue closes (its two edges meet: the width falls below ``close_tol`` of
+the width at ``at``).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+import numpy as np
+
+from ..model import load_model
+from .birkhoff import build_options
+from .staircase import Plateau, StaircaseOptions, staircase
+
+__all__ = ["TongueOptions", "Tongue", "TongueMap", "tongues", "farey_tree", "map_fold_curve", "FoldCurve"]
+
+
+def farey_tree(max_q: int, lo=(0, 1), hi=(1, 0), max_p: int | None = None):
+    """The Stern-Brocot tree between the Farey neighbours ``lo`` and ``hi``, denominators ``<= max_q``.
+
+    Parameters
+    ----------
+    max_q : int
+    lo, hi : (int, int)
+        Neighbouring fractions (``|p_lo q_hi - p_hi q_lo| = 1``); ``(1, 0)`` is infinity.
+    max_p : int, optional
+        Also bound the numerators (default: ``max_q`` when ``hi`` is infinity, else none).
+
+    Returns
+    -------
+    networkx.DiGraph
+        Nodes ``(p, q)`` with attributes ``depth`` (0 for the two bounds, 1 for
+        their mediant ...) and ``value`` (``p/q``, ``inf`` for ``1/0``); an edge
+        from each fraction to its two children.
+    """
+    import networkx as nx
+    if max_q < 1:
+        raise ValueError(f"max_q = {max_q!r}; expected an integer >= 1")
+    if abs(lo[0] * hi[1] - hi[0] * lo[1]) != 1:
+        raise ValueError(f"farey_tree: {lo} and {hi} are not Farey neighbours")
+    if max_p is None and hi[1] == 0:
+        max_p = max_q
+    g = nx.DiGraph()
+    for f in (lo, hi):
+        g.add_node(f, depth=0, value=(f[0] / f[1]) if f[1] else math.inf)
+
+    def grow(a, b, parent, depth):
+        m = (a[0] + b[0], a[1] + b[1])
+        if m[1] > max_q or (max_p is not None and m[0] > max_p):
+            return
+        g.add_node(m, depth=depth, value=m[0] / m[1])
+        if parent is not None:
+            g.add_edge(parent, m)
+        grow(a, m, m, depth + 1)
+        grow(m, b, m, depth + 1)
+
+    grow(lo, hi, None, 1)
+    return g
+
+
+@dataclass(frozen=True)
+class TongueOptions:
+    """Options of :func:`tongues` (validated).
+
+    Parameters
+    ----------
+    staircase : StaircaseOptions
+        The staircase at ``x = at`` (its ``rotation.max_q`` is the tree's ``max_q``).
+    max_points : int
+        Points per direction of each edge curve.
+    step : float
+        First step of an edge curve in ``x`` (as a fraction of the x-range).
+    close_tol : float
+        A tongue closes where its width falls below this fraction of its width at ``at``.
+    """
+
+    staircase: StaircaseOptions = field(default_factory=StaircaseOptions)
+    max_points: int = 60
+    step: float = 0.02
+    close_tol: float = 1e-3
+
+    def __post_init__(self):
+        if not isinstance(self.staircase, StaircaseOptions):
+            raise ValueError(f"TongueOptions.staircase = {self.staircase!r}; expected a StaircaseOptions")
+        if not (isinstance(self.max_points, (int, np.integer)) and self.max_points >= 2):
+            raise ValueError(f"TongueOptions.max_points = {self.max_points!r}; expected an integer >= 2")
+        for name in ("step", "close_tol"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and 0 < v < 1):
+                raise ValueError(f"TongueOptions.{name} = {v!r}; expected a number in (0, 1)")
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "TongueOptions":
+        """Build from a mapping; an unknown key is an error naming the valid ones."""
+        return build_options(cls, d)
+
+
+@dataclass
+class FoldCurve:
+    """One traced edge: points ``(x, y)`` in the order of ``x`` and how each end ended (plain data)."""
+
+    points: np.ndarray
+    ends: list
+    method: str
+
+
+@dataclass
+class Tongue:
+    """A tongue ``p:q``: its two edge curves (lower and upper edge in ``y`` at ``at``)."""
+
+    p: int
+    q: int
+    edges: list
+    ends: list
+    depth: int
+    plateau: Plateau | None = field(default=None, repr=False)
+
+    def to_dict(self) -> dict:
+        return {"p": self.p, "q": self.q, "edges": [np.asarray(e.points).tolist() for e in self.edges],
+                "ends": list(self.ends), "depth": self.depth,
+                "methods": [e.method for e in self.edges]}
+
+
+@dataclass
+class TongueMap:
+    """Result of :func:`tongues` (plain data)."""
+
+    x: str
+    y: str
+    x_range: tuple
+    y_range: tuple
+    at: float
+    tongues: list
+    tree: object
+    staircase: object
+    seconds: float = 0.0
+
+    def to_dict(self) -> dict:
+        """The JSON document of ``bifurc tongues --json``."""
+        return {"x": self.x, "y": self.y, "x_range": list(self.x_range), "y_range": list(self.y_range),
+                "at": self.at, "tongues": [t.to_dict() for t in self.tongues],
+                "tree": {"nodes": [[int(p), int(q), int(d["depth"])] for (p, q), d in self.tree.nodes(data=True)],
+                         "edges": [[list(a), list(b)] for a, b in self.tree.edges()]},
+                "staircase": {"plateaus": [p.to_dict() for p in self.staircase.plateaus]},
+                "seconds": self.seconds}
+
+
+def tongues(model, params, x: str, x_range, y: str, y_range, *, at=None, angles=None, starts=None,
+            options: TongueOptions = TongueOptions(), progress=None) -> TongueMap:
+    """Tongues of ratios up to ``options.staircase.rotation.max_q`` in the plane ``(x, y)``.
+
+    Parameters
+    ----------
+    model : Model or str
+    params : dict, optional
+    x, y : str
+        The first parameter (the edge curves' continuation parameter) and the second
+        (the staircase's).
+    x_range, y_range : (float, float)
+    at : float, optional
+        The value of ``x`` where the staircase is taken (default: ``params[x]``);
+        it must lie in ``x_range``.
+    angles, starts
+        As for :func:`~bifurc.rotation.staircase.staircase`.
+    options : TongueOptions
+    progress : tqdm-like, optional
+
+    Returns
+    -------
+    TongueMap
+    """
+    t0 = time.perf_counter()
+    model = load_model(model)
+    for name in (x, y):
+        if name not in model.param_names:
+            raise ValueError(f"parameter {name!r} is not one of {list(model.param_names)}")
+    if x == y:
+        raise ValueError(f"x and y are both {x!r}; expected two different parameters")
+    x_range, y_range = tuple(map(float, x_range)), tuple(map(float, y_range))
+    pd = model.param_dict(params)
+    at = float(pd[x] if at is None else at)
+    if not x_range[0] <= at <= x_range[1]:
+        raise ValueError(f"x-range {x_range[0]:g}:{x_range[1]:g} does not contain the sample {x} = {at:g} "
+                         "where the staircase is taken")
+    pd[x] = at
+    max_q = options.staircase.rotation.max_q
+    st = staircase(model, pd, y, y_range, angles=angles, starts=starts, options=options.staircase,
+                   progress=progress)
+    tree = _tree_for(model, st, max_q)
+    out = []
+    for pl in st.plateaus:
+        node = (pl.p, pl.q)
+        depth = tree.nodes[node]["depth"] if node in tree else 99
+        edges = [_edge(model, pl, side, x, x_range, y, y_range, at, options) for side in ("lo", "hi")]
+        out.append(Tongue(pl.p, pl.q, edges, _ends(edges, pl, options), depth, pl))
+    out.sort(key=lambda t: (t.depth, t.p / t.q if t.q else math.inf))
+    return TongueMap(x, y, x_range, y_range, at, out, tree, st, time.perf_counter() - t0)
+
+
+def _tree_for(model, st, max_q):
+    import networkx as nx
+    if model.kind == "flow" and len(st.angles) == 2:
+        return farey_tree(max_q)
+    vals = [p.p / p.q for p in st.plateaus if p.q] + [s.main.estimate for s in st.samples
+                                                    if np.isfinite(s.main.estimate)]
+    lo, hi = (math.floor(min(vals)), math.ceil(max(vals))) if vals else (0, 1)
+    g = nx.DiGraph()
+    for n in range(lo, max(hi, lo + 1)):
+        g = nx.compose(g, farey_tree(max_q, (n, 1), (n + 1, 1), max_p=None))
+    return g
+
+
+def _edge(model, pl: Plateau, side, x, x_range, y, y_range, at, options) -> FoldCurve:
+    pt, sp = (pl.lo_point, pl.lo_sp) if side == "lo" else (pl.hi_point, pl.hi_sp)
+    if pt is None or sp is None:
+        end = pl.lo_end if side == "lo" else pl.hi_end
+        return FoldCurve(np.zeros((0, 2)), [f"no fold at {x} = {at:g}: the plateau edge is '{end}'"], "none")
+    if model.kind == "map":
+        return map_fold_curve(model, pl.locked, sp, x, x_range, y, y_range, options)
+    return _cycle_fold_curve(model, pl.locked, sp, x, x_range, y, y_range, options)
+
+
+def _cycle_fold_curve(model, res, sp, x, x_range, y, y_range, options) -> FoldCurve:
+    from ..periodic import CycleContinuationProblem, CycleProblem, continue_cycle_curve
+    if res.orbit is None or not hasattr(res.orbit, "mesh"):
+        return FoldCurve(np.zeros((0, 2)), ["the edge is a fold of equilibria: two-parameter continuation "
+                                            "of those is bifurc.continue_codim2, not traced here"], "none")
+    pr = CycleProblem(model, res.orbit.p, res.winding)
+    base = CycleContinuationProblem(pr, y, res.orbit)
+    width = x_range[1] - x_range[0]
+    cur = continue_cycle_curve(base, sp, x, first_range=y_range, second_range=x_range,
+                               max_points=options.max_points, ds=options.step * width,
+                               ds_max=max(0.1 * width, options.step * width))
+    xs, ys = cur.param(x), cur.param(y)
+    order = np.argsort(xs, kind="stable")
+    ends = [f"{'backward' if i else 'forward'}: {msg}" for i, msg in
+            enumerate([cur.message, cur.message_backward]) if msg]
+    for c in cur.special_points:
+        if c.kind != "EP":
+            ends.append(f"codimension-two point {c.kind} at ({float(c.params[list(cur.param_names).index(x)]):.8g}, "
+                        f"{float(c.params[list(cur.param_names).index(y)]):.8g})")
+    return FoldCurve(np.column_stack([xs[order], ys[order]]), ends, "continue_cycle_curve (LPC)")
+
+
+def map_fold_curve(model, res, sp, x, x_range, y, y_range, options: TongueOptions) -> FoldCurve:
+    """The fold curve (an edge of the tongue of ``res``'s period-q point) through ``sp``, in ``(x, y)``.
+
+    The one adapter for maps: ``bifurc.continuation.curves.continue_curve`` when
+    that module exists, else :func:`_trace_map_fold` (see the module docstring).
+    """
+    try:
+        from ..continuation import curves  # noqa: F401  (added by the two-parameter formulation)
+    except ImportError:
+        curves = None
+    fp = res.orbit
+    if curves is not None and hasattr(curves, "continue_curve"):
+        from ..maps import MapFixedPointProblem
+        prob = MapFixedPointProblem(model, y, res.params, fp.x, period=int(fp.period), winding=fp.winding)
+        br = curves.continue_curve(prob, sp, x, kind="LP", first_range=y_range, second_range=x_range)
+        xs, ys = br.param(x), br.param(y)
+        order = np.argsort(xs, kind="stable")
+        ends = [m for m in (br.message, getattr(br, "message_backward", "")) if m]
+        ends += [f"codimension-two point {c.kind}" for c in br.special_points if c.kind != "EP"]
+        return FoldCurve(np.column_stack([xs[order], ys[order]]), ends, "continuation.curves.continue_curve")
+    return _trace_map_fold(model, fp, sp, x, x_range, y, y_range, options)
+
+
+def _fold_residual(model, p_of, q, w, n):
+    """``G(u, y; x) = [f^q(u) - u - w, det(D f^q(u) - I)]`` (exact), shape (n + 1,)."""
+    from ..maps.iterate import map_jacobian_product
+
+    def G(z, xv):
+        u, yv = z[:n], z[n]
+        p = p_of(xv, yv)
+        xs, D = map_jacobian_product(model, u, p, q)
+        A = D - np.eye(n)
+        return np.concatenate([xs[-1] - u - w, [np.linalg.det(A)]])
+    return G
+
+
+def _newton_fd(G, z0, xv, tol=1e-13, max_iter=12):
+    """Newton with a central-difference Jacobian; returns (z, converged)."""
+    z = np.array(z0, float)
+    m = len(z)
+    for _ in range(max_iter):
+        F = G(z, xv)
+        if not np.all(np.isfinite(F)):
+            return z, False
+        if np.max(np.abs(F)) < tol:
+            return z, True
+        J = np.empty((m, m))
+        for j in range(m):
+            h = 1e-7 * (1 + abs(z[j]))
+            e = np.zeros(m)
+            e[j] = h
+            J[:, j] = (G(z + e, xv) - G(z - e, xv)) / (2 * h)
+        try:
+            dz = np.linalg.solve(J, -F)
+        except np.linalg.LinAlgError:
+            return z, False
+        z = z + dz
+        if np.max(np.abs(dz)) < 1e-15 * (1 + np.max(np.abs(z))):
+            return z, bool(np.max(np.abs(G(z, xv))) < 1e3 * tol)
+    return z, bool(np.max(np.abs(G(z, xv))) < 1e3 * tol)
+
+
+def _trace_map_fold(model, fp, sp, x, x_range, y, y_range, options) -> FoldCurve:
+    """Natural-parameter continuation of the fold in ``x``, Newton on ``(u, y)`` at each ``x``."""
+    n = model.n_states
+    q = int(fp.period)
+    per = np.where(model.angle_mask, model.periods, 0.0)
+    w = np.asarray(fp.winding, float) * per
+    base = np.array(sp.params, float)
+    ix, iy = model.param_index(x), model.param_index(y)
+
+    def p_of(xv, yv):
+        p = base.copy()
+        p[ix], p[iy] = xv, yv
+        return p
+
+    G = _fold_residual(model, p_of, q, w, n)
+    x0 = float(base[ix])
+    z0 = np.concatenate([np.atleast_1d(np.asarray(sp.state, float)), [float(sp.lam)]])
+    z0, ok = _newton_fd(G, z0, x0)
+    width = x_range[1] - x_range[0]
+    pts = {x0: z0[n]}
+    ends = []
+    for d in (1, -1):
+        xs_, zs = [x0], [z0]
+        h = options.step * width
+        h_min = 1e-8 * width
+        end = None
+        for _ in range(options.max_points):
+            xn = xs_[-1] + d * h
+            if (d > 0 and xn > x_range[1]) or (d < 0 and xn < x_range[0]):
+                xn = x_range[1] if d > 0 else x_range[0]
+            if len(zs) > 1:  # secant predictor in x
+                zp = zs[-1] + (zs[-1] - zs[-2]) * (xn - xs_[-1]) / (xs_[-1] - xs_[-2])
+            else:
+                zp = zs[-1]
+            z, ok = _newton_fd(G, zp, xn)
+            if ok and y_range[0] <= z[n] <= y_range[1] and np.max(np.abs(z[:n] - zs[-1][:n])) < 0.25:
+                xs_.append(xn)
+                zs.append(z)
+                pts[xn] = z[n]
+                if xn in x_range:
+                    end = f"bound {x} = {xn:g}"
+                    break
+                h = min(1.5 * h, 0.1 * width)
+                continue
+            if ok and not y_range[0] <= z[n] <= y_range[1]:
+                end = f"bound of {y} near {x} = {xn:.6g}"
+                break
+            h *= 0.5
+            if h < h_min:
+                end = (f"corrector lost the fold near {x} = {xs_[-1]:.8g} (a codimension-two point, the tongue "
+                       "closing, or a degenerate fold condition)")
+                break
+        ends.append(f"{'up' if d > 0 else 'down'}: {end or f'{options.max_points} points (max_points)'}")
+    xs = np.array(sorted(pts))
+    return FoldCurve(np.column_stack([xs, [pts[v] for v in xs]]), ends,
+                     "own natural-parameter fold continuation (f^q(u) = u + w, det(Df^q - I) = 0)")
+
+
+def _ends(edges, pl: Plateau, options: TongueOptions) -> list:
+    """Per-edge end reports, and whether the tongue closes (its edges meet)."""
+    out = [{"edge": side, "ends": e.ends} for side, e in zip(("lo", "hi"), edges)]
+    a, b = (np.asarray(e.points) for e in edges)
+    if len(a) >= 2 and len(b) >= 2:
+        lo_x, hi_x = max(a[0, 0], b[0, 0]), min(a[-1, 0], b[-1, 0])
+        if hi_x > lo_x:
+            xs = np.linspace(lo_x, hi_x, 400)
+            wid = np.interp(xs, b[:, 0], b[:, 1]) - np.interp(xs, a[:, 0], a[:, 1])
+            w0 = pl.hi - pl.lo
+            j = int(np.argmin(np.abs(wid)))
+            if abs(wid[j]) <= options.close_tol * abs(w0):
+                out.append({"tongue": f"closes: width {wid[j]:.2e} at {xs[j]:.6g} "
+                                      f"(from {w0:.3e} where the staircase was taken)"})
+    return out
