@@ -29,6 +29,9 @@ estimate over the window ``T`` and over its first half ``T/2`` (for the
 weighted average the half-window sum is a second quadrature state of the
 same run). On quasi-periodic motion that difference is dominated by the
 worse (half-window) estimate, so it bounds the error of the reported one.
+The plain average's error oscillates in ``T`` (it can vanish at ``T/2`` by
+chance), so its error bar is the largest difference from the estimates over
+``T/2, 5T/8, 3T/4, 7T/8`` (maps: the same, in iterations).
 
 Defined oscillations (a Poincaré section such as the capsule's swing section
 ``theta = 0, alpha < 0.2``, grammar of :func:`bifurc.maps.sections.parse_section`)
@@ -248,7 +251,8 @@ def _map_frequencies(model, p, x, angles, opt):
         if opt.estimator == "weighted":
             full, half = weighted_average(d), weighted_average(d[:N // 2])
         else:
-            full, half = float(np.mean(d)), float(np.mean(d[:N // 2]))
+            full = float(np.mean(d))
+            half = full + max(abs(float(np.mean(d[:int(f * N)])) - full) for f in (0.5, 0.625, 0.75, 0.875))
         fr[a], er[a] = full, abs(full - half)
     return Frequencies(fr, er, opt.estimator, N, opt.transient, orb.x[-1].copy(), float(N), "ok", "", secs)
 
@@ -335,10 +339,18 @@ def _flow_frequencies(model, p, x, angles, sections, opt):
             full = q[0::2] / (C * T) / per
             half = q[1::2] / (C * T / 2) / per
         else:
-            xh = be.flow(x, (t0, t0 + T / 2), p, tol=opt.tol, max_steps=opt.max_steps)
-            x_end = be.flow(xh, (t0 + T / 2, t0 + T), p, tol=opt.tol, max_steps=opt.max_steps)
+            # checkpoints at T/2, 5T/8, 3T/4, 7T/8: the plain error oscillates in T, so one comparison
+            # (T vs T/2) can vanish by chance; the error bar is the largest difference seen
+            fracs = (0.5, 0.625, 0.75, 0.875, 1.0)
+            xs, xk, tk = [], x, t0
+            for fr_ in fracs:
+                xk = be.flow(xk, (tk, t0 + fr_ * T), p, tol=opt.tol, max_steps=opt.max_steps)
+                tk = t0 + fr_ * T
+                xs.append(xk)
+            x_end = xs[-1]
             full = (x_end[idx] - x[idx]) / (per * T)
-            half = (xh[idx] - x[idx]) / (per * T / 2)
+            parts = np.array([(xc[idx] - x[idx]) / (per * fr_ * T) for xc, fr_ in zip(xs[:-1], fracs[:-1])])
+            half = full + np.max(np.abs(parts - full), axis=0)
     except IntegrationError as exc:
         return Frequencies({}, {}, opt.estimator, T, opt.transient, x, float("nan"), "failed", str(exc),
                            _time.perf_counter() - tic)
