@@ -25,7 +25,7 @@ def add_rotation_args(p: argparse.ArgumentParser, sections: bool = True):
     p.add_argument("--estimator", choices=ESTIMATORS, default="weighted",
                    help="weighted Birkhoff average (default) or plain average")
     p.add_argument("--max-q", dest="max_q", type=int, default=None,
-                   help="largest p and q named as a locking ratio (default 50)")
+                   help="largest p and q named as a locking ratio (default 50; staircase and tongues: 8)")
     p.add_argument("--x0", default=None, help="initial state x1,x2,... (default: the model's)")
 
 

@@ -26,7 +26,7 @@ def staircase_options(args) -> StaircaseOptions:
         raise argparse.ArgumentTypeError(f"--bisections {args.bisections}: expected an integer >= 0")
     if args.samples < 2:
         raise argparse.ArgumentTypeError(f"--samples {args.samples}: expected an integer >= 2")
-    return StaircaseOptions(rotation=rotation_options(args), samples=args.samples,
+    return StaircaseOptions(rotation=rotation_options(args, default_max_q=8), samples=args.samples,
                             max_samples=max(args.max_samples, args.samples), bisections=args.bisections,
                             follow=args.follow)
 
