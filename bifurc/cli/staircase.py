@@ -17,8 +17,22 @@ def add_staircase_args(p: argparse.ArgumentParser):
     p.add_argument("--max-samples", dest="max_samples", type=positive_int, default=60,
                    help="budget of samples, bisections included (default 60)")
     p.add_argument("--bisections", type=int, default=3, help="bisection steps per edge before the fold (default 3)")
+    p.add_argument("--start", action="append", default=[], metavar="X1,...,XN",
+                   help="a further initial state tried at every sample (repeatable; with --x0 or the model's): "
+                        "attractors that coexist are reported")
     p.add_argument("--no-follow", dest="follow", action="store_false",
                    help="start each sample only from --x0, not also from its neighbours' end states")
+
+
+def start_states(model, args) -> list:
+    """The initial states of every sample: --x0 (or the model's), then each --start."""
+    out = [model.x0 if args.x0 is None else parse_floats(args.x0, "--x0")]
+    out += [parse_floats(s, "--start") for s in args.start]
+    for x in out:
+        if len(x) != model.n_states:
+            raise argparse.ArgumentTypeError(f"initial state {[float(v) for v in x]}: expected {model.n_states} numbers "
+                                             f"({', '.join(model.state_names)})")
+    return out
 
 
 def staircase_options(args) -> StaircaseOptions:
@@ -61,7 +75,7 @@ def run(args):
     angles = parse_angles(model, args.angles)
     if not model.angles:
         raise ValueError(f"model {model.name!r} has no angle states; a staircase needs one")
-    starts = None if args.x0 is None else [parse_floats(args.x0, "--x0")]
+    starts = start_states(model, args)
     opts = staircase_options(args)
     with tqdm(total=opts.max_samples, desc="staircase samples", file=sys.stderr, leave=False) as bar:
         st = staircase(model, params, args.vary, (lo, hi), angles=angles, starts=starts, options=opts,

@@ -8,10 +8,9 @@ from pathlib import Path
 
 from ..model import load_model
 from ..rotation.tongues import TongueOptions, tongues
-from .common import _clean, add_model_args, finite_float, parse_assignments, parse_floats, parse_range, \
-    positive_int, print_json
+from .common import _clean, add_model_args, finite_float, parse_assignments, parse_range, positive_int, print_json
 from .rotation import add_rotation_args, parse_angles
-from .staircase import add_staircase_args, staircase_options
+from .staircase import add_staircase_args, staircase_options, start_states
 
 
 def register(sub):
@@ -60,7 +59,7 @@ def run(args):
     angles = parse_angles(model, args.angles)
     if not model.angles:
         raise ValueError(f"model {model.name!r} has no angle states; tongues need one")
-    starts = None if args.x0 is None else [parse_floats(args.x0, "--x0")]
+    starts = start_states(model, args)
     opts = TongueOptions(staircase=staircase_options(args), max_points=args.max_points)
     with tqdm(total=opts.staircase.max_samples, desc="staircase samples", file=sys.stderr, leave=False) as bar:
         tm = tongues(model, params, args.x, args.x_range, args.y, args.y_range, at=at, angles=angles,

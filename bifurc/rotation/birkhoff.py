@@ -297,8 +297,11 @@ def _augmented_integrator(model, angle_idx, tol):
     return cached_integrator(model, "hyrot", (float(tol), tuple(angle_idx), _EPS, "v1"), build), hy
 
 
-def _propagate(ta, hy, t1, max_steps, what):
-    res = ta.propagate_until(float(t1), max_steps=max_steps)
+def _propagate(ta, hy, t1, max_steps, what, max_dt):
+    # max_dt: where the weight is clamped (flat) and the model's field is polynomial along the motion
+    # (a uniform rotation), every Taylor coefficient past the first vanishes and the step control
+    # would jump over the whole window; steps of at most the clamped stretch keep the bump resolved.
+    res = ta.propagate_until(float(t1), max_steps=max_steps, max_delta_t=float(max_dt))
     oc = res[0]
     if oc != hy.taylor_outcome.time_limit:
         raise IntegrationError(f"{what}: heyoka stopped at t = {ta.time:.6g} with outcome {oc} "
@@ -331,7 +334,7 @@ def _flow_frequencies(model, p, x, angles, sections, opt):
             ta.state[:] = 0.0
             ta.state[:n] = x
             ta.pars[:] = np.concatenate([p, [t0, 1.0 / T]])
-            _propagate(ta, hy, t0 + T, opt.max_steps, "weighted average")
+            _propagate(ta, hy, t0 + T, opt.max_steps, "weighted average", _EPS * T)
             C = weight_integral()
             q = np.array(ta.state[n:], float)
             x_end = np.array(ta.state[:n], float)

@@ -74,3 +74,12 @@ def test_options_validate():
         AverageOptions(T=-1)
     with pytest.raises(ValueError, match="not an angle"):
         frequencies("capsule", angles=["alpha"])
+
+
+def test_uniform_rotation_is_not_stepped_over():
+    """K = 0: th' = omega exactly (a field constant along the motion): the weighted sums must still resolve
+    the bump (a Taylor step over the whole window would leave them near 0)."""
+    res = frequencies("coupled_phases", {"omega1": 1.0, "omega2": np.sqrt(2), "K": 0.0}, [0.0, 0.0],
+                      options=AverageOptions(T=300.0, transient=0.0))
+    assert res.frequencies["th1"] == pytest.approx(1 / (2 * np.pi), rel=1e-13)
+    assert res.frequencies["th2"] == pytest.approx(np.sqrt(2) / (2 * np.pi), rel=1e-13)
