@@ -84,3 +84,32 @@ def test_cli_tongues_json_png_and_bad_input(tmp_path, capsys):
     assert main(["tongues", "circle_map", "--x", "Kappa", "--x-range", "0:1", "--y", "Omega", "--y-range", "0:1",
                  "--max-q", "2"]) == 2
     assert "'Kappa'" in capsys.readouterr().err
+
+
+def test_map_adapter_uses_continuation_curves_when_present(monkeypatch):
+    """The one adapter hands map edges to bifurc.continuation.curves.continue_curve (the shared
+    two-parameter entry point) once that module exists: problem, special point, second parameter, ranges."""
+    import sys
+    import types
+    from bifurc.continuation import Branch, BranchStatus
+    from bifurc.maps import MapFixedPointProblem
+    calls = []
+
+    def continue_curve(problem, sp, second, *, kind=None, first_range=None, second_range=None, **kw):
+        calls.append((problem, sp, second, kind, first_range, second_range))
+        ks = np.linspace(0.5, 0.9, 5)
+        params = np.column_stack([ks / (2 * np.pi), ks])
+        return Branch(np.zeros((5, 2)), ks, ks, np.zeros((5, 1)), params, ("Omega", "K"), "K", None, None, [],
+                      BranchStatus.BOUNDARY, "reached the bound", kind="LP curve")
+    fake = types.ModuleType("bifurc.continuation.curves")
+    fake.continue_curve = continue_curve
+    monkeypatch.setitem(sys.modules, "bifurc.continuation.curves", fake)
+    import bifurc.continuation as cont
+    monkeypatch.setattr(cont, "curves", fake, raising=False)
+    tm = tongues("circle_map", {"K": 0.8}, "K", (0.0, 1.0), "Omega", (0.0, 0.3),
+                 options=TongueOptions(staircase=_so(300, 50, 1, samples=4, max_samples=8)))
+    (t,) = tm.tongues
+    assert calls and all(isinstance(c[0], MapFixedPointProblem) and c[2] == "K" and c[3] == "LP" for c in calls)
+    assert calls[0][4] == (0.0, 0.3) and calls[0][5] == (0.0, 1.0)
+    assert t.edges[1].method == "continuation.curves.continue_curve"
+    assert np.asarray(t.edges[1].points)[:, 0] == pytest.approx(np.linspace(0.5, 0.9, 5))
