@@ -14,6 +14,9 @@ from ..errors import BifurcError
 
 #: Subcommand modules, in help order. Each must define register(subparsers).
 SUBCOMMANDS = ["models", "integrate", "continue_", "cycle", "return_map"]
+SUBCOMMANDS.append("rotation")
+SUBCOMMANDS.append("staircase")
+SUBCOMMANDS.append("tongues")
 
 
 def build_parser() -> argparse.ArgumentParser:
