@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..model import load_model
+from ..run import load_model
 from ..rotation.birkhoff import ESTIMATORS, AverageOptions
 from ..rotation.locking import RotationOptions, rotation
 from .common import add_model_args, nonnegative_float, parse_assignments, parse_floats, positive_float, \

@@ -5,7 +5,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..model import load_model
+from ..run import load_model
 from ..rotation.staircase import StaircaseOptions, staircase
 from .common import add_model_args, parse_assignments, parse_floats, parse_range, positive_int, print_json
 from .rotation import add_rotation_args, parse_angles, rotation_options

@@ -6,7 +6,7 @@ import json
 import sys
 from pathlib import Path
 
-from ..model import load_model
+from ..run import load_model
 from ..rotation.tongues import TongueOptions, tongues
 from .common import _clean, add_model_args, finite_float, parse_assignments, parse_range, positive_int, print_json
 from .rotation import add_rotation_args, parse_angles
@@ -21,9 +21,11 @@ def register(sub):
                                    "order up to --max-q; PNG in --out.")
     add_model_args(p)
     p.add_argument("--x", required=True, help="the first parameter (the edge curves run along it)")
-    p.add_argument("--x-range", dest="x_range", required=True, type=parse_range, metavar="A:B")
+    p.add_argument("--x-range", dest="x_range", required=True, type=parse_range, metavar="A:B",
+                   help="range of --x: the edge curves are followed inside it (it must contain the --set value of --x)")
     p.add_argument("--y", required=True, help="the second parameter (the staircase's)")
-    p.add_argument("--y-range", dest="y_range", required=True, type=parse_range, metavar="C:D")
+    p.add_argument("--y-range", dest="y_range", required=True, type=parse_range, metavar="C:D",
+                   help="range of --y: the staircase at the --set value of --x is taken over it")
     p.add_argument("--at", type=finite_float, default=None,
                    help="value of --x where the staircase is taken (default: its --set or default value)")
     p.add_argument("--max-points", dest="max_points", type=positive_int, default=60,

@@ -467,18 +467,30 @@ class _Walker:
                     self.warnings.append(
                         f"eigenvalue counts change between {p.param_name} = {P.lam:.10g} and "
                         f"{Q.lam:.10g} without a located special point (at the minimum step)")
+            if out is not None:
+                sig, E, ok = self.locate(zP, tP, h, lambda pt, b=out: pt.lam - b, P.lam - out, Q.lam - out)
+                # The end point counts only where it was located on the bound: near a
+                # degenerate point the corrector can land anywhere on a long step (a
+                # circle map's tongue edge near K = 0); a shorter step approaches it.
+                at_bound = E is not None and ok and abs(E.lam - out) <= 1e-6 * (1.0 + abs(out))
+                if not at_bound and h > o.ds_min * (1 + 1e-12):
+                    counters["rejected"] += 1
+                    h = max(h * o.shrink, o.ds_min)
+                    continue
             break
         if out is not None:
-            sig, E, ok = self.locate(zP, tP, h, lambda pt, b=out: pt.lam - b, P.lam - out, Q.lam - out)
             for sg, name, pt, data in found:
                 if sg < (sig if E is not None else h):
                     walk.specials.append(self.special(name, pt, n_rec - 1, data))
-            if E is not None:
+            if at_bound:
                 walk.points.append(E)
                 walk.s.append(s + sig)
                 walk.recovered.append(failed)
                 walk.specials.append(self.special("EP", E, n_rec, {"reason": "parameter bound"}))
-            return walk.end(BranchStatus.BOUNDARY, f"{BranchStatus.BOUNDARY.message} {p.param_name} = {out:.10g}")
+            msg = f"{BranchStatus.BOUNDARY.message} {p.param_name} = {out:.10g}"
+            if not at_bound:
+                msg += f" (the point on the bound did not converge; last point at {P.lam:.10g})"
+            return walk.end(BranchStatus.BOUNDARY, msg)
         for sg, name, pt, data in found:
             walk.specials.append(self.special(name, pt, n_rec - 1, data))
         s += h

@@ -11,7 +11,9 @@ from bifurc.cli.main import main
 
 CLI = Path(__file__).resolve().parents[2] / "bifurc" / "cli"
 #: what a CLI module may import from bifurc: the run layer, the error types, the JSON helpers of io, the version
-ALLOWED = ("bifurc.run", "bifurc.errors", "bifurc.io", "bifurc.__version__")
+# the CLI reaches the numerics through the run layer; the analyses built on it (rotation numbers,
+# staircases and tongues; phase diagrams) sit above it (DESIGN.md) and are called directly
+ALLOWED = ("bifurc.run", "bifurc.errors", "bifurc.io", "bifurc.__version__", "bifurc.rotation", "bifurc.scan")
 
 
 def _bifurc_imports(path):
