@@ -3,13 +3,14 @@
 :func:`get_backend` returns the compiled backend object for a model, shared
 per process so that compiled code is built once.
 """
-from .base import Backend, Event, EventRecord, Trajectory
+from .base import SECOND_ORDER_BACKENDS, Backend, Event, EventRecord, FlowSecond, Trajectory
 from .heyoka_backend import HAVE_HEYOKA, HeyokaBackend
 from .rk4 import RK4Backend
 from .scipy_backend import SCIPY_METHODS, ScipyBackend
 
 __all__ = ["Backend", "Event", "EventRecord", "Trajectory", "HeyokaBackend", "ScipyBackend",
-           "RK4Backend", "get_backend", "HAVE_HEYOKA", "SCIPY_METHODS", "default_backend_name"]
+           "RK4Backend", "get_backend", "HAVE_HEYOKA", "SCIPY_METHODS", "default_backend_name",
+           "FlowSecond", "SECOND_ORDER_BACKENDS"]
 
 _BACKENDS = {"heyoka": HeyokaBackend, "scipy": ScipyBackend, "rk4": RK4Backend}
 _INSTANCES = {}

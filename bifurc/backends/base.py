@@ -24,7 +24,11 @@ import sympy as sp
 
 from ..errors import IntegrationError
 
-__all__ = ["Backend", "Event", "Trajectory", "EventRecord", "time_span"]
+__all__ = ["Backend", "Event", "Trajectory", "EventRecord", "FlowSecond", "time_span",
+           "SECOND_ORDER_BACKENDS"]
+
+#: Backends that implement :meth:`Backend.flow_second`.
+SECOND_ORDER_BACKENDS = ("heyoka", "scipy")
 
 
 @dataclass(frozen=True)
@@ -107,6 +111,44 @@ class Trajectory:
         return self.x[-1]
 
 
+@dataclass(frozen=True)
+class FlowSecond:
+    """The flow and its first and second derivatives at one time (plain data).
+
+    For the flow ``x(t1) = phi(x0, p)`` of ``x' = f(x, p)`` from ``x(t0) = x0``:
+
+    Attributes
+    ----------
+    x : ndarray, shape (n,)
+        ``x(t1)``.
+    Phi : ndarray, shape (n, n)
+        ``d x_i(t1) / d x0_j`` (the state-transition matrix).
+    Phi_p : ndarray, shape (n, k)
+        ``d x_i(t1) / d p_a`` for the ``k`` parameters ``params``.
+    Phi_xx : ndarray, shape (n, n, n)
+        ``d^2 x_i(t1) / d x0_j d x0_l`` (symmetric in ``j, l``).
+    Phi_xp : ndarray, shape (n, n, k)
+        ``d^2 x_i(t1) / d x0_j d p_a`` (``dPhi / dp_a`` is ``Phi_xp[:, :, a]``).
+    params : tuple of int
+        Indices (into ``Model.param_vector``) of the parameters of ``Phi_p`` and ``Phi_xp``.
+    nsteps : int
+        Accepted steps.
+    nfev : int
+        Right-hand-side evaluations (scipy) or Taylor steps (heyoka).
+    method : str
+    """
+
+    x: np.ndarray
+    Phi: np.ndarray
+    Phi_p: np.ndarray
+    Phi_xx: np.ndarray
+    Phi_xp: np.ndarray
+    params: tuple
+    nsteps: int = 0
+    nfev: int = 0
+    method: str = ""
+
+
 def time_span(t_span):
     """``T`` or ``(t0, t1)`` as two finite floats; anything else is a ValueError naming it."""
     if isinstance(t_span, (int, float, np.integer, np.floating)) and not isinstance(t_span, bool):
@@ -139,6 +181,10 @@ class Backend:
         -> (x_final (n,), Phi (n, n)[, dxdp (n, m)])
         The state-transition matrix d x(t1) / d x(t0) from the variational
         equations, and optionally the parameter sensitivities.
+    flow_second(x0, t_span, p, *, params=None, **tolerances) -> FlowSecond
+        Second-order variational equations: the second derivatives of the flow
+        in the initial state and mixed in (state, parameter). Backends listed in
+        :data:`SECOND_ORDER_BACKENDS` implement it.
     """
 
     name = "base"
@@ -180,6 +226,34 @@ class Backend:
 
     def flow_jacobian(self, x0, t_span, p, *, with_params=False, **tol):  # pragma: no cover
         raise NotImplementedError
+
+    def flow_second(self, x0, t_span, p, *, params=None, **tol) -> FlowSecond:
+        """The flow with its first and second derivatives (see :class:`FlowSecond`).
+
+        Parameters
+        ----------
+        x0 : array_like, shape (n,)
+        t_span : float or (float, float)
+        p : array_like, shape (n_params,)
+        params : sequence of int, optional
+            Indices of the parameters to differentiate in (default: all).
+        **tol
+            The backend's tolerances.
+        """
+        raise NotImplementedError(f"backend {self.name!r} has no second-order variational equations; "
+                                  f"use one of {list(SECOND_ORDER_BACKENDS)}")
+
+    def _param_indices(self, params):
+        """``params`` as a tuple of valid parameter indices (default: all)."""
+        m = self.model.n_params
+        if params is None:
+            return tuple(range(m))
+        ok = isinstance(params, (tuple, list, np.ndarray)) and all(
+            isinstance(i, (int, np.integer)) and not isinstance(i, bool) and 0 <= i < m for i in params)
+        if not ok or len(set(map(int, params))) != len(params):
+            raise ValueError(f"params = {params!r}; expected distinct parameter indices in 0..{m - 1}")
+        idx = tuple(int(i) for i in params)
+        return idx
 
     def flow_many(self, X0, t_span, P, **tol):
         """Final states of many runs (ensembles, parameter scans).

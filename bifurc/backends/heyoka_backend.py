@@ -28,7 +28,7 @@ import time
 import numpy as np
 import sympy as sp
 
-from .base import Backend, EventRecord, Trajectory
+from .base import Backend, EventRecord, FlowSecond, Trajectory
 from .heyoka_expr import model_symbol_map, to_heyoka
 
 import importlib.util
@@ -65,13 +65,16 @@ class HeyokaBackend(Backend):
         _import_heyoka()
         super().__init__(model)
         self.timings = {}
+        self._slots = {}
 
     # -- compilation -----------------------------------------------------------
     def _system(self, variational=None):
         sm = model_symbol_map(self.model, hy)
         vars_ = [sm[s] for s in self.model.state_symbols]
         sys_ = [(v, to_heyoka(e, sm, hy)) for v, e in zip(vars_, self.model.equations)]
-        if variational is not None:
+        if isinstance(variational, tuple):  # ("order2", parameter indices)
+            sys_ = hy.var_ode_sys(sys_, vars_ + [hy.par[i] for i in variational[1]], order=2)
+        elif variational is not None:
             args = vars_ + ([hy.par[i] for i in range(self.model.n_params)] if variational == "params" else [])
             sys_ = hy.var_ode_sys(sys_, args, order=1)
         return sys_, sm
@@ -204,6 +207,47 @@ class HeyokaBackend(Backend):
         if with_params:
             return ta.state[:n].copy(), S[:, :n].copy(), S[:, n:].copy()
         return ta.state[:n].copy(), S.copy()
+
+    def flow_second(self, x0, t_span, p, *, params=None, tol=1e-15, max_steps=10**7, **_):
+        """Second-order variational equations (heyoka ``var_ode_sys(..., order=2)``); see
+        :meth:`Backend.flow_second`. The integrator (compact mode) is compiled once per
+        parameter set and cached like the others."""
+        idx = self._param_indices(params)
+        t0, t1 = self._span(t_span)
+        n = self.model.n_states
+        self._check_start(t0, x0, p)
+        ta = self._integrator(tol, variational=("order2", idx))
+        sl = self._order2_slots(ta, n, len(idx))
+        self._reset(ta, x0, t0, p)
+        ta.state[sl["identity"]] = 1.0  # d x0 / d x0 = I; every other derivative starts at 0
+        res = ta.propagate_until(t1, max_steps=max_steps)
+        self._outcome(ta, res, t1, p, n)
+        st = ta.state
+        D1 = st[sl["d1"]]          # (n, n + k)
+        D2 = st[sl["d2"]]          # (n, n + k, n + k), symmetric
+        return FlowSecond(st[:n].copy(), D1[:, :n].copy(), D1[:, n:].copy(), D2[:, :n, :n].copy(),
+                          D2[:, :n, n:].copy(), idx, int(res[3]), int(res[3]), "taylor")
+
+    def _order2_slots(self, ta, n, k):
+        """Index arrays into the state of an order-2 variational integrator, from heyoka's
+        multi-indices (so that no assumption is made on its ordering): ``d1`` (n, n+k),
+        ``d2`` (n, n+k, n+k) and the slots of the identity initial condition."""
+        key = (id(ta), n, k)
+        if key not in self._slots:
+            d1 = np.zeros((n, n + k), int)
+            d2 = np.zeros((n, n + k, n + k), int)
+            for s in range(n, len(ta.state)):
+                mi = np.asarray(ta.get_mindex(s))
+                comp, a = int(mi[0]), mi[1:]
+                nz = np.flatnonzero(a)
+                if a.sum() == 1:
+                    d1[comp, nz[0]] = s
+                elif len(nz) == 1:
+                    d2[comp, nz[0], nz[0]] = s
+                else:
+                    d2[comp, nz[0], nz[1]] = d2[comp, nz[1], nz[0]] = s
+            self._slots[key] = {"d1": d1, "d2": d2, "identity": d1[np.arange(n), np.arange(n)]}
+        return self._slots[key]
 
     def _batch_integrator(self, tol):
         """A compiled batch-mode integrator (SIMD width of this CPU), cached like the others."""

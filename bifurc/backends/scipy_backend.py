@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from .base import Backend, EventRecord, Trajectory
+from .base import Backend, EventRecord, FlowSecond, Trajectory
 
 __all__ = ["ScipyBackend", "SCIPY_METHODS"]
 
@@ -74,6 +74,36 @@ class ScipyBackend(Backend):
             if with_params:
                 dS[:, n:] += Jp(x, pl)
             return np.concatenate((f(x, pl), dS.ravel()))
+        return rhs
+
+    def _var2_rhs(self, p, idx):
+        """The augmented second-order system in ``y = [x, Phi, Phi_p, Phi_xx, Phi_xp]`` (flattened):
+
+        Phi' = A Phi,  Phi_p' = A Phi_p + f_p,
+        Phi_xx' = A Phi_xx + H[Phi, Phi],  Phi_xp' = A Phi_xp + H[Phi, Phi_p] + f_xp Phi,
+
+        with ``A = df/dx``, ``H = d^2f/dx^2``, ``f_xp = d^2f/dx dp`` at ``x(t)``.
+        """
+        n, k = self.model.n_states, len(idx)
+        f, J, Jp, d2, Jxp = (self.model.numeric.raw(a) for a in ("f", "J", "Jp", "d2", "Jxp"))
+        pl = list(map(float, p))
+        cols = list(idx)
+        o1, o2, o3, o4 = n + n * n, n + n * n + n * k, n + n * n + n * k + n ** 3, None
+
+        def rhs(t, y):
+            x = y[:n].tolist()
+            Phi = y[n:o1].reshape(n, n)
+            Pp = y[o1:o2].reshape(n, k)
+            Pxx = y[o2:o3].reshape(n, n, n)
+            Pxp = y[o3:o4].reshape(n, n, k)
+            A, H = J(x, pl), d2(x, pl)
+            HPhi = np.einsum("irs,rj->isj", H, Phi)  # H[., Phi_j, .]
+            dPhi = A @ Phi
+            dPp = A @ Pp + Jp(x, pl)[:, cols]
+            dPxx = np.einsum("ir,rjl->ijl", A, Pxx) + np.einsum("isj,sl->ijl", HPhi, Phi)
+            dPxp = (np.einsum("ir,rja->ija", A, Pxp) + np.einsum("isj,sa->ija", HPhi, Pp)
+                    + np.einsum("ira,rj->ija", Jxp(x, pl)[:, :, cols], Phi))
+            return np.concatenate((f(x, pl), dPhi.ravel(), dPp.ravel(), dPxx.ravel(), dPxp.ravel()))
         return rhs
 
     def _event_fn(self, ev):
@@ -231,3 +261,22 @@ class ScipyBackend(Backend):
         if with_params:
             return y[:n].copy(), S[:, :n].copy(), S[:, n:].copy()
         return y[:n].copy(), S.copy()
+
+    def flow_second(self, x0, t_span, p, *, params=None, method="dop853", rtol=1e-10, atol=1e-12,
+                    max_steps=10**7, **_):
+        """The augmented second-order variational system (see :meth:`_var2_rhs` and
+        :meth:`Backend.flow_second`), integrated with the model's generated tensors."""
+        idx = self._param_indices(params)
+        t0, t1 = self._span(t_span)
+        n, k = self.model.n_states, len(idx)
+        y0 = np.zeros(n + n * n + n * k + n ** 3 + n * n * k)
+        y0[:n] = np.asarray(x0, float)
+        y0[n:n + n * n] = np.eye(n).ravel()
+        ts, ys, nfev, steps, *_r = self._solve(self._var2_rhs(p, idx), y0, t0, t1, p, method=method,
+                                               rtol=rtol, atol=atol, max_steps=max_steps,
+                                               record_steps=False, check_n=n)
+        y = np.asarray(ys[-1], float)
+        o = np.cumsum([n, n * n, n * k, n ** 3])
+        return FlowSecond(y[:n].copy(), y[o[0]:o[1]].reshape(n, n).copy(), y[o[1]:o[2]].reshape(n, k).copy(),
+                          y[o[2]:o[3]].reshape(n, n, n).copy(), y[o[3]:].reshape(n, n, k).copy(), idx,
+                          int(steps), int(nfev), method)

@@ -114,7 +114,8 @@ class NumericModel:
     ``domain(x, p)`` -> (k,), ``outputs(x, p)`` -> (n_outputs,),
     ``d2(x, p)`` -> (n, n, n), ``d3(x, p)`` -> (n, n, n, n),
     ``B(x, p, u, v)`` -> (n,) (second derivative applied to two vectors),
-    ``C(x, p, u, v, w)`` -> (n,) (third derivative applied to three vectors).
+    ``C(x, p, u, v, w)`` -> (n,) (third derivative applied to three vectors),
+    ``Jxp(x, p)`` -> (n, n, m) (mixed second derivative d^2 f_i / dx_j dp_a).
 
     The raw functions, which take Python sequences (lists), are available as
     ``raw_f`` etc. for hot loops: ``raw_f(x.tolist(), p_list)``.
@@ -124,7 +125,7 @@ class NumericModel:
     """
 
     _GROUPS = {"f": "base", "J": "base", "Jp": "base", "domain": "base", "outputs": "base",
-               "d2": "d2", "B": "d2", "d3": "d3", "C": "d3"}
+               "d2": "d2", "B": "d2", "d3": "d3", "C": "d3", "Jxp": "dxp"}
 
     def __init__(self, model):
         self.model = model
@@ -173,6 +174,11 @@ class NumericModel:
             Bu = [sum(self._sub(H[i][j][k]) * u[j] * v[k] for j in range(n) for k in range(n))
                   for i in range(n)]
             src += _function_source("B", Bu, (n,), n, m, n_extra=2)
+        elif group == "dxp":  # its own group: the cached d2 files of older runs stay valid
+            J = mdl.symbolic_jacobian()
+            flat = [self._sub(_clean(sp.diff(J[i, j], q))) for i in range(n) for j in range(n)
+                    for q in mdl.param_symbols]
+            src += _function_source("Jxp", flat, (n, n, m), n, m)
         elif group == "d3":
             J = mdl.symbolic_jacobian()
             xs = mdl.state_symbols
