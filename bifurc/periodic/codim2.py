@@ -19,8 +19,9 @@ singular value at the starting point, kept fixed. The phase section starts
 through the special point and moves with the curve (the moving Poincaré
 section of :mod:`bifurc.periodic.continuation`). The shooting rows have
 exact derivatives (variational equations with parameter sensitivities);
-``g``'s gradient is by forward differences of the Jacobian (its exact form
-needs second derivatives of the flow, which the backends do not give).
+``g``'s gradient is exact on LPC and PD curves (second-order variational
+equations, :mod:`bifurc.periodic.second_order`; option ``gradient``) and by
+forward differences of the Jacobian on NS curves.
 
 Codimension-two points located on the curves (:func:`codim2_tests`): strong
 resonances R1-R4 and fold-NS / flip-NS on NS curves; fold-flip and fold-NS
@@ -36,6 +37,7 @@ from ..continuation.problem import basic_violation, range_violation
 from ..errors import IntegrationError
 from .continuation import CycleContinuationProblem, move_section, phase_functional
 from .floquet import multipliers as periodic_qr
+from .second_order import GRADIENTS, border_vectors, curve_gradient, segment_derivatives
 
 __all__ = ["CycleCurveProblem", "continue_cycle_curve", "codim2_tests"]
 
@@ -64,6 +66,10 @@ class CycleCurveProblem(ZeroProblem):
         :class:`~bifurc.periodic.continuation.CycleContinuationProblem` does;
         the row of ``g`` in the stored Jacobian is not refreshed, only the
         phase row and the tangent).
+    gradient : {"exact", "fd"}
+        The gradient of ``g`` on LPC and PD curves: exact, from the second-order
+        variational equations (:mod:`bifurc.periodic.second_order`; backends heyoka
+        and scipy), or by forward differences. NS curves use forward differences.
     """
 
     engine_tests = ()
@@ -73,9 +79,13 @@ class CycleCurveProblem(ZeroProblem):
               "NS": ("R1", "R2", "R3", "R4", "LPNS", "PDNS")}
 
     def __init__(self, base: CycleContinuationProblem, sp: SpecialPoint, second: str, kind: str,
-                 fd_step: float = 1e-7, first_range=None, moving_phase: bool = True):
+                 fd_step: float = 1e-7, first_range=None, moving_phase: bool = True,
+                 gradient: str = "exact"):
         if kind not in CURVES:
             raise ValueError(f"curve kind = {kind!r}; expected one of {CURVES}")
+        if gradient not in GRADIENTS:
+            raise ValueError(f"gradient = {gradient!r}; expected one of {GRADIENTS}")
+        self.gradient = gradient
         if second == base.param_name:
             raise ValueError(f"second parameter {second!r} is the first one; expected another parameter")
         self.base = base
@@ -163,7 +173,19 @@ class CycleCurveProblem(ZeroProblem):
     def residual_jacobian(self, u, lam):
         u = np.asarray(u, float)
         b = self.base
-        e = self._eval(u, lam, params=True)
+        exact = self.gradient == "exact" and self.kind_name in ("LPC", "PD")
+        if exact:  # one second-order integration per segment gives the rows and g's gradient
+            p = self._p(u[-1], lam)
+            why = basic_violation(u, lam, zip(self._params, (u[-1], lam)))
+            if why:
+                raise IntegrationError(why)
+            d = segment_derivatives(b.sys, u[:-1], p, (self.i1, self.i2))
+            dp = np.zeros((b.N, b.n_states, len(p)))
+            dp[:, :, [self.i1, self.i2]] = d.dp
+            X, T = b.sys.unpack(u[:-1])
+            e = {"p": p, "X": X, "T": T, "ends": d.ends, "Phis": d.Phis, "dp": dp, "w": u[:-1]}
+        else:
+            e = self._eval(u, lam, params=True)
         c, x_ref = self.phase
         F = np.concatenate((b.sys.matching(e["w"], e["ends"]), [c @ (e["X"][0] - x_ref)], [self._g(e)]))
         J = np.zeros((self.n, self.n))
@@ -171,6 +193,13 @@ class CycleCurveProblem(ZeroProblem):
         J[:self.m - 1, self.m] = e["dp"][:, :, self.i1].reshape(-1)
         Jl = np.zeros(self.n)
         Jl[:self.m - 1] = e["dp"][:, :, self.i2].reshape(-1)
+        if exact:
+            num = self.model.numeric
+            _, v, w = border_vectors(self._matrix(e), self.b, self.c)
+            grad = curve_gradient(self.kind_name, d, e["p"], v, w, num.J, num.Jp, b.sys.f)
+            J[-1, :self.m + 1] = grad[:self.m + 1]
+            Jl[-1] = grad[self.m + 1]
+            return F, J, Jl
         # gradient of g by forward differences (each needs the flow's Jacobian)
         g0 = F[-1]
         z = np.append(u, lam)
@@ -284,7 +313,8 @@ def codim2_tests(kind, mu) -> dict:
 
 def continue_cycle_curve(base: CycleContinuationProblem, sp: SpecialPoint, second: str, *,
                          first_range=None, second_range=None, method: PALC = PALC(),
-                         options: ContinuationOptions | None = None, **option_kw) -> Branch:
+                         options: ContinuationOptions | None = None, gradient: str = "exact",
+                         **option_kw) -> Branch:
     """Continue the LPC, PD or NS point ``sp`` (its ``kind``) in ``(base.param_name, second)``.
 
     Parameters
@@ -298,6 +328,8 @@ def continue_cycle_curve(base: CycleContinuationProblem, sp: SpecialPoint, secon
         Bounds of the two parameters (the curve ends where it leaves them).
     method, options
         Default options: both directions, ``ds = 0.005``, ``ds_max = 0.05``.
+    gradient : {"exact", "fd"}
+        How the gradient of the defining function is computed (see :class:`CycleCurveProblem`).
 
     Returns
     -------
@@ -305,7 +337,7 @@ def continue_cycle_curve(base: CycleContinuationProblem, sp: SpecialPoint, secon
         ``kind`` ``"LPC curve"`` etc.; ``params`` hold both parameters along
         the curve, ``u[:, -2]`` the period, ``u[:, -1]`` the first parameter.
     """
-    prob = CycleCurveProblem(base, sp, second, sp.kind, first_range=first_range)
+    prob = CycleCurveProblem(base, sp, second, sp.kind, first_range=first_range, gradient=gradient)
     if options is None:
         kw = {"direction": 0, "ds": 0.005, "ds_max": 0.05, "max_points": 200, "check_counts": False}
         if second_range is not None:

@@ -1,0 +1,186 @@
+"""Exact gradients of the defining functions of LPC and PD curves of periodic orbits.
+
+On a two-parameter curve of cycles computed by shooting (mesh ``x_0 .. x_{N-1}``,
+period ``T``, segments of length ``h = T/N``, parameters ``p``), the defining
+function of a minimally augmented system (Govaerts 2000; Kuznetsov 2004,
+sec. 10.3) is the border scalar ``g`` of
+
+    [[A, b], [c^T, 0]] [v; g] = [0; 1],      [[A, b], [c^T, 0]]^T [w; s] = [0; 1],
+
+with ``A`` the phase-conditioned shooting Jacobian (fold of cycles, ``LPC``) or
+the cyclic matrix of the segment matrices ``Phi_k`` closed by ``+I`` (period
+doubling, ``PD``). Differentiating the bordered system gives, for every
+unknown ``z_j``,
+
+    dg/dz_j = -w^T (dA/dz_j) v,
+
+and ``dA`` needs the second derivatives of the flow (``Backend.flow_second``):
+
+- ``dPhi_k/dx_k[j] = Phi_xx[:, :, j]``, ``dPhi_k/dp_a = Phi_xp[:, :, a]``,
+  ``dPhi_k/dT = J(e_k) Phi_k / N`` (``e_k`` the segment's end: ``Phi' = J Phi``);
+- the period column of the LPC matrix, ``f(e_k)/N``, has
+  ``d/dx_k = J(e_k) Phi_k / N``, ``d/dT = J(e_k) f(e_k) / N^2`` and
+  ``d/dp_a = (J(e_k) de_k/dp_a + f_p(e_k)) / N``.
+
+One second-order variational integration per segment thus replaces the
+``N n + 3`` first-order ones of forward differences, and the gradient is exact
+to the integrator's accuracy instead of to the square root of its rounding.
+
+References
+----------
+W. Govaerts, Numerical Methods for Bifurcations of Dynamical Equilibria
+(SIAM 2000), ch. 4; Yu. A. Kuznetsov, Elements of Applied Bifurcation Theory,
+3rd ed. (Springer 2004), sec. 10.3; A. Dhooge, W. Govaerts, Yu. A. Kuznetsov,
+MATCONT, ACM TOMS 29, 141 (2003) (minimally augmented cycle curves).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import IntegrationError
+
+__all__ = ["SegmentDerivatives", "segment_derivatives", "border_vectors", "curve_gradient", "GRADIENTS"]
+
+#: Values of the ``gradient`` option of the curve problems.
+GRADIENTS = ("exact", "fd")
+
+
+@dataclass(frozen=True)
+class SegmentDerivatives:
+    """First and second derivatives of every shooting segment (plain data).
+
+    Attributes
+    ----------
+    ends : ndarray (N, n)
+        Segment ends ``e_k = phi_h(x_k)``.
+    Phis : ndarray (N, n, n)
+        ``d e_k / d x_k``.
+    dp : ndarray (N, n, k)
+        ``d e_k / d p_a`` for the ``k`` parameters ``params``.
+    Phi_xx : ndarray (N, n, n, n)
+        ``d^2 e_k / d x_k^2``.
+    Phi_xp : ndarray (N, n, n, k)
+        ``d^2 e_k / d x_k d p_a``.
+    params : tuple of int
+        Parameter indices of the last axes.
+    N : int
+        Number of segments (each over ``T/N``).
+    nsteps : int
+        Integrator steps of all segments together.
+    """
+
+    ends: np.ndarray
+    Phis: np.ndarray
+    dp: np.ndarray
+    Phi_xx: np.ndarray
+    Phi_xp: np.ndarray
+    params: tuple
+    N: int
+    nsteps: int
+
+
+def segment_derivatives(system, u, p, params) -> SegmentDerivatives:
+    """Integrate every segment of a shooting system with its second-order variational equations.
+
+    Parameters
+    ----------
+    system : ShootingSystem
+        Gives the backend, its tolerances and the mesh layout.
+    u : ndarray (N n + 1,)
+        Mesh and period.
+    p : ndarray (n_params,)
+    params : sequence of int
+        Parameters to differentiate in.
+
+    Raises
+    ------
+    IntegrationError
+        For a period that is not positive, or a failed integration.
+    """
+    X, T = system.unpack(np.asarray(u, float))
+    if not (T > 0 and np.isfinite(T)):
+        raise IntegrationError(f"period T = {T!r} is not positive")
+    h = T / system.N
+    rs = [system.backend.flow_second(x, h, p, params=params, **system.tol) for x in X]
+    return SegmentDerivatives(np.array([r.x for r in rs]), np.array([r.Phi for r in rs]),
+                              np.array([r.Phi_p for r in rs]), np.array([r.Phi_xx for r in rs]),
+                              np.array([r.Phi_xp for r in rs]), tuple(rs[0].params), system.N,
+                              sum(r.nsteps for r in rs))
+
+
+def border_vectors(A, b, c):
+    """``(g, v, w)`` of the bordered matrix ``[[A, b], [c^T, 0]]`` (see module docstring).
+
+    Parameters
+    ----------
+    A : ndarray (k, k)
+    b, c : ndarray (k,)
+        Borders.
+
+    Returns
+    -------
+    g : float
+        The border scalar (zero where ``A`` is singular, for generic borders).
+    v, w : ndarray (k,)
+        Right and left null-vector approximations: ``A v + g b = 0``, ``A^T w + s c = 0``.
+    """
+    k = A.shape[0]
+    B = np.zeros((k + 1, k + 1))
+    B[:k, :k], B[:k, k], B[k, :k] = A, b, c
+    rhs = np.zeros(k + 1)
+    rhs[k] = 1.0
+    lu = _lu(B)
+    vg = lu(rhs, 0)
+    ws = lu(rhs, 1)
+    return float(vg[-1]), vg[:k], ws[:k]
+
+
+def _lu(B):
+    from scipy.linalg import lu_factor, lu_solve
+    f = lu_factor(B)
+    return lambda r, trans: lu_solve(f, r, trans=trans)
+
+
+def curve_gradient(kind, d: SegmentDerivatives, p, v, w, jac, param_jac, f=None):
+    """Exact gradient of ``g`` in ``(x_0 .. x_{N-1}, T, p_params)``, shape (N n + 1 + k,).
+
+    Parameters
+    ----------
+    kind : {"LPC", "PD"}
+        ``A`` is the phase-conditioned shooting Jacobian (LPC; its phase row is constant)
+        or the cyclic matrix of the ``Phi_k`` (PD).
+    d : SegmentDerivatives
+    p : ndarray (n_params,)
+    v, w : ndarray
+        From :func:`border_vectors` of the same ``A`` (length ``N n + 1`` for LPC, ``N n`` for PD).
+    jac, param_jac : callable
+        ``jac(x, p) -> (n, n)`` and ``param_jac(x, p) -> (n, n_params)`` of the vector field.
+    f : callable
+        ``f(x, p) -> (n,)``; needed for LPC.
+    """
+    if kind not in ("LPC", "PD"):
+        raise ValueError(f"kind = {kind!r}; expected 'LPC' or 'PD' (NS curves have no bordered g)")
+    N, n = d.N, d.ends.shape[1]
+    k = len(d.params)
+    grad = np.zeros(N * n + 1 + k)
+    vT = float(v[N * n]) if kind == "LPC" else 0.0
+    cols = list(d.params)
+    for s in range(N):
+        vs, ws = v[s * n:(s + 1) * n], w[s * n:(s + 1) * n]
+        A = jac(d.ends[s], p)
+        Phi = d.Phis[s]
+        # w_s^T (dPhi_s/dx_s[j]) v_s, with dPhi/dx_j = Phi_xx[:, :, j] (symmetric in the last two)
+        gx = np.einsum("i,ilj,l->j", ws, d.Phi_xx[s], vs)
+        gT = ws @ (A @ (Phi @ vs)) / N
+        gp = np.einsum("i,ila,l->a", ws, d.Phi_xp[s], vs)
+        if kind == "LPC":
+            wA = ws @ A
+            gx = gx + (wA @ Phi) * vT / N
+            gT += wA @ f(d.ends[s], p) * vT / N ** 2
+            gp = gp + (wA @ d.dp[s] + ws @ np.asarray(param_jac(d.ends[s], p))[:, cols]) * vT / N
+        grad[s * n:(s + 1) * n] = -gx
+        grad[N * n] -= gT
+        grad[N * n + 1:] -= gp
+    return grad
