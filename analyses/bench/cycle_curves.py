@@ -1,0 +1,156 @@
+"""Benchmark: exact vs forward-difference gradients on a fold-of-cycles (LPC) curve.
+
+The capsule's 1:1 locked orbit (theta and phi each turn once per period) at
+``eta_in = 5, k_e = 1`` lies at gamma ~ 0.036-0.042 (a scan of
+``guess_from_integration`` gives winding theta = -1, phi = -1 there; the 1:2
+orbit is at gamma ~ 0.05 and tank-treading above 0.068). Its family in gamma
+ends at the two folds (LPC) of the tongue. The first fold is continued in
+``(gamma, k_e)`` with :class:`bifurc.periodic.codim2.CycleCurveProblem`, once
+with ``gradient="exact"`` (second-order variational equations, one per
+shooting segment and Jacobian) and once with ``gradient="fd"`` (forward
+differences: ``N n + 3`` extra first-order variational integrations), in the
+same run, with the same options. Reported:
+
+- time per curve point and per Jacobian, and the ratio fd / exact;
+- the accuracy of every curve point against a tightly converged reference of
+  the same point: Newton at its fixed ``k_e`` on the same defining system with
+  exact gradients to ``|F| <= 1e-13`` and a relative step of 1e-14 (the fold
+  set of cycles does not depend on the borders or the phase section, so the
+  converged ``gamma(k_e)`` is the curve's);
+- against issue 14's floor (20 ms per point of an LPC/PD/NS curve of a 3- or
+  4-dimensional system).
+
+Usage: ``python analyses/bench/cycle_curves.py [--quick] [--points 20]``.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", ".."))
+
+from bifurc import load_model  # noqa: E402
+from bifurc.continuation import PALC, ContinuationOptions, continuation  # noqa: E402
+from bifurc.newton import NewtonOptions, newton  # noqa: E402
+from bifurc.periodic import (CycleContinuationProblem, CycleProblem, continue_cycle,  # noqa: E402
+                             guess_from_integration, solve_cycle)
+from bifurc.periodic.codim2 import CycleCurveProblem  # noqa: E402
+
+PARAMS = {"eta_in": 5.0, "gamma": 0.04, "k_e": 1.0}
+FLOOR_MS = 20.0  # issue 14
+
+
+def log(*a):
+    print(*a, flush=True)
+
+
+def start():
+    """The 1:1 orbit, its gamma family and the family's first fold (not timed)."""
+    m = load_model("capsule")
+    probe = CycleProblem(m, PARAMS)
+    g = guess_from_integration(probe, transient=1000)
+    if g.winding != {"theta": -1, "phi": -1}:
+        raise SystemExit(f"expected the 1:1 orbit at {PARAMS}, found winding {g.winding}")
+    pr = CycleProblem(m, probe.p, g.winding)
+    o = solve_cycle(pr, g)
+    log(f"1:1 orbit at {PARAMS}: period {o.period:.6f}, residual {o.residual:.1e}, "
+        f"multipliers {np.round(o.multipliers, 6)}")
+    br = continue_cycle(pr, o, "gamma", lam_range=(0.03, 0.046), direction=0)
+    lpcs = br.points_of("LPC")
+    log(f"gamma family: {len(br)} orbits, LPC at gamma = {[round(s.lam, 8) for s in lpcs]}")
+    if not lpcs:
+        raise SystemExit("no fold of cycles on the 1:1 family")
+    return m, pr, o, lpcs[0]
+
+
+class Counted(CycleCurveProblem):
+    """The curve problem, counting its Jacobian evaluations."""
+
+    calls = 0
+
+    def residual_jacobian(self, u, lam):
+        self.calls += 1
+        return super().residual_jacobian(u, lam)
+
+
+def trace(pr, o, lpc, gradient, k_range, points, ds):
+    prob = Counted(CycleContinuationProblem(pr, "gamma", o), lpc, "k_e", "LPC", gradient=gradient)
+    opts = ContinuationOptions(direction=1, ds=ds, ds_max=ds, max_points=points, check_counts=False,
+                               lam_min=k_range[0], lam_max=k_range[1])
+    t0 = time.perf_counter()
+    br = continuation(prob, PALC(), opts)
+    dt = time.perf_counter() - t0
+    return br, dt, prob
+
+
+def reference_errors(prob, br):
+    """|gamma - gamma_ref| and |T - T_ref| at every point (reference: see module docstring)."""
+    ref = CycleCurveProblem(prob.base, _as_sp(prob, br), "k_e", "LPC", gradient="exact")
+    opts = NewtonOptions(tol=1e-13, step_tol=1e-14, max_iter=20)
+    eg, eT = [], []
+    for u, lam in zip(br.u, br.lam):
+        ref.phase = (ref.phase[0], u[:ref.base.n_states].copy())  # a section through the point
+
+        def fj(z, lam=lam):
+            F, J, _ = ref.residual_jacobian(z, lam)
+            return F, J
+        r = newton(None, None, u.copy(), opts, fun_jac=fj)
+        if not r.converged:
+            eg.append(np.nan), eT.append(np.nan)
+            continue
+        eg.append(abs(u[-1] - r.x[-1]))
+        eT.append(abs(u[-2] - r.x[-2]))
+    return np.array(eg), np.array(eT)
+
+
+def _as_sp(prob, br):
+    from bifurc.continuation import SpecialPoint
+    p = prob.params(br.u[0], br.lam[0])
+    return SpecialPoint("LPC", br.u[0][:-1].copy(), float(br.u[0][-1]), br.u[0][:prob.base.n_states].copy(), p)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--quick", action="store_true", help="a short curve (a few points)")
+    ap.add_argument("--points", type=int, default=None, help="curve points per run")
+    ap.add_argument("--ds", type=float, default=0.02, help="fixed arclength step")
+    a = ap.parse_args(argv)
+    points = a.points or (5 if a.quick else 25)
+    k_range = (0.5, 1.5)
+    m, pr, o, lpc = start()
+    log(f"LPC at gamma = {lpc.lam:.10f}, period {lpc.u[-1]:.6f}; tracing {points} points in (gamma, k_e), "
+        f"ds = {a.ds}")
+    res = {}
+    # a warm-up of each (compilation of the order-2 integrator, generated code)
+    for gradient in ("exact", "fd"):
+        trace(pr, o, lpc, gradient, k_range, 2, a.ds)
+    for gradient in ("exact", "fd"):
+        br, dt, prob = trace(pr, o, lpc, gradient, k_range, points, a.ds)
+        res[gradient] = (br, dt, prob)
+        log(f"{gradient:>5}: {len(br)} points in {dt:.2f} s = {1e3 * dt / len(br):.1f} ms/point, "
+            f"{prob.calls} Jacobians ({1e3 * dt / prob.calls:.1f} ms each), status {br.status}")
+    for gradient in ("exact", "fd"):
+        br, dt, prob = res[gradient]
+        log(f"reference corrections of the {gradient} points ...")
+        eg, eT = reference_errors(prob, br)
+        res[gradient] += (eg, eT)
+        log(f"{gradient:>5}: max |gamma - ref| = {np.nanmax(eg):.2e}, max |T - ref| = {np.nanmax(eT):.2e}, "
+            f"k_e in [{br.lam.min():.4f}, {br.lam.max():.4f}], gamma in [{br.u[:, -1].min():.6f}, "
+            f"{br.u[:, -1].max():.6f}]")
+    be, de = res["exact"][0], res["exact"][1]
+    bf, df = res["fd"][0], res["fd"][1]
+    pe, pf = 1e3 * de / len(be), 1e3 * df / len(bf)
+    je, jf = de / res["exact"][2].calls, df / res["fd"][2].calls
+    log("")
+    log(f"time per point: exact {pe:.1f} ms, fd {pf:.1f} ms, ratio fd/exact {pf / pe:.2f}")
+    log(f"time per Jacobian: exact {1e3 * je:.1f} ms, fd {1e3 * jf:.1f} ms, ratio {jf / je:.2f}")
+    log(f"issue 14 floor {FLOOR_MS:.0f} ms/point (3-4 dimensional system): exact {pe / FLOOR_MS:.1f}x the floor, "
+        f"fd {pf / FLOOR_MS:.1f}x")
+
+
+if __name__ == "__main__":
+    main()
