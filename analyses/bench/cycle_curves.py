@@ -12,6 +12,8 @@ differences: ``N n + 3`` extra first-order variational integrations), in the
 same run, with the same options. Reported:
 
 - time per curve point and per Jacobian, and the ratio fd / exact;
+- the error of g's gradient at the fold, exact and FD, against central
+  differences of g;
 - the accuracy of every curve point against a tightly converged reference of
   the same point: Newton at its fixed ``k_e`` on the same defining system with
   exact gradients to ``|F| <= 1e-13`` and a relative step of 1e-14 (the fold
@@ -113,6 +115,28 @@ def _as_sp(prob, br):
     return SpecialPoint("LPC", br.u[0][:-1].copy(), float(br.u[0][-1]), br.u[0][:prob.base.n_states].copy(), p)
 
 
+def gradient_errors(pr, o, lpc):
+    """Relative errors of the exact and FD rows of g's gradient at the fold, against central
+    differences of g (step 1e-6 relative: truncation ~1e-12, rounding ~1e-16/1e-6 ~ 1e-10)."""
+    probs = {g: CycleCurveProblem(CycleContinuationProblem(pr, "gamma", o), lpc, "k_e", "LPC", gradient=g)
+             for g in ("exact", "fd")}
+    ex = probs["exact"]
+    z = np.append(ex.u0, ex.lam0)
+    rows = {}
+    for g, prob in probs.items():
+        _, J, Jl = prob.residual_jacobian(z[:-1], z[-1])
+        rows[g] = np.append(J[-1], Jl[-1])
+    c = np.zeros(len(z))
+    for j in range(len(z)):
+        h = 1e-6 * max(1.0, abs(z[j]))
+        zp, zm = z.copy(), z.copy()
+        zp[j] += h
+        zm[j] -= h
+        c[j] = (ex._g(ex._eval(zp[:-1], zp[-1])) - ex._g(ex._eval(zm[:-1], zm[-1]))) / (2 * h)
+    scale = np.max(np.abs(c))
+    return {g: float(np.max(np.abs(r - c)) / scale) for g, r in rows.items()}
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="a short curve (a few points)")
@@ -124,6 +148,9 @@ def main(argv=None):
     m, pr, o, lpc = start()
     log(f"LPC at gamma = {lpc.lam:.10f}, period {lpc.u[-1]:.6f}; tracing {points} points in (gamma, k_e), "
         f"ds = {a.ds}")
+    ge = gradient_errors(pr, o, lpc)
+    log(f"gradient of g at the fold vs central differences: exact {ge['exact']:.1e}, fd {ge['fd']:.1e} "
+        "(max error / max entry)")
     res = {}
     # a warm-up of each (compilation of the order-2 integrator, generated code)
     for gradient in ("exact", "fd"):
