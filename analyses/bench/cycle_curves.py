@@ -19,10 +19,13 @@ same run, with the same options. Reported:
   exact gradients to ``|F| <= 1e-13`` and a relative step of 1e-14 (the fold
   set of cycles does not depend on the borders or the phase section, so the
   converged ``gamma(k_e)`` is the curve's);
+- with ``--segments N`` the same on multiple shooting, where forward differences
+  need ``N n + 3`` extra evaluations of all ``N`` segments and the exact gradient
+  one second-order integration of each;
 - against issue 14's floor (20 ms per point of an LPC/PD/NS curve of a 3- or
   4-dimensional system).
 
-Usage: ``python analyses/bench/cycle_curves.py [--quick] [--points 20]``.
+Usage: ``python analyses/bench/cycle_curves.py [--quick] [--points 25] [--repeat 3]``.
 """
 from __future__ import annotations
 
@@ -38,8 +41,8 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", ".."))
 from bifurc import load_model  # noqa: E402
 from bifurc.continuation import PALC, ContinuationOptions, continuation  # noqa: E402
 from bifurc.newton import NewtonOptions, newton  # noqa: E402
-from bifurc.periodic import (CycleContinuationProblem, CycleProblem, continue_cycle,  # noqa: E402
-                             guess_from_integration, solve_cycle)
+from bifurc.periodic import (CycleContinuationProblem, CycleProblem, MultipleShooting,  # noqa: E402
+                             SingleShooting, continue_cycle, guess_from_integration, solve_cycle)
 from bifurc.periodic.codim2 import CycleCurveProblem  # noqa: E402
 
 PARAMS = {"eta_in": 5.0, "gamma": 0.04, "k_e": 1.0}
@@ -50,15 +53,16 @@ def log(*a):
     print(*a, flush=True)
 
 
-def start():
-    """The 1:1 orbit, its gamma family and the family's first fold (not timed)."""
+def start(segments=1):
+    """The 1:1 orbit (``segments`` shooting segments), its gamma family and the family's first
+    fold (not timed)."""
     m = load_model("capsule")
     probe = CycleProblem(m, PARAMS)
     g = guess_from_integration(probe, transient=1000)
     if g.winding != {"theta": -1, "phi": -1}:
         raise SystemExit(f"expected the 1:1 orbit at {PARAMS}, found winding {g.winding}")
     pr = CycleProblem(m, probe.p, g.winding)
-    o = solve_cycle(pr, g)
+    o = solve_cycle(pr, g, SingleShooting() if segments == 1 else MultipleShooting(segments))
     log(f"1:1 orbit at {PARAMS}: period {o.period:.6f}, residual {o.residual:.1e}, "
         f"multipliers {np.round(o.multipliers, 6)}")
     br = continue_cycle(pr, o, "gamma", lam_range=(0.03, 0.046), direction=0)
@@ -142,10 +146,13 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="a short curve (a few points)")
     ap.add_argument("--points", type=int, default=None, help="curve points per run")
     ap.add_argument("--ds", type=float, default=0.02, help="fixed arclength step")
+    ap.add_argument("--segments", type=int, default=1, help="shooting segments (1: single shooting)")
+    ap.add_argument("--repeat", type=int, default=None, help="timed runs of each (default 1 quick, 3)")
     a = ap.parse_args(argv)
     points = a.points or (5 if a.quick else 25)
+    a.repeat = a.repeat or (1 if a.quick else 3)
     k_range = (0.5, 1.5)
-    m, pr, o, lpc = start()
+    m, pr, o, lpc = start(a.segments)
     log(f"LPC at gamma = {lpc.lam:.10f}, period {lpc.u[-1]:.6f}; tracing {points} points in (gamma, k_e), "
         f"ds = {a.ds}")
     ge = gradient_errors(pr, o, lpc)
@@ -155,11 +162,15 @@ def main(argv=None):
     # a warm-up of each (compilation of the order-2 integrator, generated code)
     for gradient in ("exact", "fd"):
         trace(pr, o, lpc, gradient, k_range, 2, a.ds)
-    for gradient in ("exact", "fd"):
-        br, dt, prob = trace(pr, o, lpc, gradient, k_range, points, a.ds)
-        res[gradient] = (br, dt, prob)
-        log(f"{gradient:>5}: {len(br)} points in {dt:.2f} s = {1e3 * dt / len(br):.1f} ms/point, "
-            f"{prob.calls} Jacobians ({1e3 * dt / prob.calls:.1f} ms each), status {br.status}")
+    # alternating runs, the fastest of each kept (the machine is shared: the minimum is the
+    # least disturbed; both runs take the same steps, so their points and Jacobians agree)
+    for rep in range(a.repeat):
+        for gradient in ("exact", "fd"):
+            br, dt, prob = trace(pr, o, lpc, gradient, k_range, points, a.ds)
+            log(f"{gradient:>5} (run {rep + 1}): {len(br)} points in {dt:.2f} s = {1e3 * dt / len(br):.1f} ms/point, "
+                f"{prob.calls} Jacobians ({1e3 * dt / prob.calls:.1f} ms each), status {br.status}")
+            if gradient not in res or dt < res[gradient][1]:
+                res[gradient] = (br, dt, prob)
     for gradient in ("exact", "fd"):
         br, dt, prob = res[gradient]
         log(f"reference corrections of the {gradient} points ...")
