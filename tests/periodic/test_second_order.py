@@ -97,9 +97,9 @@ def test_gradient_option_validates(vdp2):
     probs, _ = _curve_problem(vdp2, {"mu": 1.0, "w": 1.2}, CycleGuess([2.0, 0.0], 5.5), "mu", "w", "LPC",
                               SingleShooting())
     p = probs["exact"]
+    sp = SpecialPoint("LPC", p.u0[:-1], 1.0, p.u0[:2], p.p_fixed)
     with pytest.raises(ValueError, match="gradient"):
-        CycleCurveProblem(p.base, SpecialPoint("LPC", p.u0[:-1], 1.0, p.u0[:2], p.p_fixed), "w", "LPC",
-                          gradient="analytic")
+        CycleCurveProblem(p.base, sp, "w", "LPC", gradient="analytic")
 
 
 def test_capsule_lpc_curve_exact_matches_fd():
