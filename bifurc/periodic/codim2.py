@@ -19,9 +19,9 @@ singular value at the starting point, kept fixed. The phase section starts
 through the special point and moves with the curve (the moving Poincaré
 section of :mod:`bifurc.periodic.continuation`). The shooting rows have
 exact derivatives (variational equations with parameter sensitivities);
-``g``'s gradient is exact on LPC and PD curves (second-order variational
-equations, :mod:`bifurc.periodic.second_order`; option ``gradient``) and by
-forward differences of the Jacobian on NS curves.
+``g``'s gradient is exact (second-order variational equations,
+:mod:`bifurc.periodic.second_order`; option ``gradient``, or forward
+differences of the Jacobian).
 
 Codimension-two points located on the curves (:func:`codim2_tests`): strong
 resonances R1-R4 and fold-NS / flip-NS on NS curves; fold-flip and fold-NS
@@ -37,7 +37,7 @@ from ..continuation.problem import basic_violation, range_violation
 from ..errors import IntegrationError
 from .continuation import CycleContinuationProblem, move_section, phase_functional
 from .floquet import multipliers as periodic_qr
-from .second_order import GRADIENTS, border_vectors, curve_gradient, segment_derivatives
+from .second_order import GRADIENTS, border_vectors, curve_gradient, ns_gradient, segment_derivatives
 
 __all__ = ["CycleCurveProblem", "continue_cycle_curve", "codim2_tests"]
 
@@ -67,9 +67,9 @@ class CycleCurveProblem(ZeroProblem):
         the row of ``g`` in the stored Jacobian is not refreshed, only the
         phase row and the tangent).
     gradient : {"exact", "fd"}
-        The gradient of ``g`` on LPC and PD curves: exact, from the second-order
-        variational equations (:mod:`bifurc.periodic.second_order`; backends heyoka
-        and scipy), or by forward differences. NS curves use forward differences.
+        The gradient of ``g``: exact, from the second-order variational equations
+        (:mod:`bifurc.periodic.second_order`; backends heyoka and scipy), or by
+        forward differences.
     """
 
     engine_tests = ()
@@ -173,7 +173,7 @@ class CycleCurveProblem(ZeroProblem):
     def residual_jacobian(self, u, lam):
         u = np.asarray(u, float)
         b = self.base
-        exact = self.gradient == "exact" and self.kind_name in ("LPC", "PD")
+        exact = self.gradient == "exact"
         if exact:  # one second-order integration per segment gives the rows and g's gradient
             p = self._p(u[-1], lam)
             why = basic_violation(u, lam, zip(self._params, (u[-1], lam)))
@@ -195,8 +195,11 @@ class CycleCurveProblem(ZeroProblem):
         Jl[:self.m - 1] = e["dp"][:, :, self.i2].reshape(-1)
         if exact:
             num = self.model.numeric
-            _, v, w = border_vectors(self._matrix(e), self.b, self.c)
-            grad = curve_gradient(self.kind_name, d, e["p"], v, w, num.J, num.Jp, b.sys.f)
+            if self.kind_name == "NS":
+                grad = ns_gradient(d, e["X"], e["p"], num.J, num.Jp, b.sys.f)
+            else:
+                _, v, w = border_vectors(self._matrix(e), self.b, self.c)
+                grad = curve_gradient(self.kind_name, d, e["p"], v, w, num.J, num.Jp, b.sys.f)
             J[-1, :self.m + 1] = grad[:self.m + 1]
             Jl[-1] = grad[self.m + 1]
             return F, J, Jl

@@ -1,4 +1,4 @@
-"""Exact gradients of the defining functions of LPC and PD curves of periodic orbits.
+"""Exact gradients of the defining functions of LPC, PD and NS curves of periodic orbits.
 
 On a two-parameter curve of cycles computed by shooting (mesh ``x_0 .. x_{N-1}``,
 period ``T``, segments of length ``h = T/N``, parameters ``p``), the defining
@@ -22,6 +22,9 @@ and ``dA`` needs the second derivatives of the flow (``Backend.flow_second``):
   ``d/dx_k = J(e_k) Phi_k / N``, ``d/dT = J(e_k) f(e_k) / N^2`` and
   ``d/dp_a = (J(e_k) de_k/dp_a + f_p(e_k)) / N``.
 
+On NS curves ``g = prod_{i<j} (mu_i mu_j - 1)`` over the multipliers of the
+reduced factors (:func:`ns_gradient`).
+
 One second-order variational integration per segment thus replaces the
 ``N n + 3`` first-order ones of forward differences, and the gradient is exact
 to the integrator's accuracy instead of to the square root of its rounding.
@@ -41,7 +44,8 @@ import numpy as np
 
 from ..errors import IntegrationError
 
-__all__ = ["SegmentDerivatives", "segment_derivatives", "border_vectors", "curve_gradient", "GRADIENTS"]
+__all__ = ["SegmentDerivatives", "segment_derivatives", "border_vectors", "curve_gradient", "ns_gradient",
+           "GRADIENTS"]
 
 #: Values of the ``gradient`` option of the curve problems.
 GRADIENTS = ("exact", "fd")
@@ -183,4 +187,111 @@ def curve_gradient(kind, d: SegmentDerivatives, p, v, w, jac, param_jac, f=None)
         grad[s * n:(s + 1) * n] = -gx
         grad[N * n] -= gT
         grad[N * n + 1:] -= gp
+    return grad
+
+
+def _completion(v, dvs):
+    """The orthogonal completion ``Q`` of :func:`bifurc.periodic.floquet._complete` (first column
+    ``v/|v|``) and its derivatives along the columns of ``dvs`` (n, q), shape (q, n, n).
+
+    ``Q R = [v/|v|, I]`` (Householder QR; ``Q`` is that of the first ``n`` columns), so
+    ``Q^T dY R^{-1} = Q^T dQ + dR R^{-1}``: the strictly lower part of the left side is that of
+    the skew matrix ``Omega = Q^T dQ`` (the square-QR derivative).
+    """
+    n = len(v)
+    nv = np.linalg.norm(v)
+    vh = v / nv
+    Qf, Rf = np.linalg.qr(np.column_stack([vh, np.eye(n)]))
+    Qf = Qf[:, :n]
+    Rinv = np.linalg.inv(Rf[:, :n])
+    sign = np.ones(n)
+    if Qf[:, 0] @ vh < 0:
+        sign[0] = -1.0
+    dvh = (dvs - np.outer(vh, vh @ dvs)) / nv
+    dQ = np.empty((dvs.shape[1], n, n))
+    for q in range(dvs.shape[1]):
+        X = np.outer(Qf.T @ dvh[:, q], Rinv[0])  # Q^T dY R^{-1}, dY nonzero in column 0 only
+        L = np.tril(X, -1)
+        dQ[q] = (Qf @ (L - L.T)) * sign
+    return Qf * sign, dQ
+
+
+def ns_gradient(d: SegmentDerivatives, X, p, jac, param_jac, f):
+    """Exact gradient of the NS defining function in ``(x_0 .. x_{N-1}, T, p_params)``.
+
+    ``g = prod_{i<j} (mu_i mu_j - 1)`` over the eigenvalues of the product of the reduced
+    factors ``B_k = Q_{k+1}[:, 1:]^T Phi_k Q_k[:, 1:]`` (``Q_k`` completing the flow
+    direction ``f(x_k)``, ``Q_N = Q_0``), as :func:`bifurc.periodic.floquet.multipliers`
+    computes them. ``dB_k`` has the terms of ``dPhi_k`` (second-order variational
+    equations) and of ``dQ_k`` (the derivative of the completion, through ``J(x_k)`` and
+    ``f_p(x_k)``); ``dmu_i = l_i dP r_i`` for simple eigenvalues (left and right
+    eigenvectors of the product ``P``).
+
+    Parameters
+    ----------
+    d : SegmentDerivatives
+    X : ndarray (N, n)
+        Mesh points (the segment starts).
+    p : ndarray (n_params,)
+    jac, param_jac, f : callable
+        ``J(x, p)``, ``f_p(x, p)`` and ``f(x, p)`` of the vector field.
+    """
+    N, n = d.N, d.ends.shape[1]
+    k = len(d.params)
+    cols = list(d.params)
+    Qs, dQx, dQp = [], [], []
+    for s in range(N):
+        Jx = np.asarray(jac(X[s], p))
+        Fp = np.asarray(param_jac(X[s], p))[:, cols]
+        Q, dQ = _completion(np.asarray(f(X[s], p), float), np.column_stack([Jx, Fp]))
+        Qs.append(Q[:, 1:])
+        dQx.append(dQ[:n, :, 1:])
+        dQp.append(dQ[n:, :, 1:])
+    B = [Qs[(s + 1) % N].T @ d.Phis[s] @ Qs[s] for s in range(N)]
+
+    def left(s):   # B_{N-1} ... B_{s+1}
+        M = np.eye(n - 1)
+        for r in range(N - 1, s, -1):
+            M = M @ B[r]
+        return M
+
+    def right(s):  # B_{s-1} ... B_0
+        M = np.eye(n - 1)
+        for r in range(s):
+            M = B[r] @ M
+        return M
+    Ls, Rs = [left(s) for s in range(N)], [right(s) for s in range(N)]
+    P = Ls[0] @ B[0]
+    mu, Rv = np.linalg.eig(P)
+    Lv = np.linalg.inv(Rv)
+
+    def dg(dP):
+        dmu = np.einsum("ij,jk,ki->i", Lv, dP, Rv)
+        out = 0.0 + 0j
+        for i in range(len(mu)):
+            for j in range(i + 1, len(mu)):
+                rest = 1.0 + 0j
+                for a in range(len(mu)):
+                    for b in range(a + 1, len(mu)):
+                        if (a, b) != (i, j):
+                            rest *= mu[a] * mu[b] - 1.0
+                out += (dmu[i] * mu[j] + mu[i] * dmu[j]) * rest
+        return float(out.real)
+
+    def dP_of(dBs):  # dBs: {segment: dB}
+        return sum(Ls[s] @ dB @ Rs[s] for s, dB in dBs.items())
+    grad = np.zeros(N * n + 1 + k)
+    for s in range(N):
+        sp = (s - 1) % N  # B_{s-1} has Q_s on its left
+        for j in range(n):
+            dBs = {s: Qs[(s + 1) % N].T @ (d.Phi_xx[s][:, :, j] @ Qs[s] + d.Phis[s] @ dQx[s][j])}
+            dBs[sp] = dBs.get(sp, 0) + dQx[s][j].T @ d.Phis[sp] @ Qs[sp]
+            grad[s * n + j] = dg(dP_of(dBs))
+    grad[N * n] = dg(dP_of({s: Qs[(s + 1) % N].T @ jac(d.ends[s], p) @ d.Phis[s] @ Qs[s] / N
+                            for s in range(N)}))
+    for a in range(k):
+        dBs = {s: Qs[(s + 1) % N].T @ d.Phi_xp[s][:, :, a] @ Qs[s]
+               + dQp[(s + 1) % N][a].T @ d.Phis[s] @ Qs[s] + Qs[(s + 1) % N].T @ d.Phis[s] @ dQp[s][a]
+               for s in range(N)}
+        grad[N * n + 1 + a] = dg(dP_of(dBs))
     return grad

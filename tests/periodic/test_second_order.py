@@ -81,6 +81,26 @@ def test_exact_gradient_against_differences(kind, case, vdp2):
         assert np.max(np.abs(exact - central)) < np.max(np.abs(fwd - central))
 
 
+@pytest.mark.parametrize("method", [SingleShooting(), MultipleShooting(3)])
+def test_exact_ns_gradient_against_differences(method, rossler):
+    """NS: g = prod (mu_i mu_j - 1) of the reduced factors; its gradient includes the derivative of
+    the completion of the flow direction. Against central differences, on the orbit and off it."""
+    probs, _ = _curve_problem(rossler, {"c": 2.5}, None, "c", "a", "NS", method)
+    ex, fd = probs["exact"], probs["fd"]
+    z0 = np.concatenate((ex.u0, [ex.lam0]))
+    rng = np.random.default_rng(1)
+    for z in (z0, z0 + 1e-3 * rng.standard_normal(len(z0))):
+        _, J, Jl = ex.residual_jacobian(z[:-1], z[-1])
+        _, Jf, Jlf = fd.residual_jacobian(z[:-1], z[-1])
+        exact, fwd = np.append(J[-1], Jl[-1]), np.append(Jf[-1], Jlf[-1])
+        h = 1e-5
+        central = np.array([(_g_of(ex, z + h * e) - _g_of(ex, z - h * e)) / (2 * h) for e in np.eye(len(z))])
+        scale = np.max(np.abs(central))
+        err, err_fd = np.max(np.abs(exact - central)), np.max(np.abs(fwd - central))
+        assert err < 1e-5 * scale
+        assert err < 0.05 * err_fd  # forward differences are O(h) off; the exact gradient is not
+
+
 def test_scipy_backend_gives_the_same_gradient():
     m = load_model("brusselator")
     args = ({"A": 1.0, "B": 2.4}, None, "B", "A", "LPC", SingleShooting())
