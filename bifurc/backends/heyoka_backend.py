@@ -216,15 +216,18 @@ class HeyokaBackend(Backend):
         t0, t1 = self._span(t_span)
         n = self.model.n_states
         self._check_start(t0, x0, p)
-        ta = self._integrator(tol, variational=("order2", idx))
+        # one compiled integrator per parameter *set* (sorted); columns put back in the asked order
+        srt = tuple(sorted(idx))
+        ta = self._integrator(tol, variational=("order2", srt))
         sl = self._order2_slots(ta, n, len(idx))
+        perm = np.concatenate((np.arange(n), n + np.array([srt.index(i) for i in idx], int)))
         self._reset(ta, x0, t0, p)
         ta.state[sl["identity"]] = 1.0  # d x0 / d x0 = I; every other derivative starts at 0
         res = ta.propagate_until(t1, max_steps=max_steps)
         self._outcome(ta, res, t1, p, n)
         st = ta.state
-        D1 = st[sl["d1"]]          # (n, n + k)
-        D2 = st[sl["d2"]]          # (n, n + k, n + k), symmetric
+        D1 = st[sl["d1"]][:, perm]                 # (n, n + k)
+        D2 = st[sl["d2"]][:, perm][:, :, perm]     # (n, n + k, n + k), symmetric
         return FlowSecond(st[:n].copy(), D1[:, :n].copy(), D1[:, n:].copy(), D2[:, :n, :n].copy(),
                           D2[:, :n, n:].copy(), idx, int(res[3]), int(res[3]), "taylor")
 

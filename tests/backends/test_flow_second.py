@@ -73,6 +73,11 @@ def test_scalar_closed_form(bernoulli, name):
     # one parameter only: the same numbers, in its column
     r1 = get_backend(bernoulli, name).flow_second([0.3], 2.5, [0.7, -1.1], params=[1], **TOL[name])
     assert r1.Phi_xp.shape == (1, 1, 1) and r1.Phi_xp[0, 0, 0] == pytest.approx(r.Phi_xp[0, 0, 1], rel=1e-10)
+    # the parameters in another order: the columns follow
+    r2 = get_backend(bernoulli, name).flow_second([0.3], 2.5, [0.7, -1.1], params=(1, 0), **TOL[name])
+    assert r2.params == (1, 0)
+    np.testing.assert_allclose(r2.Phi_p, r.Phi_p[:, ::-1], rtol=1e-12)
+    np.testing.assert_allclose(r2.Phi_xp, r.Phi_xp[:, :, ::-1], rtol=1e-12)
 
 
 @pytest.mark.parametrize("name", BACKENDS)
