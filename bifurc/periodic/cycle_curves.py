@@ -37,12 +37,14 @@ import numpy as np
 
 from .. import spectrum
 from ..errors import IntegrationError
+from ..backends import SECOND_ORDER_BACKENDS
 from .phase import move_section, phase_functional
+from .second_order import GRADIENTS, border_vectors, curve_gradient, ns_gradient, segment_derivatives
 from .floquet import multipliers as periodic_qr
 from ..continuation.branch import Branch, SpecialPoint
 from ..continuation.curves import critical_multipliers, multiplier_tests, pair_event, pair_is_complex
 from ..continuation.defining import Borders
-from ..continuation.engine import PALC, ContinuationOptions
+from ..continuation.engine import PALC, ContinuationOptions, continuation
 from ..continuation.problem import PointData, ZeroProblem, basic_violation, range_violation
 
 __all__ = ["CycleCurveProblem", "continue_cycle_curve", "codim2_tests", "CURVES"]
@@ -85,9 +87,22 @@ class CycleCurveProblem(ZeroProblem):
     default_steps = CYCLE_STEPS
 
     def __init__(self, base: "CycleContinuationProblem", sp: SpecialPoint, second: str, kind: str,
-                 fd_step: float = 1e-7, first_range=None, moving_phase: bool = True):
+                 fd_step: float = 1e-7, first_range=None, moving_phase: bool = True,
+                 gradient: str = "auto"):
         if kind not in CURVES:
             raise ValueError(f"curve kind = {kind!r}; expected one of {CURVES}")
+        if gradient not in GRADIENTS + ("auto",):
+            raise ValueError(f"gradient = {gradient!r}; expected one of {GRADIENTS + ('auto',)}")
+        # "auto": exact with multiple shooting, forward differences with single shooting.
+        # Measured on the capsule's 1:1 LPC curve (analyses/bench/cycle_curves.py): the
+        # order-2 variational system costs ~12 first-order integrations, so with one
+        # segment the n + 1 forward differences are cheaper (fd/exact time 0.65-0.81),
+        # with 4 segments exact wins (1.26x); the curves agree to 1e-9 either way.
+        if gradient == "auto":
+            gradient = "exact" if base.N > 1 else "fd"
+        if gradient == "exact" and base.sys.backend.name not in SECOND_ORDER_BACKENDS:
+            gradient = "fd"  # rk4 has no second-order flow
+        self.gradient = gradient
         if second == base.param_name:
             raise ValueError(f"second parameter {second!r} is the first one; expected another parameter")
         self.base = base
@@ -162,13 +177,24 @@ class CycleCurveProblem(ZeroProblem):
         mu = periodic_qr(list(e["Phis"]), flow_directions=[self.base.sys.f(x, e["p"]) for x in e["X"]]).multipliers
         return spectrum.ns_test(mu)
 
-    def defining_gradient(self, u, lam, g0):
-        """Gradient of ``g`` in ``(u, lam)``: ``(dg/du (n,), dg/dlam)``, by forward differences.
+    def defining_gradient(self, u, lam, g0, d=None, e=None):
+        """Gradient of ``g`` in ``(u, lam)``: ``(dg/du (n,), dg/dlam)``.
 
-        Each difference needs the flow's Jacobian at a shifted point (n + 1 extra
-        variational integrations per Jacobian); exact second-order variational
-        equations replace this method.
+        Exact (``gradient="exact"``: ``d`` the segments' second-order derivatives,
+        :mod:`bifurc.periodic.second_order`, ``-w^T dA v`` for LPC and PD, the
+        derivative of the pair product for NS), or by forward differences (each
+        needs the flow's Jacobian at a shifted point: n + 1 extra variational
+        integrations per Jacobian).
         """
+        if d is not None:
+            num = self.model.numeric
+            if self.kind_name == "NS":
+                grad = ns_gradient(d, e["X"], e["p"], num.J, num.Jp, self.base.sys.f)
+            else:
+                A = self._matrix(e["Phis"], self._shoot_jac(e))
+                _, v, w = border_vectors(A, self.borders.b, self.borders.c)
+                grad = curve_gradient(self.kind_name, d, e["p"], v, w, num.J, num.Jp, self.base.sys.f)
+            return np.asarray(grad[:self.m + 1], float), float(grad[self.m + 1])
         z = np.append(np.asarray(u, float), lam)
         grad = np.zeros(self.n + 1)
         for j in range(self.n + 1):
@@ -182,7 +208,19 @@ class CycleCurveProblem(ZeroProblem):
     def residual_jacobian(self, u, lam):
         u = np.asarray(u, float)
         b = self.base
-        e = self._eval(u, lam, params=True)
+        d = None
+        if self.gradient == "exact":  # one second-order integration per segment: rows and g's gradient
+            p = self._p(u[-1], lam)
+            why = basic_violation(u, lam, zip(self._params, (u[-1], lam)))
+            if why:
+                raise IntegrationError(why)
+            d = segment_derivatives(b.sys, u[:-1], p, (self.i1, self.i2))
+            dp = np.zeros((b.N, b.n_states, len(p)))
+            dp[:, :, [self.i1, self.i2]] = d.dp
+            X, T = b.sys.unpack(u[:-1])
+            e = {"p": p, "X": X, "T": T, "ends": d.ends, "Phis": d.Phis, "dp": dp, "w": u[:-1]}
+        else:
+            e = self._eval(u, lam, params=True)
         c, x_ref = self.phase
         g = self._g(e)
         F = np.concatenate((b.sys.matching(e["w"], e["ends"]), [c @ (e["X"][0] - x_ref)], [g]))
@@ -191,7 +229,7 @@ class CycleCurveProblem(ZeroProblem):
         J[:self.m - 1, self.m] = e["dp"][:, :, self.i1].reshape(-1)
         Jl = np.zeros(self.n)
         Jl[:self.m - 1] = e["dp"][:, :, self.i2].reshape(-1)
-        J[-1], Jl[-1] = self.defining_gradient(u, lam, g)
+        J[-1], Jl[-1] = self.defining_gradient(u, lam, g, d, e)
         return F, J, Jl
 
     def reset(self):
@@ -276,7 +314,8 @@ def codim2_tests(kind, mu) -> dict:
 
 def continue_cycle_curve(base: "CycleContinuationProblem", sp: SpecialPoint, second: str, *,
                          first_range=None, second_range=None, method: PALC = PALC(),
-                         options: ContinuationOptions | None = None, **option_kw) -> Branch:
+                         options: ContinuationOptions | None = None, gradient: str = "auto",
+                         **option_kw) -> Branch:
     """Continue the LPC, PD or NS point ``sp`` (its ``kind``) in ``(base.param_name, second)``.
 
     Parameters
@@ -291,6 +330,9 @@ def continue_cycle_curve(base: "CycleContinuationProblem", sp: SpecialPoint, sec
     method, options
         Default options: both directions, ``ds = 0.005``, ``ds_max = 0.05``,
         200 points; ``option_kw`` override them.
+    gradient : {"auto", "exact", "fd"}
+        How the gradient of the defining function is computed (see
+        :class:`CycleCurveProblem`).
 
     Returns
     -------
@@ -298,7 +340,10 @@ def continue_cycle_curve(base: "CycleContinuationProblem", sp: SpecialPoint, sec
         ``kind`` ``"LPC curve"`` etc.; ``params`` hold both parameters along
         the curve, ``u[:, -2]`` the period, ``u[:, -1]`` the first parameter.
     """
-    from ..continuation.curves import continue_curve, default_options
+    from ..continuation.curves import default_options
     if options is None:
         options = default_options(second_range, dict(CYCLE_STEPS, **option_kw))
-    return continue_curve(base, sp, second, first_range=first_range, options=options, method=method)
+    prob = CycleCurveProblem(base, sp, second, sp.kind, first_range=first_range, gradient=gradient)
+    branch = continuation(prob, method, options)
+    branch.kind = prob.kind
+    return branch
