@@ -1,4 +1,4 @@
-"""Benchmark of the continuation engine (run: ``python analyses/bench/continuation.py``).
+"""Benchmark of the continuation engine (``python analyses/bench/continuation.py [--quick] [--out DIR]``).
 
 1. Lorenz (sigma = 10, beta = 8/3): the C+ branch from rho = 2 through its
    subcritical Hopf point at rho = 470/19, up to rho = 30.
@@ -29,19 +29,23 @@ from scipy.optimize import brentq, fsolve
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 import bifurc  # noqa: E402
+from bifurc.bench import Section, Table, script_main  # noqa: E402
 from bifurc.continuation import ContinuationOptions  # noqa: E402
 from bifurc.continuation.codim2 import continue_codim2  # noqa: E402
 from bifurc.continuation.equilibria import continue_equilibrium  # noqa: E402
 
-REPEAT = 5
+SECTION_NAME = "continuation"
+ORDER = 50
+REPEAT = 5  # best of (quick: 1)
 AUTO_WALL = 0.9
 AUTO_OWN = (0.33, 0.41)
 
 
-def best(fn, repeat=REPEAT):
+def best(fn, repeat=None):
+    """Best wall time of ``repeat`` runs (default ``REPEAT``) after a warm-up, and the last result."""
     fn()  # warm-up: code generation and disk caches
     ts, out = [], None
-    for _ in range(repeat):
+    for _ in range(repeat or REPEAT):
         t0 = time.perf_counter()
         out = fn()
         ts.append(time.perf_counter() - t0)
@@ -81,9 +85,14 @@ def hopf_test_fn(J):
     return float(np.prod([ev[i] + ev[j] for i in range(len(ev)) for j in range(i + 1, len(ev))]).real)
 
 
-def main():
+def run(quick: bool) -> Section:
+    """Time per point and accuracy of located special points (see the module docstring)."""
+    global REPEAT
+    REPEAT = 1 if quick else 5
+    notes = []
     rows = []
     # 1. Lorenz through its Hopf point
+    print("  continuation: lorenz", file=sys.stderr, flush=True)
     lor = bifurc.load_model("lorenz")
     b8 = 8 / 3
     x2 = np.sqrt(b8 * (2 - 1))
@@ -97,6 +106,7 @@ def main():
     rows.append(("lorenz C+ through HB", len(br), t, err, ts, abs(scan - 470 / 19) if scan else np.nan))
 
     # 2. Vesicle through its fold
+    print("  continuation: vesicle fold", file=sys.stderr, flush=True)
     ves = bifurc.load_model("vesicle")
     eta_c = eta_c_limit()
     run = lambda: continue_equilibrium(ves, "eta_in", {"eta_in": 1.0, "gamma": 0.001}, x0=[0.33, 0.5],
@@ -122,13 +132,9 @@ def main():
     scan_err = abs(half[n_ok - 1] - eta_c) if n_ok else np.nan  # the last converged value: the scan's fold
     rows.append(("vesicle TT fold (gamma=1e-3)", len(br), t, err, ts, scan_err))
 
-    print(f"{'case':32s} {'points':>6s} {'total s':>9s} {'ms/point':>9s} {'|err|':>10s} "
-          f"{'scan s':>8s} {'scan/ours':>9s} {'scan |err|':>10s}")
-    for name, n, t, e, ts, se in rows:
-        print(f"{name:32s} {n:6d} {t:9.4f} {1e3 * t / n:9.3f} {e:10.2e} {ts:8.4f} {ts / t:9.2f} {se:10.2e}")
-    print(f"  vesicle fold: |err| above is against eta_c(gamma -> 0) = {eta_c:.10f} (the gamma = 1e-3 fold "
+    notes.append(f"Vesicle fold: |err| above is against eta_c(gamma -> 0) = {eta_c:.10f} (the gamma = 1e-3 fold "
           f"differs from the limit by O(gamma^2)); against fsolve on [f, det f_x] = 0: {err_ref:.1e}; "
-          f"det J at the located fold = {det:.1e}")
+          f"det J at the located fold = {det:.1e}.")
 
     # 3. Fold and Hopf curves of the vesicle over gamma in [0.05, 3]
     def curves():
@@ -141,16 +147,26 @@ def main():
         hopf = continue_codim2(ves, b2.points_of("HB")[0], "eta_in", "gamma", options=opts, first_range=(0.5, 12))
         return fold, hopf
 
+    print("  continuation: fold and Hopf curves", file=sys.stderr, flush=True)
     t, (fold, hopf) = best(curves)
     n = len(fold) + len(hopf)
-    print(f"\nvesicle fold + Hopf curves over gamma in [0.05, 3] (incl. the two 1-parameter runs that find "
-          f"their starts): {t:.3f} s wall, {n} points ({1e3 * t / n:.2f} ms/point)")
-    print(f"  vs AUTO-07p anchor: {t / AUTO_WALL:.2f} x its 0.9 s wall, {t / AUTO_OWN[0]:.2f}-{t / AUTO_OWN[1]:.2f} x "
-          f"its own 0.33-0.41 s  (floor: <= 1.0 x the wall)")
+    notes.append(f"Vesicle fold + Hopf curves over gamma in [0.05, 3] (incl. the two 1-parameter runs that find "
+                 f"their starts): {t:.3f} s wall, {n} points ({1e3 * t / n:.2f} ms/point); vs the AUTO-07p "
+                 f"anchor (measured once, on the machine of issue 3, not in this run): {t / AUTO_WALL:.2f} x its "
+                 f"0.9 s wall, {t / AUTO_OWN[0]:.2f}-{t / AUTO_OWN[1]:.2f} x its own 0.33-0.41 s.")
     for c in (fold, hopf):
-        print(f"  {c.kind}: " + ", ".join(f"{sp.kind} at (eta_in, gamma) = ({sp.params[0]:.8f}, {sp.params[1]:.8f})"
-                                         for sp in c.special_points if sp.kind != "EP"))
+        notes.append(f"{c.kind}: " + ", ".join(f"{sp.kind} at (eta_in, gamma) = ({sp.params[0]:.8f}, "
+                                              f"{sp.params[1]:.8f})" for sp in c.special_points if sp.kind != "EP"))
+    sec = Section("Continuation: time per point and located special points", notes=[__doc__.split("\n\n")[1]
+                                                                                    .replace("\n", " ")] + notes)
+    sec.tables.append(Table(f"best of {REPEAT} after a warm-up; baseline: the naive fsolve scan on the same "
+                            "parameter values", ("case", "points", "wall [s]", "ms/point", "abs error of the point",
+                                                  "scan wall [s]", "ours vs scan", "scan abs error"),
+                            [(nm, k, t, 1e3 * t / k, e, ts, t / ts, se) for nm, k, t, e, ts, se in rows],
+                            note="Errors: Lorenz Hopf against rho = 470/19; vesicle fold against the "
+                                 "gamma -> 0 limit eta_c (the check against fsolve on [f, det f_x] is in the notes above)."))
+    return sec
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(script_main(run, SECTION_NAME, description=__doc__.splitlines()[0]))

@@ -71,8 +71,12 @@ if str(ROOT) not in sys.path:  # run from a checkout without installing
 
 import bifurc  # noqa: E402
 from bifurc.backends import get_backend  # noqa: E402
+from bifurc.bench import Section, WorkPrecision  # noqa: E402
 from bifurc.errors import IntegrationError  # noqa: E402
 
+SECTION_NAME = "integrate"
+ORDER = 15
+IN_DEFAULT = False  # 12 minutes in full: run it with --only integrate
 PARAMS = {"eta_in": 5.0, "gamma": 0.05, "k_e": 1.0}
 X0 = np.array([0.3, 0.0, 0.0])
 SLOW_S = 10.0  # a run longer than this (and in no floor) is timed 3 times only
@@ -600,6 +604,58 @@ def plot(rows, path):
 REPEATS = 5
 
 
+def bench(quick, T):
+    """Run everything at final time ``T``; returns (markdown, raw data dict, rows)."""
+    full = not quick
+
+    import heyoka
+    import scipy
+    model = bifurc.load_model("capsule")
+    p = model.param_vector(PARAMS)
+    load0 = os.getloadavg()
+    print(f"capsule {PARAMS}, x0 = {X0.tolist()}, T = {T:g}, repeats = {REPEATS}", flush=True)
+    cold = cold_start(T)
+    print("start-up:", json.dumps(cold), flush=True)
+    x_ref, ref_info, ref_q, conv = reference(model, p, T, full)
+    print(f"reference ({ref_info['precision']}, tol {ref_info['tol']}): {x_ref}", flush=True)
+    rows = build(model, p, T, full)
+    fl = analyse(rows, ref_q, conv)
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as fh:
+            cpu = next(l.split(":", 1)[1].strip() for l in fh if l.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    meta = {"T": T, "repeats": REPEATS, "quick": quick, "params": PARAMS, "x0": X0.tolist(),
+            "when": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+            "machine": f"{cpu}, {os.cpu_count()} cores", "python": platform.python_version(),
+            "heyoka": heyoka.__version__, "loadavg_start": load0, "scipy": scipy.__version__, "numpy": np.__version__,
+            "steady_taylor_s": next(r["median_s"] for r in rows if r["key"] == "taylor_1e-15")}
+    ov = overheads(model, p)
+    meta["loadavg_end"] = os.getloadavg()
+    md = markdown(meta, rows, fl, cold, ref_info, ov)
+    data = {"meta": meta, "reference": {"x_final": x_ref, **ref_info}, "rows": rows, "floors": fl,
+            "startup": cold, "overheads": ov}
+    return md, data, rows
+
+
+def run(quick: bool) -> Section:
+    """The whole issue-2 benchmark as a report section (T = 400 quick, 4000 full; about 1 and 12 minutes)."""
+    global REPEATS, FAST_BUDGET_S
+    REPEATS, FAST_BUDGET_S = (2, 1.0) if quick else (5, 6.0)
+    md, data, rows = bench(quick, 400.0 if quick else 4000.0)
+    body = md.split("\n", 1)[1].replace("\n## ", "\n### ")  # its title becomes the section's
+    series = {}
+    for r in rows:
+        if r["error"] is None or r["key"] in ("flow_1e-15", "raw_cout_1e-15"):
+            continue
+        series.setdefault(f"{r['label']} ({r['backend']})", []).append((r["median_s"], max(r["error"], 1e-18)))
+    sec = Section(md.split("\n", 1)[0].lstrip("# "), notes=[body])
+    sec.figures.append(WorkPrecision("wp_capsule", "capsule (5, 0.05, 1), x0 = (0.3, 0, 0)", series,
+                                     ylabel="max abs error of the final state vs real128"))
+    return sec
+
+
 def main(argv=None):
     global REPEATS, FAST_BUDGET_S
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -617,40 +673,12 @@ def main(argv=None):
         ap.error(f"--repeats = {REPEATS} and --T = {T}: expected a positive count and time")
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    full = not a.quick
-
-    import heyoka
-    import scipy
-    model = bifurc.load_model("capsule")
-    p = model.param_vector(PARAMS)
     t_all = time.perf_counter()
-    load0 = os.getloadavg()
-    print(f"capsule {PARAMS}, x0 = {X0.tolist()}, T = {T:g}, repeats = {REPEATS}", flush=True)
-    cold = cold_start(T)
-    print("start-up:", json.dumps(cold), flush=True)
-    x_ref, ref_info, ref_q, conv = reference(model, p, T, full)
-    print(f"reference ({ref_info['precision']}, tol {ref_info['tol']}): {x_ref}", flush=True)
-    rows = build(model, p, T, full)
-    fl = analyse(rows, ref_q, conv)
-    cpu = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo") as fh:
-            cpu = next(l.split(":", 1)[1].strip() for l in fh if l.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    meta = {"T": T, "repeats": REPEATS, "quick": a.quick, "params": PARAMS, "x0": X0.tolist(),
-            "when": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
-            "machine": f"{cpu}, {os.cpu_count()} cores", "python": platform.python_version(),
-            "heyoka": heyoka.__version__, "loadavg_start": load0, "scipy": scipy.__version__, "numpy": np.__version__,
-            "steady_taylor_s": next(r["median_s"] for r in rows if r["key"] == "taylor_1e-15")}
-    ov = overheads(model, p)
-    meta["loadavg_end"] = os.getloadavg()
-    md = markdown(meta, rows, fl, cold, ref_info, ov)
+    md, data, rows = bench(a.quick, T)
     (out / "integrate.md").write_text(md)
-    data = {"meta": meta, "reference": {"x_final": x_ref, **ref_info}, "rows": rows, "floors": fl,
-            "startup": cold, "overheads": ov}
     if a.profile:
-        data["profile"] = profile(model, p, T)
+        model = bifurc.load_model("capsule")
+        data["profile"] = profile(model, model.param_vector(PARAMS), T)
         for k, v in data["profile"].items():
             print(f"--- cProfile: {k}\n{v}")
     (out / "integrate.json").write_text(json.dumps(data, indent=1, default=float))

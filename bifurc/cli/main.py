@@ -13,6 +13,7 @@ from ..errors import BifurcError
 
 #: Subcommand modules, in help order. Each must define register(subparsers).
 SUBCOMMANDS = ["models", "integrate", "continue_", "cycle", "return_map"]
+SUBCOMMANDS.append("bench")  # bench developer: bifurc bench (issue 13)
 
 
 def build_parser() -> argparse.ArgumentParser:
