@@ -203,7 +203,7 @@ class Backend:
         Backends may override this with a vectorised version (heyoka: batch mode);
         this default loops over :meth:`flow`.
         """
-        from ..errors import IntegrationError
+        from ..errors import IntegrationError, ParameterError
         X0 = np.atleast_2d(np.asarray(X0, float))
         P = np.asarray(P, float)
         P = np.broadcast_to(P, (len(X0), self.model.n_params)) if P.ndim == 1 else P
@@ -212,6 +212,6 @@ class Backend:
         for i, (x0, p) in enumerate(zip(X0, P)):
             try:
                 out[i] = self.flow(x0, t_span, p, **tol)
-            except IntegrationError as exc:
+            except (IntegrationError, ParameterError) as exc:  # one bad set must not lose the others
                 failures[i] = str(exc)
         return out, failures

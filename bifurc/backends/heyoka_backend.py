@@ -28,6 +28,7 @@ import time
 import numpy as np
 import sympy as sp
 
+from ..errors import IntegrationError, ParameterError
 from .base import Backend, EventRecord, Trajectory
 from .heyoka_expr import model_symbol_map, to_heyoka
 
@@ -229,6 +230,12 @@ class HeyokaBackend(Backend):
         failures = {}
         ok = np.ones(k, bool)
         for i in range(k):
+            try:  # the bounds and checks that flow() applies, one set at a time (issue 13)
+                self.model.param_vector(P[i])
+            except ParameterError as exc:
+                ok[i] = False
+                failures[i] = str(exc)
+                continue
             why = self.model.domain_violation(X0[i], P[i])
             if why:
                 ok[i] = False
@@ -252,11 +259,14 @@ class HeyokaBackend(Backend):
                     out[i] = ta.state[:, lane]
                 elif oc == hy.taylor_outcome.err_nf_state:
                     failures[i] = f"the state became non-finite (t = {ta.time[lane]})"
-                elif int(oc) < 0:
+                elif -(2**32) < int(oc) < 0 and -int(oc) - 1 < len(self.model.domain):  # domain event
                     failures[i] = (f"left the domain {self.model.domain[-int(oc) - 1].description} "
                                    f"(t = {ta.time[lane]})")
-                else:
-                    failures[i] = f"heyoka stopped with outcome {oc} at t = {ta.time[lane]}"
+                else:  # stopped because another lane failed: rerun it alone (issue 13)
+                    try:
+                        out[i] = self.flow(X0[i], (t0, t1), P[i], tol=tol, max_steps=max_steps)
+                    except IntegrationError as exc:
+                        failures[i] = str(exc)
         return out, failures
 
 
