@@ -84,6 +84,9 @@ def parse_expression(text: str, names: dict, *, path=None, line=None) -> sp.Expr
                          path=path, line=line, token=str(text))
     try:
         tree = ast.parse(text.strip(), mode="eval")
+    except RecursionError:  # issue 13: deep nesting is an error of the file, not of bifurc
+        raise ParseError(f"expression nested too deeply ({len(text)} characters)", path=path, line=line,
+                         token=text.strip()[:20]) from None
     except SyntaxError as exc:
         tok = text[exc.offset - 1:] if exc.offset else text
         raise ParseError(f"syntax error in expression {text!r}", path=path, line=line,
@@ -114,7 +117,11 @@ def parse_expression(text: str, names: dict, *, path=None, line=None) -> sp.Expr
                 return _CONSTANTS[node.id]
             bad(node, f"unknown name {node.id!r} (known: {', '.join(sorted(names))})")
         if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
-            return _BINOPS[type(node.op)](walk(node.left), walk(node.right))
+            a, b = walk(node.left), walk(node.right)
+            if isinstance(node.op, ast.Pow) and a.is_number and b.is_number and _huge_power(a, b):
+                # sympy would compute 9**9**9**9 exactly (a hang); no double holds it anyway
+                bad(node, "a power too large for a double")
+            return _BINOPS[type(node.op)](a, b)
         if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
             v = walk(node.operand)
             return -v if isinstance(node.op, ast.USub) else v
@@ -147,7 +154,21 @@ def parse_expression(text: str, names: dict, *, path=None, line=None) -> sp.Expr
             return FUNCTIONS[fname](*[walk(a) for a in node.args])
         bad(node, f"construct {type(node).__name__} is not allowed")
 
-    return walk(tree)
+    try:
+        return walk(tree)
+    except RecursionError:
+        raise ParseError(f"expression nested too deeply ({len(text)} characters)", path=path, line=line,
+                         token=text.strip()[:20]) from None
+
+
+def _huge_power(a, b) -> bool:
+    """Whether ``|a ** b|`` has more than ~10^4 decimal digits (or fewer than -10^4) in exponent."""
+    try:
+        if a == 0 or abs(a) == 1:
+            return False
+        return abs(float(sp.re(b)) * float(sp.log(abs(a), 10).evalf(15))) > 1e4
+    except (TypeError, ValueError, OverflowError):
+        return True
 
 
 def _line_of(text: str, section: str, key: str):
@@ -179,7 +200,10 @@ def _number(value, names, path, line, what):
 def load_toml_model(path) -> Model:
     """Build a :class:`Model` from a TOML file (format in the module docstring)."""
     path = Path(path)
-    text = path.read_text()
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:  # issue 13: a binary file is the file's error
+        raise ParseError(f"not UTF-8 text ({exc.reason} at byte {exc.start})", path=path) from None
     try:
         data = _toml.loads(text)
     except _toml.TOMLDecodeError as exc:
