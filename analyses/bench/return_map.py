@@ -2,7 +2,7 @@
 
 Capsule at (k_e, eta_in, gamma) = (1, 6, 0.95), section "theta=0,alpha>0.2"
 (the paper's Fig. 6e), from (0.3, 0, 0) after a transient of 500. Each row
-collects ``--n`` counted crossings (default 1e5; ``--quick``: 2e3) and
+collects ``--n`` counted crossings (default 2e4; ``--quick``: 2e3) and
 reports the wall time (median of ``--repeat`` runs after a warm-up run that
 compiles or loads the integrators) and crossings per second:
 
@@ -71,7 +71,7 @@ def raw_heyoka(model, span, x_start):
 
 def run(quick: bool, n: int | None = None, repeat: int | None = None) -> Section:
     """Crossings per second against the one-trajectory baseline (see the module docstring)."""
-    n = n or (2000 if quick else 100000)
+    n = n or (2000 if quick else 20000)
     repeat = repeat or (1 if quick else 3)
     model = load_model("capsule")
     rows = []
