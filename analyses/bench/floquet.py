@@ -27,22 +27,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 import bifurc  # noqa: E402
 from bifurc.bench import Section, Table, WorkPrecision, median_time, script_main  # noqa: E402
+from bifurc.bench.reference import liouville_exponent  # noqa: E402
 from bifurc.periodic import CycleProblem, MultipleShooting, cycle_from_integration, multipliers, orbit_factors  # noqa: E402
 
 SECTION_NAME = "floquet"
 ORDER = 30
-
-
-def liouville_exponent(model, x0, period, p, slices=200, nodes=16):
-    """``int_0^T trace J(x(t)) dt`` along the orbit through ``x0`` (Gauss-Legendre per slice)."""
-    g, w = np.polynomial.legendre.leggauss(nodes)
-    edges = np.linspace(0.0, period, slices + 1)
-    h = np.diff(edges)
-    ts = (edges[:-1, None] + 0.5 * h[:, None] * (g[None, :] + 1)).ravel()
-    be = bifurc.get_backend(model, "heyoka")
-    traj = be.trajectory(np.asarray(x0, float), (0.0, period), p, t_eval=ts, tol=1e-15)
-    div = np.array([np.trace(model.numeric.J(x, p)) for x in traj.x])
-    return float(np.sum((0.5 * h[:, None] * w[None, :]).ravel() * div))
 
 
 def run(quick: bool) -> Section:
@@ -84,16 +73,17 @@ def run(quick: bool) -> Section:
             err = abs(np.log(abs(m)) - L) if abs(m) > 0 and np.isfinite(m) else float("inf")
             neg = " (sign wrong)" if m.real <= 0 else ""
             rows.append((mu, orb.period, float(np.exp(L)), name, f"{m.real:.6e}{neg}", err, w * 1e3, c * 1e3,
-                         w / base_w))
-            series[name].append((w / base_w, err))
+                         w / base_w, c / base_c))
+            series[name].append((c / base_c, err))
     sec = Section("Floquet multipliers against Liouville's formula", notes=[__doc__.split("\n\n")[1].replace(
         "\n", " "), __doc__.split("\n\n")[2].replace("\n", " ")])
     sec.tables.append(Table("van der Pol limit cycle: the nontrivial multiplier",
                             ("mu", "period", "exp(int div f) (Liouville)", "method", "multiplier",
-                             "|ln mu - int div f|", "wall [ms]", "CPU [ms]", "vs baseline"), rows))
+                             "|ln mu - int div f|", "wall [ms]", "CPU [ms]", "wall vs baseline",
+                             "CPU vs baseline"), rows))
     sec.figures.append(WorkPrecision("wp_vdp", "van der Pol cycle multipliers, mu = " +
                                      ", ".join(f"{m:g}" for m in mus), series,
-                                     xlabel="time / baseline (monodromy eigvals)",
+                                     xlabel="CPU time / baseline (monodromy eigvals)",
                                      ylabel="relative error of the multiplier"))
     return sec
 

@@ -74,9 +74,9 @@ def run(quick: bool) -> Section:
     sec = Section("Integrators: work-precision on the capsule", notes=[
         f"From x0 = (0.3, 0, 0) to s = {T:g}. Error: max norm of the final state against heyoka real128 "
         "(tol 1e-24) on the same double-rounded system. Time: median wall time of "
-        f"{repeat} run(s) after a warm-up; *vs baseline* is that time over `solve_ivp(DOP853, rtol=1e-10, "
+        f"{repeat} run(s) after a warm-up, and the CPU time of this process; *vs baseline* is that time over `solve_ivp(DOP853, rtol=1e-10, "
         "atol=1e-12)` at the same point (a user calling scipy directly on bifurc's generated right-hand "
-        "side). atol = rtol/100 throughout; Radau and LSODA get the analytic Jacobian."])
+        "side); the diagrams use CPU time. atol = rtol/100 throughout; Radau and LSODA get the analytic Jacobian."])
     for pt in POINTS:
         label = ", ".join(f"{k} = {v:g}" for k, v in pt.items())
         print(f"  integrators: {label}", file=sys.stderr, flush=True)
@@ -90,16 +90,17 @@ def run(quick: bool) -> Section:
             except Exception as exc:  # a failing method is a result of the benchmark
                 res.append((fam, tol, float("nan"), float("nan"), float("nan"),
                             f"{type(exc).__name__}: {str(exc)[:80]}"))
-        base = next(r[2] for r in res if r[0] == BASELINE and r[1] == "rtol 1e-10")
+        base, base_c = next((r[2], r[3]) for r in res if r[0] == BASELINE and r[1] == "rtol 1e-10")
         sec.tables.append(Table(f"capsule at {label}",
-                                ("method", "tolerance", "wall [s]", "CPU [s]", "vs baseline", "error", "note"),
-                                [(fam, tol, w, c, w / base, e, n) for fam, tol, w, c, e, n in res]))
+                                ("method", "tolerance", "wall [s]", "CPU [s]", "wall vs baseline", "CPU vs baseline",
+                                 "error", "note"),
+                                [(fam, tol, w, c, w / base, c / base_c, e, n) for fam, tol, w, c, e, n in res]))
         series = {}
-        for fam, tol, w, c, e, n in res:
-            series.setdefault(fam, []).append((w / base, e))
+        for fam, tol, w, c, e, n in res:  # CPU time: what other jobs on a shared machine disturb least
+            series.setdefault(fam, []).append((c / base_c, e))
         tag = f"ke{pt['k_e']:g}_g{pt['gamma']:g}".replace(".", "p")
         sec.figures.append(WorkPrecision(f"wp_{tag}", f"capsule {label}, s = {T:g}", series,
-                                         xlabel="run time / baseline (solve_ivp DOP853 rtol 1e-10)",
+                                         xlabel="CPU time / baseline (solve_ivp DOP853 rtol 1e-10)",
                                          ylabel="max abs error of the final state vs real128"))
     return sec
 

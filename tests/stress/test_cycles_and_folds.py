@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import bifurc
+from bifurc.bench.reference import liouville_exponent
 from bifurc.continuation.equilibria import continue_equilibrium
 from bifurc.periodic import CycleProblem, MultipleShooting, SingleShooting, cycle_from_integration
 
@@ -27,16 +28,6 @@ x = "a + b*x - x**3"
 """
 
 
-def liouville(model, orb, slices=200, nodes=16):
-    g, w = np.polynomial.legendre.leggauss(nodes)
-    edges = np.linspace(0.0, orb.period, slices + 1)
-    h = np.diff(edges)
-    ts = (edges[:-1, None] + 0.5 * h[:, None] * (g[None, :] + 1)).ravel()
-    tr = bifurc.get_backend(model, "heyoka").trajectory(orb.x0, (0.0, orb.period), orb.p, t_eval=ts, tol=1e-15)
-    div = np.array([np.trace(model.numeric.J(x, orb.p)) for x in tr.x])
-    return float(np.sum((0.5 * h[:, None] * w[None, :]).ravel() * div))
-
-
 @pytest.mark.parametrize("mu, method", [(1.0, SingleShooting()), (3.0, SingleShooting()),
                                         (3.5, MultipleShooting(16)), (4.0, MultipleShooting(16)),
                                         pytest.param(4.0, SingleShooting(), marks=pytest.mark.slow)])
@@ -45,7 +36,7 @@ def test_van_der_pol_multiplier_against_liouville(mu, method):
     orb, _ = cycle_from_integration(CycleProblem(model, {"mu": mu}), transient=200.0, method=method)
     assert orb.converged, orb.message
     m = orb.multipliers[0]
-    L = liouville(model, orb)
+    L = liouville_exponent(model, orb.x0, orb.period, orb.p)
     assert abs(m.imag) == 0 and m.real > 0
     assert abs(np.log(m.real) - L) < 1e-8  # relative error of the multiplier
     assert abs(orb.trivial_multiplier - 1) < 1e-8
