@@ -198,7 +198,8 @@ class Backend:
         X1 : ndarray, shape (k, n)
             Final states; the rows of failed runs are NaN.
         failures : dict of int to str
-            Index of each failed run and the reason (the IntegrationError message).
+            Index of each failed run and the reason (the IntegrationError message, or the
+            ParameterError of a parameter set out of bounds).
 
         Backends may override this with a vectorised version (heyoka: batch mode);
         this default loops over :meth:`flow`.
@@ -211,6 +212,7 @@ class Backend:
         failures = {}
         for i, (x0, p) in enumerate(zip(X0, P)):
             try:
+                self.model.param_vector(p)  # the bounds and checks, as for a dict of parameters
                 out[i] = self.flow(x0, t_span, p, **tol)
             except (IntegrationError, ParameterError) as exc:  # one bad set must not lose the others
                 failures[i] = str(exc)
