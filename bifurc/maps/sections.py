@@ -221,9 +221,12 @@ def _constant(text, piece, offset, what, names=None):
     if not e.is_number:
         raise _err(text, offset + len(piece) - len(piece.lstrip()),
                    f"{what} must be a constant number (not {piece.strip()!r})")
-    v = float(e)
+    try:
+        v = float(e)
+    except TypeError:  # a complex number or zoo (1/0): issue 13
+        v = math.nan
     if not math.isfinite(v):
-        raise _err(text, offset, f"{what} is not finite")
+        raise _err(text, offset, f"{what} is not a finite real number")
     return v
 
 

@@ -159,6 +159,14 @@ def parse_expression(text: str, names: dict, *, path=None, line=None) -> sp.Expr
     except RecursionError:
         raise ParseError(f"expression nested too deeply ({len(text)} characters)", path=path, line=line,
                          token=text.strip()[:20]) from None
+    except (OverflowError, MemoryError):  # e.g. exp(exp(1e300)), which sympy evaluates on sight
+        raise ParseError(f"a number in expression {text!r} overflows", path=path, line=line,
+                         token=text.strip()[:20]) from None
+    except ParseError:
+        raise
+    except (TypeError, ValueError, ArithmeticError) as exc:  # sympy refusing: sin(x, y), x < 1/0, ...
+        raise ParseError(f"invalid expression {text!r}: {exc}", path=path, line=line,
+                         token=text.strip()[:20]) from None
 
 
 def _huge_power(a, b) -> bool:
