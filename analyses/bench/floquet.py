@@ -11,7 +11,7 @@ Methods: bifurc's periodic QR on the transition matrices of 8 and 32 slices
 of the orbit (:func:`bifurc.periodic.orbit_factors`,
 :func:`bifurc.periodic.multipliers`), against the baseline, the eigenvalues of
 the monodromy matrix from one variational run (``numpy.linalg.eigvals``).
-Error: relative error of the multiplier, ``|ln mu - int div f|``; time
+Error: relative error of the multiplier, ``abs(ln mu - int div f)``; time
 includes the variational integration.
 
 Usage: ``python analyses/bench/floquet.py [--quick] [--out DIR]``.
@@ -79,7 +79,7 @@ def run(quick: bool) -> Section:
         "\n", " "), __doc__.split("\n\n")[2].replace("\n", " ")])
     sec.tables.append(Table("van der Pol limit cycle: the nontrivial multiplier",
                             ("mu", "period", "exp(int div f) (Liouville)", "method", "multiplier",
-                             "|ln mu - int div f|", "wall [ms]", "CPU [ms]", "wall vs baseline",
+                             "abs(ln mu - int div f)", "wall [ms]", "CPU [ms]", "wall vs baseline",
                              "CPU vs baseline"), rows))
     sec.figures.append(WorkPrecision("wp_vdp", "van der Pol cycle multipliers, mu = " +
                                      ", ".join(f"{m:g}" for m in mus), series,

@@ -47,7 +47,7 @@ def section_markdown(sec, out_dir: Path) -> str:
     for n in sec.notes:
         L += [n, ""]
     for t in sec.tables:
-        L += [f"**{t.title}**", "", "| " + " | ".join(t.columns) + " |",
+        L += [f"**{t.title}**", "", "| " + " | ".join(_cell(c) for c in t.columns) + " |",
               "|" + "---|" * len(t.columns)]
         L += ["| " + " | ".join(_cell(c) for c in r) + " |" for r in t.rows]
         L.append("")

@@ -15,7 +15,7 @@ SECTION_NAME = "toy"
 ORDER = 1
 def run(quick: bool) -> Section:
     s = Section("Toy section")
-    s.tables.append(Table("t", ("method", "error"), [("a", 1e-3), ("b", 2.5), ("c", 2e-9)]))
+    s.tables.append(Table("t", ("method", "|error|"), [("a", 1e-3), ("b", 2.5), ("c", 2e-9)]))
     s.figures.append(WorkPrecision("wp", "toy", {"a": [(1.0, 1e-3), (2.0, 1e-6)], "b": [(0.5, 0.0)]}))
     s.notes.append("quick" if quick else "full")
     return s
@@ -74,6 +74,7 @@ def test_run_and_report(scripts, tmp_path, capsys):
     assert secs[1].status == "failed: RuntimeError: boom"
     path = write_report(secs, tmp_path / "out", quick=True)
     text = path.read_text()
+    assert "| method | \\|error\\| |" in text  # a '|' in a header does not split the column
     assert "| a | 0.001 |" in text and "| b | 2.5 |" in text and "| c | 2.000e-09 |" in text
     assert "![toy](toy_wp.png)" in text and "failed: RuntimeError: boom" in text and "`--quick` run" in text
     assert sorted(os.listdir(tmp_path / "out")) == ["report.md", "toy_wp.png"]
