@@ -17,6 +17,7 @@ SUBCOMMANDS = ["models", "integrate", "continue_", "cycle", "return_map"]
 SUBCOMMANDS.append("rotation")
 SUBCOMMANDS.append("staircase")
 SUBCOMMANDS.append("tongues")
+SUBCOMMANDS.append("bench")
 
 
 def build_parser() -> argparse.ArgumentParser:

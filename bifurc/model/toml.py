@@ -78,7 +78,10 @@ def _number(value, names, path, line, what):
 def load_toml_model(path) -> Model:
     """Build a :class:`Model` from a TOML file (format in the module docstring)."""
     path = Path(path)
-    text = path.read_text()
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:  # a binary file is the file's error, not bifurc's
+        raise ParseError(f"not UTF-8 text ({exc.reason} at byte {exc.start})", path=path) from None
     try:
         data = _toml.loads(text)
     except _toml.TOMLDecodeError as exc:
