@@ -13,7 +13,8 @@ CLI = Path(__file__).resolve().parents[2] / "bifurc" / "cli"
 #: what a CLI module may import from bifurc: the run layer, the error types, the JSON helpers of io, the version
 # the CLI reaches the numerics through the run layer; the analyses built on it (rotation numbers,
 # staircases and tongues; phase diagrams) sit above it (DESIGN.md) and are called directly
-ALLOWED = ("bifurc.run", "bifurc.errors", "bifurc.io", "bifurc.__version__", "bifurc.rotation", "bifurc.scan")
+ALLOWED = ("bifurc.run", "bifurc.errors", "bifurc.io", "bifurc.__version__", "bifurc.rotation", "bifurc.scan",
+           "bifurc.bench")  # and the benchmark runner (a tool, not numerics)
 
 
 def _bifurc_imports(path):
