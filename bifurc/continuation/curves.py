@@ -61,7 +61,7 @@ from .branch import Branch
 from .defining import Borders, bialternate, compound2, compound2_derivative
 from .engine import PALC, ContinuationOptions, continuation
 from .normal_forms import eigenvectors, first_lyapunov, null_vectors, second_lyapunov
-from .problem import PointData, ZeroProblem, basic_violation, range_violation
+from .problem import PointData, ZeroProblem, basic_violation
 
 __all__ = ["CurveProblem", "FlowPoints", "MapPoints", "continue_curve", "FoldCurveProblem",
            "HopfCurveProblem", "CURVE_NAMES"]
@@ -357,9 +357,14 @@ class CurveProblem(ZeroProblem):
         if state:
             self.borders.set_state(state["borders"])
 
+    def unknown_bounds(self):
+        """The first parameter's range (``u[-1]``): the curve ends there as at ``lam``'s bounds."""
+        if self.first_range is None:
+            return ()
+        return ((self.n - 1, self.first_range[0], self.first_range[1], self.p1_name),)
+
     def domain_violation(self, u, lam):
-        why = (basic_violation(u, lam, zip(self._params, (u[-1], lam)))
-               or range_violation(self.p1_name, u[-1], self.first_range))
+        why = basic_violation(u, lam, zip(self._params, (u[-1], lam)))
         if why:
             return why
         return self.points.domain_violation(self.state(u), self._p(np.asarray(u, float), lam))

@@ -178,6 +178,16 @@ class ContinuationOptions:
 
 
 # ---------------------------------------------------------------------------
+def _lam_of(pt) -> float:
+    return pt.lam
+
+
+def _unknown_of(i: int):
+    def value(pt) -> float:
+        return float(pt.u[i])
+    return value
+
+
 class _Walker:
     """One direction of one continuation (internal state machine)."""
 
@@ -451,11 +461,18 @@ class _Walker:
                 continue
             TQ = self.tests(Q) if o.detect else None
             # outside the bounds: end at the bound
+            # out: (value of a point, the bound it crossed, its name): lam's bounds, or the
+            # bounds of an unknown that the problem declares (a curve's first parameter)
             out = None
             if Q.lam > o.lam_max:
-                out = o.lam_max
+                out = (_lam_of, o.lam_max, p.param_name)
             elif Q.lam < o.lam_min:
-                out = o.lam_min
+                out = (_lam_of, o.lam_min, p.param_name)
+            else:
+                for i, lo, hi, name in p.unknown_bounds():
+                    if not lo <= Q.u[i] <= hi:
+                        out = (_unknown_of(i), hi if Q.u[i] > hi else lo, name)
+                        break
             found = []
             if o.detect:
                 found = self.find_specials(zP, tP, h, TP, TQ, n_rec - 1)
@@ -468,11 +485,13 @@ class _Walker:
                         f"eigenvalue counts change between {p.param_name} = {P.lam:.10g} and "
                         f"{Q.lam:.10g} without a located special point (at the minimum step)")
             if out is not None:
-                sig, E, ok = self.locate(zP, tP, h, lambda pt, b=out: pt.lam - b, P.lam - out, Q.lam - out)
+                value, bound, _ = out
+                sig, E, ok = self.locate(zP, tP, h, lambda pt: value(pt) - bound, value(P) - bound,
+                                         value(Q) - bound)
                 # The end point counts only where it was located on the bound: near a
                 # degenerate point the corrector can land anywhere on a long step (a
                 # circle map's tongue edge near K = 0); a shorter step approaches it.
-                at_bound = E is not None and ok and abs(E.lam - out) <= 1e-6 * (1.0 + abs(out))
+                at_bound = E is not None and ok and abs(value(E) - bound) <= 1e-6 * (1.0 + abs(bound))
                 if not at_bound and h > o.ds_min * (1 + 1e-12):
                     counters["rejected"] += 1
                     h = max(h * o.shrink, o.ds_min)
@@ -487,7 +506,7 @@ class _Walker:
                 walk.s.append(s + sig)
                 walk.recovered.append(failed)
                 walk.specials.append(self.special("EP", E, n_rec, {"reason": "parameter bound"}))
-            msg = f"{BranchStatus.BOUNDARY.message} {p.param_name} = {out:.10g}"
+            msg = f"{BranchStatus.BOUNDARY.message} {out[2]} = {out[1]:.10g}"
             if not at_bound:
                 msg += f" (the point on the bound did not converge; last point at {P.lam:.10g})"
             return walk.end(BranchStatus.BOUNDARY, msg)

@@ -151,6 +151,11 @@ class ZeroProblem:
         Default False (only the engine's test).
     domain_violation(u, lam) -> str or None
         Message when ``(u, lam)`` is outside where the problem is defined.
+    unknown_bounds() -> sequence of (index, lo, hi, name)
+        Bounds of unknowns that end the branch like ``lam``'s bounds do: the
+        engine locates the crossing, adds an ``EP`` point on the bound and ends
+        with ``BOUNDARY`` (a two-parameter curve's first parameter, ``u[-1]``).
+        Default: none. Such a bound must not also be a domain violation.
     state(u) -> array
         The model state of a point (default: ``u``).
     params(u, lam) -> array
@@ -214,6 +219,9 @@ class ZeroProblem:
 
     def closes(self, previous: PointData, point: PointData, start: PointData, step: float) -> bool:
         return False
+
+    def unknown_bounds(self):
+        return ()
 
     def domain_violation(self, u, lam):
         if not (np.all(np.isfinite(u)) and np.isfinite(lam)):

@@ -45,7 +45,7 @@ from ..continuation.branch import Branch, SpecialPoint
 from ..continuation.curves import critical_multipliers, multiplier_tests, pair_event, pair_is_complex
 from ..continuation.defining import Borders
 from ..continuation.engine import PALC, ContinuationOptions, continuation
-from ..continuation.problem import PointData, ZeroProblem, basic_violation, range_violation
+from ..continuation.problem import PointData, ZeroProblem, basic_violation
 
 __all__ = ["CycleCurveProblem", "continue_cycle_curve", "codim2_tests", "CURVES"]
 
@@ -262,9 +262,14 @@ class CycleCurveProblem(ZeroProblem):
         if self.borders is not None and "borders" in state:
             self.borders.set_state(state["borders"])
 
+    def unknown_bounds(self):
+        """The first parameter's range (``u[-1]``): the curve ends there as at ``lam``'s bounds."""
+        if self.first_range is None:
+            return ()
+        return ((self.n - 1, self.first_range[0], self.first_range[1], self.first_name),)
+
     def domain_violation(self, u, lam):
         return (basic_violation(u, lam, zip(self._params, (u[-1], lam)))
-                or range_violation(self.first_name, u[-1], self.first_range)
                 or self.base.sys.orbit_violation(u[:-1], self._p(u[-1], lam)))
 
     def state(self, u):

@@ -113,6 +113,22 @@ def test_henon_fold_and_flip_curves_closed_form(kind):
     assert r[0].params == pytest.approx([-1.0 if kind == "LP" else 3.0, -1.0], abs=1e-9)
 
 
+def test_curve_ends_at_the_first_parameters_bound():
+    """Issue 10 item 4: a curve that reaches the first parameter's bound ends BOUNDARY (not DOMAIN),
+    with an end point on the bound: the Henon flip curve a = 3 (1 - b)^2 / 4 meets a = 1 at
+    b = 1 - 2/sqrt(3)."""
+    m = bifurc.load_model("henon")
+    a, b = 0.1, 0.3
+    x = (-(1 - b) + math.sqrt((1 - b) ** 2 + 4 * a)) / (2 * a)
+    prob, sps = _start(m, {"a": a, "b": b}, [x, b * x], -1.0, 1.0, "PD")
+    c = continue_curve(prob, sps[0], "b", first_range=(-1.0, 1.0), second_range=(-0.5, 0.5))
+    assert c.status.name == "BOUNDARY" and c.status_backward.name == "BOUNDARY"
+    ends = [s for s in c.special_points if s.kind == "EP"]
+    on_a = [s for s in ends if abs(s.params[0] - 1.0) < 1e-9]
+    assert len(on_a) == 1 and on_a[0].params[1] == pytest.approx(1 - 2 / math.sqrt(3), abs=1e-9)
+    assert np.all(c.param("a") <= 1.0 + 1e-12)
+
+
 # -- normal forms of the codimension-two points -----------------------------------------------
 def _model(tmp_path, name, states, eqs, a, b):
     f = tmp_path / f"{name}.toml"
