@@ -1,0 +1,221 @@
+"""bifurc beside AUTO-07p on the four tasks of issue 14 (run: ``python analyses/bench/vs_auto.py``).
+
+Tasks (the bifurc CLI commands; AUTO-07p is not installed here, so its figures are the
+ones in issue 14, measured on a 2-core machine of this kind, idle, 5 alternating rounds):
+
+- T1: the vesicle's tank-treading branch in eta_in at gamma = 0.5 from an integration, and
+  the fold (LP) curve from its fold over gamma in [0.05, 0.79];
+- T1': the same at gamma = 1 with the Hopf (HB) curve over gamma in [0.75, 3];
+- T2: the capsule's swinging cycle at (5.5, 1.2, 1) continued in eta_in over [5.5, 6];
+- T3: the capsule's cycle at (eta_in, gamma) = (5, 0.1) continued in gamma over [0.05, 0.1].
+
+For each task: the process wall time of the CLI command (a subprocess, caches warm, rounds
+alternating over the tasks, median), its CPU time (``resource.getrusage`` of the children,
+user + system) and the run's own time (``wall_s`` in its JSON); a cold first run with an
+empty ``BIFURC_CACHE``; and the wall and CPU time of
+``python -c "import bifurc; bifurc.load_model('capsule')"``.
+
+Values: every number each task prints (its JSON less the timings) is compared, to 1e-10
+relative to max(1, |value|), with ``vs_auto_reference.json`` beside this file. That
+reference was recorded from main *before* the speed work of issue 14 (``--record``): it is a
+regression check of that speed work (the speed changes must not move any printed value),
+not a check of correctness; correctness is the test suite's (closed forms, AUTO's printed
+digits, finite differences).
+
+The machine may be shared: wall times are upper bounds; CPU times are the fairer measure.
+Outputs: ``analyses/bench/out/vs_auto.{md,json}`` (or ``--out DIR``).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+REFERENCE = Path(__file__).with_name("vs_auto_reference.json")
+
+TASKS = {
+    "T1": "continue vesicle --set gamma=0.5,eta_in=1 --vary eta_in --range 1:8 --start-from-integration 200 "
+          "--second gamma --range 0.05:0.79 --curve LP --json",
+    "T1'": "continue vesicle --set gamma=1,eta_in=1 --vary eta_in --range 1:8 --start-from-integration 200 "
+           "--second gamma --range 0.75:3 --curve HB --json",
+    "T2": "continue capsule --cycle --set eta_in=5.5,gamma=1.2,k_e=1 --vary eta_in --range 5.5:6.0 "
+          "--from-integration 500 --json",
+    "T3": "continue capsule --cycle --set eta_in=5,gamma=0.1,k_e=1 --vary gamma --range 0.05:0.1 "
+          "--from-integration 3000 --json",
+}
+#: AUTO-07p on the same tasks (issue 14): process wall (s), own time (s), points.
+AUTO = {"T1": (0.35, 0.020, "461 + 49"), "T1'": (0.34, 0.018, "355 + 57"),
+        "T2": (0.25, 0.044, "37"), "T3": (0.65, 0.098, "113")}
+IMPORT_CMD = [sys.executable, "-c", "import bifurc; bifurc.load_model('capsule')"]
+#: Keys whose values are timings or counters of work, not results.
+TIMING_KEYS = {"wall_s", "timings", "time_s", "cpu_s"}
+TOL = 1e-10
+
+
+def _env(cache):
+    env = dict(os.environ, BIFURC_CACHE=str(cache))
+    env["PYTHONPATH"] = str(ROOT) + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    return env
+
+
+def run_timed(argv, cache):
+    """Run ``argv``; return (wall s, CPU s of the child, stdout)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    proc = subprocess.run(argv, env=_env(cache), capture_output=True, text=True, cwd=ROOT)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if proc.returncode != 0:
+        raise RuntimeError(f"{' '.join(argv)} failed ({proc.returncode}):\n{proc.stderr[-3000:]}")
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu, proc.stdout
+
+
+def task_argv(task):
+    return [sys.executable, "-m", "bifurc", *TASKS[task].split()]
+
+
+def strip_timings(obj):
+    """The JSON less its timing entries (the values a task prints)."""
+    if isinstance(obj, dict):
+        return {k: strip_timings(v) for k, v in obj.items() if k not in TIMING_KEYS}
+    if isinstance(obj, list):
+        return [strip_timings(v) for v in obj]
+    return obj
+
+
+def compare(new, ref, path="", out=None):
+    """Differences between two JSON values: list of 'path: message' (floats to TOL)."""
+    out = [] if out is None else out
+    if isinstance(ref, dict):
+        if not isinstance(new, dict) or set(new) != set(ref):
+            out.append(f"{path}: keys {sorted(new) if isinstance(new, dict) else type(new).__name__}"
+                       f" != {sorted(ref)}")
+            return out
+        for k in ref:
+            compare(new[k], ref[k], f"{path}/{k}", out)
+    elif isinstance(ref, list):
+        if not isinstance(new, list) or len(new) != len(ref):
+            out.append(f"{path}: length {len(new) if isinstance(new, list) else new!r} != {len(ref)}")
+            return out
+        for i, (a, b) in enumerate(zip(new, ref)):
+            compare(a, b, f"{path}[{i}]", out)
+    elif isinstance(ref, float) and isinstance(new, (int, float)) and not isinstance(new, bool):
+        if ref != ref:
+            if new == new:
+                out.append(f"{path}: {new!r} != nan")
+        elif abs(new - ref) > TOL * max(1.0, abs(ref)):
+            out.append(f"{path}: {new!r} != {ref!r} (diff {abs(new - ref):.3g})")
+    elif new != ref:
+        out.append(f"{path}: {new!r} != {ref!r}")
+    return out
+
+
+def _points(doc):
+    return " + ".join(str(len(b.get("points", []))) for b in doc.get("branches", []))
+
+
+def run(quick: bool = False, rounds: int | None = None, out_dir: Path | None = None, record: bool = False):
+    """Time the tasks; return the results dict (also written as markdown and JSON).
+
+    Parameters
+    ----------
+    quick : bool
+        Two warm rounds instead of five (a smoke run; its medians are not the ones to quote).
+    rounds : int, optional
+        Warm rounds (overrides ``quick``).
+    out_dir : Path, optional
+        Where ``vs_auto.md`` / ``vs_auto.json`` go (default ``analyses/bench/out``).
+    record : bool
+        Write the values of this run as the reference (only before speed changes).
+    """
+    rounds = rounds or (2 if quick else 5)
+    out_dir = Path(out_dir or Path(__file__).with_name("out"))
+    out_dir.mkdir(parents=True, exist_ok=True)
+    res = {"rounds": rounds, "tasks": {}, "import": {}}
+    warm = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-warm-"))
+    try:
+        docs = {}
+        for task in TASKS:  # cold first runs, each into an empty cache
+            cold = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-cold-"))
+            try:
+                w, c, text = run_timed(task_argv(task), cold)
+            finally:
+                shutil.rmtree(cold, ignore_errors=True)
+            docs[task] = json.loads(text)
+            res["tasks"][task] = {"cold_wall": w, "cold_cpu": c, "wall": [], "cpu": [], "own": []}
+        for task in TASKS:  # fill the warm cache
+            run_timed(task_argv(task), warm)
+        imp = res["import"] = {"wall": [], "cpu": []}
+        for _ in range(rounds):
+            for task in TASKS:
+                w, c, text = run_timed(task_argv(task), warm)
+                doc = json.loads(text)
+                r = res["tasks"][task]
+                r["wall"].append(w), r["cpu"].append(c), r["own"].append(doc.get("wall_s", float("nan")))
+                docs[task] = doc
+            w, c, _ = run_timed(IMPORT_CMD, warm)
+            imp["wall"].append(w), imp["cpu"].append(c)
+    finally:
+        shutil.rmtree(warm, ignore_errors=True)
+
+    values = {t: strip_timings(d) for t, d in docs.items()}
+    if record:
+        REFERENCE.write_text(json.dumps(values, indent=1) + "\n")
+    ref = json.loads(REFERENCE.read_text()) if REFERENCE.exists() else None
+    for task, r in res["tasks"].items():
+        for k in ("wall", "cpu", "own"):
+            r[k + "_median"] = statistics.median(r[k])
+        r["points"] = _points(docs[task])
+        diffs = compare(values[task], ref[task]) if ref and task in ref else None
+        r["values"] = "no reference" if diffs is None else ("same to 1e-10" if not diffs else
+                                                            f"{len(diffs)} differ: " + "; ".join(diffs[:3]))
+    imp["wall_median"], imp["cpu_median"] = statistics.median(imp["wall"]), statistics.median(imp["cpu"])
+
+    lines = [f"# bifurc beside AUTO-07p (issue 14; {rounds} warm rounds, medians; wall times are upper "
+             "bounds on a shared machine)", "",
+             "| task | AUTO wall | AUTO own (points) | bifurc wall | bifurc CPU | bifurc own `wall_s` (points)"
+             " | cold wall / CPU | values |", "|---|---|---|---|---|---|---|---|"]
+    for task, r in res["tasks"].items():
+        aw, ao, ap = AUTO[task]
+        lines.append(f"| {task} | {aw:.2f} s | {ao:.3f} s ({ap}) | {r['wall_median']:.2f} s | "
+                     f"{r['cpu_median']:.2f} s | {r['own_median']:.3f} s ({r['points']}) | "
+                     f"{r['cold_wall']:.2f} / {r['cold_cpu']:.2f} s | {r['values']} |")
+    lines += ["", f"`import bifurc; bifurc.load_model('capsule')`: wall {imp['wall_median']:.3f} s, "
+              f"CPU {imp['cpu_median']:.3f} s (floor 0.2 s wall, idle machine)"]
+    try:
+        load = os.getloadavg()
+        lines.append(f"load average at the end: {load[0]:.1f} on {os.cpu_count()} CPUs")
+    except OSError:
+        pass
+    text = "\n".join(lines) + "\n"
+    (out_dir / "vs_auto.md").write_text(text)
+    (out_dir / "vs_auto.json").write_text(json.dumps(res, indent=1) + "\n")
+    print(text)
+    return res
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="two warm rounds (smoke run)")
+    ap.add_argument("--rounds", type=int, default=None, help="warm rounds (default 5, 2 with --quick)")
+    ap.add_argument("--out", type=Path, default=None, help="output folder")
+    ap.add_argument("--record", action="store_true",
+                    help="write this run's values as the reference (only before speed changes)")
+    a = ap.parse_args(argv)
+    res = run(a.quick, a.rounds, a.out, a.record)
+    bad = [t for t, r in res["tasks"].items() if not r["values"].startswith(("same", "no reference"))]
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
