@@ -1,4 +1,4 @@
-"""Bifurcation diagram: a networkx graph of branches and special points.
+"""Bifurcation diagram: a networkx graph of branches and special points (built on first use).
 
 Nodes are the special points and end points of the branches (a branch point
 found on two branches is one node); edges are the pieces of branches between
@@ -6,7 +6,6 @@ consecutive nodes, so a branch is the chain of edges carrying its index.
 """
 from __future__ import annotations
 
-import networkx as nx
 import numpy as np
 
 from .continuation.branch import Branch
@@ -35,10 +34,22 @@ class BifurcationDiagram:
     def __init__(self, tol: float = 1e-6):
         if not tol > 0:
             raise ValueError(f"BifurcationDiagram tol = {tol!r}; expected a positive number")
-        self.graph = nx.MultiGraph()
+        self._graph = None
+        self._pending: list = []  # branches added before the graph was first asked for
         self.branches: list = []
         self.labels: list = []
         self.tol = float(tol)
+
+    @property
+    def graph(self):
+        """The networkx graph, built on first access (networkx costs ~0.1 s to import)."""
+        if self._graph is None:
+            import networkx as nx
+            self._graph = nx.MultiGraph()
+            for bid in self._pending:
+                self._add_to_graph(bid)
+            self._pending = []
+        return self._graph
 
     def _node_for(self, kind, lam, state, params, data, branch_id):
         for nid, a in self.graph.nodes(data=True):
@@ -57,9 +68,17 @@ class BifurcationDiagram:
         bid = len(self.branches)
         self.branches.append(branch)
         self.labels.append(label or f"{branch.kind or 'branch'} {bid}")
+        if self._graph is None:
+            self._pending.append(bid)
+        else:
+            self._add_to_graph(bid)
+        return bid
+
+    def _add_to_graph(self, bid):
+        branch = self.branches[bid]
         k = len(branch)
         if k == 0:
-            return bid
+            return
         # nodes in branch order: start, special points, end (EP points are ends)
         stops = []
         inner = [sp for sp in branch.special_points if sp.kind != "EP"]
@@ -88,7 +107,7 @@ class BifurcationDiagram:
             if prev is not None:
                 self.graph.add_edge(prev[0], nid, branch=bid, start=int(prev[1]), stop=int(min(pos + 1, k - 1)))
             prev = (nid, pos if kind == "EP" else pos + 1)
-        return bid
+        return
 
     def special_points(self, kind: str | None = None) -> list:
         """Node attribute dicts (with ``id``), optionally of one kind, end points excluded unless asked."""

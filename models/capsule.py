@@ -15,8 +15,6 @@ phi + pi/2); trajectories do not cross the polar singularity alpha = 0.
 """
 import math
 
-import sympy as sp
-
 from bifurc.model import DomainConstraint, Model, Parameter
 
 REFERENCE = ("H. Noguchi, Dynamic modes of microcapsules in steady shear flow: effects of bending "
@@ -51,6 +49,7 @@ def equations(alpha, theta, phi, eta_in, gamma, k_e, k3, eta_mb, f3, c):
     ``c`` maps constant names to their symbols. ``alpha`` may be a number
     (the fixed-shape reduction).
     """
+    import sympy as sp  # here, not at the top: loading a cached model needs no sympy
     Vs, amax, a0, ac = c["Vstar"], c["alpha_max"], c["alpha_0"], c["alpha_c"]
     aa = sp.Abs(alpha)
     D = 32 + 23 * eta_in + 16 * eta_mb
@@ -87,6 +86,7 @@ def equations(alpha, theta, phi, eta_in, gamma, k_e, k3, eta_mb, f3, c):
 
 
 def symbols():
+    import sympy as sp
     s = {n: sp.Symbol(n, real=True) for n in
          ("alpha", "theta", "phi", "eta_in", "gamma", "k_e", "k3", "eta_mb", "f3")}
     c = {n: sp.Symbol(n, real=True) for n in CONSTANTS}
@@ -94,6 +94,7 @@ def symbols():
 
 
 def build_model():
+    import sympy as sp
     s, c = symbols()
     e = equations(s["alpha"], s["theta"], s["phi"], s["eta_in"], s["gamma"], s["k_e"], s["k3"],
                   s["eta_mb"], s["f3"], c)

@@ -10,8 +10,6 @@ import importlib.util
 import math
 from pathlib import Path
 
-import sympy as sp
-
 from bifurc.model import DomainConstraint, Model
 
 _spec = importlib.util.spec_from_file_location("_bifurc_capsule_base", Path(__file__).with_name("capsule.py"))
@@ -20,6 +18,7 @@ _spec.loader.exec_module(capsule)
 
 
 def build_model():
+    import sympy as sp  # here, not at the top: loading a cached model needs no sympy
     s, c = capsule.symbols()
     e = capsule.equations(s["alpha"], s["theta"], s["phi"], s["eta_in"], s["gamma"], 0, 0,
                           s["eta_mb"], s["f3"], c)

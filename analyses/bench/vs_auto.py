@@ -204,6 +204,21 @@ def run(quick: bool = False, rounds: int | None = None, out_dir: Path | None = N
     return res
 
 
+def check(tasks):
+    """Run ``tasks`` once (``$BIFURC_CACHE`` as it is) and compare their values with the reference."""
+    ref = json.loads(REFERENCE.read_text())
+    cache = Path(os.environ.get("BIFURC_CACHE", Path.home() / ".cache" / "bifurc"))
+    bad = 0
+    for task in tasks:
+        w, c, text = run_timed(task_argv(task), cache)
+        doc = json.loads(text)
+        diffs = compare(strip_timings(doc), ref[task])
+        bad += bool(diffs)
+        print(f"{task}: wall {w:.2f} s, CPU {c:.2f} s, own {doc.get('wall_s', float('nan')):.3f} s, "
+              + ("values same to 1e-10" if not diffs else f"{len(diffs)} values differ: " + "; ".join(diffs[:5])))
+    return 1 if bad else 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="two warm rounds (smoke run)")
@@ -211,7 +226,12 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=None, help="output folder")
     ap.add_argument("--record", action="store_true",
                     help="write this run's values as the reference (only before speed changes)")
+    ap.add_argument("--check", nargs="*", metavar="TASK", default=None,
+                    help="only run the tasks named (all without names) once with the current cache and "
+                         "compare their values with the reference; no timing")
     a = ap.parse_args(argv)
+    if a.check is not None:
+        return check(a.check or list(TASKS))
     res = run(a.quick, a.rounds, a.out, a.record)
     bad = [t for t, r in res["tasks"].items() if not r["values"].startswith(("same", "no reference"))]
     return 1 if bad else 0

@@ -20,7 +20,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import sympy as sp
 
 from ..errors import IntegrationError
 from ..results import Status
@@ -44,7 +43,7 @@ class Event:
         Label.
     """
 
-    expr: sp.Expr
+    expr: "sympy.Expr"
     direction: int = 0
     terminal: bool = False
     name: str = "event"

@@ -26,10 +26,8 @@ import tempfile
 import time
 
 import numpy as np
-import sympy as sp
 
 from .base import Backend, EventRecord, Trajectory
-from .heyoka_expr import model_symbol_map, to_heyoka
 from ..results import Status
 
 import importlib.util
@@ -40,9 +38,25 @@ hy = None
 
 
 def _import_heyoka():
+    """heyoka, imported once; without its sympy bridge when sympy is not loaded yet.
+
+    heyoka's extension module imports sympy (~0.3 s) for ``to_sympy``/``from_sympy``,
+    which bifurc does not use (:mod:`bifurc.backends.heyoka_expr` translates
+    expressions itself), and skips that bridge when sympy cannot be imported. A
+    run whose integrators and generated code are cached needs no sympy at all,
+    so sympy is hidden while heyoka loads; it stays importable afterwards.
+    """
     global hy
     if hy is None:
-        import heyoka
+        import sys
+        hide = "sympy" not in sys.modules
+        if hide:
+            sys.modules["sympy"] = None  # makes `import sympy` raise ImportError inside heyoka
+        try:
+            import heyoka
+        finally:
+            if hide and sys.modules.get("sympy", 0) is None:
+                del sys.modules["sympy"]
         hy = heyoka
     return hy
 
@@ -69,6 +83,7 @@ class HeyokaBackend(Backend):
 
     # -- compilation -----------------------------------------------------------
     def _system(self, variational=None):
+        from .heyoka_expr import model_symbol_map, to_heyoka
         sm = model_symbol_map(self.model, hy)
         vars_ = [sm[s] for s in self.model.state_symbols]
         sys_ = [(v, to_heyoka(e, sm, hy)) for v, e in zip(vars_, self.model.equations)]
@@ -79,9 +94,10 @@ class HeyokaBackend(Backend):
 
     def _integrator(self, tol, events=(), variational=None):
         """A compiled integrator for this event set; from memory, disk or LLVM."""
-        ev_key = [(sp.srepr(e.expr), e.direction, e.terminal) for e in events]
+        ev_key = _event_key(events)
 
         def build():
+            from .heyoka_expr import to_heyoka
             sys_, sm = self._system(variational)
             # Leaving the domain: terminal events, direction "decreasing through 0".
             t_events = [hy.t_event(to_heyoka(d.expr, sm, hy), direction=hy.event_direction.negative)
@@ -215,6 +231,7 @@ class HeyokaBackend(Backend):
         bs = int(hy.recommended_simd_size())
 
         def build():
+            from .heyoka_expr import to_heyoka
             sys_, sm = self._system()
             t_events = [hy.t_event_batch(to_heyoka(d.expr, sm, hy), direction=hy.event_direction.negative)
                         for d in self.model.domain]
@@ -271,6 +288,14 @@ def _directions():
 
 #: Event direction (-1, 0, 1) -> heyoka's enum (a function: heyoka is imported lazily).
 EVENT_DIRECTIONS = {d: (lambda d=d: _directions()[d]) for d in (-1, 0, 1)}
+
+
+def _event_key(events):
+    """The events' part of an integrator's cache key (sympy only when there are events)."""
+    if not events:
+        return []
+    from sympy import srepr
+    return [(srepr(e.expr), e.direction, e.terminal) for e in events]
 
 
 def cached_integrator(model, prefix, key_parts, build, timings=None):

@@ -22,10 +22,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import sympy as sp
 
-from .heyoka_backend import EVENT_DIRECTIONS, HAVE_HEYOKA, cached_integrator
-from .heyoka_expr import model_symbol_map, to_heyoka
+from .heyoka_backend import EVENT_DIRECTIONS, HAVE_HEYOKA, _import_heyoka, cached_integrator
 from .search import ChunkPolicy, budget_stop
 from ..results import Status
 
@@ -101,7 +99,10 @@ class _Recorder:
 
 
 def _integrator(model, event, B, tol):
-    import heyoka as hy
+    hy = _import_heyoka()
+    import sympy as sp
+
+    from .heyoka_expr import model_symbol_map, to_heyoka
 
     def build():
         sm = model_symbol_map(model, hy)
@@ -149,7 +150,7 @@ def batch_crossings(model, event, accept, starts, p, *, t0, n, max_time, max_gap
     -------
     BatchCrossings
     """
-    import heyoka as hy
+    hy = _import_heyoka()
 
     starts = np.atleast_2d(np.asarray(starts, float))
     B, nst = starts.shape

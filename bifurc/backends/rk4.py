@@ -45,7 +45,7 @@ class RK4Backend(Backend):
         if grid is not None:
             while ig < len(grid) and grid[ig] <= t0:
                 ts.append(grid[ig]); xs.append(x.copy()); ig += 1
-        dom = self.model.numeric.raw("domain") if self.model.domain else None
+        dom = self.model.numeric.raw("domain") if self.model.domain_descriptions else None
         xl = x.tolist()
         # Plain Python floats for the stage arithmetic: numpy on 3-vectors costs ~60 us a step.
         for i in range(nsteps):

@@ -114,7 +114,7 @@ class ScipyBackend(Backend):
         ev_x = [[] for _ in events]
         status, message, steps = Status.SUCCESS, "", 0
         y_last = y0.tolist()
-        dom = self.model.numeric.raw("domain") if self.model.domain else None
+        dom = self.model.numeric.raw("domain") if self.model.domain_descriptions else None
         while True:
             msg = solver.step()
             steps += 1
@@ -194,7 +194,7 @@ class ScipyBackend(Backend):
                 return -1.0
             g = dom(z.tolist(), pl)
             return float(np.min(g)) if len(g) else 1.0
-        if self.model.domain and margin(t_a) > 0 and np.isfinite(margin(t_b)):
+        if self.model.domain_descriptions and margin(t_a) > 0 and np.isfinite(margin(t_b)):
             te = brentq(margin, t_a, t_b, xtol=1e-14 * max(1.0, abs(t_b)))
             why = self.model.domain_violation(solver.y[:n_chk], p)
             self._fail(why, te, dense(te)[:n_chk], p)

@@ -18,8 +18,6 @@ from pathlib import Path
 
 import numpy as np
 
-from ..maps import (IntegratorOptions, PoincareMap, PoincareOptions, ReturnMapOptions, coordinate_values,
-                    map_return_map, map_return_map_fixed_points, return_map, return_map_fixed_points)
 from ..model import load_model
 from .common import (add_model_args, finite_float, nonnegative_float, nonnegative_int, parse_assignments,
                      parse_floats, positive_float, positive_int, print_json)
@@ -97,6 +95,7 @@ def _fp_doc(model, fp, u):
 
 
 def _doc(model, params, args, rm, fps):
+    from ..maps import coordinate_values  # bifurc.maps (and sympy) only when this subcommand runs
     cr = rm.crossings
     us = coordinate_values(model, args.coord, [fp.x for fp in fps], params, rm.lo)[0] if fps else []
     doc = {"model": model.name, "params": params, "section": args.section or None,
@@ -111,6 +110,7 @@ def _doc(model, params, args, rm, fps):
 
 
 def _flow_case(model, params, x0, args):
+    from ..maps import IntegratorOptions, PoincareMap, PoincareOptions, ReturnMapOptions, return_map, return_map_fixed_points
     if not args.section:
         raise ValueError(f"model {model.name!r} is a flow: --section is required "
                          "(e.g. --section \"theta=0,alpha>0.2\")")
@@ -126,6 +126,7 @@ def _flow_case(model, params, x0, args):
 
 
 def _map_case(model, params, x0, args):
+    from ..maps import map_return_map, map_return_map_fixed_points
     if args.section:
         raise ValueError(f"model {model.name!r} is a map: it is its own return map; drop --section")
     if args.transient != int(args.transient) or args.transient < 0:

@@ -108,7 +108,7 @@ class _Codim2Problem(ZeroProblem):
         self.first_range = None if first_range is None else (float(first_range[0]), float(first_range[1]))
         num = model.numeric
         self._f, self._J, self._Jp, self._d2 = num.raw("f"), num.raw("J"), num.raw("Jp"), num.raw("d2")
-        self._Jpp = _mixed_derivatives(model, self.i1, self.i2)
+        self._Jpp = model.numeric.mixed(self.i1, self.i2)  # generated once, then from the disk cache
         self._params = (model.parameters[self.i1], model.parameters[self.i2])
 
     # -- helpers ---------------------------------------------------------------

@@ -21,10 +21,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-import sympy as sp
-from sympy.printing.pycode import PythonCodePrinter
 
-from .expr import without_dirac as _clean
+# sympy is imported where code is generated, not here: loading cached code needs no sympy.
 
 __all__ = ["NumericModel", "cache_dir"]
 
@@ -36,13 +34,29 @@ def cache_dir() -> Path:
     return d
 
 
-class _Printer(PythonCodePrinter):
-    """Python printer with bare ``math`` names and NaN-safe real powers."""
+_PRINTER_CLASS = None
 
-    def __init__(self):
-        super().__init__({"fully_qualified_modules": False, "standard": "python3"})
+
+def _Printer():
+    """A new printer (the class is made on first use, as it subclasses a sympy printer)."""
+    global _PRINTER_CLASS
+    if _PRINTER_CLASS is None:
+        from sympy.printing.pycode import PythonCodePrinter
+
+        class Printer(_PrinterMixin, PythonCodePrinter):
+            """Python printer with bare ``math`` names and NaN-safe real powers."""
+
+            def __init__(self):
+                PythonCodePrinter.__init__(self, {"fully_qualified_modules": False, "standard": "python3"})
+        _PRINTER_CLASS = Printer
+    return _PRINTER_CLASS()
+
+
+class _PrinterMixin:
+    """The printing rules of the generated code (mixed into sympy's Python printer)."""
 
     def _print_Pow(self, expr, rational=False):
+        import sympy as sp
         b, e = expr.as_base_exp()
         if e.is_Integer:
             return super()._print_Pow(expr)
@@ -77,6 +91,7 @@ def _rpow(b, e):
 
 def _function_source(fname, exprs, shape, n_x, n_p, n_extra=0):
     """Source of ``def fname(x, p[, u...])`` returning an array of ``shape``."""
+    import sympy as sp
     printer = _Printer()
     flat = [sp.sympify(e) for e in exprs]
     reps, reduced = sp.cse(flat, symbols=sp.numbered_symbols("_t"), optimizations=None)
@@ -130,24 +145,36 @@ class NumericModel:
         self.model = model
         self.timings = {}
         self._mods = {}
-        n, m = model.n_states, model.n_params
-        xs = [sp.Symbol(f"_x{i}", real=True) for i in range(n)]
-        ps = [sp.Symbol(f"_p{i}", real=True) for i in range(m)]
-        self._subs = dict(zip(model.state_symbols, xs))
-        self._subs.update(zip(model.param_symbols, ps))
+        self._subs_map = None
         # Constants stay symbols (named _c0, _c1, ... and assigned at module level): substituting
         # numbers would let sympy re-evaluate exp(124*(a - 0.39)) into 9.9e-22*exp(124*a).
-        cs = [sp.Symbol(f"_c{i}", real=True) for i in range(len(model.constant_symbols))]
-        self._subs.update(zip(model.constant_symbols, cs))
-        self._const_lines = "".join(f"_c{i} = {model.constants[s.name]!r}  # {s.name}\n"
-                                    for i, s in enumerate(model.constant_symbols))
-        self._xs = xs
+        # (model.constant_symbols are made in the order of model.constants.)
+        self._const_lines = "".join(f"_c{i} = {v!r}  # {name}\n"
+                                    for i, (name, v) in enumerate(model.constants.items()))
 
     # -- generation -------------------------------------------------------
+    @property
+    def _subs(self):
+        """The model's symbols -> ``_x{i}``, ``_p{i}``, ``_c{i}`` (made on first generation)."""
+        if self._subs_map is None:
+            import sympy as sp
+            model = self.model
+            xs = [sp.Symbol(f"_x{i}", real=True) for i in range(model.n_states)]
+            ps = [sp.Symbol(f"_p{i}", real=True) for i in range(model.n_params)]
+            cs = [sp.Symbol(f"_c{i}", real=True) for i in range(len(model.constant_symbols))]
+            subs = dict(zip(model.state_symbols, xs))
+            subs.update(zip(model.param_symbols, ps))
+            subs.update(zip(model.constant_symbols, cs))
+            self._subs_map = subs
+        return self._subs_map
+
     def _sub(self, e):
+        import sympy as sp
         return sp.sympify(e).xreplace(self._subs)
 
     def _generate(self, group):
+        import sympy as sp
+        from .expr import without_dirac as _clean
         mdl = self.model
         n, m = mdl.n_states, mdl.n_params
         f = sp.Matrix(mdl.equations)
@@ -226,6 +253,7 @@ class NumericModel:
         Returns the raw function taking Python lists.
         """
         import hashlib
+        import sympy as sp
         exprs = [sp.sympify(e) for e in exprs]
         h = hashlib.sha256((self.model.key + name + repr([sp.srepr(e) for e in exprs])).encode()).hexdigest()[:20]
         group = f"fn_{h}"
@@ -234,6 +262,30 @@ class NumericModel:
                 name, [self._sub(e) for e in exprs], (len(exprs),), self.model.n_states, self.model.n_params)
             self._load(group, src_fn)
         return getattr(self._mods[group], name)
+
+    def mixed(self, i1: int, i2: int):
+        """Compiled mixed derivatives ``d(df/dx)/dp_k`` for ``k = i1, i2``: ``g(x_list, p_list) -> (2 n n,)``.
+
+        Entries in the order ``k in (i1, i2)``, then row ``i``, then column ``j`` of
+        ``df_i/dx_j``. Used by two-parameter curves of equilibria. The generated
+        module is cached on disk under a name made of the model key and the two
+        parameter indices, so a process that finds it there neither differentiates
+        nor needs sympy.
+        """
+        n, m = self.model.n_states, self.model.n_params
+        for i in (i1, i2):
+            if not (isinstance(i, (int, np.integer)) and 0 <= i < m):
+                raise ValueError(f"parameter index {i!r}; expected an integer in [0, {m})")
+        group = f"mixed_{int(i1)}_{int(i2)}"
+        if group not in self._mods:
+            def make_source():
+                J = self.model.symbolic_jacobian()
+                ps = self.model.param_symbols
+                exprs = [J[i, j].diff(ps[k]) for k in (i1, i2) for i in range(n) for j in range(n)]
+                return (_PRELUDE.format(name=self.model.name, key=self.model.key) + self._const_lines
+                        + _function_source("jac_param_derivs", [self._sub(e) for e in exprs], (len(exprs),), n, m))
+            self._load(group, make_source)
+        return self._mods[group].jac_param_derivs
 
     def raw(self, name):
         """The generated function ``name`` taking Python lists."""

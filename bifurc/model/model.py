@@ -4,6 +4,12 @@ A :class:`Model` holds sympy expressions only. Numeric callables (the vector
 field, its Jacobians and higher derivative tensors) are generated from them on
 first use by :mod:`bifurc.model.codegen` and cached on disk; integrators in
 :mod:`bifurc.backends` compile the same expressions into their own form.
+
+sympy costs ~0.3 s to import, and building a model's expressions as much again,
+while a run whose generated code is cached needs neither: this module imports
+sympy only where expressions are made, and a model loaded from the metadata
+cache (:meth:`Model.from_metadata`, used by :func:`bifurc.load_model`) builds its
+sympy side on first access of a symbolic attribute.
 """
 from __future__ import annotations
 
@@ -13,10 +19,8 @@ from dataclasses import dataclass
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
-import sympy as sp
 
 from ..errors import ModelError, ParameterError
-from .expr import parse_expression, without_dirac as _clean
 
 __all__ = ["Model", "Parameter", "DomainConstraint"]
 
@@ -76,7 +80,7 @@ class DomainConstraint:
         Human-readable form, e.g. ``"|alpha| < alpha_max"``.
     """
 
-    expr: sp.Expr
+    expr: "sympy.Expr"
     description: str
 
 
@@ -130,14 +134,15 @@ class Model:
     """
 
     def __init__(self, name: str, states: Mapping[str, float], parameters: Mapping,
-                 equations: Mapping[str, sp.Expr], *, kind: str = "flow",
+                 equations: Mapping[str, "sympy.Expr"], *, kind: str = "flow",
                  angles: Mapping[str, float] | None = None,
                  constants: Mapping[str, float] | None = None,
                  domain: Sequence[DomainConstraint] = (),
-                 outputs: Mapping[str, sp.Expr] | None = None,
+                 outputs: Mapping[str, "sympy.Expr"] | None = None,
                  parameter_checks: Sequence[Callable] = (),
                  description: str = "", references: Sequence[str] = (),
                  source: str | None = None):
+        import sympy as sp
         if kind not in ("flow", "map"):
             raise ModelError(f"model {name!r}: kind = {kind!r}; expected 'flow' or 'map'")
         self.name = str(name)
@@ -186,8 +191,81 @@ class Model:
         self.outputs = {k: self._realify(self._expr(v, known, f"output {k}"), known, f"output {k}")
                         for k, v in (outputs or {}).items()}
         self.parameter_checks = tuple(parameter_checks)
+        self._domain_desc = tuple(d.description for d in self.domain)
         self._numeric = None
         self._key = None
+        self._build = None
+
+    # ------------------------------------------------------------- metadata
+    #: Attributes that hold sympy objects: a model from metadata builds them on first access.
+    _SYMBOLIC = ("state_symbols", "param_symbols", "constant_symbols", "equations", "domain", "outputs")
+
+    def metadata(self) -> dict:
+        """The model's numeric description as plain data (JSON-able), without its expressions.
+
+        Names, initial states, parameters (defaults, bounds, descriptions), constants,
+        angles, domain descriptions, output names and :attr:`key`. With the model's
+        parameter checks it is all a run whose generated code is cached needs
+        (see :meth:`from_metadata`).
+        """
+        def num(v):
+            return None if v is None else (repr(float(v)) if not math.isfinite(v) else float(v))
+        return {"name": self.name, "kind": self.kind, "description": self.description,
+                "references": list(self.references), "source": self.source,
+                "states": list(self._states), "x0": [float(v) for v in self._x0],
+                "parameters": [{"name": p.name, "default": num(p.default), "bounds": [num(b) for b in p.bounds],
+                                "strict": [bool(b) for b in p.strict], "description": p.description}
+                               for p in self._params],
+                "constants": dict(self.constants), "angles": dict(self.angles),
+                "domain": list(self._domain_desc), "outputs": list(self.outputs), "key": self.key}
+
+    @classmethod
+    def from_metadata(cls, meta: dict, build: Callable[[], "Model"], parameter_checks: Sequence[Callable] = ()):
+        """A model from :meth:`metadata` whose sympy side is made by ``build()`` on first access.
+
+        Parameters
+        ----------
+        meta : dict
+            As returned by :meth:`metadata` (e.g. read back from JSON).
+        build : callable
+            ``build() -> Model``: the full model (parses or executes the model file).
+            Called once, the first time a symbolic attribute (``equations``,
+            ``state_symbols``, ``domain``, ...) is asked for.
+        parameter_checks : sequence of callables
+            The model's parameter checks (plain functions, not data).
+        """
+        def num(v):
+            return None if v is None else float(v)
+        self = cls.__new__(cls)
+        self.name, self.kind = str(meta["name"]), meta["kind"]
+        self.description, self.references, self.source = meta["description"], tuple(meta["references"]), meta["source"]
+        self._states = tuple(meta["states"])
+        self._x0 = np.array(meta["x0"], float)
+        self._params = tuple(Parameter(p["name"], float(p["default"]), tuple(num(b) for b in p["bounds"]),
+                                       tuple(p["strict"]), p["description"]) for p in meta["parameters"])
+        self._pindex = {p.name: i for i, p in enumerate(self._params)}
+        self.constants = {str(k): float(v) for k, v in meta["constants"].items()}
+        self.angles = {str(k): float(v) for k, v in meta["angles"].items()}
+        self.parameter_checks = tuple(parameter_checks)
+        self._domain_desc = tuple(meta["domain"])
+        self._numeric = None
+        self._key = str(meta["key"])
+        self._build = build
+        return self
+
+    def __getattr__(self, name):
+        # Only called for attributes not set: the symbolic ones of a model from metadata.
+        build = self.__dict__.get("_build")
+        if name not in Model._SYMBOLIC or build is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        full = build()
+        if full.key != self._key:
+            raise ModelError(f"model {self.name!r}: the cached metadata (key {self._key}) does not match "
+                             f"the model file (key {full.key}); remove the cache folder's models/ entries")
+        for a in Model._SYMBOLIC:
+            setattr(self, a, getattr(full, a))
+        self._build = None
+        return getattr(self, name)
 
     # ------------------------------------------------------------------ names
     def _expr(self, value, known, what):
@@ -196,6 +274,8 @@ class Model:
         Strings go through the whitelisting parser of :mod:`bifurc.model.expr`,
         never through ``sympify`` (which evaluates Python code).
         """
+        import sympy as sp
+        from .expr import parse_expression
         if isinstance(value, sp.Basic):
             return value
         if isinstance(value, bool) or not isinstance(value, (int, float, str)):
@@ -269,6 +349,11 @@ class Model:
                                  f"valid parameters: {', '.join(self.param_names)}") from None
 
     @property
+    def domain_descriptions(self) -> tuple:
+        """Descriptions of the domain constraints, in order (no sympy needed)."""
+        return self._domain_desc
+
+    @property
     def angle_mask(self) -> np.ndarray:
         """Boolean mask of angle states, shape ``(n_states,)``."""
         return np.array([s in self.angles for s in self._states])
@@ -333,6 +418,7 @@ class Model:
     def key(self) -> str:
         """Hash of everything that determines generated code."""
         if self._key is None:
+            import sympy as sp
             h = hashlib.sha256()
             for part in (CODEGEN_VERSION, self.kind, self._states, self.param_names,
                          sorted(self.constants.items()), [sp.srepr(e) for e in self.equations],
@@ -342,12 +428,16 @@ class Model:
             self._key = h.hexdigest()[:24]
         return self._key
 
-    def symbolic_jacobian(self) -> sp.Matrix:
+    def symbolic_jacobian(self) -> "sympy.Matrix":
         """``df/dx`` as a sympy matrix, shape (n, n)."""
+        import sympy as sp
+        from .expr import without_dirac as _clean
         return _clean(sp.Matrix(self.equations).jacobian(self.state_symbols))
 
-    def symbolic_param_jacobian(self) -> sp.Matrix:
+    def symbolic_param_jacobian(self) -> "sympy.Matrix":
         """``df/dp`` as a sympy matrix, shape (n, n_params)."""
+        import sympy as sp
+        from .expr import without_dirac as _clean
         if not self.param_symbols:
             return sp.zeros(self.n_states, 0)
         return _clean(sp.Matrix(self.equations).jacobian(self.param_symbols))
@@ -416,7 +506,7 @@ class Model:
         x, p = self._xp(x, params)
         if not np.all(np.isfinite(x)):
             return False
-        if not self.domain:
+        if not self._domain_desc:
             return True
         g = self.numeric.domain(x, p)
         return bool(np.all(g > 0))
@@ -440,11 +530,11 @@ class Model:
                                  f"for {', '.join(self.param_names)} (see Model.param_vector)")
         if not np.all(np.isfinite(x)):
             return "state is not finite"
-        if self.domain:
+        if self._domain_desc:
             g = self.numeric.domain(np.asarray(x, float), np.asarray(p, float))
-            for gi, d in zip(g, self.domain):
+            for gi, d in zip(g, self._domain_desc):
                 if not gi > 0:
-                    return f"left the domain {d.description}"
+                    return f"left the domain {d}"
         return None
 
     def __repr__(self):

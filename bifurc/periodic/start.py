@@ -114,8 +114,10 @@ def _returns(problem, x0, transient, window, samples_per_unit, return_tol, min_p
     t = tr.t[:len(X)]
     d = torus_distance(model, X, xa)
     i_min = 5 if min_period is None else max(int(np.searchsorted(t, min_period)), 1)
-    # Local minima of the sampled distance after the initial departure.
-    cand = [i for i in range(max(i_min, 1), len(d) - 1) if d[i] <= d[i - 1] and d[i] <= d[i + 1]]
+    # Local minima of the sampled distance after the initial departure (vectorised: a long
+    # integration has ~10^5 samples).
+    idx = np.arange(max(i_min, 1), len(d) - 1)
+    cand = idx[(d[idx] <= d[idx - 1]) & (d[idx] <= d[idx + 1])].tolist()
     scale = np.max(d) if len(X) else 1.0
     if scale < 1e-9:
         raise ValueError("the trajectory does not move (an equilibrium?); no cycle to detect")
@@ -128,13 +130,17 @@ def _returns(problem, x0, transient, window, samples_per_unit, return_tol, min_p
                     f"{window:g} after a transient of {transient:g} ({msg}); try a longer transient "
                     "or window, or a larger return_tol")
     out = []
+    # Every guess's mesh is a leading slice (a view) of the one sampled path: copying it for each
+    # of hundreds of returns cost O(returns * samples). Read-only, as the guesses share it.
+    X.flags.writeable = False
+    t.flags.writeable = False
     for i, _, s_ret in good:
         # Linear interpolation between samples: T to O(dt^2); Newton fixes the rest.
         T = float(s_ret * (t[1] - t[0]))
         dx = X[i] - xa
         w = Winding.from_lift(model, dx)
-        keep = t < T
-        out.append(CycleGuess(xa, T, mesh=X[keep], times=t[keep], winding=winding_dict(model, w),
+        keep = int(np.searchsorted(t, T, side="left"))  # t is increasing: t[:keep] is t < T
+        out.append(CycleGuess(xa, T, mesh=X[:keep], times=t[:keep], winding=winding_dict(model, w),
                               source="integration"))
     return out, ""
 
