@@ -22,6 +22,13 @@ regression check of that speed work (the speed changes must not move any printed
 not a check of correctness; correctness is the test suite's (closed forms, AUTO's printed
 digits, finite differences).
 
+Python's bytecode cache counts as a warm cache: the children write and read ``.pyc`` files
+under a private ``PYTHONPYCACHEPREFIX`` (an environment with ``PYTHONDONTWRITEBYTECODE=1``
+otherwise recompiles every module of bifurc in every process, ~0.1 s); ``--no-bytecode``
+keeps the environment as it is. ``--baseline DIR`` also times another checkout (e.g. main
+before the speed work, ``git archive <commit> | tar -x -C DIR``) in the same rounds,
+alternating with this one, so that before/after ratios compare like with like.
+
 The machine may be shared: wall times are upper bounds; CPU times are the fairer measure.
 Outputs: ``analyses/bench/out/vs_auto.{md,json}`` (or ``--out DIR``).
 """
@@ -61,17 +68,24 @@ TIMING_KEYS = {"wall_s", "timings", "time_s", "cpu_s"}
 TOL = 1e-10
 
 
-def _env(cache):
+#: Set by run(): whether children use a bytecode cache (a private PYTHONPYCACHEPREFIX).
+_PYCACHE = {"dir": None}
+
+
+def _env(cache, root=ROOT):
     env = dict(os.environ, BIFURC_CACHE=str(cache))
-    env["PYTHONPATH"] = str(ROOT) + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    env["PYTHONPATH"] = str(root) + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    if _PYCACHE["dir"] is not None:
+        env.pop("PYTHONDONTWRITEBYTECODE", None)
+        env["PYTHONPYCACHEPREFIX"] = str(_PYCACHE["dir"])
     return env
 
 
-def run_timed(argv, cache):
-    """Run ``argv``; return (wall s, CPU s of the child, stdout)."""
+def run_timed(argv, cache, root=ROOT):
+    """Run ``argv`` with ``root`` first on the path; return (wall s, CPU s of the child, stdout)."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    proc = subprocess.run(argv, env=_env(cache), capture_output=True, text=True, cwd=ROOT)
+    proc = subprocess.run(argv, env=_env(cache, root), capture_output=True, text=True, cwd=root)
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode != 0:
@@ -124,7 +138,8 @@ def _points(doc):
     return " + ".join(str(len(b.get("points", []))) for b in doc.get("branches", []))
 
 
-def run(quick: bool = False, rounds: int | None = None, out_dir: Path | None = None, record: bool = False):
+def run(quick: bool = False, rounds: int | None = None, out_dir: Path | None = None, record: bool = False,
+        baseline: Path | None = None, bytecode: bool = True):
     """Time the tasks; return the results dict (also written as markdown and JSON).
 
     Parameters
@@ -137,8 +152,13 @@ def run(quick: bool = False, rounds: int | None = None, out_dir: Path | None = N
         Where ``vs_auto.md`` / ``vs_auto.json`` go (default ``analyses/bench/out``).
     record : bool
         Write the values of this run as the reference (only before speed changes).
+    baseline : Path, optional
+        Another checkout timed in the same rounds (warm only), e.g. main before the speed work.
+    bytecode : bool
+        Let the children cache bytecode (in a private folder) even where the environment says not to.
     """
     rounds = rounds or (2 if quick else 5)
+    _PYCACHE["dir"] = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-pyc-")) if bytecode else None
     out_dir = Path(out_dir or Path(__file__).with_name("out"))
     out_dir.mkdir(parents=True, exist_ok=True)
     res = {"rounds": rounds, "tasks": {}, "import": {}}
@@ -153,9 +173,15 @@ def run(quick: bool = False, rounds: int | None = None, out_dir: Path | None = N
                 shutil.rmtree(cold, ignore_errors=True)
             docs[task] = json.loads(text)
             res["tasks"][task] = {"cold_wall": w, "cold_cpu": c, "wall": [], "cpu": [], "own": []}
-        for task in TASKS:  # fill the warm cache
+        base_warm = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-base-")) if baseline else None
+        for task in TASKS:  # fill the warm caches
             run_timed(task_argv(task), warm)
+            if baseline:
+                run_timed(task_argv(task), base_warm, baseline)
         imp = res["import"] = {"wall": [], "cpu": []}
+        if baseline:
+            res["baseline"] = {"root": str(baseline), "import": {"wall": [], "cpu": []},
+                               "tasks": {t: {"wall": [], "cpu": [], "own": []} for t in TASKS}}
         for _ in range(rounds):
             for task in TASKS:
                 w, c, text = run_timed(task_argv(task), warm)
@@ -163,10 +189,21 @@ def run(quick: bool = False, rounds: int | None = None, out_dir: Path | None = N
                 r = res["tasks"][task]
                 r["wall"].append(w), r["cpu"].append(c), r["own"].append(doc.get("wall_s", float("nan")))
                 docs[task] = doc
+                if baseline:
+                    w, c, text = run_timed(task_argv(task), base_warm, baseline)
+                    r = res["baseline"]["tasks"][task]
+                    r["wall"].append(w), r["cpu"].append(c), r["own"].append(json.loads(text).get("wall_s"))
             w, c, _ = run_timed(IMPORT_CMD, warm)
             imp["wall"].append(w), imp["cpu"].append(c)
+            if baseline:
+                w, c, _ = run_timed(IMPORT_CMD, base_warm, baseline)
+                res["baseline"]["import"]["wall"].append(w), res["baseline"]["import"]["cpu"].append(c)
+        if base_warm:
+            shutil.rmtree(base_warm, ignore_errors=True)
     finally:
         shutil.rmtree(warm, ignore_errors=True)
+        if _PYCACHE["dir"] is not None:
+            shutil.rmtree(_PYCACHE["dir"], ignore_errors=True)
 
     values = {t: strip_timings(d) for t, d in docs.items()}
     if record:
@@ -192,6 +229,22 @@ def run(quick: bool = False, rounds: int | None = None, out_dir: Path | None = N
                      f"{r['cold_wall']:.2f} / {r['cold_cpu']:.2f} s | {r['values']} |")
     lines += ["", f"`import bifurc; bifurc.load_model('capsule')`: wall {imp['wall_median']:.3f} s, "
               f"CPU {imp['cpu_median']:.3f} s (floor 0.2 s wall, idle machine)"]
+    if baseline:
+        b = res["baseline"]
+        lines += ["", f"Baseline `{baseline}` in the same rounds (medians; ratio = baseline / this):", "",
+                  "| task | wall | CPU | own `wall_s` |", "|---|---|---|---|"]
+        for task, r in b["tasks"].items():
+            me = res["tasks"][task]
+            cells = []
+            for k in ("wall", "cpu", "own"):
+                r[k + "_median"] = statistics.median(r[k])
+                cells.append(f"{r[k + '_median']:.3f} s (x{r[k + '_median'] / me[k + '_median']:.2f})")
+            lines.append(f"| {task} | " + " | ".join(cells) + " |")
+        bi = b["import"]
+        bi["wall_median"], bi["cpu_median"] = statistics.median(bi["wall"]), statistics.median(bi["cpu"])
+        lines.append(f"| import + load_model | {bi['wall_median']:.3f} s (x{bi['wall_median'] / imp['wall_median']:.2f})"
+                     f" | {bi['cpu_median']:.3f} s (x{bi['cpu_median'] / imp['cpu_median']:.2f}) | |")
+    lines.append(f"bytecode cache: {'on (private PYTHONPYCACHEPREFIX)' if bytecode else 'as the environment has it'}")
     try:
         load = os.getloadavg()
         lines.append(f"load average at the end: {load[0]:.1f} on {os.cpu_count()} CPUs")
@@ -229,10 +282,12 @@ def main(argv=None):
     ap.add_argument("--check", nargs="*", metavar="TASK", default=None,
                     help="only run the tasks named (all without names) once with the current cache and "
                          "compare their values with the reference; no timing")
+    ap.add_argument("--baseline", type=Path, default=None, help="another checkout to time in the same rounds")
+    ap.add_argument("--no-bytecode", action="store_true", help="keep the environment's PYTHONDONTWRITEBYTECODE")
     a = ap.parse_args(argv)
     if a.check is not None:
         return check(a.check or list(TASKS))
-    res = run(a.quick, a.rounds, a.out, a.record)
+    res = run(a.quick, a.rounds, a.out, a.record, a.baseline, not a.no_bytecode)
     bad = [t for t, r in res["tasks"].items() if not r["values"].startswith(("same", "no reference"))]
     return 1 if bad else 0
 
