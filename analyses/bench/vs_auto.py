@@ -108,9 +108,15 @@ def strip_timings(obj):
 
 
 def compare(new, ref, path="", out=None):
-    """Differences between two JSON values: list of 'path: message' (floats to TOL)."""
+    """Differences between two JSON values: list of 'path: message' (floats to TOL).
+
+    Keys the reference does not have are outputs added to the CLI since it was recorded
+    (e.g. ``failures``, ``state_reduced``): not values of the reference, so not compared.
+    """
     out = [] if out is None else out
     if isinstance(ref, dict):
+        if isinstance(new, dict):
+            new = {k: v for k, v in new.items() if k in ref}
         if not isinstance(new, dict) or set(new) != set(ref):
             out.append(f"{path}: keys {sorted(new) if isinstance(new, dict) else type(new).__name__}"
                        f" != {sorted(ref)}")

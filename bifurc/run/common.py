@@ -11,7 +11,7 @@ __all__ = ["model_of", "params_of", "check_choices", "check_curve", "state_vecto
 def reduced_state(model, x):
     """``x`` (shape (..., n)) with each angle reduced into ``[-P/2, P/2)`` (the lifts a branch holds can
     be many turns away)."""
-    from ..maps.poincare import wrap
+    from ..angles import modulo as wrap  # = bifurc.maps.wrap, without importing bifurc.maps (and sympy)
     x = np.array(x, float)
     for i, (is_angle, per) in enumerate(zip(model.angle_mask, model.periods)):
         if is_angle:
