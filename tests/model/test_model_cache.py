@@ -118,3 +118,17 @@ def test_mixed_derivatives_match_finite_differences(name, i1, i2):
         assert np.allclose(g[k], fd, rtol=1e-6, atol=1e-7)
     with pytest.raises(ValueError, match="parameter index"):
         m.numeric.mixed(0, m.n_params)
+
+
+def test_cached_cli_run_imports_neither_sympy_nor_networkx_nor_matplotlib():
+    """A CLI continuation whose model, code and integrator are cached needs none of them (issue 14)."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    argv = ("continue vesicle --set gamma=0.5,eta_in=1 --vary eta_in --range 1:3 "
+            "--start-from-integration 50 --json").split()
+    code = ("import sys; from bifurc.cli.main import main; sys.stdout = open('/dev/null', 'w'); "
+            f"rc = main({argv!r}); sys.stdout = sys.__stdout__; "
+            "print(rc, *[m in sys.modules for m in ('sympy', 'networkx', 'matplotlib')])")
+    for _ in range(2):  # the first fills the caches
+        r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, cwd=ROOT)
+        assert r.returncode == 0, r.stderr
+    assert r.stdout.split() == ["0", "False", "False", "False"], r.stdout
