@@ -171,6 +171,9 @@ def run(quick: bool = False, rounds: int | None = None, out_dir: Path | None = N
     warm = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-warm-"))
     try:
         docs = {}
+        if _PYCACHE["dir"] is not None:  # libraries' bytecode as an ordinary install has it (cold = empty BIFURC_CACHE)
+            subprocess.run([sys.executable, "-c", "import bifurc.cli.main, sympy, heyoka, scipy.integrate, networkx, "
+                            "matplotlib.pyplot"], env=_env(warm), capture_output=True, cwd=ROOT)
         for task in TASKS:  # cold first runs, each into an empty cache
             cold = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-cold-"))
             try:
