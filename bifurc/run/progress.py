@@ -50,9 +50,13 @@ class ProgressBar:
         if not self.enabled:
             return
         if self.bar is None:
+            # tqdm (~30 ms to import) only once the bar is due: a fast run never needs it.
+            self._count = getattr(self, "_count", 0) + 1
+            if time.perf_counter() - self.t0 < self.delay:
+                return
             from tqdm import tqdm
-            self.bar = tqdm(desc=self.name, unit=self.unit, file=self.stream, delay=self.delay, leave=False,
-                            dynamic_ncols=True, mininterval=0.5)
+            self.bar = tqdm(desc=self.name, unit=self.unit, file=self.stream, delay=0, leave=False,
+                            dynamic_ncols=True, mininterval=0.5, initial=self._count - 1)
         self.bar.update(1)
         if label != self.bar.desc:
             self.bar.set_description_str(str(label), refresh=False)
