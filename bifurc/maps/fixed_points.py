@@ -27,10 +27,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import spectrum
 from ..continuation.problem import PointData, ZeroProblem
+from ..continuation.tests import refine_bp, refined_data, start_crossing
 from ..model import load_model
 from ..newton import NewtonOptions, NewtonResult, newton
-from ..angles import Winding, same_point
+from ..angles import Winding, same_point, torus_distance
 from ..results import Status
 from .iterate import _check_map, map_jacobian_product
 
@@ -76,7 +78,7 @@ class MapFixedPoint:
 
     @property
     def stable(self) -> bool:
-        return bool(self.converged and np.all(np.abs(self.multipliers) < 1))
+        return bool(self.converged and spectrum.is_stable(self.multipliers, "map"))
 
 
 def _sorted_eigs(D):
@@ -152,7 +154,7 @@ def map_fixed_point(model, x0, params=None, period: int = 1, winding=None,
                          res.message, res)
 
 
-class MapFixedPointProblem(ZeroProblem):
+class MapFixedPointProblem(spectrum.MultiplierStability, ZeroProblem):
     """Fixed points (period ``k``, winding ``m``) of a map in one parameter: a ZeroProblem.
 
     Parameters
@@ -244,48 +246,51 @@ class MapFixedPointProblem(ZeroProblem):
             return str(exc)
         return self.model.domain_violation(np.asarray(u, float), p)
 
+    def closes(self, previous: PointData, point: PointData, start: PointData, step: float) -> bool:
+        """The step crosses the starting parameter the way the start left it, on the starting orbit.
+
+        A family of period-k points of a circle map (a tongue at fixed
+        parameters: node and saddle joined at two folds) is a closed loop on
+        the torus that comes back through another lift, or another point of
+        the orbit, which the engine's test in ``u`` does not see. Here the
+        step's crossing of ``lam0`` is interpolated; it closes the loop when
+        it lies within a quarter step of a point of the starting orbit
+        (angles modulo their periods).
+        """
+        u = start_crossing(previous, point, start)
+        if u is None:
+            return False
+        xs, _ = map_jacobian_product(self.model, start.u, self.params(start.u, start.lam), self.period)
+        return bool(np.min(torus_distance(self.model, np.asarray(xs[:-1]), u)) < 0.25 * step)
+
+    def curve_problem(self, sp, second: str, kind: str, first_range=None):
+        """The LP, PD or NS curve of this period-k point (its winding kept) through ``sp`` in ``(param, second)``."""
+        from ..continuation.curves import CurveProblem, MapPoints
+        pts = MapPoints(self.model, self.ip, self.model.param_index(second), self.period, self.w)
+        return CurveProblem(pts, kind, self.param_name, second, sp.params, sp.state, first_range)
+
     # -- stability and tests -------------------------------------------------
     def eigenvalues(self, point: PointData):
         mu = np.linalg.eigvals(point.Ju + np.eye(self.n))
         return mu[np.argsort(-np.abs(mu), kind="stable")].astype(complex)
 
-    def stable(self, point: PointData):
-        return bool(np.all(np.abs(point.eigenvalues) < 1))
-
-    def stability_counts(self, point: PointData, exclude: int = 0):
-        mu = np.asarray(point.eigenvalues, complex)
-        d = np.abs(mu) - 1
-        keep = np.ones(len(mu), bool)
-        if exclude:
-            keep[np.argsort(np.abs(d))[:exclude]] = False
-        return int(np.sum(d[keep] > 0)), int(np.sum(d[keep] < 0))
-
     def test_functions(self, point: PointData):
-        mu = np.asarray(point.eigenvalues, complex)
-        pd = float(np.real(np.prod(1 + mu)))  # det(D + I)
-        ns = 1.0
-        for i in range(len(mu)):
-            for j in range(i + 1, len(mu)):
-                ns *= mu[i] * mu[j] - 1
-        return np.array([pd, float(np.real(ns)) if len(mu) > 1 else 1.0])
+        mu = point.eigenvalues
+        return np.array([spectrum.flip_test(mu), spectrum.ns_test(mu)])
+
+    def refine_special(self, kind, point: PointData):
+        return refine_bp(self, kind, point)
 
     def accept_special(self, kind, point: PointData):
         mu = np.asarray(point.eigenvalues, complex)
-        data = {"multipliers": mu.copy()}
+        data = {"multipliers": mu.copy(), **refined_data(self, kind, point)}
         if kind == "NS":
-            # the pair whose product is nearest 1 must be complex, on the unit circle
-            best, pair = np.inf, None
-            for i in range(len(mu)):
-                for j in range(i + 1, len(mu)):
-                    v = abs(mu[i] * mu[j] - 1)
-                    if v < best:
-                        best, pair = v, (i, j)
-            a = mu[pair[0]]
-            if abs(a.imag) <= 1e-8 * max(1.0, abs(a)):
-                return False, data  # neutral saddle: real mu_i mu_j = 1
-            data["angle"] = float(abs(np.angle(a)))
+            nd = spectrum.ns_data(mu)
+            if nd is None:
+                return False, {"neutral_saddle": True}  # real mu_i mu_j = 1
+            data.update(nd)
         if kind == "PD":
-            data["multiplier"] = complex(mu[np.argmin(np.abs(mu + 1))])
+            data["multiplier"] = complex(mu[spectrum.critical_index(mu, "PD")])
         return True, data
 
 

@@ -38,44 +38,30 @@ nontrivial multipliers ``mu_i``, the trivial one split off exactly):
   with ``mu_i mu_j = 1`` (neutral saddles) are rejected.
 
 Every special point's ``data`` has ``period`` and ``multipliers``
-(nontrivial, complex); NS also ``theta`` (the argument of the critical
-multiplier, radians: ``theta / 2 pi`` is the rotation number of the torus
-born there).
+(nontrivial, complex); NS also ``multiplier`` and ``angle`` (the argument
+of the critical multiplier, radians: ``angle / 2 pi`` is the rotation number
+of the torus born there), PD ``multiplier`` (:mod:`bifurc.spectrum`'s keys).
 """
 from __future__ import annotations
 
 import numpy as np
 
+from .. import spectrum
 from ..continuation import (PALC, Branch, ContinuationOptions, PointData, SpecialPoint, ZeroProblem,
                             continuation, switch_branch)
 from ..continuation.problem import basic_violation
+from ..continuation.tests import start_crossing
 from ..errors import IntegrationError
 from .cycles import CycleProblem, PeriodicOrbit
 from .floquet import multipliers as periodic_qr, orbit_factors
+from .phase import move_section, phase_functional
 from .shooting import ShootingSystem
 
 __all__ = ["CycleContinuationProblem", "continue_cycle", "switch_at_pd", "phase_functional", "start_at_hopf",
            "distance_to_orbit", "finish_cycle_branch", "move_section"]
 
 
-def phase_functional(problem: CycleProblem, x_ref, hopf_q=None):
-    """The fixed phase condition ``(c, x_ref)`` for a family (see module docstring)."""
-    x_ref = np.asarray(x_ref, float)
-    if np.any(problem.shift != 0):
-        # The direction of the winding: the orbit advances along it by |shift|^2
-        # per period, and a combination of the rotating angles is more often
-        # monotone along the orbit than a single one (a section that the orbit
-        # touches tangentially makes the shooting Jacobian singular).
-        c = problem.shift / np.linalg.norm(problem.shift)
-        return c, x_ref.copy()
-    if hopf_q is not None:
-        c = np.imag(hopf_q)
-        return c / np.linalg.norm(c), x_ref.copy()
-    c = problem.model.rhs(x_ref, problem.p)
-    return c / np.linalg.norm(c), x_ref.copy()
-
-
-class CycleContinuationProblem(ZeroProblem):
+class CycleContinuationProblem(spectrum.MultiplierStability, ZeroProblem):
     """Periodic orbits of ``problem.model`` continued in the parameter ``param``.
 
     Parameters
@@ -127,7 +113,6 @@ class CycleContinuationProblem(ZeroProblem):
         self.phase0 = (np.asarray(phase[0], float).copy(), np.asarray(phase[1], float).copy())
         self.phase = self.phase0
         self.moving_phase = bool(moving_phase)
-        self.imag_tol = 1e-7
         self._start_orbit = None  # (start point, samples of its orbit) for closes()
 
     # -- the zero problem -------------------------------------------------------
@@ -211,12 +196,9 @@ class CycleContinuationProblem(ZeroProblem):
         when its period and its ``x_0``, as a point on the torus, lie within a
         quarter step of the starting orbit (sampled once per walk).
         """
-        t0 = float(start.tangent[-1])
-        g0, g1 = previous.lam - start.lam, point.lam - start.lam
-        if t0 == 0 or g0 == g1 or g0 * g1 > 0 or (g1 - g0) * t0 <= 0 or g0 == 0:
+        u = start_crossing(previous, point, start)
+        if u is None:
             return False
-        w = g0 / (g0 - g1)
-        u = (1 - w) * np.asarray(previous.u, float) + w * np.asarray(point.u, float)
         tol = 0.25 * step
         dT = float(u[-1] - start.u[-1])
         if abs(dT) >= tol:
@@ -246,24 +228,14 @@ class CycleContinuationProblem(ZeroProblem):
         point.extra["trivial_multiplier"] = fl.trivial
         return fl.multipliers
 
-    def stable(self, point: PointData):
-        return bool(np.all(np.abs(point.eigenvalues) < 1.0))
-
-    def stability_counts(self, point: PointData, exclude: int = 0):
-        a = np.abs(np.asarray(point.eigenvalues))
-        if exclude:
-            a = a[np.argsort(np.abs(np.log(np.maximum(a, 1e-300))))][exclude:]
-        return int(np.sum(a > 1.0)), int(np.sum(a <= 1.0))
-
     def test_functions(self, point: PointData):
-        mu = np.asarray(point.eigenvalues, complex)
-        lpc = float(point.tangent[-1])
-        pd = float(np.real(np.prod(mu + 1.0)))
-        ns = 1.0 + 0j
-        for i in range(len(mu)):
-            for j in range(i + 1, len(mu)):
-                ns *= mu[i] * mu[j] - 1.0
-        return np.array([lpc, pd, float(ns.real)])
+        mu = point.eigenvalues
+        return np.array([float(point.tangent[-1]), spectrum.flip_test(mu), spectrum.ns_test(mu)])
+
+    def curve_problem(self, sp, second: str, kind: str, first_range=None):
+        """The LPC, PD or NS curve through ``sp`` in ``(param, second)`` (:mod:`bifurc.periodic.cycle_curves`)."""
+        from .cycle_curves import CycleCurveProblem
+        return CycleCurveProblem(self, sp, second, kind, first_range=first_range)
 
     def accept_special(self, kind, point: PointData):
         mu = np.asarray(point.eigenvalues, complex)
@@ -283,22 +255,19 @@ class CycleContinuationProblem(ZeroProblem):
         if kind == "NS":
             if len(mu) < 2:
                 return False, {}
-            # critical pair: the product closest to 1
-            pairs = [(abs(mu[i] * mu[j] - 1), i, j) for i in range(len(mu)) for j in range(i + 1, len(mu))]
-            _, i, j = min(pairs)
-            if abs(mu[i].imag) <= self.imag_tol * (1 + abs(mu[i])):
+            nd = spectrum.ns_data(mu)
+            if nd is None:
                 return False, {"neutral_saddle": True}
-            data["theta"] = float(abs(np.angle(mu[i])))
-            data["rotation_number"] = data["theta"] / (2 * np.pi)
+            data.update(nd)
         if kind == "LPC" and (len(mu) == 0 or np.min(np.abs(mu - 1.0)) > 1e-3):
             # The tangent turned back without a multiplier 1: not a fold of the
             # orbit but of its intersection with the phase section (tangency).
             return False, {"section_tangency": True}
         if kind == "PD":
-            k = int(np.argmin(np.abs(mu + 1)))
+            k = spectrum.critical_index(mu, "PD")
             if abs(mu[k].imag) > 1e-6:
                 return False, {}
-            data["critical_multiplier"] = complex(mu[k])
+            data["multiplier"] = complex(mu[k])
         return True, data
 
     def orbit_at(self, u, lam) -> PeriodicOrbit:
@@ -311,7 +280,7 @@ class CycleContinuationProblem(ZeroProblem):
         return PeriodicOrbit(X[0].copy(), T, dict(prob.winding_map), self.model.param_dict(prob.p), prob.p.copy(),
                              X.copy(), float(np.max(np.abs(F[:-1]))), 0, "converged", "on a branch",
                              f"shooting ({self.N})", mu, pt.extra["trivial_multiplier"],
-                             bool(np.all(np.abs(mu) < 1)))
+                             spectrum.is_stable(mu, "map"))
 
 
 def finish_cycle_branch(branch: Branch) -> Branch:
@@ -365,49 +334,6 @@ def continue_cycle(problem: CycleProblem, orbit: PeriodicOrbit, param: str, *, l
         kw.update(option_kw)
         options = ContinuationOptions(**kw)
     return finish_cycle_branch(continuation(prob, method, options))
-
-
-def move_section(sys: ShootingSystem, point: PointData, p, row: int):
-    """The phase section through ``x_0`` of ``point``, normal to the flow there; ``point`` refreshed.
-
-    Parameters
-    ----------
-    sys : ShootingSystem
-        The shooting system whose mesh starts ``point.u``.
-    point : PointData
-        An accepted point; its unknowns start with ``x_0 .. x_{N-1}, T``.
-    p : ndarray
-        Its parameters.
-    row : int
-        The phase condition's row in ``point.F`` / ``point.Ju``.
-
-    Returns
-    -------
-    (c, x_ref) or None
-        The new phase condition (None, point untouched, where ``f(x_0)`` vanishes).
-        ``point.F[row]`` becomes 0 (the point lies on its own section), the
-        row of ``point.Ju`` becomes ``c`` in the ``x_0`` columns, and the
-        tangent gets the phase shift along the orbit, ``(f(x_0) .. f(x_{N-1}), 0 ..)``,
-        which leaves the matching rows unchanged to first order, so that
-        ``c . t_{x_0} = 0`` on the new section.
-    """
-    n = sys.n
-    X, _ = sys.unpack(np.asarray(point.u[:sys.size], float))
-    fs = [sys.f(x, p) for x in X]
-    nf = float(np.linalg.norm(fs[0]))
-    if not (np.isfinite(nf) and nf > 0):
-        return None
-    c = fs[0] / nf
-    t = np.array(point.tangent, float)
-    shift = np.zeros_like(t)
-    shift[:sys.N * n] = np.concatenate(fs)
-    point.tangent = t - (c @ t[:n]) / nf * shift
-    point.F = np.array(point.F, float)
-    point.F[row] = 0.0
-    point.Ju[row, :] = 0.0
-    point.Ju[row, :n] = c
-    point.Jlam[row] = 0.0
-    return c, X[0].copy()
 
 
 def distance_to_orbit(model, samples, x) -> float:
