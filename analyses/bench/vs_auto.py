@@ -17,7 +17,9 @@ empty ``BIFURC_CACHE``; and the wall and CPU time of
 
 Values: every number each task prints (its JSON less the timings) is compared, to 1e-10
 relative to max(1, |value|), with ``vs_auto_reference.json`` beside this file. That
-reference was recorded from main *before* the speed work of issue 14 (``--record``): it is a
+reference was recorded from main *without* the speed work of issue 14 (``--record-from DIR``
+on a checkout of main; re-recorded when other work merged into main changes what the tasks
+print): it is a
 regression check of that speed work (the speed changes must not move any printed value),
 not a check of correctness; correctness is the test suite's (closed forms, AUTO's printed
 digits, finite differences).
@@ -266,6 +268,18 @@ def run(quick: bool = False, rounds: int | None = None, out_dir: Path | None = N
     return res
 
 
+def record_from(root):
+    """Write the reference from the checkout ``root`` (main before the speed work), one run of each task."""
+    cache = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-ref-"))
+    try:
+        values = {t: strip_timings(json.loads(run_timed(task_argv(t), cache, Path(root))[2])) for t in TASKS}
+    finally:
+        shutil.rmtree(cache, ignore_errors=True)
+    REFERENCE.write_text(json.dumps(values, indent=1) + "\n")
+    print(f"reference written from {root}: {REFERENCE}")
+    return 0
+
+
 def check(tasks):
     """Run ``tasks`` once (``$BIFURC_CACHE`` as it is) and compare their values with the reference."""
     ref = json.loads(REFERENCE.read_text())
@@ -293,7 +307,11 @@ def main(argv=None):
                          "compare their values with the reference; no timing")
     ap.add_argument("--baseline", type=Path, default=None, help="another checkout to time in the same rounds")
     ap.add_argument("--no-bytecode", action="store_true", help="keep the environment's PYTHONDONTWRITEBYTECODE")
+    ap.add_argument("--record-from", type=Path, default=None, metavar="DIR",
+                    help="write the reference from another checkout (main without the speed work)")
     a = ap.parse_args(argv)
+    if a.record_from is not None:
+        return record_from(a.record_from)
     if a.check is not None:
         return check(a.check or list(TASKS))
     res = run(a.quick, a.rounds, a.out, a.record, a.baseline, not a.no_bytecode)
