@@ -161,6 +161,13 @@ def parse_expression(text: str, names: dict, *, path=None, line=None) -> sp.Expr
     except RecursionError:
         raise ParseError(f"expression nested too deeply ({len(src)} characters)", path=path, line=line,
                          token=src[:20]) from None
+    except ParseError:
+        raise
+    except (OverflowError, MemoryError):  # e.g. exp(exp(1e300)), which sympy evaluates on sight
+        raise ParseError(f"a number in expression {src!r} overflows", path=path, line=line,
+                         token=src[:20]) from None
+    except (TypeError, ValueError, ArithmeticError) as exc:  # sympy refusing: sin(x, y), atan2(x), ...
+        raise ParseError(f"invalid expression {src!r}: {exc}", path=path, line=line, token=src[:20]) from None
 
 
 #: One token at a column: a name, a number, a two-character operator, or any other character.
