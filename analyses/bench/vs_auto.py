@@ -146,8 +146,33 @@ def _points(doc):
     return " + ".join(str(len(b.get("points", []))) for b in doc.get("branches", []))
 
 
-def run(quick: bool = False, rounds: int | None = None, out_dir: Path | None = None, record: bool = False,
-        baseline: Path | None = None, bytecode: bool = True):
+SECTION_NAME = "vs_auto"
+
+
+def run(quick: bool = False):
+    """The benchmark as a report section (:class:`bifurc.bench.Section`; see :func:`measure`)."""
+    sys.path.insert(0, str(ROOT))
+    from bifurc.bench import Section, Table
+    res = measure(quick)
+    sec = Section("bifurc beside AUTO-07p (issue 14)", notes=[__doc__.split("\n\n")[1].replace("\n", " ")])
+    rows = []
+    for task, r in res["tasks"].items():
+        aw, ao, ap = AUTO[task]
+        rows.append((task, aw, ao, ap, r["wall_median"], r["cpu_median"], r["own_median"], r["points"],
+                     r["cold_wall"], r["cold_cpu"], r["values"]))
+    imp = res["import"]
+    sec.tables.append(Table(f"CLI tasks, caches warm ({res['rounds']} rounds, medians)",
+                            ("task", "AUTO wall [s]", "AUTO own [s]", "AUTO points", "wall [s]", "CPU [s]",
+                             "own wall_s [s]", "points", "cold wall [s]", "cold CPU [s]", "values"), rows,
+                            note=f"import bifurc + load_model('capsule'): wall {imp['wall_median']:.3f} s, "
+                                 f"CPU {imp['cpu_median']:.3f} s"))
+    if any(not r["values"].startswith(("same", "no reference")) for r in res["tasks"].values()):
+        sec.status = "values differ from the reference"
+    return sec
+
+
+def measure(quick: bool = False, rounds: int | None = None, out_dir: Path | None = None, record: bool = False,
+            baseline: Path | None = None, bytecode: bool = True):
     """Time the tasks; return the results dict (also written as markdown and JSON).
 
     Parameters
@@ -314,7 +339,7 @@ def main(argv=None):
         return record_from(a.record_from)
     if a.check is not None:
         return check(a.check or list(TASKS))
-    res = run(a.quick, a.rounds, a.out, a.record, a.baseline, not a.no_bytecode)
+    res = measure(a.quick, a.rounds, a.out, a.record, a.baseline, not a.no_bytecode)
     bad = [t for t, r in res["tasks"].items() if not r["values"].startswith(("same", "no reference"))]
     return 1 if bad else 0
 
