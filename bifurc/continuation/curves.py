@@ -101,7 +101,7 @@ class _Points:
         num = model.numeric
         self._f, self._J, self._Jp = num.raw("f"), num.raw("J"), num.raw("Jp")
         self._d2 = num.raw("d2")
-        self._Jpp = mixed_derivatives(model, i1, i2)
+        self._Jpp = model.numeric.mixed(i1, i2)  # generated once, then loaded from the disk cache
 
     def _local(self, x, pl):
         """f, J, f_(p1, p2), d2 (n, n, n), J_(p1, p2) (2, n, n) at one state."""

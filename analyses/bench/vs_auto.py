@@ -1,0 +1,348 @@
+"""bifurc beside AUTO-07p on the four tasks of issue 14 (run: ``python analyses/bench/vs_auto.py``).
+
+Tasks (the bifurc CLI commands; AUTO-07p is not installed here, so its figures are the
+ones in issue 14, measured on a 2-core machine of this kind, idle, 5 alternating rounds):
+
+- T1: the vesicle's tank-treading branch in eta_in at gamma = 0.5 from an integration, and
+  the fold (LP) curve from its fold over gamma in [0.05, 0.79];
+- T1': the same at gamma = 1 with the Hopf (HB) curve over gamma in [0.75, 3];
+- T2: the capsule's swinging cycle at (5.5, 1.2, 1) continued in eta_in over [5.5, 6];
+- T3: the capsule's cycle at (eta_in, gamma) = (5, 0.1) continued in gamma over [0.05, 0.1].
+
+For each task: the process wall time of the CLI command (a subprocess, caches warm, rounds
+alternating over the tasks, median), its CPU time (``resource.getrusage`` of the children,
+user + system) and the run's own time (``wall_s`` in its JSON); a cold first run with an
+empty ``BIFURC_CACHE``; and the wall and CPU time of
+``python -c "import bifurc; bifurc.load_model('capsule')"``.
+
+Values: every number each task prints (its JSON less the timings) is compared, to 1e-10
+relative to max(1, |value|), with ``vs_auto_reference.json`` beside this file. That
+reference was recorded from main *without* the speed work of issue 14 (``--record-from DIR``
+on a checkout of main; re-recorded when other work merged into main changes what the tasks
+print): it is a
+regression check of that speed work (the speed changes must not move any printed value),
+not a check of correctness; correctness is the test suite's (closed forms, AUTO's printed
+digits, finite differences).
+
+Python's bytecode cache counts as a warm cache: the children write and read ``.pyc`` files
+under a private ``PYTHONPYCACHEPREFIX`` (an environment with ``PYTHONDONTWRITEBYTECODE=1``
+otherwise recompiles every module of bifurc in every process, ~0.1 s); ``--no-bytecode``
+keeps the environment as it is. ``--baseline DIR`` also times another checkout (e.g. main
+before the speed work, ``git archive <commit> | tar -x -C DIR``) in the same rounds,
+alternating with this one, so that before/after ratios compare like with like.
+
+The machine may be shared: wall times are upper bounds; CPU times are the fairer measure.
+Outputs: ``analyses/bench/out/vs_auto.{md,json}`` (or ``--out DIR``).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+REFERENCE = Path(__file__).with_name("vs_auto_reference.json")
+
+TASKS = {
+    "T1": "continue vesicle --set gamma=0.5,eta_in=1 --vary eta_in --range 1:8 --start-from-integration 200 "
+          "--second gamma --range 0.05:0.79 --curve LP --json",
+    "T1'": "continue vesicle --set gamma=1,eta_in=1 --vary eta_in --range 1:8 --start-from-integration 200 "
+           "--second gamma --range 0.75:3 --curve HB --json",
+    "T2": "continue capsule --cycle --set eta_in=5.5,gamma=1.2,k_e=1 --vary eta_in --range 5.5:6.0 "
+          "--from-integration 500 --json",
+    "T3": "continue capsule --cycle --set eta_in=5,gamma=0.1,k_e=1 --vary gamma --range 0.05:0.1 "
+          "--from-integration 3000 --json",
+}
+#: AUTO-07p on the same tasks (issue 14): process wall (s), own time (s), points.
+AUTO = {"T1": (0.35, 0.020, "461 + 49"), "T1'": (0.34, 0.018, "355 + 57"),
+        "T2": (0.25, 0.044, "37"), "T3": (0.65, 0.098, "113")}
+IMPORT_CMD = [sys.executable, "-c", "import bifurc; bifurc.load_model('capsule')"]
+#: Keys whose values are timings or counters of work, not results.
+TIMING_KEYS = {"wall_s", "timings", "time_s", "cpu_s"}
+TOL = 1e-10
+
+
+#: Set by run(): whether children use a bytecode cache (a private PYTHONPYCACHEPREFIX).
+_PYCACHE = {"dir": None}
+
+
+def _env(cache, root=ROOT):
+    env = dict(os.environ, BIFURC_CACHE=str(cache))
+    env["PYTHONPATH"] = str(root) + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    if _PYCACHE["dir"] is not None:
+        env.pop("PYTHONDONTWRITEBYTECODE", None)
+        env["PYTHONPYCACHEPREFIX"] = str(_PYCACHE["dir"])
+    return env
+
+
+def run_timed(argv, cache, root=ROOT):
+    """Run ``argv`` with ``root`` first on the path; return (wall s, CPU s of the child, stdout)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    proc = subprocess.run(argv, env=_env(cache, root), capture_output=True, text=True, cwd=root)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if proc.returncode != 0:
+        raise RuntimeError(f"{' '.join(argv)} failed ({proc.returncode}):\n{proc.stderr[-3000:]}")
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu, proc.stdout
+
+
+def task_argv(task):
+    return [sys.executable, "-m", "bifurc", *TASKS[task].split()]
+
+
+def strip_timings(obj):
+    """The JSON less its timing entries (the values a task prints)."""
+    if isinstance(obj, dict):
+        return {k: strip_timings(v) for k, v in obj.items() if k not in TIMING_KEYS}
+    if isinstance(obj, list):
+        return [strip_timings(v) for v in obj]
+    return obj
+
+
+def compare(new, ref, path="", out=None):
+    """Differences between two JSON values: list of 'path: message' (floats to TOL).
+
+    Keys the reference does not have are outputs added to the CLI since it was recorded
+    (e.g. ``failures``, ``state_reduced``): not values of the reference, so not compared.
+    """
+    out = [] if out is None else out
+    if isinstance(ref, dict):
+        if isinstance(new, dict):
+            new = {k: v for k, v in new.items() if k in ref}
+        if not isinstance(new, dict) or set(new) != set(ref):
+            out.append(f"{path}: keys {sorted(new) if isinstance(new, dict) else type(new).__name__}"
+                       f" != {sorted(ref)}")
+            return out
+        for k in ref:
+            compare(new[k], ref[k], f"{path}/{k}", out)
+    elif isinstance(ref, list):
+        if not isinstance(new, list) or len(new) != len(ref):
+            out.append(f"{path}: length {len(new) if isinstance(new, list) else new!r} != {len(ref)}")
+            return out
+        for i, (a, b) in enumerate(zip(new, ref)):
+            compare(a, b, f"{path}[{i}]", out)
+    elif isinstance(ref, float) and isinstance(new, (int, float)) and not isinstance(new, bool):
+        if ref != ref:
+            if new == new:
+                out.append(f"{path}: {new!r} != nan")
+        elif abs(new - ref) > TOL * max(1.0, abs(ref)):
+            out.append(f"{path}: {new!r} != {ref!r} (diff {abs(new - ref):.3g})")
+    elif new != ref:
+        out.append(f"{path}: {new!r} != {ref!r}")
+    return out
+
+
+def _points(doc):
+    return " + ".join(str(len(b.get("points", []))) for b in doc.get("branches", []))
+
+
+SECTION_NAME = "vs_auto"
+
+
+def run(quick: bool = False):
+    """The benchmark as a report section (:class:`bifurc.bench.Section`; see :func:`measure`)."""
+    sys.path.insert(0, str(ROOT))
+    from bifurc.bench import Section, Table
+    res = measure(quick)
+    sec = Section("bifurc beside AUTO-07p (issue 14)", notes=[__doc__.split("\n\n")[1].replace("\n", " ")])
+    rows = []
+    for task, r in res["tasks"].items():
+        aw, ao, ap = AUTO[task]
+        rows.append((task, aw, ao, ap, r["wall_median"], r["cpu_median"], r["own_median"], r["points"],
+                     r["cold_wall"], r["cold_cpu"], r["values"]))
+    imp = res["import"]
+    sec.tables.append(Table(f"CLI tasks, caches warm ({res['rounds']} rounds, medians)",
+                            ("task", "AUTO wall [s]", "AUTO own [s]", "AUTO points", "wall [s]", "CPU [s]",
+                             "own wall_s [s]", "points", "cold wall [s]", "cold CPU [s]", "values"), rows,
+                            note=f"import bifurc + load_model('capsule'): wall {imp['wall_median']:.3f} s, "
+                                 f"CPU {imp['cpu_median']:.3f} s"))
+    if any(not r["values"].startswith(("same", "no reference")) for r in res["tasks"].values()):
+        sec.status = "values differ from the reference"
+    return sec
+
+
+def measure(quick: bool = False, rounds: int | None = None, out_dir: Path | None = None, record: bool = False,
+            baseline: Path | None = None, bytecode: bool = True):
+    """Time the tasks; return the results dict (also written as markdown and JSON).
+
+    Parameters
+    ----------
+    quick : bool
+        Two warm rounds instead of five (a smoke run; its medians are not the ones to quote).
+    rounds : int, optional
+        Warm rounds (overrides ``quick``).
+    out_dir : Path, optional
+        Where ``vs_auto.md`` / ``vs_auto.json`` go (default ``analyses/bench/out``).
+    record : bool
+        Write the values of this run as the reference (only before speed changes).
+    baseline : Path, optional
+        Another checkout timed in the same rounds (warm only), e.g. main before the speed work.
+    bytecode : bool
+        Let the children cache bytecode (in a private folder) even where the environment says not to.
+    """
+    rounds = rounds or (2 if quick else 5)
+    _PYCACHE["dir"] = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-pyc-")) if bytecode else None
+    out_dir = Path(out_dir or Path(__file__).with_name("out"))
+    out_dir.mkdir(parents=True, exist_ok=True)
+    res = {"rounds": rounds, "tasks": {}, "import": {}}
+    warm = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-warm-"))
+    try:
+        docs = {}
+        if _PYCACHE["dir"] is not None:  # libraries' bytecode as an ordinary install has it (cold = empty BIFURC_CACHE)
+            subprocess.run([sys.executable, "-c", "import bifurc.cli.main, sympy, heyoka, scipy.integrate, networkx, "
+                            "matplotlib.pyplot"], env=_env(warm), capture_output=True, cwd=ROOT)
+        for task in TASKS:  # cold first runs, each into an empty cache
+            cold = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-cold-"))
+            try:
+                w, c, text = run_timed(task_argv(task), cold)
+            finally:
+                shutil.rmtree(cold, ignore_errors=True)
+            docs[task] = json.loads(text)
+            res["tasks"][task] = {"cold_wall": w, "cold_cpu": c, "wall": [], "cpu": [], "own": []}
+        base_warm = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-base-")) if baseline else None
+        for task in TASKS:  # fill the warm caches
+            run_timed(task_argv(task), warm)
+            if baseline:
+                run_timed(task_argv(task), base_warm, baseline)
+        imp = res["import"] = {"wall": [], "cpu": []}
+        if baseline:
+            res["baseline"] = {"root": str(baseline), "import": {"wall": [], "cpu": []},
+                               "tasks": {t: {"wall": [], "cpu": [], "own": []} for t in TASKS}}
+        for _ in range(rounds):
+            for task in TASKS:
+                w, c, text = run_timed(task_argv(task), warm)
+                doc = json.loads(text)
+                r = res["tasks"][task]
+                r["wall"].append(w), r["cpu"].append(c), r["own"].append(doc.get("wall_s", float("nan")))
+                docs[task] = doc
+                if baseline:
+                    w, c, text = run_timed(task_argv(task), base_warm, baseline)
+                    r = res["baseline"]["tasks"][task]
+                    r["wall"].append(w), r["cpu"].append(c), r["own"].append(json.loads(text).get("wall_s"))
+            w, c, _ = run_timed(IMPORT_CMD, warm)
+            imp["wall"].append(w), imp["cpu"].append(c)
+            if baseline:
+                w, c, _ = run_timed(IMPORT_CMD, base_warm, baseline)
+                res["baseline"]["import"]["wall"].append(w), res["baseline"]["import"]["cpu"].append(c)
+        if base_warm:
+            shutil.rmtree(base_warm, ignore_errors=True)
+    finally:
+        shutil.rmtree(warm, ignore_errors=True)
+        if _PYCACHE["dir"] is not None:
+            shutil.rmtree(_PYCACHE["dir"], ignore_errors=True)
+
+    values = {t: strip_timings(d) for t, d in docs.items()}
+    if record:
+        REFERENCE.write_text(json.dumps(values, indent=1) + "\n")
+    ref = json.loads(REFERENCE.read_text()) if REFERENCE.exists() else None
+    for task, r in res["tasks"].items():
+        for k in ("wall", "cpu", "own"):
+            r[k + "_median"] = statistics.median(r[k])
+        r["points"] = _points(docs[task])
+        diffs = compare(values[task], ref[task]) if ref and task in ref else None
+        r["values"] = "no reference" if diffs is None else ("same to 1e-10" if not diffs else
+                                                            f"{len(diffs)} differ: " + "; ".join(diffs[:3]))
+    imp["wall_median"], imp["cpu_median"] = statistics.median(imp["wall"]), statistics.median(imp["cpu"])
+
+    lines = [f"# bifurc beside AUTO-07p (issue 14; {rounds} warm rounds, medians; wall times are upper "
+             "bounds on a shared machine)", "",
+             "| task | AUTO wall | AUTO own (points) | bifurc wall | bifurc CPU | bifurc own `wall_s` (points)"
+             " | cold wall / CPU | values |", "|---|---|---|---|---|---|---|---|"]
+    for task, r in res["tasks"].items():
+        aw, ao, ap = AUTO[task]
+        lines.append(f"| {task} | {aw:.2f} s | {ao:.3f} s ({ap}) | {r['wall_median']:.2f} s | "
+                     f"{r['cpu_median']:.2f} s | {r['own_median']:.3f} s ({r['points']}) | "
+                     f"{r['cold_wall']:.2f} / {r['cold_cpu']:.2f} s | {r['values']} |")
+    lines += ["", f"`import bifurc; bifurc.load_model('capsule')`: wall {imp['wall_median']:.3f} s, "
+              f"CPU {imp['cpu_median']:.3f} s (floor 0.2 s wall, idle machine)"]
+    if baseline:
+        b = res["baseline"]
+        lines += ["", f"Baseline `{baseline}` in the same rounds (medians; ratio = baseline / this):", "",
+                  "| task | wall | CPU | own `wall_s` |", "|---|---|---|---|"]
+        for task, r in b["tasks"].items():
+            me = res["tasks"][task]
+            cells = []
+            for k in ("wall", "cpu", "own"):
+                r[k + "_median"] = statistics.median(r[k])
+                cells.append(f"{r[k + '_median']:.3f} s (x{r[k + '_median'] / me[k + '_median']:.2f})")
+            lines.append(f"| {task} | " + " | ".join(cells) + " |")
+        bi = b["import"]
+        bi["wall_median"], bi["cpu_median"] = statistics.median(bi["wall"]), statistics.median(bi["cpu"])
+        lines.append(f"| import + load_model | {bi['wall_median']:.3f} s (x{bi['wall_median'] / imp['wall_median']:.2f})"
+                     f" | {bi['cpu_median']:.3f} s (x{bi['cpu_median'] / imp['cpu_median']:.2f}) | |")
+    lines.append(f"bytecode cache: {'on (private PYTHONPYCACHEPREFIX)' if bytecode else 'as the environment has it'}")
+    try:
+        load = os.getloadavg()
+        lines.append(f"load average at the end: {load[0]:.1f} on {os.cpu_count()} CPUs")
+    except OSError:
+        pass
+    text = "\n".join(lines) + "\n"
+    (out_dir / "vs_auto.md").write_text(text)
+    (out_dir / "vs_auto.json").write_text(json.dumps(res, indent=1) + "\n")
+    print(text)
+    return res
+
+
+def record_from(root):
+    """Write the reference from the checkout ``root`` (main before the speed work), one run of each task."""
+    cache = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-ref-"))
+    try:
+        values = {t: strip_timings(json.loads(run_timed(task_argv(t), cache, Path(root))[2])) for t in TASKS}
+    finally:
+        shutil.rmtree(cache, ignore_errors=True)
+    REFERENCE.write_text(json.dumps(values, indent=1) + "\n")
+    print(f"reference written from {root}: {REFERENCE}")
+    return 0
+
+
+def check(tasks):
+    """Run ``tasks`` once (``$BIFURC_CACHE`` as it is) and compare their values with the reference."""
+    ref = json.loads(REFERENCE.read_text())
+    cache = Path(os.environ.get("BIFURC_CACHE", Path.home() / ".cache" / "bifurc"))
+    bad = 0
+    for task in tasks:
+        w, c, text = run_timed(task_argv(task), cache)
+        doc = json.loads(text)
+        diffs = compare(strip_timings(doc), ref[task])
+        bad += bool(diffs)
+        print(f"{task}: wall {w:.2f} s, CPU {c:.2f} s, own {doc.get('wall_s', float('nan')):.3f} s, "
+              + ("values same to 1e-10" if not diffs else f"{len(diffs)} values differ: " + "; ".join(diffs[:5])))
+    return 1 if bad else 0
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="two warm rounds (smoke run)")
+    ap.add_argument("--rounds", type=int, default=None, help="warm rounds (default 5, 2 with --quick)")
+    ap.add_argument("--out", type=Path, default=None, help="output folder")
+    ap.add_argument("--record", action="store_true",
+                    help="write this run's values as the reference (only before speed changes)")
+    ap.add_argument("--check", nargs="*", metavar="TASK", default=None,
+                    help="only run the tasks named (all without names) once with the current cache and "
+                         "compare their values with the reference; no timing")
+    ap.add_argument("--baseline", type=Path, default=None, help="another checkout to time in the same rounds")
+    ap.add_argument("--no-bytecode", action="store_true", help="keep the environment's PYTHONDONTWRITEBYTECODE")
+    ap.add_argument("--record-from", type=Path, default=None, metavar="DIR",
+                    help="write the reference from another checkout (main without the speed work)")
+    a = ap.parse_args(argv)
+    if a.record_from is not None:
+        return record_from(a.record_from)
+    if a.check is not None:
+        return check(a.check or list(TASKS))
+    res = measure(a.quick, a.rounds, a.out, a.record, a.baseline, not a.no_bytecode)
+    bad = [t for t, r in res["tasks"].items() if not r["values"].startswith(("same", "no reference"))]
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
