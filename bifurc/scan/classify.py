@@ -1,0 +1,414 @@
+"""What a flow settles on, with the evidence: a generic classification of attractors.
+
+For each initial state the motion after a transient is named as one of
+:data:`KINDS`:
+
+- ``equilibrium``: the vector field vanishes there (Newton converged, no
+  eigenvalue with a positive real part); evidence: state, eigenvalues;
+- ``periodic``: a periodic orbit (converged by shooting, no Floquet
+  multiplier outside the unit circle); evidence: period, winding vector
+  (turns of each angle per period), multipliers;
+- ``locked``: a periodic orbit on which two angles both rotate, ``p:q``
+  (the ratio named by :func:`bifurc.rotation.rotation`, the orbit converged);
+- ``quasi-periodic``: two rotating angles (or one angle and a section's
+  oscillation) whose frequency ratio has no ``p:q`` with ``q <= max_q``
+  inside its error bar, the error bar below ``qp_tol`` (ratio and error bar
+  as evidence); or, where the ratio converges too slowly for that test,
+  Lyapunov exponents with exactly two zeros and the rest negative;
+- ``period-doubled``: the simplest ratio's orbit is unstable, but the orbit
+  with the doubled winding ``2p:2q`` converges and is stable;
+- ``chaotic``: the largest Lyapunov exponent (Benettin with periodic QR on the
+  variational equations, :mod:`.lyapunov`) exceeds its error bar and
+  ``chaos_floor``;
+- ``undecided``: none of the above could be shown (the message says why).
+
+Several initial states per point find coexisting attractors; attractors with
+the same kind and frequencies are merged. The model-specific names (the
+capsule's TT, TB, SW, ...) are in :mod:`.modes`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..backends import get_backend
+from ..errors import IntegrationError
+from ..model import load_model
+from .lyapunov import LyapunovOptions, lyapunov_spectrum
+
+__all__ = ["KINDS", "ClassifyOptions", "Attractor", "Classification", "classify", "classify_one"]
+
+KINDS = ("equilibrium", "periodic", "locked", "quasi-periodic", "period-doubled", "chaotic", "undecided")
+
+
+@dataclass(frozen=True)
+class ClassifyOptions:
+    """Options of :func:`classify` (validated).
+
+    Parameters
+    ----------
+    transient : float
+        Time integrated before anything is measured (time units).
+    T : float
+        Averaging window of the frequencies (time units).
+    max_q : int
+        Largest ``p``, ``q`` named as a locking ratio.
+    qp_tol : float
+        Largest relative error bar of an unlocked ratio called quasi-periodic.
+    eq_tol : float
+        ``max |f(x)|`` after the transient below which an equilibrium is sought
+        by Newton.
+    lyapunov : {"auto", "always", "never"}
+        ``auto``: only when neither an equilibrium, an orbit nor a torus was shown.
+    lyapunov_T, lyapunov_dt : float
+        Window and renormalisation interval of the exponents.
+    chaos_floor : float
+        Smallest largest-exponent called chaotic (per time unit): exponents of
+        regular motion converge to 0 like ``log(...)/T``.
+    tol : float
+        Integrator tolerance.
+    """
+
+    transient: float = 500.0
+    T: float = 1000.0
+    max_q: int = 12
+    qp_tol: float = 1e-5
+    eq_tol: float = 1e-4
+    lyapunov: str = "auto"
+    lyapunov_T: float = 400.0
+    lyapunov_dt: float = 0.5
+    chaos_floor: float = 0.01
+    tol: float = 1e-13
+
+    def __post_init__(self):
+        for name in ("transient", "T", "qp_tol", "eq_tol", "lyapunov_T", "lyapunov_dt", "chaos_floor", "tol"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise ValueError(f"ClassifyOptions.{name} = {v!r}; expected a finite number >= 0")
+        if self.T <= 0:
+            raise ValueError(f"ClassifyOptions.T = {self.T!r}; expected a positive number")
+        if not (isinstance(self.max_q, int) and self.max_q >= 1):
+            raise ValueError(f"ClassifyOptions.max_q = {self.max_q!r}; expected an integer >= 1")
+        if self.lyapunov not in ("auto", "always", "never"):
+            raise ValueError(f"ClassifyOptions.lyapunov = {self.lyapunov!r}; expected 'auto', 'always' or 'never'")
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "ClassifyOptions":
+        """Build from a mapping; an unknown key is an error naming the valid ones."""
+        from ..rotation.birkhoff import build_options
+        return build_options(cls, d)
+
+
+@dataclass
+class Attractor:
+    """One attractor (plain data).
+
+    Attributes
+    ----------
+    kind : str
+        One of :data:`KINDS`.
+    evidence : dict
+        JSON-ready numbers backing the kind: ``frequencies``/``errors``
+        (turns per time unit, signed), ``ratio``/``ratio_error``, ``winding``,
+        ``period``, ``multipliers`` ([re, im] pairs), ``eigenvalues``,
+        ``lyapunov``/``lyapunov_error``, ``window`` (the averaging window
+        of the frequencies), ``starts`` (indices of the initial
+        states that reached it) and a ``message``.
+    x : numpy.ndarray, shape (n,)
+        A state on (or near) the attractor.
+    """
+
+    kind: str
+    evidence: dict
+    x: np.ndarray
+
+    def to_dict(self) -> dict:
+        return {"kind": self.kind, "evidence": self.evidence, "state": [float(v) for v in self.x]}
+
+
+@dataclass
+class Classification:
+    """All attractors found at one parameter point (plain data).
+
+    Attributes
+    ----------
+    params : dict
+    attractors : list of Attractor
+        Distinct attractors, in the order of the first start that found each.
+    label : str
+        The kinds joined by ``" + "`` (coexistence) — a model's names
+        (:mod:`.modes`) replace it where they apply.
+    """
+
+    params: dict
+    attractors: list
+    label: str
+
+    def to_dict(self) -> dict:
+        return {"params": dict(self.params), "label": self.label,
+                "attractors": [a.to_dict() for a in self.attractors]}
+
+
+def _c(z):
+    return [float(np.real(z)), float(np.imag(z))]
+
+
+def _equilibrium(model, p, x, options):
+    """The equilibrium near ``x`` (Attractor; ``kind="undecided"`` when unstable) or None."""
+    from ..newton import NewtonOptions, newton
+    num = model.numeric
+    f = np.asarray(num.f(x, p), float)
+    if not (np.all(np.isfinite(f)) and np.max(np.abs(f)) < options.eq_tol):
+        return None
+    res = newton(lambda y: num.f(y, p), lambda y: num.J(y, p), x, NewtonOptions())
+    if not res.converged:
+        return None
+    ev = np.linalg.eigvals(np.asarray(num.J(res.x, p), float))
+    if np.max(ev.real) > 0:
+        # the start sat (or the run stalled) on an unstable equilibrium: exponents measured there are
+        # its eigenvalues' real parts, not evidence of chaos
+        return Attractor("undecided", {"eigenvalues": [_c(e) for e in ev], "message":
+                         "the motion sits on an unstable equilibrium (max Re(eigenvalue) = "
+                         f"{np.max(ev.real):.6g}): start elsewhere"}, res.x)
+    return Attractor("equilibrium", {"eigenvalues": [_c(e) for e in ev],
+                                     "residual": float(np.max(np.abs(num.f(res.x, p)))),
+                                     "message": f"Newton converged ({res.message}); "
+                                                f"max Re(eigenvalue) = {np.max(ev.real):.6g}"}, res.x)
+
+
+def _orbit_evidence(orb, extra=None):
+    ev = {"period": float(orb.period), "winding": {k: int(v) for k, v in orb.winding.items()},
+          "multipliers": [_c(m) for m in np.atleast_1d(orb.multipliers)],
+          "residual": float(orb.residual)}
+    ev.update(extra or {})
+    return ev
+
+
+def _cycle(model, p, x, options, winding=None):
+    """An attracting periodic orbit from an integration (PeriodicOrbit) or None, and why not."""
+    from ..periodic import CycleProblem, cycle_from_integration
+    try:
+        orb, _ = cycle_from_integration(CycleProblem(model, p), x, transient=0.0, winding=winding,
+                                        window=min(options.T, 400.0))
+    except (ValueError, IntegrationError) as exc:
+        return None, f"no periodic orbit from the integration ({exc})"
+    if not orb.converged:
+        return None, f"the periodic orbit did not converge ({orb.message})"
+    mu = np.atleast_1d(orb.multipliers)
+    if mu.size and np.max(np.abs(mu)) > 1 + 1e-6:
+        return None, f"the periodic orbit found is unstable (|mu| = {np.max(np.abs(mu)):.6g})"
+    return orb, ""
+
+
+def _lyapunov(model, p, x, options):
+    res = lyapunov_spectrum(model, p, x, LyapunovOptions(T=options.lyapunov_T, dt=options.lyapunov_dt,
+                                                         tol=max(options.tol, 1e-12)))
+    if not res.ok:
+        return None, res.message
+    return res, ""
+
+
+def _freq_evidence(rot, sections):
+    ev = {"frequencies": {k: float(v) for k, v in rot.frequencies.items()},
+          "errors": {k: float(v) for k, v in rot.errors.items()}, "window": float(rot.averages.T)}
+    if math.isfinite(rot.estimate):
+        ev["ratio_estimate"] = float(rot.estimate)
+        ev["ratio_error"] = float(rot.error)
+    return ev
+
+
+def _section_torus(model, p, rot, angles, sections, ropts, evidence):
+    """One turning angle against a section's oscillation: locked ``0:q:r`` or quasi-periodic, or None.
+
+    A libration in one angle (the capsule's swinging theta) while another
+    turns (phi) is a 2-torus whose second frequency is the section's; its
+    ratio is named like two angles' (:func:`bifurc.rotation.name_ratio`), and
+    ``q:r`` is locked only when the orbit with ``q`` turns of the angle per
+    ``r`` section crossings converges and is stable.
+    """
+    from ..periodic import CycleGuess, CycleProblem, solve_cycle
+    from ..rotation import name_ratio
+    f, e = rot.frequencies, rot.errors
+    turning = [a for a in angles if rot.senses.get(a, 0) != 0]
+    secs = [s for s in sections if s in f and math.isfinite(f[s]) and f[s] > 0 and math.isfinite(e.get(s, math.nan))]
+    if len(turning) != 1 or not secs:
+        return None
+    a, s = turning[0], secs[0]
+    cand, r, er = name_ratio(f[a], e[a], f[s], e[s], max_q=ropts.max_q, sigma=ropts.sigma)
+    ev = dict(evidence, ratio_estimate=float(r), ratio_error=float(er), ratio_of=[a, s])
+    if cand is not None and cand[0] > 0 and cand[1] > 0:
+        q, rr = cand
+        winding = {b: 0 for b in model.angles}
+        winding[a] = int(np.sign(f[a])) * q
+        T = rr / f[s]
+        try:
+            orb = solve_cycle(CycleProblem(model, p, winding), CycleGuess(np.asarray(rot.averages.x_end, float), T))
+        except (ValueError, IntegrationError):
+            orb = None
+        if orb is not None and orb.converged:
+            mu = np.atleast_1d(orb.multipliers)
+            if not mu.size or np.max(np.abs(mu)) <= 1 + ropts.stable_tol:
+                ev = _orbit_evidence(orb, ev)
+                ev["ratio"] = [0, int(q), int(rr)]
+                ev["message"] = (f"{a} turns {q} times per {rr} crossings of {s!r}: orbit converged "
+                                 f"(period {orb.period:.10g})")
+                return Attractor("locked", ev, np.asarray(orb.x0, float))
+        return None
+    rel = er / max(abs(r), 1e-300) if math.isfinite(r) else math.inf
+    if cand is None and rel <= ropts.qp_tol:
+        ev["message"] = (f"{a} against {s!r}: no ratio with q <= {ropts.max_q} within the error bar "
+                         f"{er:.2e} (relative {rel:.1e})")
+        return Attractor("quasi-periodic", ev, np.asarray(rot.averages.x_end, float))
+    return None
+
+
+def classify_one(model, params=None, x0=None, *, sections=(), options: ClassifyOptions = ClassifyOptions()):
+    """The attractor reached from ``x0`` (:class:`Attractor`).
+
+    Parameters
+    ----------
+    model : Model or str
+        A flow.
+    params : dict or array, optional
+    x0 : array_like, shape (n,), optional
+    sections : sequence of str
+        Oscillations whose frequencies join the evidence (e.g. the capsule's
+        swinging ``"theta=0,alpha<0.2"``).
+    options : ClassifyOptions
+    """
+    from ..rotation import AverageOptions, RotationOptions, rotation
+    from ..rotation.locking import locked_orbit
+    model = load_model(model)
+    p = model.param_vector(params)
+    x = np.array(model.x0 if x0 is None else x0, float)
+    be = get_backend(model)
+    try:
+        x = be.flow(x, (0.0, options.transient), p, tol=options.tol)
+    except IntegrationError as exc:
+        return Attractor("undecided", {"message": f"the transient failed: {exc}"}, x)
+    eq = _equilibrium(model, p, x, options)
+    if eq is not None:
+        return eq
+    evidence, why = {}, ""
+    angles = tuple(model.angles)[:2]
+    rot = None
+    if angles:
+        ropts = RotationOptions(average=AverageOptions(T=options.T, transient=0.0, tol=options.tol),
+                                max_q=options.max_q, qp_tol=options.qp_tol)
+        rot = rotation(model, p, x, angles=angles, sections=sections, options=ropts)
+        if rot.status == "failed" and sections:  # a section with too few crossings spoils the averages
+            rot = rotation(model, p, x, angles=angles, options=ropts)
+        if rot.status != "failed":
+            evidence = _freq_evidence(rot, sections)
+            x = np.asarray(rot.averages.x_end, float)
+        if rot.status == "locked" and hasattr(rot.orbit, "period"):
+            both = len(angles) == 2 and all(rot.ratio)
+            ev = _orbit_evidence(rot.orbit, evidence)
+            ev["ratio"] = [int(v) for v in rot.ratio]
+            ev["message"] = rot.message
+            return Attractor("locked" if both else "periodic", ev, np.asarray(rot.orbit.x0, float))
+        if rot.status == "quasi-periodic" and len(angles) == 2:
+            evidence["message"] = rot.message
+            return Attractor("quasi-periodic", evidence, x)
+        why = rot.message
+        torus = _section_torus(model, p, rot, angles, sections, ropts, evidence)
+        if torus is not None:
+            return torus
+        if rot.candidate is not None and len(angles) == 2:
+            pn, qn = rot.candidate
+            orb, winding, mu, why2 = locked_orbit(model, p, rot.averages, angles, (2 * pn, 2 * qn), ropts)
+            if orb is not None:
+                ev = _orbit_evidence(orb, evidence)
+                ev["ratio"] = [2 * pn, 2 * qn]
+                ev["message"] = (f"the {pn}:{qn} orbit is unstable or absent; the doubled {2 * pn}:{2 * qn} "
+                                 f"orbit converged ({why2})")
+                return Attractor("period-doubled", ev, np.asarray(orb.x0, float))
+    if rot is None or rot.status in ("no rotation", "chaotic or undecided") or len(angles) == 1:
+        still = rot is not None and all(rot.senses.get(a, 0) == 0 for a in angles)
+        if rot is None or still or len(angles) == 1:
+            # a libration (no angle turns), a flow with no angles, or one turning angle: an orbit
+            # from the integration's close returns (one angle cannot lock against another)
+            zero = {a: 0 for a in model.angles} if still else None
+            orb, why3 = _cycle(model, p, x, options, winding=zero)
+            if orb is not None:
+                return Attractor("periodic", _orbit_evidence(orb, {**evidence, "message":
+                                 "periodic orbit converged from the integration"}), np.asarray(orb.x0, float))
+            why = "; ".join(w for w in (why, why3) if w)
+    if options.lyapunov == "never":
+        return Attractor("undecided", {**evidence, "message": why or "no test applied"}, x)
+    lr, why4 = _lyapunov(model, p, x, options)
+    if lr is None:
+        return Attractor("undecided", {**evidence, "message": "; ".join(w for w in (why, why4) if w)}, x)
+    lam, err = lr.largest, float(lr.errors[0])
+    evidence.update({"lyapunov": [float(v) for v in lr.exponents], "lyapunov_error": [float(v) for v in lr.errors]})
+    if lam > max(options.chaos_floor, 3 * err):
+        evidence["message"] = (f"largest Lyapunov exponent {lam:.4g} +- {err:.2g} > 0 ({lr.message})"
+                               + (f"; {why}" if why else ""))
+        return Attractor("chaotic", evidence, lr.x_end)
+    ex, er = lr.exponents, lr.errors
+    zero = np.abs(ex) <= np.maximum(options.chaos_floor, 3 * er)
+    if ex.size >= 3 and zero[0] and zero[1] and np.all(ex[2:] < -np.maximum(options.chaos_floor, 3 * er[2:])):
+        # two exponents 0 and the rest negative: an attracting 2-torus whose frequency ratio
+        # converges too slowly for the qp_tol test (near its bifurcations)
+        evidence["message"] = (f"{why}; Lyapunov exponents {ex[0]:.2g}, {ex[1]:.2g} ~ 0 and the rest negative "
+                               "(an attracting 2-torus)")
+        return Attractor("quasi-periodic", evidence, lr.x_end)
+    evidence["message"] = (f"{why}; largest Lyapunov exponent {lam:.3g} +- {err:.2g} is not clearly positive "
+                           "(regular motion not shown to be an orbit or a torus)")
+    return Attractor("undecided", evidence, lr.x_end)
+
+
+def _same(a: Attractor, b: Attractor) -> bool:
+    if a.kind != b.kind:
+        return False
+    fa, fb = a.evidence.get("frequencies", {}), b.evidence.get("frequencies", {})
+    if a.evidence.get("ratio") != b.evidence.get("ratio") or a.evidence.get("winding") != b.evidence.get("winding"):
+        return False
+    for k in set(fa) & set(fb):
+        ea = a.evidence.get("errors", {}).get(k, 0.0) + b.evidence.get("errors", {}).get(k, 0.0)
+        if abs(fa[k] - fb[k]) > 10 * ea + 1e-6 * max(1.0, abs(fa[k])):
+            return False
+    if a.kind == "equilibrium":
+        return bool(np.max(np.abs(a.x - b.x)) < 1e-6 * max(1.0, np.max(np.abs(a.x))))
+    if a.kind == "periodic" and "period" in a.evidence:
+        return abs(a.evidence["period"] - b.evidence["period"]) < 1e-6 * a.evidence["period"]
+    return True
+
+
+def classify(model, params=None, starts=None, *, sections=(), options: ClassifyOptions = ClassifyOptions()):
+    """The attractors reached from several initial states at one parameter point.
+
+    Parameters
+    ----------
+    model : Model or str
+    params : dict or array, optional
+    starts : array_like, shape (k, n), optional
+        Initial states (default: the model's initial state alone).
+    sections : sequence of str
+    options : ClassifyOptions
+
+    Returns
+    -------
+    Classification
+        ``label`` is the kind of the one attractor, or the distinct kinds
+        joined by ``" + "``.
+    """
+    model = load_model(model)
+    p = model.param_vector(params)
+    X = np.atleast_2d(np.asarray(model.x0 if starts is None else starts, float))
+    if X.shape[1] != model.n_states:
+        raise ValueError(f"starts have {X.shape[1]} columns; expected {model.n_states} ({model.state_names})")
+    found = []
+    for i, x0 in enumerate(X):
+        a = classify_one(model, p, x0, sections=sections, options=options)
+        for b in found:
+            if _same(a, b):
+                b.evidence["starts"].append(i)
+                break
+        else:
+            a.evidence["starts"] = [i]
+            found.append(a)
+    label = " + ".join(dict.fromkeys(a.kind for a in found))
+    return Classification(model.param_dict(p), found, label)
