@@ -155,12 +155,12 @@ def _c(z):
     return [float(np.real(z)), float(np.imag(z))]
 
 
-def _equilibrium(model, p, x, options):
+def _equilibrium(model, p, x, options, gate=True):
     """The equilibrium near ``x`` (Attractor; ``kind="undecided"`` when unstable) or None."""
     from ..newton import NewtonOptions, newton
     num = model.numeric
     f = np.asarray(num.f(x, p), float)
-    if not (np.all(np.isfinite(f)) and np.max(np.abs(f)) < options.eq_tol):
+    if not np.all(np.isfinite(f)) or (gate and np.max(np.abs(f)) >= options.eq_tol):
         return None
     res = newton(lambda y: num.f(y, p), lambda y: num.J(y, p), x, NewtonOptions())
     if not res.converged:
@@ -348,6 +348,14 @@ def classify_one(model, params=None, x0=None, *, sections=(), options: ClassifyO
                                + (f"; {why}" if why else ""))
         return Attractor("chaotic", evidence, lr.x_end)
     ex, er = lr.exponents, lr.errors
+    if ex[0] < -3 * er[0]:
+        # every exponent negative: the motion contracts to a point (a slowly attracting
+        # equilibrium, e.g. just before a Hopf bifurcation)
+        eq = _equilibrium(model, p, lr.x_end, options, gate=False)
+        if eq is not None and eq.kind == "equilibrium":
+            eq.evidence.update(lyapunov=[float(v) for v in ex], lyapunov_error=[float(v) for v in er])
+            eq.evidence["message"] += f"; slowly attracting (largest Lyapunov exponent {ex[0]:.3g})"
+            return eq
     zero = np.abs(ex) <= np.maximum(options.chaos_floor, 3 * er)
     if ex.size >= 3 and zero[0] and zero[1] and np.all(ex[2:] < -np.maximum(options.chaos_floor, 3 * er[2:])):
         # two exponents 0 and the rest negative: an attracting 2-torus whose frequency ratio

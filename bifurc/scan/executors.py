@@ -1,0 +1,155 @@
+"""Where the points of a scan are computed: serially, in a local process pool, or on dask.distributed.
+
+Every executor has one method, :meth:`Executor.run`, which takes a picklable
+top-level function and a list of tasks and yields ``(task, result)`` as each
+finishes, in whatever order. The scan's result does not depend on that order
+(:mod:`.grid`), so it is the same whichever executor ran it.
+
+- :class:`SerialExecutor`: in this process (Model objects that are not files
+  can be scanned only here).
+- :class:`ProcessExecutor` (the default): a local pool of ``workers``
+  processes started with ``spawn`` (the compiled integrators hold threads,
+  which ``fork`` does not copy safely).
+- :class:`DaskExecutor`: a ``distributed.LocalCluster`` of ``workers``
+  processes, or an existing cluster at ``scheduler`` (``tcp://host:port``).
+  A worker that dies has its tasks rescheduled by dask on the others.
+"""
+from __future__ import annotations
+
+import os
+
+__all__ = ["Executor", "SerialExecutor", "ProcessExecutor", "DaskExecutor", "make_executor", "EXECUTORS"]
+
+EXECUTORS = ("serial", "process", "dask")
+
+
+class Executor:
+    """Base class: a context manager with :meth:`run`."""
+
+    name = "base"
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def close(self):
+        pass
+
+    def run(self, fn, tasks):  # pragma: no cover
+        raise NotImplementedError
+
+
+class SerialExecutor(Executor):
+    """Compute the tasks one after the other in this process."""
+
+    name = "serial"
+
+    def run(self, fn, tasks):
+        for t in tasks:
+            yield t, fn(t)
+
+
+class ProcessExecutor(Executor):
+    """A local process pool (``concurrent.futures``, ``spawn`` start method).
+
+    Parameters
+    ----------
+    workers : int, optional
+        Processes (default: the CPUs this process may use).
+    """
+
+    name = "process"
+
+    def __init__(self, workers: int | None = None):
+        import concurrent.futures as cf
+        import multiprocessing as mp
+        if workers is None:
+            n = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+        else:
+            n = workers
+        if not (isinstance(n, int) and n >= 1):
+            raise ValueError(f"workers = {workers!r}; expected an integer >= 1")
+        self.workers = n
+        self._pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn"))
+
+    def close(self):
+        # cancel what has not started: an interrupted run keeps only finished points
+        self._pool.shutdown(wait=True, cancel_futures=True)
+
+    def run(self, fn, tasks):
+        import concurrent.futures as cf
+        futs = {self._pool.submit(fn, t): t for t in tasks}
+        for f in cf.as_completed(futs):
+            yield futs[f], f.result()
+
+
+class DaskExecutor(Executor):
+    """dask.distributed: a new ``LocalCluster`` of ``workers`` processes, or the cluster at ``scheduler``.
+
+    Parameters
+    ----------
+    workers : int, optional
+        Worker processes of a new local cluster (one thread each).
+    scheduler : str, optional
+        Address of an existing scheduler (``tcp://host:port``); exclusive with ``workers``.
+    processes : bool
+        Local cluster only: workers as processes (True) or threads of this
+        process (False: one worker, the cheap choice for tests).
+    """
+
+    name = "dask"
+
+    def __init__(self, workers: int | None = None, scheduler: str | None = None, processes: bool = True):
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError as exc:  # pragma: no cover - the optional dependency
+            raise ImportError("the dask executor needs dask.distributed: pip install 'bifurc[dask]'") from exc
+        if workers is not None and scheduler is not None:
+            raise ValueError("give either workers (a new local cluster) or scheduler (an existing one), not both")
+        self._cluster = None
+        if scheduler is not None:
+            if not isinstance(scheduler, str) or "://" not in scheduler:
+                raise ValueError(f"scheduler = {scheduler!r}; expected an address like tcp://host:8786")
+            self.client = Client(scheduler)
+        else:
+            n = 1 if workers is None else workers
+            if not (isinstance(n, int) and n >= 1):
+                raise ValueError(f"workers = {workers!r}; expected an integer >= 1")
+            self._cluster = LocalCluster(n_workers=n if processes else 1, threads_per_worker=1,
+                                         processes=processes, dashboard_address=None)
+            self.client = Client(self._cluster)
+
+    def close(self):
+        self.client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+
+    def run(self, fn, tasks):
+        from distributed import as_completed
+        # pure=False: a task is one computation even if dask could hash it equal to another
+        futs = self.client.map(fn, tasks, pure=False)
+        index = {f.key: t for f, t in zip(futs, tasks)}
+        try:
+            for f in as_completed(futs):
+                yield index[f.key], f.result()
+        finally:
+            self.client.cancel(futs)
+
+
+def make_executor(kind: str = "process", *, workers: int | None = None, scheduler: str | None = None,
+                  processes: bool = True) -> Executor:
+    """The executor named ``kind`` (one of :data:`EXECUTORS`).
+
+    ``workers`` or ``scheduler`` given with the default kind selects dask
+    (the CLI's ``--workers N`` / ``--scheduler ADDRESS``).
+    """
+    if kind not in EXECUTORS:
+        raise ValueError(f"executor = {kind!r}; expected one of {EXECUTORS}")
+    if kind == "serial":
+        return SerialExecutor()
+    if kind == "process":
+        return ProcessExecutor(workers)
+    return DaskExecutor(workers, scheduler, processes)

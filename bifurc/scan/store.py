@@ -1,0 +1,114 @@
+"""Append-only results of a scan on disk: every finished cell survives an interruption.
+
+A run directory holds
+
+- ``run.json``: what the run computes (model, fixed parameters, axes, lattice,
+  classifier options): a resumed run must match it exactly, else it is
+  refused naming the differences;
+- ``cells.jsonl``: one JSON object per computed point, appended and flushed
+  (``fsync``) as each finishes: ``{"key": [i, j], "params": {...}, "label":
+  ..., "evidence": {...}}``;
+- ``boundaries.jsonl``: one JSON object per traced (or sampled) boundary.
+
+A process killed while writing leaves at most a truncated last line, which
+:meth:`Store.load` skips (and the point is computed again). Nothing is ever
+rewritten in place.
+"""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+__all__ = ["Store", "RunMismatch"]
+
+
+class RunMismatch(ValueError):
+    """A resumed run asks for something other than what the directory holds."""
+
+
+def _diff(saved, given, where=""):
+    out = []
+    if isinstance(saved, dict) and isinstance(given, dict):
+        for k in sorted(set(saved) | set(given)):
+            if k not in saved or k not in given:
+                out.append(f"{where}{k}: {'missing' if k not in saved else saved[k]!r} -> "
+                           f"{'missing' if k not in given else given[k]!r}")
+            else:
+                out.extend(_diff(saved[k], given[k], f"{where}{k}."))
+    elif saved != given:
+        out.append(f"{where.rstrip('.')}: saved {saved!r}, asked {given!r}")
+    return out
+
+
+def _jsonable(obj):
+    return json.loads(json.dumps(obj, default=float))
+
+
+class Store:
+    """The results directory of one scan.
+
+    Parameters
+    ----------
+    path : str or Path
+        Directory (created).
+    spec : dict
+        JSON-ready description of the run (written to ``run.json``).
+    resume : bool
+        Keep what ``path`` holds (it must describe the same ``spec``); without
+        it an existing ``cells.jsonl`` is an error (never silently overwritten).
+    """
+
+    def __init__(self, path, spec: dict, resume: bool = False):
+        self.path = Path(path)
+        self.path.mkdir(parents=True, exist_ok=True)
+        self.spec = _jsonable(spec)
+        run, cells = self.path / "run.json", self.path / "cells.jsonl"
+        if cells.exists() and not resume:
+            raise FileExistsError(f"{self.path} already holds a run (cells.jsonl); pass resume=True "
+                                  "(--resume) to continue it, or choose another directory")
+        if resume and run.exists():
+            diffs = _diff(json.loads(run.read_text()), self.spec)
+            if diffs:
+                raise RunMismatch(f"{self.path} holds a different run; differences: " + "; ".join(diffs))
+        else:
+            tmp = run.with_suffix(".tmp")
+            tmp.write_text(json.dumps(self.spec, indent=1, sort_keys=True))
+            os.replace(tmp, run)
+
+    # -- reading -------------------------------------------------------------
+    def _lines(self, name):
+        p = self.path / name
+        if not p.exists():
+            return []
+        out = []
+        with open(p) as fh:
+            for line in fh:
+                try:
+                    out.append(json.loads(line))
+                except json.JSONDecodeError:  # a line cut short by a kill: computed again
+                    continue
+        return out
+
+    def load(self) -> dict:
+        """Every finished point: ``(i, j) -> record`` (the last record of a key wins)."""
+        return {tuple(r["key"]): r for r in self._lines("cells.jsonl")}
+
+    def boundaries(self) -> list:
+        return self._lines("boundaries.jsonl")
+
+    # -- appending -----------------------------------------------------------
+    def _append(self, name, record):
+        line = json.dumps(_jsonable(record), sort_keys=True) + "\n"
+        with open(self.path / name, "a") as fh:
+            fh.write(line)
+            fh.flush()
+            os.fsync(fh.fileno())
+
+    def add(self, record: dict) -> None:
+        """Append one finished point (``key``, ``params``, ``label``, ``evidence``)."""
+        self._append("cells.jsonl", record)
+
+    def add_boundary(self, record: dict) -> None:
+        """Append one boundary (``type``, ``between``, ``points``, ...)."""
+        self._append("boundaries.jsonl", record)
