@@ -39,6 +39,12 @@ def test_quadtree_refines_only_where_corners_disagree():
     assert not any(abs(lat.value(k)[0] - 0.875) < 1e-12 for k in labels)
 
 
+@pytest.fixture(scope="module")
+def reference():
+    """The uninterrupted serial run every other run is compared with."""
+    return phase_diagram(*CASE, options=options(), executor=SerialExecutor())
+
+
 def _hopf_check(pd):
     hb = [b for b in pd.boundaries if b["type"] == "HB"]
     assert hb and hb[0]["between"] == ["equilibrium", "periodic"]
@@ -53,8 +59,8 @@ def _cells(pd):
     return [(tuple(c["key"]), c["params"], c["label"]) for c in pd.cells]
 
 
-def test_serial_and_dask_local_cluster_give_the_same_diagram(tmp_path):
-    serial = phase_diagram(*CASE, options=options(), executor=SerialExecutor())
+def test_serial_and_dask_local_cluster_give_the_same_diagram(tmp_path, reference):
+    serial = reference
     _hopf_check(serial)
     labels = {c["label"] for c in serial.cells}
     assert {"equilibrium", "periodic"} <= labels
@@ -75,7 +81,7 @@ def _start(out, mode):
 
 
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
-def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path, sig):
+def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path, sig, reference):
     out = tmp_path / "run"
     proc = _start(out, "fresh")
     cells = out / "cells.jsonl"
@@ -90,7 +96,7 @@ def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path, sig):
     proc.communicate(timeout=60)
     kept = len(cells.read_text().splitlines())
     assert kept >= 8
-    ref = phase_diagram(*CASE, options=options(), executor=SerialExecutor())
+    ref = reference
     assert kept < len(ref.cells)
     res = _start(out, "resume")
     stdout, err = res.communicate(timeout=180)
@@ -126,3 +132,31 @@ def test_bad_axes_are_refused():
         phase_diagram("brusselator", None, "A", (1, 0), "B", (0, 1), executor=SerialExecutor())
     with pytest.raises(ValueError, match="names"):
         PhaseDiagramOptions(names="fancy")
+
+
+def test_a_killed_dask_worker_loses_nothing(tmp_path, reference):
+    """One of two LocalCluster workers is SIGKILLed midway: dask reruns its tasks elsewhere."""
+    import threading
+    out = tmp_path / "k"
+    killed = []
+    with DaskExecutor(workers=2) as ex:
+        pids = ex.client.run(os.getpid)
+
+        def killer():
+            cells = out / "cells.jsonl"
+            t0 = time.time()
+            while time.time() - t0 < 120:
+                if cells.exists() and len(cells.read_text().splitlines()) >= 5:
+                    pid = sorted(pids.values())[0]
+                    os.kill(pid, signal.SIGKILL)
+                    killed.append(pid)
+                    return
+                time.sleep(0.02)
+
+        th = threading.Thread(target=killer)
+        th.start()
+        pd = phase_diagram(*CASE, options=options(), executor=ex, out=out)
+        th.join()
+    assert killed, "the run finished before a worker could be killed"
+    assert pd.status == "complete"
+    assert _cells(pd) == _cells(reference)
