@@ -22,7 +22,9 @@ onset of intermittency) or where no special point lay on the edge — stays
 *sampled*: the midpoints of the differing edges, with the reason.
 
 Hopf curves keep only their Hopf part (the neutral-saddle part, real
-eigenvalues of opposite sign, is no boundary).
+eigenvalues of opposite sign, is no boundary), and every curve only the
+points where its other eigenvalues (multipliers) are stable: past a cusp or a
+Bogdanov-Takens point a fold curve separates unstable states only.
 """
 from __future__ import annotations
 
@@ -163,6 +165,34 @@ def locate_on_edge(model, base, pname, lo, hi, ra, rb):
     return None, "; ".join(why)
 
 
+_CRITICAL = {"LP": 1, "HB": 2, "LPC": 1, "PD": 1, "NS": 2}
+
+
+def _bounds_an_attractor(cur, kind):
+    """Per curve point: every non-critical eigenvalue (multiplier) stable.
+
+    Only there does the curve bound an attractor: past a cusp or a
+    Bogdanov-Takens point a fold or Hopf curve goes on between unstable
+    states, which no scan sees.
+    """
+    ev = getattr(cur, "eigenvalues", None)
+    n = len(cur.params)
+    if ev is None or len(ev) != n:
+        return np.ones(n, bool)
+    k = _CRITICAL.get(kind, 0)
+    out = np.ones(n, bool)
+    cycle = kind in ("LPC", "PD", "NS")
+    for i, e in enumerate(ev):
+        e = np.asarray(e, complex).ravel()
+        if e.size == 0 or not np.all(np.isfinite(e)):
+            continue
+        # the critical ones are those closest to the stability boundary
+        dist = np.abs(np.abs(e) - 1) if cycle else np.abs(e.real)
+        rest = e[np.argsort(dist)[k:]]
+        out[i] = bool(np.all(np.abs(rest) < 1) if cycle else np.all(rest.real < 0))
+    return out
+
+
 def _trace(model, base, pdg, edge, recs):
     lat = pdg.lattice
     ka, kb = edge
@@ -186,6 +216,7 @@ def _trace(model, base, pdg, edge, recs):
     keep = np.ones(len(xs), bool)
     if "hopf" in getattr(cur, "meta", {}):
         keep &= np.asarray(cur.meta["hopf"], bool)
+    keep &= _bounds_an_attractor(cur, sp.kind)
     inside = ((xs >= pdg.x_range[0]) & (xs <= pdg.x_range[1]) & (ys >= pdg.y_range[0]) & (ys <= pdg.y_range[1]))
     keep &= inside
     pts = np.column_stack([xs, ys])[keep]

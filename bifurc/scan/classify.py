@@ -33,8 +33,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..angles import same_point
 from ..backends import get_backend
-from ..errors import IntegrationError
+from ..errors import IntegrationError, ModelError
 from ..model import load_model
 from .lyapunov import LyapunovOptions, lyapunov_spectrum
 
@@ -196,6 +197,8 @@ def _cycle(model, p, x, options, winding=None):
         return None, f"no periodic orbit from the integration ({exc})"
     if not orb.converged:
         return None, f"the periodic orbit did not converge ({orb.message})"
+    if np.max(np.abs(model.numeric.f(np.asarray(orb.x0, float), p))) < 1e-8:  # the flow is at rest there
+        return None, "the periodic orbit collapsed onto an equilibrium (no amplitude)"
     mu = np.atleast_1d(orb.multipliers)
     if mu.size and np.max(np.abs(mu)) > 1 + 1e-6:
         return None, f"the periodic orbit found is unstable (|mu| = {np.max(np.abs(mu)):.6g})"
@@ -208,6 +211,19 @@ def _lyapunov(model, p, x, options):
     if not res.ok:
         return None, res.message
     return res, ""
+
+
+def _one_angle(model, p, x, angles, sections, average):
+    """Frequencies (evidence) of a one-angle flow and the end state; ({}, x) if the averages failed."""
+    from ..rotation import frequencies
+    av = frequencies(model, p, x, angles=angles, sections=sections, options=average)
+    if not av.ok and sections:
+        av = frequencies(model, p, x, angles=angles, options=average)
+    if not av.ok:
+        return {}, x
+    return ({"frequencies": {k: float(v) for k, v in av.frequencies.items()},
+             "errors": {k: float(v) for k, v in av.errors.items()}, "window": float(av.T)},
+            np.asarray(av.x_end, float))
 
 
 def _freq_evidence(rot, sections):
@@ -293,16 +309,33 @@ def classify_one(model, params=None, x0=None, *, sections=(), options: ClassifyO
         return eq
     evidence, why = {}, ""
     angles = tuple(model.angles)[:2]
+    ropts = None
     rot = None
     if angles:
         ropts = RotationOptions(average=AverageOptions(T=options.T, transient=0.0, tol=options.tol),
                                 max_q=options.max_q, qp_tol=options.qp_tol)
-        rot = rotation(model, p, x, angles=angles, sections=sections, options=ropts)
-        if rot.status == "failed" and sections:  # a section with too few crossings spoils the averages
-            rot = rotation(model, p, x, angles=angles, options=ropts)
+        if len(angles) == 1:
+            # one angle cannot lock against another: its frequency (and the sections') is evidence,
+            # and the orbit comes from the integration below
+            evidence, x = _one_angle(model, p, x, angles, sections, ropts.average)
+        else:
+            try:
+                rot = rotation(model, p, x, angles=angles, sections=sections, options=ropts)
+                if rot.status == "failed" and sections:  # a section with too few crossings spoils the averages
+                    rot = rotation(model, p, x, angles=angles, options=ropts)
+            except (ModelError, IntegrationError, np.linalg.LinAlgError) as exc:
+                # a locked-orbit search that left the model's domain: go on without the rotation test
+                why = f"the rotation test failed ({exc})"
+    if rot is not None:
         if rot.status != "failed":
             evidence = _freq_evidence(rot, sections)
             x = np.asarray(rot.averages.x_end, float)
+        if rot.status == "locked" and isinstance(rot.orbit, dict) and rot.orbit.get("kind") == "equilibrium":
+            # a one-angle flow locks at an equilibrium (its frequency 0)
+            eq = _equilibrium(model, p, np.asarray(rot.orbit["state"], float), options, gate=False)
+            if eq is not None:
+                eq.evidence.update(evidence)
+                return eq
         if rot.status == "locked" and hasattr(rot.orbit, "period"):
             both = len(angles) == 2 and all(rot.ratio)
             ev = _orbit_evidence(rot.orbit, evidence)
@@ -326,11 +359,15 @@ def classify_one(model, params=None, x0=None, *, sections=(), options: ClassifyO
                                  f"orbit converged ({why2})")
                 return Attractor("period-doubled", ev, np.asarray(orb.x0, float))
     if rot is None or rot.status in ("no rotation", "chaotic or undecided") or len(angles) == 1:
-        still = rot is not None and all(rot.senses.get(a, 0) == 0 for a in angles)
+        if rot is not None:
+            still = all(rot.senses.get(a, 0) == 0 for a in angles)
+        else:
+            still = bool(angles) and "frequencies" in evidence and all(
+                abs(evidence["frequencies"][a]) * options.T < 0.5 for a in angles)
         if rot is None or still or len(angles) == 1:
             # a libration (no angle turns), a flow with no angles, or one turning angle: an orbit
             # from the integration's close returns (one angle cannot lock against another)
-            zero = {a: 0 for a in model.angles} if still else None
+            zero = {a: 0 for a in model.angles} if (still and model.angles) else None
             orb, why3 = _cycle(model, p, x, options, winding=zero)
             if orb is not None:
                 return Attractor("periodic", _orbit_evidence(orb, {**evidence, "message":
@@ -368,7 +405,7 @@ def classify_one(model, params=None, x0=None, *, sections=(), options: ClassifyO
     return Attractor("undecided", evidence, lr.x_end)
 
 
-def _same(a: Attractor, b: Attractor) -> bool:
+def _same(model, a: Attractor, b: Attractor) -> bool:
     if a.kind != b.kind:
         return False
     fa, fb = a.evidence.get("frequencies", {}), b.evidence.get("frequencies", {})
@@ -379,7 +416,7 @@ def _same(a: Attractor, b: Attractor) -> bool:
         if abs(fa[k] - fb[k]) > 10 * ea + 1e-6 * max(1.0, abs(fa[k])):
             return False
     if a.kind == "equilibrium":
-        return bool(np.max(np.abs(a.x - b.x)) < 1e-6 * max(1.0, np.max(np.abs(a.x))))
+        return same_point(model, a.x, b.x)
     if a.kind == "periodic" and "period" in a.evidence:
         return abs(a.evidence["period"] - b.evidence["period"]) < 1e-6 * a.evidence["period"]
     return True
@@ -412,7 +449,7 @@ def classify(model, params=None, starts=None, *, sections=(), options: ClassifyO
     for i, x0 in enumerate(X):
         a = classify_one(model, p, x0, sections=sections, options=options)
         for b in found:
-            if _same(a, b):
+            if _same(model, a, b):
                 b.evidence["starts"].append(i)
                 break
         else:

@@ -9,6 +9,8 @@ more than once (net) over the averaging window (:func:`_turns`):
 
 - ``TT``: theta does not turn, no swinging (``0:1``; at ``k_e = 0`` an
   equilibrium of the vesicle's ``(alpha, theta)``);
+- for the vesicle model (no phi) every periodic orbit whose theta does not
+  turn is ``SW`` (born small at the Hopf curve of TT);
 - ``SW``: theta does not turn but swings (``f_psi > 0``); ``Sync SW 0:q:r``
   when ``f_phi : f_psi = q : r`` on a converged orbit;
 - ``TB with no TT``: theta turns, phi does not (``1:0``); at ``k_e = 0`` (the
@@ -64,6 +66,10 @@ def mode_name(att, k_e: float) -> str:
     prefix = "PD " if att.kind == "period-doubled" else ""
     fluid = k_e == 0
     if not th:
+        if fluid and att.kind in ("periodic", "period-doubled") and "phi" not in ev.get("frequencies", {}):
+            # the vesicle's (alpha, theta): tank-treading is the equilibrium, so an orbit whose theta
+            # does not turn is swinging, however small (it is born at the Hopf curve)
+            return prefix + "SW"
         if not sw:
             return prefix + "TT"
         r = ev.get("ratio") or []
