@@ -16,6 +16,7 @@ SUBCOMMANDS = ["models", "integrate", "continue_", "cycle", "return_map"]
 SUBCOMMANDS.append("rotation")
 SUBCOMMANDS.append("staircase")
 SUBCOMMANDS.append("tongues")
+SUBCOMMANDS.append("phase_diagram")
 
 
 def build_parser() -> argparse.ArgumentParser:

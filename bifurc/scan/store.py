@@ -20,11 +20,15 @@ import json
 import os
 from pathlib import Path
 
-__all__ = ["Store", "RunMismatch"]
+__all__ = ["Store", "RunMismatch", "RunExists"]
 
 
 class RunMismatch(ValueError):
     """A resumed run asks for something other than what the directory holds."""
+
+
+class RunExists(ValueError):
+    """The directory already holds a run and resume was not asked for."""
 
 
 def _diff(saved, given, where=""):
@@ -56,7 +60,8 @@ class Store:
         JSON-ready description of the run (written to ``run.json``).
     resume : bool
         Keep what ``path`` holds (it must describe the same ``spec``); without
-        it an existing ``cells.jsonl`` is an error (never silently overwritten).
+        it an existing ``cells.jsonl`` is an error, :class:`RunExists` (never
+        silently overwritten).
     """
 
     def __init__(self, path, spec: dict, resume: bool = False):
@@ -65,7 +70,7 @@ class Store:
         self.spec = _jsonable(spec)
         run, cells = self.path / "run.json", self.path / "cells.jsonl"
         if cells.exists() and not resume:
-            raise FileExistsError(f"{self.path} already holds a run (cells.jsonl); pass resume=True "
+            raise RunExists(f"{self.path} already holds a run (cells.jsonl); pass resume=True "
                                   "(--resume) to continue it, or choose another directory")
         if resume and run.exists():
             diffs = _diff(json.loads(run.read_text()), self.spec)

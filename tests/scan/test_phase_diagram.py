@@ -13,7 +13,7 @@ import pytest
 from bifurc.scan.executors import DaskExecutor, SerialExecutor
 from bifurc.scan.grid import lattice_for, refine
 from bifurc.scan.phase_diagram import PhaseDiagramOptions, phase_diagram
-from bifurc.scan.store import RunMismatch, Store
+from bifurc.scan.store import RunExists, RunMismatch, Store
 
 sys.path.insert(0, str(Path(__file__).parent))
 from diagram_case import CASE, options  # noqa: E402
@@ -110,7 +110,7 @@ def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path, sig, reference
 
 def test_store_refuses_a_different_run_and_an_overwrite(tmp_path):
     phase_diagram(*CASE, options=options(resolution=3), executor=SerialExecutor(), out=tmp_path / "r")
-    with pytest.raises(FileExistsError, match="resume"):
+    with pytest.raises(RunExists, match="resume"):
         phase_diagram(*CASE, options=options(resolution=3), executor=SerialExecutor(), out=tmp_path / "r")
     with pytest.raises(RunMismatch, match="levels"):
         phase_diagram(*CASE, options=options(resolution=5), executor=SerialExecutor(), out=tmp_path / "r",
