@@ -67,7 +67,9 @@ class ClassifyOptions:
         Window and renormalisation interval of the exponents.
     chaos_floor : float
         Smallest largest-exponent called chaotic (per time unit): exponents of
-        regular motion converge to 0 like ``log(...)/T``.
+        regular motion converge to 0 only like ``1/T`` (a capsule torus near
+        its bifurcations gave 0.011 +- 0.0015 over T = 400, and 0.0035 from
+        another start on the same torus).
     tol : float
         Integrator tolerance.
     """
@@ -80,7 +82,7 @@ class ClassifyOptions:
     lyapunov: str = "auto"
     lyapunov_T: float = 400.0
     lyapunov_dt: float = 0.5
-    chaos_floor: float = 0.01
+    chaos_floor: float = 0.02
     tol: float = 1e-13
 
     def __post_init__(self):
