@@ -11,8 +11,10 @@ more than once (net) over the averaging window (:func:`_turns`):
   equilibrium of the vesicle's ``(alpha, theta)``);
 - for the vesicle model (no phi) every periodic orbit whose theta does not
   turn is ``SW`` (born small at the Hopf curve of TT);
-- ``SW``: theta does not turn but swings (``f_psi > 0``); ``Sync SW 0:q:r``
-  when ``f_phi : f_psi = q : r`` on a converged orbit;
+- ``SW``: theta does not turn but swings (``f_psi > 0``), or (``k_e > 0``)
+  moves on a torus (born at the TT orbit's torus bifurcation, the paper's
+  TT/SW boundary 5.7484 at k_e = 1, gamma = 1.2); ``Sync SW 0:q:r`` when
+  ``f_phi : f_psi = q : r`` on a converged orbit;
 - ``TB with no TT``: theta turns, phi does not (``1:0``); at ``k_e = 0`` (the
   fluid vesicle, where phi does not feed back) plain ``TB``;
 - ``TB with TT``: both turn; ``Sync p:q`` when locked (a converged p:q orbit);
@@ -69,6 +71,10 @@ def mode_name(att, k_e: float) -> str:
         if fluid and att.kind in ("periodic", "period-doubled") and "phi" not in ev.get("frequencies", {}):
             # the vesicle's (alpha, theta): tank-treading is the equilibrium, so an orbit whose theta
             # does not turn is swinging, however small (it is born at the Hopf curve)
+            return prefix + "SW"
+        if not fluid and att.kind == "quasi-periodic":
+            # a torus with theta not turning: born from the TT orbit at its torus (NS) bifurcation,
+            # the paper's unsynchronized SW even before its loops reach (0, 0.2)
             return prefix + "SW"
         if not sw:
             return prefix + "TT"
