@@ -53,6 +53,11 @@ def main():
     lab, sps = _edges(fig, m, 6.14, (6.1, 6.25), "1:1")
     fig.rec("TB with TT (Sync 1:1) region", "6.127 - 6.154", "; ".join(f"{k} {v:.5f}" for k, v in sps) or "none",
             f"special points of the {lab} orbit continued in eta_in (fixed winding)")
+    # Fig. 8: the trajectories' modes
+    for eta, label in ((5.748, "TT"), (5.7486, "SW (unsynchronized)"), (5.75, "SW"), (6.12, "Sync SW 0:2:1"),
+                       (6.14, "TB, Sync 1:1")):
+        cl = capsule_modes(m, {**P, "eta_in": eta}, options=OPTS)
+        fig.rec(f"Fig. 8 mode at eta_in = {eta:g}", label, cl.label, "bifurc.scan.capsule_modes (two starts)")
     # the sweep, every label change bisected
     etas = np.round(np.arange(5.65, 6.35 + 1e-9, 0.05 if QUICK else 0.025), 6)
     tol = 1e-3 if QUICK else 2e-4

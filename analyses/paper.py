@@ -11,7 +11,7 @@ import time
 
 from _paper import OUT, QUICK
 
-FIGURES = ["fig02", "fig03", "fig05", "fig06e", "fig07"]
+FIGURES = ["fig02", "fig03", "fig05", "fig06e", "fig07", "fig09"]
 
 
 def main(argv=None):
@@ -34,7 +34,8 @@ def main(argv=None):
     for r in rows:
         c = f"{r['computed']:.6g}" if isinstance(r["computed"], float) else r["computed"]
         d = "" if r["difference"] is None else f"{r['difference']:+.3g}"
-        print(f"| {r['figure']} | {r['quantity']} | {r['paper']} | {c} | {r['method']} | {d} |")
+        cell = lambda v: str(v).replace("|", "\\|")
+        print(f"| {r['figure']} | {cell(r['quantity'])} | {cell(r['paper'])} | {cell(c)} | {r['method']} | {d} |")
     print(f"\nall figures: {total:.1f} s " + ", ".join(f"{k} {v:.1f} s" for k, v in times.items()))
 
 

@@ -72,6 +72,10 @@ def mode_name(att, k_e: float) -> str:
             # the vesicle's (alpha, theta): tank-treading is the equilibrium, so an orbit whose theta
             # does not turn is swinging, however small (it is born at the Hopf curve)
             return prefix + "SW"
+        if att.kind in ("periodic", "locked") and list(ev.get("ratio") or [])[:2] == [0, 1]:
+            # the 0:1 orbit is tank-treading even where theta's swing reaches (0, 0.2) (0:1:1): the
+            # paper's "not a phase boundary either" (k_e = 100)
+            return prefix + "TT"
         if not fluid and att.kind == "quasi-periodic":
             # a torus with theta not turning: born from the TT orbit at its torus (NS) bifurcation,
             # the paper's unsynchronized SW even before its loops reach (0, 0.2)
