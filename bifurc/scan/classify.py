@@ -14,7 +14,9 @@ For each initial state the motion after a transient is named as one of
   oscillation) whose frequency ratio has no ``p:q`` with ``q <= max_q``
   inside its error bar, the error bar below ``qp_tol`` (ratio and error bar
   as evidence); or, where the ratio converges too slowly for that test,
-  Lyapunov exponents with exactly two zeros and the rest negative;
+  Lyapunov exponents with exactly two zeros and the rest negative, or no
+  positive exponent next to a ``p:q`` orbit that has just lost stability
+  through a complex pair of multipliers (the torus born at its NS point);
 - ``period-doubled``: the simplest ratio's orbit is unstable, but the orbit
   with the doubled winding ``2p:2q`` converges and is stable;
 - ``chaotic``: the largest Lyapunov exponent (Benettin with periodic QR on the
@@ -237,6 +239,35 @@ def _freq_evidence(rot, sections):
     return ev
 
 
+def _torus_parent(model, p, rot, angles, ratio, max_mu=2.0):
+    """The ``p:q`` orbit near the motion, if it is unstable through one complex pair only (NS-type).
+
+    Returns ``{"ratio", "period", "mu", "multipliers"}`` or None.
+    """
+    from ..periodic import CycleGuess, CycleProblem, solve_cycle
+    f = rot.frequencies
+    a, b = angles
+    pn, qn = ratio
+    if not (abs(f.get(a, 0.0)) > 0 or abs(f.get(b, 0.0)) > 0):
+        return None
+    sa, sb = int(np.sign(f[a])) or 1, int(np.sign(f[b])) or 1
+    winding = {c: 0 for c in model.angles}
+    winding.update({a: sa * pn, b: sb * qn})
+    T = pn / abs(f[a]) if pn > 0 else qn / abs(f[b])
+    try:
+        orb = solve_cycle(CycleProblem(model, p, winding), CycleGuess(np.asarray(rot.averages.x_end, float), T))
+    except (ValueError, IntegrationError, ModelError):
+        return None
+    if not orb.converged:
+        return None
+    mu = np.atleast_1d(orb.multipliers)
+    out = mu[np.abs(mu) > 1]
+    if len(out) != 2 or np.min(np.abs(out.imag)) < 1e-8 or np.max(np.abs(out)) > max_mu:
+        return None
+    return {"ratio": [int(pn), int(qn)], "period": float(orb.period), "mu": float(np.max(np.abs(out))),
+            "multipliers": [_c(m) for m in mu]}
+
+
 def _section_torus(model, p, rot, angles, sections, ropts, evidence):
     """One turning angle against a section's oscillation: locked ``0:q:r`` or quasi-periodic, or None.
 
@@ -313,6 +344,7 @@ def classify_one(model, params=None, x0=None, *, sections=(), options: ClassifyO
     angles = tuple(model.angles)[:2]
     ropts = None
     rot = None
+    ns = None
     if angles:
         ropts = RotationOptions(average=AverageOptions(T=options.T, transient=0.0, tol=options.tol),
                                 max_q=options.max_q, qp_tol=options.qp_tol)
@@ -360,6 +392,7 @@ def classify_one(model, params=None, x0=None, *, sections=(), options: ClassifyO
                 ev["message"] = (f"the {pn}:{qn} orbit is unstable or absent; the doubled {2 * pn}:{2 * qn} "
                                  f"orbit converged ({why2})")
                 return Attractor("period-doubled", ev, np.asarray(orb.x0, float))
+            ns = _torus_parent(model, p, rot, angles, (pn, qn))
     if rot is None or rot.status in ("no rotation", "chaotic or undecided") or len(angles) == 1:
         if rot is not None:
             still = all(rot.senses.get(a, 0) == 0 for a in angles)
@@ -387,6 +420,17 @@ def classify_one(model, params=None, x0=None, *, sections=(), options: ClassifyO
                                + (f"; {why}" if why else ""))
         return Attractor("chaotic", evidence, lr.x_end)
     ex, er = lr.exponents, lr.errors
+    if ns is not None and ex[0] <= max(options.chaos_floor, 3 * er[0]):
+        # the motion stays by a p:q orbit that has just lost stability through a complex pair (a torus
+        # bifurcation), with no positive exponent: the small torus born there (which attracts too
+        # slowly, its transverse exponent near 0, for the other tests)
+        evidence.update(lyapunov=[float(v) for v in ex], lyapunov_error=[float(v) for v in er])
+        evidence["message"] = (f"{why}; the {ns['ratio'][0]}:{ns['ratio'][1]} orbit nearby has a complex pair of "
+                               f"multipliers just outside the unit circle (|mu| = {ns['mu']:.6g}) and the largest "
+                               f"Lyapunov exponent is {ex[0]:.2g} +- {er[0]:.1g}: the torus born at its torus "
+                               "bifurcation")
+        evidence["torus_of"] = ns
+        return Attractor("quasi-periodic", evidence, lr.x_end)
     if ex[0] < -3 * er[0]:
         # every exponent negative: the motion contracts to a point (a slowly attracting
         # equilibrium, e.g. just before a Hopf bifurcation)
