@@ -60,6 +60,7 @@ def _cells(pd):
 
 
 def test_serial_and_dask_local_cluster_give_the_same_diagram(tmp_path, reference):
+    pytest.importorskip("distributed")  # the test extra installs it
     serial = reference
     _hopf_check(serial)
     labels = {c["label"] for c in serial.cells}
@@ -136,6 +137,7 @@ def test_bad_axes_are_refused():
 
 def test_a_killed_dask_worker_loses_nothing(tmp_path, reference):
     """One of two LocalCluster workers is SIGKILLed midway: dask reruns its tasks elsewhere."""
+    pytest.importorskip("distributed")
     import threading
     out = tmp_path / "k"
     killed = []
