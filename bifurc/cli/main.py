@@ -18,6 +18,7 @@ SUBCOMMANDS.append("rotation")
 SUBCOMMANDS.append("staircase")
 SUBCOMMANDS.append("tongues")
 SUBCOMMANDS.append("bench")
+SUBCOMMANDS.append("phase_diagram")
 
 
 def build_parser() -> argparse.ArgumentParser:
