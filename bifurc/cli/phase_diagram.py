@@ -5,7 +5,7 @@ import argparse
 import json
 from pathlib import Path
 
-from ..model import load_model
+from ..run import load_model
 from .common import (_clean, add_model_args, parse_assignments, parse_floats, parse_range, positive_float,
                      positive_int, print_json)
 
@@ -20,9 +20,9 @@ def register(sub):
                                    "Write a negative range as --x-range=-1:1.")
     add_model_args(p)
     p.add_argument("--x", required=True, help="parameter of the horizontal axis")
-    p.add_argument("--x-range", dest="x_range", required=True, type=parse_range, metavar="A:B")
+    p.add_argument("--x-range", dest="x_range", required=True, type=parse_range, metavar="A:B", help="range of --x")
     p.add_argument("--y", required=True, help="parameter of the vertical axis")
-    p.add_argument("--y-range", dest="y_range", required=True, type=parse_range, metavar="C:D")
+    p.add_argument("--y-range", dest="y_range", required=True, type=parse_range, metavar="C:D", help="range of --y")
     p.add_argument("--resolution", type=positive_int, default=33,
                    help="points per axis at the finest level (default 33; only disagreeing cells get there)")
     p.add_argument("--coarse", type=positive_int, default=5, help="points per axis of the starting grid (default 5)")
