@@ -5,7 +5,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..run import load_model
+from ..run import check_out, load_model
 from ..rotation.staircase import StaircaseOptions, staircase
 from .common import add_model_args, parse_assignments, parse_floats, parse_range, positive_int, print_json
 from .rotation import add_rotation_args, parse_angles, rotation_options
@@ -63,6 +63,8 @@ def register(sub):
 def run(args):
     from tqdm import tqdm
     model = load_model(args.model)
+    if args.out:
+        check_out(args.out)  # before computing: an existing file or an unwritable place is bad input
     given = parse_assignments(args.set)
     if args.vary not in model.param_names:
         raise argparse.ArgumentTypeError(f"--vary {args.vary!r}: not a parameter of {model.name!r}; expected one "

@@ -6,7 +6,7 @@ import json
 import sys
 from pathlib import Path
 
-from ..run import load_model
+from ..run import check_out, load_model
 from ..rotation.tongues import TongueOptions, tongues
 from .common import _clean, add_model_args, finite_float, parse_assignments, parse_range, positive_int, print_json
 from .rotation import add_rotation_args, parse_angles
@@ -40,6 +40,8 @@ def register(sub):
 def run(args):
     from tqdm import tqdm
     model = load_model(args.model)
+    if args.out:
+        check_out(args.out)  # before computing: an existing file or an unwritable place is bad input
     given = parse_assignments(args.set)
     for flag, name in (("--x", args.x), ("--y", args.y)):
         if name not in model.param_names:
