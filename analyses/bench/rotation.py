@@ -16,8 +16,8 @@
 3. The tongue map of the paper's Fig. 9 (k_e, gamma) at eta_in = 5 (skipped with --quick):
    total time and points per second per edge curve.
 
-Usage: ``python analyses/bench/rotation.py [--quick] [--out DIR]``; ``run(quick)`` returns the table
-(a list of dicts) for a report runner.
+Usage: ``python analyses/bench/rotation.py [--quick] [--out DIR]``; ``run(quick)`` returns the report
+section of ``bifurc bench`` (``measure(quick)`` the table, a list of dicts, and the estimator rows).
 """
 from __future__ import annotations
 
@@ -145,7 +145,26 @@ def tongue_case(model):
 
 
 def run(quick: bool = False, out_dir=None):
-    """Run the benchmark; returns the table (list of dicts) and writes rotation.md/.json/.png."""
+    """The report section of ``bifurc bench`` (a :class:`bifurc.bench.Section`): the table of :func:`measure`
+    as case/numbers rows, and both estimators' error against CPU time as a work-precision figure."""
+    from bifurc.bench import Section, Table, WorkPrecision
+    table, rows = measure(quick, out_dir)
+    sec = Section("Rotation numbers, the capsule's staircase, its tongue map", notes=[__doc__.split("\n\n")[1]])
+    sec.tables.append(Table("rotation", ("case", "numbers"),
+                            [(r["case"], ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}"
+                                                   for k, v in r.items() if k != "case")) for r in table]))
+    sec.figures.append(WorkPrecision("estimators", "frequency ratio: weighted vs plain averages",
+                                     {f"{r['case']}: {r['estimator']}": [] for r in rows},
+                                     xlabel="CPU seconds (integration of the window)",
+                                     ylabel="error of the frequency ratio"))
+    for r in rows:
+        sec.figures[0].series[f"{r['case']}: {r['estimator']}"].append((r["seconds"], r["error"]))
+    return sec
+
+
+def measure(quick: bool = False, out_dir=None):
+    """Run the benchmark; returns the table (list of dicts) and the estimator rows, and writes
+    rotation.md/.json/.png."""
     model = load_model("capsule")
     x_cap = capsule_state(model)
     repeat = 1 if quick else 3
@@ -180,7 +199,7 @@ def run(quick: bool = False, out_dir=None):
     plot_staircase(st, os.path.join(out, "rotation_staircase.png"))
     if tm is not None:
         plot_tongues(tm, os.path.join(out, "rotation_tongues.png"))
-    return table
+    return table, rows_c + rows_k
 
 
 def _plot(rows, path):
@@ -205,7 +224,7 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="fewer windows and repeats, no tongue map")
     ap.add_argument("--out", default=None, help="output folder (default analyses/bench/out)")
     args = ap.parse_args(argv)
-    table = run(args.quick, args.out)
+    table, _ = measure(args.quick, args.out)
     for r in table:
         print(json.dumps(r, default=str))
     return 0

@@ -21,3 +21,27 @@ def test_rotation_out_onto_a_file_is_bad_input(tmp_path, capsys, argv):
     err = capsys.readouterr().err
     assert "--out" in err and "existing file" in err and "Traceback" not in err
     assert f.read_text() == "keep me"
+
+
+def test_bench_rotation_section_is_a_section(tmp_path, monkeypatch):
+    """``bifurc bench``'s rotation section returned a list: the report said 'failed: TypeError ... expected a
+    Section' and the exit status was 1. The heavy measurements are replaced by two rows; the conversion is real."""
+    import bifurc.rotation.plots as plots
+    from bifurc.bench import discover, run_sections
+    from bifurc.bench.runner import select
+    script, = select(discover(), ["rotation"])
+    mod = script.module
+    rows = [{"case": "c", "estimator": est, "T": 1.0, "seconds": 0.5, "wall_seconds": 0.5, "error": 1e-9,
+             "error_bar": 1e-9} for est in ("weighted", "plain")]
+    monkeypatch.setattr(mod, "estimators", lambda name, *a: (rows, {"case": name, "ratio": 2.0}))
+    monkeypatch.setattr(mod, "capsule_state", lambda model: [0.3, 0.0, 0.0])
+    monkeypatch.setattr(mod, "staircase_case", lambda model, quick: (None, {"case": "staircase", "samples": 3}))
+    monkeypatch.setattr(plots, "plot_staircase", lambda st, path: None)
+    monkeypatch.setattr(mod, "_plot", lambda rows, path: None)
+    real = mod.measure
+    monkeypatch.setattr(mod, "measure", lambda quick, out_dir=None: real(quick, tmp_path))
+    sec, = run_sections([script], quick=True)
+    assert sec.status == "ok", sec.status
+    cases = [r[0] for r in sec.tables[0].rows]
+    assert cases == ["capsule gamma = 0.045 (quasi-periodic)", "Kuramoto pair (closed form)", "staircase"]
+    assert sec.figures[0].series["c: weighted"] == [(0.5, 1e-9), (0.5, 1e-9)]
