@@ -47,10 +47,7 @@ def run(args):
         if name not in model.param_names:
             raise argparse.ArgumentTypeError(f"{flag} {name!r}: not a parameter of {model.name!r}; expected one "
                                              f"of {', '.join(model.param_names)}")
-    if args.max_q is None:
-        raise argparse.ArgumentTypeError("--max-q Q is required: the largest p and q of a tongue (>= 1)")
-    if args.max_q < 1:
-        raise argparse.ArgumentTypeError(f"--max-q {args.max_q}: expected an integer >= 1")
+    # --max-q: default 8 as its help says (staircase_options checks it)
     params = model.param_dict(given)
     at = params[args.x] if args.at is None else args.at
     lo, hi = args.x_range

@@ -45,3 +45,16 @@ def test_bench_rotation_section_is_a_section(tmp_path, monkeypatch):
     cases = [r[0] for r in sec.tables[0].rows]
     assert cases == ["capsule gamma = 0.045 (quasi-periodic)", "Kuramoto pair (closed form)", "staircase"]
     assert sec.figures[0].series["c: weighted"] == [(0.5, 1e-9), (0.5, 1e-9)]
+
+
+def test_tongues_max_q_defaults_to_8(capsys):
+    """``bifurc tongues --help`` says '--max-q (default ... staircase and tongues: 8)'; without the flag it
+    refused with exit 2 ('--max-q Q is required')."""
+    import json
+    argv = ["tongues", "circle_map", "--x", "K", "--x-range", "0.9:1", "--y", "Omega", "--y-range", "0.45:0.55",
+            "--set", "K=1", "--T", "200", "--transient", "10", "--samples", "3", "--max-samples", "3",
+            "--max-points", "3", "--json"]
+    assert main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert [(t["p"], t["q"]) for t in doc["tongues"]] == [(1, 2)]
+    assert main(argv[:-1] + ["--max-q", "0"]) == 2
