@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import ast
 import cmath
+import keyword
 import re
 
 import sympy as sp
@@ -65,8 +66,13 @@ def parse_expression(text: str, names: dict, *, path=None, line=None) -> sp.Expr
         raise ParseError(f"expected an expression string, got {type(text).__name__} {text!r}",
                          path=path, line=line, token=str(text))
     src = text.strip()
+    # A name that is a Python keyword (a parameter called ``lambda``) is parsed under an alias of the same
+    # length, so that columns and source segments of ``src`` stay right.
+    alias = _keyword_aliases(names, set(re.findall(_IDENT, src)))
+    psrc = re.sub(_IDENT, lambda m: alias.get(m.group(0), m.group(0)), src) if alias else src
+    lookup = {**names, **{a: names[k] for k, a in alias.items()}}
     try:
-        tree = ast.parse(src, mode="eval")
+        tree = ast.parse(psrc, mode="eval")
     except SyntaxError as exc:
         col, tok = _syntax_error_token(src, exc)
         raise ParseError(f"syntax error ({exc.msg}) at column {col} of expression {text!r}", path=path,
@@ -112,8 +118,8 @@ def parse_expression(text: str, names: dict, *, path=None, line=None) -> sp.Expr
                 bad(node, "complex literals are not allowed")
             bad(node, "only numbers are allowed as literals")
         if isinstance(node, ast.Name):
-            if node.id in names:
-                return names[node.id]
+            if node.id in lookup:
+                return lookup[node.id]
             if node.id in _CONSTANTS:
                 return _CONSTANTS[node.id]
             bad(node, f"unknown name {node.id!r} (known: {', '.join(sorted(names))})")
@@ -168,6 +174,21 @@ def parse_expression(text: str, names: dict, *, path=None, line=None) -> sp.Expr
                          token=src[:20]) from None
     except (TypeError, ValueError, ArithmeticError) as exc:  # sympy refusing: sin(x, y), atan2(x), ...
         raise ParseError(f"invalid expression {src!r}: {exc}", path=path, line=line, token=src[:20]) from None
+
+
+_IDENT = r"[A-Za-z_][A-Za-z_0-9]*"
+
+
+def _keyword_aliases(names, used) -> dict:
+    """``{keyword: alias}`` for the names that are Python keywords; each alias has the keyword's length and
+    is no keyword, none of ``names`` and none of the identifiers ``used`` in the text."""
+    out = {}
+    for k in names:
+        if isinstance(k, str) and keyword.iskeyword(k):
+            out[k] = next(a for a in (k[:-1] + c + "_" * i for i in range(len(used) + 2)
+                                      for c in "ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789")
+                          if a not in names and a not in used and a not in out.values())
+    return out
 
 
 #: One token at a column: a name, a number, a two-character operator, or any other character.
