@@ -264,6 +264,9 @@ def rotation(model, params=None, x0=None, *, angles=None, sections=(),
                                  max_q=options.max_q, sigma=sig)
     else:
         cand, r, er = name_ratio(f[angles[0]], e[angles[0]], max_q=options.max_q, sigma=sig)
+        if model.kind != "map" and cand not in (None, (0, 1)):
+            # a flow's one frequency has units (turns per unit time): only 0:1 (an equilibrium) is a ratio
+            cand = None
     if len(angles) == 2 and cand is None and senses[angles[0]] == 0 and senses[angles[1]] == 0:
         return RotationResult(angles, f, e, None, None, r, er, False, "no rotation",
                               "neither angle rotates within its error bar", senses, None, None, None, av, pd)

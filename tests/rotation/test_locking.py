@@ -94,3 +94,13 @@ def test_cli_json_and_bad_input(capsys):
     assert "'chi'" in capsys.readouterr().err
     assert main(["rotation", "circle_map", "--max-q", "0"]) == 2
     assert "--max-q 0" in capsys.readouterr().err
+
+
+def test_adler_unlocked_at_a_simple_frequency_is_not_undecided():
+    """A one-angle flow's frequency has units: at nu = sqrt(1 + pi^2) the Adler phase turns sqrt(nu^2 - 1)/(2 pi)
+    = 1/2 per unit time. That was named a 1:2 'ratio' and then called 'chaotic or undecided'; it is the
+    same unlocked rotation as at any other nu > K."""
+    nu = np.sqrt(1.0 + np.pi ** 2)
+    u = rotation("adler", {"nu": nu, "K": 1.0}, options=FAST)
+    assert u.estimate == pytest.approx(0.5, abs=1e-10)
+    assert not u.locked and u.ratio is None and u.status == "quasi-periodic"
