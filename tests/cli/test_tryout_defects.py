@@ -58,3 +58,10 @@ def test_tongues_max_q_defaults_to_8(capsys):
     doc = json.loads(capsys.readouterr().out)
     assert [(t["p"], t["q"]) for t in doc["tongues"]] == [(1, 2)]
     assert main(argv[:-1] + ["--max-q", "0"]) == 2
+
+
+def test_rotation_same_angle_twice_is_bad_input(capsys):
+    """``--angles th1,th1`` ran, failed to converge a '1:1 orbit' of th1 against itself and answered 'chaotic or
+    undecided' with exit 0; it is bad input (exit 2, the angles named)."""
+    assert main(["rotation", "coupled_phases", "--angles", "th1,th1", "--T", "50", "--transient", "10"]) == 2
+    assert "two different angle states" in capsys.readouterr().err
