@@ -22,6 +22,8 @@ def add_staircase_args(p: argparse.ArgumentParser):
                         "attractors that coexist are reported")
     p.add_argument("--no-follow", dest="follow", action="store_false",
                    help="start each sample only from --x0, not also from its neighbours' end states")
+    p.add_argument("--progress", dest="progress", action=argparse.BooleanOptionalAction, default=True,
+                   help="progress bar of the samples on stderr (default on; --no-progress: off, as in continue)")
 
 
 def start_states(model, args) -> list:
@@ -79,7 +81,8 @@ def run(args):
         raise ValueError(f"model {model.name!r} has no angle states; a staircase needs one")
     starts = start_states(model, args)
     opts = staircase_options(args)
-    with tqdm(total=opts.max_samples, desc="staircase samples", file=sys.stderr, leave=False) as bar:
+    with tqdm(total=opts.max_samples, desc="staircase samples", file=sys.stderr, leave=False,
+              disable=not args.progress) as bar:
         st = staircase(model, params, args.vary, (lo, hi), angles=angles, starts=starts, options=opts,
                        progress=bar)
     doc = st.to_dict()

@@ -62,7 +62,8 @@ def run(args):
         raise ValueError(f"model {model.name!r} has no angle states; tongues need one")
     starts = start_states(model, args)
     opts = TongueOptions(staircase=staircase_options(args), max_points=args.max_points)
-    with tqdm(total=opts.staircase.max_samples, desc="staircase samples", file=sys.stderr, leave=False) as bar:
+    with tqdm(total=opts.staircase.max_samples, desc="staircase samples", file=sys.stderr, leave=False,
+              disable=not args.progress) as bar:
         tm = tongues(model, params, args.x, args.x_range, args.y, args.y_range, at=at, angles=angles,
                      starts=starts, options=opts, progress=bar)
     doc = tm.to_dict()

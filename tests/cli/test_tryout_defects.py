@@ -65,3 +65,14 @@ def test_rotation_same_angle_twice_is_bad_input(capsys):
     undecided' with exit 0; it is bad input (exit 2, the angles named)."""
     assert main(["rotation", "coupled_phases", "--angles", "th1,th1", "--T", "50", "--transient", "10"]) == 2
     assert "two different angle states" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv", [
+    ["staircase", "circle_map", "--vary", "Omega", "--range", "0:1"] + QUICK,
+    ["tongues", "circle_map", "--x", "K", "--x-range", "0.9:1", "--y", "Omega", "--y-range", "0.45:0.55",
+     "--set", "K=1", "--max-q", "1", "--max-points", "3"] + QUICK,
+])
+def test_staircase_and_tongues_take_no_progress(capsys, argv):
+    """``--no-progress`` (as in ``bifurc continue``) was an unrecognized argument (exit 2); with it stderr is empty."""
+    assert main(argv + ["--no-progress"]) == 0
+    assert capsys.readouterr().err == ""
