@@ -5,7 +5,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..run import load_model
+from ..run import check_out, load_model
 from ..rotation.staircase import StaircaseOptions, staircase
 from .common import add_model_args, parse_assignments, parse_floats, parse_range, positive_int, print_json
 from .rotation import add_rotation_args, parse_angles, rotation_options
@@ -22,6 +22,8 @@ def add_staircase_args(p: argparse.ArgumentParser):
                         "attractors that coexist are reported")
     p.add_argument("--no-follow", dest="follow", action="store_false",
                    help="start each sample only from --x0, not also from its neighbours' end states")
+    p.add_argument("--progress", dest="progress", action=argparse.BooleanOptionalAction, default=True,
+                   help="progress bar of the samples on stderr (default on; --no-progress: off, as in continue)")
 
 
 def start_states(model, args) -> list:
@@ -63,6 +65,8 @@ def register(sub):
 def run(args):
     from tqdm import tqdm
     model = load_model(args.model)
+    if args.out:
+        check_out(args.out)  # before computing: an existing file or an unwritable place is bad input
     given = parse_assignments(args.set)
     if args.vary not in model.param_names:
         raise argparse.ArgumentTypeError(f"--vary {args.vary!r}: not a parameter of {model.name!r}; expected one "
@@ -77,7 +81,8 @@ def run(args):
         raise ValueError(f"model {model.name!r} has no angle states; a staircase needs one")
     starts = start_states(model, args)
     opts = staircase_options(args)
-    with tqdm(total=opts.max_samples, desc="staircase samples", file=sys.stderr, leave=False) as bar:
+    with tqdm(total=opts.max_samples, desc="staircase samples", file=sys.stderr, leave=False,
+              disable=not args.progress) as bar:
         st = staircase(model, params, args.vary, (lo, hi), angles=angles, starts=starts, options=opts,
                        progress=bar)
     doc = st.to_dict()

@@ -6,7 +6,7 @@ import json
 import sys
 from pathlib import Path
 
-from ..run import load_model
+from ..run import check_out, load_model
 from ..rotation.tongues import TongueOptions, tongues
 from .common import _clean, add_model_args, finite_float, parse_assignments, parse_range, positive_int, print_json
 from .rotation import add_rotation_args, parse_angles
@@ -40,15 +40,14 @@ def register(sub):
 def run(args):
     from tqdm import tqdm
     model = load_model(args.model)
+    if args.out:
+        check_out(args.out)  # before computing: an existing file or an unwritable place is bad input
     given = parse_assignments(args.set)
     for flag, name in (("--x", args.x), ("--y", args.y)):
         if name not in model.param_names:
             raise argparse.ArgumentTypeError(f"{flag} {name!r}: not a parameter of {model.name!r}; expected one "
                                              f"of {', '.join(model.param_names)}")
-    if args.max_q is None:
-        raise argparse.ArgumentTypeError("--max-q Q is required: the largest p and q of a tongue (>= 1)")
-    if args.max_q < 1:
-        raise argparse.ArgumentTypeError(f"--max-q {args.max_q}: expected an integer >= 1")
+    # --max-q: default 8 as its help says (staircase_options checks it)
     params = model.param_dict(given)
     at = params[args.x] if args.at is None else args.at
     lo, hi = args.x_range
@@ -63,7 +62,8 @@ def run(args):
         raise ValueError(f"model {model.name!r} has no angle states; tongues need one")
     starts = start_states(model, args)
     opts = TongueOptions(staircase=staircase_options(args), max_points=args.max_points)
-    with tqdm(total=opts.staircase.max_samples, desc="staircase samples", file=sys.stderr, leave=False) as bar:
+    with tqdm(total=opts.staircase.max_samples, desc="staircase samples", file=sys.stderr, leave=False,
+              disable=not args.progress) as bar:
         tm = tongues(model, params, args.x, args.x_range, args.y, args.y_range, at=at, angles=angles,
                      starts=starts, options=opts, progress=bar)
     doc = tm.to_dict()

@@ -246,8 +246,9 @@ def rotation(model, params=None, x0=None, *, angles=None, sections=(),
     if angles is None:
         angles = tuple(model.angles)[:2]
     angles = tuple(angles)
-    if not 1 <= len(angles) <= 2:
-        raise ValueError(f"angles = {list(angles)}; expected one or two angle states of {sorted(model.angles)}")
+    if not 1 <= len(angles) <= 2 or len(set(angles)) != len(angles):
+        raise ValueError(f"angles = {list(angles)}; expected one or two different angle states of "
+                         f"{sorted(model.angles)}")
     if not model.angles:
         raise ValueError(f"model {model.name!r} has no angle states; rotation numbers need one")
     p = model.param_vector(params)
@@ -264,6 +265,9 @@ def rotation(model, params=None, x0=None, *, angles=None, sections=(),
                                  max_q=options.max_q, sigma=sig)
     else:
         cand, r, er = name_ratio(f[angles[0]], e[angles[0]], max_q=options.max_q, sigma=sig)
+        if model.kind != "map" and cand not in (None, (0, 1)):
+            # a flow's one frequency has units (turns per unit time): only 0:1 (an equilibrium) is a ratio
+            cand = None
     if len(angles) == 2 and cand is None and senses[angles[0]] == 0 and senses[angles[1]] == 0:
         return RotationResult(angles, f, e, None, None, r, er, False, "no rotation",
                               "neither angle rotates within its error bar", senses, None, None, None, av, pd)
