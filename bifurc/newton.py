@@ -41,6 +41,14 @@ class NewtonOptions:
         Backtracking line search on ``||F||_2`` (halving, at most
         ``max_halvings`` times); a full step is always tried first.
     max_halvings : int
+    noise : float
+        Round-off level of ``||F||_inf`` (default 0: none). An iterate with
+        ``||F||_inf <= noise`` whose full Newton step is below the step
+        tolerance counts as converged when the iteration cannot improve it
+        (the line search finds no decrease, the residual stalls, or the
+        iterations run out): the residual is then the evaluation's round-off,
+        not a distance to the solution. Callers scale it to the size of the
+        solution and the accuracy of ``F`` (shooting: the integrator's).
     """
 
     tol: float = 1e-11
@@ -48,8 +56,11 @@ class NewtonOptions:
     max_iter: int = 25
     damping: bool = True
     max_halvings: int = 8
+    noise: float = 0.0
 
     def __post_init__(self):
+        if not (self.noise >= 0 and np.isfinite(self.noise)):
+            raise ValueError(f"NewtonOptions.noise = {self.noise!r}; expected a finite number >= 0")
         for name in ("tol", "step_tol"):
             v = getattr(self, name)
             if not (v > 0 and np.isfinite(v)):
@@ -129,6 +140,11 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
                 return np.linalg.solve(J, F)
             return np.linalg.lstsq(J, F, rcond=None)[0]
     hist = []
+
+    def at_noise(r, dx, x):  # a residual at round-off that the full Newton step cannot improve
+        return r <= options.noise and float(np.max(np.abs(dx))) <= options.step_tol * (1 + float(np.max(np.abs(x))))
+
+    dx = None
     try:
         F, J = fun_jac(x)
     except IntegrationError:
@@ -165,6 +181,8 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
                 break
             lam *= 0.5
         else:
+            if at_noise(r, dx, x):
+                return NewtonResult(x, NewtonStatus.CONVERGED, r, it, J, hist)
             return NewtonResult(x, NewtonStatus.NO_DESCENT, r, it, J, hist)
         if not ok:
             return NewtonResult(x, NewtonStatus.DOMAIN, r, it, J, hist)
@@ -174,7 +192,10 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
         if r_new <= options.tol and step <= options.step_tol * (1 + float(np.max(np.abs(x)))):
             hist.append(r_new)
             return NewtonResult(x, NewtonStatus.CONVERGED, r_new, it + 1, J, hist)
+        if r_new > 0.5 * r and at_noise(r_new, lam * dx, x):  # stalled at round-off
+            hist.append(r_new)
+            return NewtonResult(x, NewtonStatus.CONVERGED, r_new, it + 1, J, hist)
     r = float(np.max(np.abs(F))) if F.size else 0.0
-    if r <= options.tol:
+    if r <= options.tol or (dx is not None and at_noise(r, dx, x)):
         return NewtonResult(x, NewtonStatus.CONVERGED, r, options.max_iter, J, hist)
     return NewtonResult(x, NewtonStatus.MAX_ITERATIONS, r, options.max_iter, J, hist)

@@ -22,7 +22,7 @@ ed. (Springer 2004), sec. 10.3.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -30,6 +30,7 @@ from ..errors import IntegrationError
 from ..newton import NewtonOptions, newton
 from .cycles import CycleGuess, CycleProblem, PeriodicOrbit
 from .floquet import multipliers as periodic_qr, orbit_factors
+from .roundoff import residual_noise
 
 __all__ = ["SingleShooting", "MultipleShooting", "ShootingOptions", "ShootingSystem", "solve_cycle"]
 
@@ -313,7 +314,10 @@ def solve_cycle(problem: CycleProblem, guess: CycleGuess, method=SingleShooting(
         return failed("domain", f"the vector field is not finite at the guess: f = {ref[1].tolist()}")
     if np.linalg.norm(ref[1]) == 0:
         return failed("equilibrium", "the vector field vanishes at the guess; no phase condition")
-    res = newton(None, None, u0, options.newton, fun_jac=lambda u: sysm.residual_jacobian(u, ref))
+    # a residual at the integrator's round-off (large or strongly contracting orbits) is converged
+    nopt = replace(options.newton, noise=max(options.newton.noise, residual_noise(
+        sysm.backend, options.integrator, X0, guess.period)))
+    res = newton(None, None, u0, nopt, fun_jac=lambda u: sysm.residual_jacobian(u, ref))
     if not res.converged:
         return failed(res.status.name.lower(), res.message, res.x, res.iterations, res.residual)
     X, T = sysm.unpack(res.x)
