@@ -79,7 +79,7 @@ def run(args):
     t0 = time.perf_counter()
     problem, orbit, phase, direction, extra = _start(model, params, args, lo, hi)
     prob = CycleContinuationProblem(problem, args.vary, orbit, phase)
-    branch = finish_cycle_branch(continuation(prob, options=_cycle_options(args, lo, hi, direction=direction)))
+    branch = finish_cycle_branch(continuation(prob, options=_cycle_options(args, lo, hi, direction=direction)), prob)
     diagram = BifurcationDiagram()
     cols = []
     for b, lab in extra:

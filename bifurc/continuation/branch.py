@@ -19,6 +19,7 @@ class BranchStatus(enum.Enum):
     START_FAILED = "the starting point did not converge"
     CLOSED = "the branch closed on itself"
     INTERRUPTED = "interrupted"
+    HOMOCLINIC = "the period diverges: the family ends on a homoclinic loop"
 
 
 @dataclass

@@ -314,17 +314,22 @@ class CycleContinuationProblem(ZeroProblem):
                              bool(np.all(np.abs(mu) < 1)))
 
 
-def finish_cycle_branch(branch: Branch) -> Branch:
+def finish_cycle_branch(branch: Branch, problem: "CycleContinuationProblem | None" = None) -> Branch:
     """A continuation's branch of a :class:`CycleContinuationProblem` as a cycle branch.
 
     Kind ``"periodic orbit"``; every special point (the engine's EP and BP
-    too) gets ``period`` and ``multipliers`` in its data. Returns ``branch``.
+    too) gets ``period`` and ``multipliers`` in its data. With the ``problem``
+    it was computed with, an end whose period diverges becomes ``HOMOCLINIC``
+    (:func:`~bifurc.periodic.homoclinic.mark_homoclinic_ends`). Returns ``branch``.
     """
     branch.kind = "periodic orbit"
     for sp in branch.special_points:  # the engine's EP/BP points: period and multipliers too
         sp.data.setdefault("period", float(sp.u[-1]))
         if sp.data.get("multipliers") is None and sp.data.get("eigenvalues") is not None:
             sp.data["multipliers"] = np.asarray(sp.data["eigenvalues"], complex)
+    if problem is not None:
+        from .homoclinic import mark_homoclinic_ends
+        mark_homoclinic_ends(problem, branch)
     return branch
 
 
@@ -364,7 +369,7 @@ def continue_cycle(problem: CycleProblem, orbit: PeriodicOrbit, param: str, *, l
             kw["lam_min"], kw["lam_max"] = float(lam_range[0]), float(lam_range[1])
         kw.update(option_kw)
         options = ContinuationOptions(**kw)
-    return finish_cycle_branch(continuation(prob, method, options))
+    return finish_cycle_branch(continuation(prob, method, options), prob)
 
 
 def move_section(sys: ShootingSystem, point: PointData, p, row: int):

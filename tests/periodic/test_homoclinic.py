@@ -1,0 +1,124 @@
+"""Cycle families that end on a homoclinic loop (issue 11, item 3).
+
+Truth: for the Bogdanov-Takens normal form, the loop's parameter from an independent scipy
+computation (the saddle's unstable and stable manifolds meet: bisection on their miss
+distance) and the saddle's eigenvalues in closed form; for the Adler equation, the exact
+period 2 pi / sqrt(nu^2 - K^2) (a saddle-node on the circle at nu = K).
+"""
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from bifurc import load_model
+from bifurc.continuation import BranchStatus
+from bifurc.periodic import CycleGuess, CycleProblem, solve_cycle
+from bifurc.periodic.continuation import continue_cycle, start_at_hopf
+from bifurc.periodic.homoclinic import HomoclinicOptions, fit_period_law
+
+BT = """
+name = "bt_normal_form_test"
+kind = "flow"
+[states]
+x = 0.0
+y = 0.0
+[parameters]
+b1 = 0.0
+b2 = -0.5
+[equations]
+x = "y"
+y = "b1 + b2*x + x**2 - x*y"
+"""
+
+
+@pytest.fixture(scope="module")
+def bt(tmp_path_factory):
+    path = tmp_path_factory.mktemp("models") / "bt_normal_form_test.toml"
+    path.write_text(BT)
+    return load_model(str(path))
+
+
+def _saddle(b1, b2):
+    """The saddle of the BT normal form and its eigenvalues (closed form)."""
+    xs = (-b2 + np.sqrt(b2 * b2 - 4 * b1)) / 2
+    tr, det = -xs, -(b2 + 2 * xs)  # Jacobian [[0, 1], [b2 + 2 x, -x]]
+    d = np.sqrt(tr * tr - 4 * det)
+    return xs, (tr + d) / 2, (tr - d) / 2
+
+
+def _manifold_miss(b1, b2):
+    """y where W^u (left branch) minus y where W^s meets the line through the focus, upper side."""
+    f = lambda t, z: [z[1], b1 + b2 * z[0] + z[0] ** 2 - z[0] * z[1]]
+    xs, lu, ls = _saddle(b1, b2)
+    xf = (-b2 - np.sqrt(b2 * b2 - 4 * b1)) / 2
+
+    def upper_crossing(v, sign):
+        line = lambda t, z: z[0] - xf
+        far = lambda t, z: abs(z[0]) + abs(z[1]) - 5.0
+        far.terminal = True
+        s = solve_ivp(lambda t, z: np.multiply(sign, f(t, z)), (0, 60), np.array([xs, 0.0]) - 1e-7 * v,
+                      events=(line, far), rtol=1e-11, atol=1e-13, method="DOP853")
+        return next(ye[1] for ye in s.y_events[0] if ye[1] > 0)
+    return upper_crossing(np.array([1.0, lu]), 1) - upper_crossing(np.array([1.0, ls]), -1)
+
+
+def test_bogdanov_takens_family_ends_on_the_saddle_loop(bt):
+    b2 = -0.5
+    pr, orb, ph, d = start_at_hopf(bt, {"b1": 0.0, "b2": b2}, "b1", np.zeros(2))
+    br = continue_cycle(pr, orb, "b1", phase=ph, direction=d, max_points=150, ds_max=0.5)
+    assert br.status is BranchStatus.HOMOCLINIC, br.message
+    hom = br.special_points[-1]
+    assert hom.kind == "HOM" and hom.data["kind"] == "saddle" and hom.data["law"] == "log"
+    truth = brentq(_manifold_miss, -0.0566, -0.0565, args=(b2,), xtol=1e-12)
+    assert abs(hom.data["lam_star"] - truth) < 1e-9
+    assert abs(truth + 6 / 25 * b2 ** 2) < 0.1 * 6 / 25 * b2 ** 2  # the asymptote, roughly, at b2 = -0.5
+    xs, lu, ls = _saddle(truth, b2)
+    np.testing.assert_allclose(hom.data["equilibrium"], [xs, 0.0], atol=1e-6)
+    np.testing.assert_allclose(np.sort(hom.data["eigenvalues"].real), [ls, lu], rtol=1e-5)
+    assert hom.data["coefficient"] == pytest.approx(1 / lu, rel=1e-5)  # dissipative saddle: 1/lambda_u
+    assert hom.data["coefficient_fitted"] == pytest.approx(1 / lu, rel=5e-3)  # the law, fitted freely
+    assert "saddle" in br.message and "b1*" in br.message
+
+
+def test_adler_winding_orbits_end_on_a_saddle_node():
+    K = 1.0
+    m = load_model("adler")
+    pr = CycleProblem(m, {"nu": 1.5, "K": K}, {"psi": 1})
+    o = solve_cycle(pr, CycleGuess(np.array([0.0]), 5.6))
+    br = continue_cycle(pr, o, "nu", direction=-1, max_points=120, ds_max=0.5, lam_range=(0.5, 2.0))
+    assert br.status is BranchStatus.HOMOCLINIC, br.message
+    # the computed periods follow the closed form on the way
+    np.testing.assert_allclose(br.u[:, -1], 2 * np.pi / np.sqrt(br.lam ** 2 - K ** 2), rtol=1e-9)
+    hom = br.special_points[-1]
+    assert hom.data["kind"] == "saddle-node" and hom.data["law"] == "inverse square root"
+    assert hom.data["lam_star"] == pytest.approx(K, abs=1e-9)
+    np.testing.assert_allclose(np.mod(hom.data["equilibrium"], 2 * np.pi), [np.pi / 2], atol=1e-6)
+    # T = 2 pi / sqrt((nu - K)(nu + K)) ~ pi sqrt(2 / K) (nu - K)^(-1/2)
+    assert hom.data["coefficient"] == pytest.approx(np.pi * np.sqrt(2 / K), rel=1e-6)
+    assert hom.data["coefficient_fitted"] == pytest.approx(np.pi * np.sqrt(2 / K), rel=0.05)
+
+
+def test_bounded_period_is_not_homoclinic():
+    m = load_model("vanderpol")
+    pr = CycleProblem(m, {"mu": 1.0})
+    o = solve_cycle(pr, CycleGuess(np.array([2.0, 0.0]), 6.66))
+    br = continue_cycle(pr, o, "mu", direction=1, max_points=20, ds_max=0.2)
+    assert br.status is BranchStatus.MAX_POINTS
+
+
+def test_period_law_fits_recover_closed_forms_and_options_validate():
+    lam = -1e-3 * np.exp(-np.linspace(0, 6, 12)) + 0.25  # approaches 0.25 from below
+    T = -2.0 * np.log(0.25 - lam) + 3.0
+    ls, A, c, res = fit_period_law(lam, T, "log", coefficient=2.0)
+    assert ls == pytest.approx(0.25, abs=1e-14) and c == pytest.approx(3.0) and res < 1e-9
+    ls, A, c, res = fit_period_law(lam, T, "log")
+    assert ls == pytest.approx(0.25, abs=1e-9) and A == pytest.approx(2.0, rel=1e-5)
+    T2 = 5.0 / np.sqrt(0.25 - lam) + 1.0
+    ls, A, c, res = fit_period_law(lam, T2, "inverse square root")
+    assert ls == pytest.approx(0.25, abs=1e-9) and A == pytest.approx(5.0, rel=1e-5)
+    with pytest.raises(ValueError, match="law"):
+        fit_period_law(lam, T, "cubic")
+    with pytest.raises(ValueError, match="tail"):
+        HomoclinicOptions(tail=2)
+    with pytest.raises(ValueError, match="growth"):
+        HomoclinicOptions(growth=1.0)
