@@ -69,6 +69,7 @@ def run(args):
     from ..diagram import BifurcationDiagram
     from ..periodic.codim2 import continue_cycle_curve
     from ..periodic.continuation import CycleContinuationProblem, finish_cycle_branch
+    from ..periodic.segments import continue_cycle_adaptive
 
     model = load_model(args.model)
     if model.kind != "flow":
@@ -79,7 +80,11 @@ def run(args):
     t0 = time.perf_counter()
     problem, orbit, phase, direction, extra = _start(model, params, args, lo, hi)
     prob = CycleContinuationProblem(problem, args.vary, orbit, phase)
-    branch = finish_cycle_branch(continuation(prob, options=_cycle_options(args, lo, hi, direction=direction)), prob)
+    opts = _cycle_options(args, lo, hi, direction=direction)
+    if opts.checkpoint is None:  # the segment count adapts along the branch (issue 11)
+        branch, prob = continue_cycle_adaptive(prob, options=opts)
+    else:
+        branch = finish_cycle_branch(continuation(prob, options=opts), prob)
     diagram = BifurcationDiagram()
     cols = []
     for b, lab in extra:

@@ -335,7 +335,7 @@ def finish_cycle_branch(branch: Branch, problem: "CycleContinuationProblem | Non
 
 def continue_cycle(problem: CycleProblem, orbit: PeriodicOrbit, param: str, *, lam_range=None,
                    method: PALC = PALC(), options: ContinuationOptions | None = None, phase=None,
-                   integrator=None, **option_kw) -> Branch:
+                   integrator=None, segments="auto", **option_kw) -> Branch:
     """Continue a converged periodic orbit in ``param`` (both ways by default).
 
     Parameters
@@ -352,6 +352,10 @@ def continue_cycle(problem: CycleProblem, orbit: PeriodicOrbit, param: str, *, l
         Default ``ContinuationOptions(direction=0, ds=0.01, ds_max=0.05, **option_kw)``.
     phase : (c, x_ref), optional
         Fixed phase condition (default :func:`phase_functional`).
+    segments : SegmentPolicy or None
+        How the number of shooting segments adapts along the branch
+        (:mod:`bifurc.periodic.segments`; default ``SegmentPolicy()``); None keeps
+        the orbit's segment count (also where ``options.checkpoint`` is set).
 
     Returns
     -------
@@ -369,6 +373,10 @@ def continue_cycle(problem: CycleProblem, orbit: PeriodicOrbit, param: str, *, l
             kw["lam_min"], kw["lam_max"] = float(lam_range[0]), float(lam_range[1])
         kw.update(option_kw)
         options = ContinuationOptions(**kw)
+    from .segments import SegmentPolicy, continue_cycle_adaptive
+    policy = SegmentPolicy() if isinstance(segments, str) and segments == "auto" else segments
+    if policy is not None and options.checkpoint is None:
+        return continue_cycle_adaptive(prob, method, options, policy)[0]
     return finish_cycle_branch(continuation(prob, method, options), prob)
 
 

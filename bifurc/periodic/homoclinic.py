@@ -288,8 +288,13 @@ def homoclinic_end(problem, branch, end: int = 1, options: HomoclinicOptions = H
     u_end = np.asarray(branch.u[idx[-1]], float)
     p = np.asarray(branch.params[idx[-1]], float)
     X, T_end = sys_.unpack(u_end)
-    ts = np.linspace(0.0, T_end, options.samples)
-    xs = sys_.backend.trajectory(X[0], (0.0, T_end), p, t_eval=ts, **sys_.tol).x
+    from ..errors import IntegrationError
+    from .segments import _sample
+    ts = np.linspace(0.0, T_end, options.samples, endpoint=False)
+    try:  # each segment from its own mesh point: an unstable orbit is not integrated over its period
+        xs = _sample(problem, u_end, float(branch.lam[idx[-1]]), ts)
+    except IntegrationError:
+        return None
     speed = np.linalg.norm([model.rhs(x, p) for x in xs], axis=1)
     x_slow = xs[int(np.argmin(speed))]
     size = float(np.max(np.ptp(xs, axis=0)))

@@ -1,0 +1,89 @@
+"""Shooting segments chosen from the orbit and adapted along the branch (issue 11, item 4).
+
+The time-reversed Bogdanov-Takens normal form: its cycles are the BT cycles run backwards, so
+their multipliers grow like exp(+lambda T) towards the homoclinic loop (beyond 1e9), where single
+shooting stops at the minimum step. Truth: the loop's parameter from the independent scipy
+manifold computation of test_homoclinic.py (time reversal leaves the loop where it is), the
+closed-form saddle eigenvalues, and each branch row re-solved as an orbit.
+"""
+import numpy as np
+import pytest
+
+from bifurc import load_model
+from bifurc.continuation import BranchStatus, ContinuationOptions
+from bifurc.periodic.continuation import CycleContinuationProblem, continue_cycle, start_at_hopf
+from bifurc.periodic.segments import SegmentPolicy, continue_cycle_adaptive, remesh, segments_for
+
+B1_STAR = -0.05655517074994553  # b2 = -0.5: W^u meets W^s (scipy DOP853 at rtol 1e-12, brentq)
+
+BT_REVERSED = """
+name = "bt_reversed_test"
+kind = "flow"
+[states]
+x = 0.0
+y = 0.0
+[parameters]
+b1 = 0.0
+b2 = -0.5
+[equations]
+x = "-y"
+y = "-(b1 + b2*x + x**2 - x*y)"
+"""
+
+
+@pytest.fixture(scope="module")
+def btr(tmp_path_factory):
+    path = tmp_path_factory.mktemp("models") / "bt_reversed_test.toml"
+    path.write_text(BT_REVERSED)
+    return load_model(str(path))
+
+
+def test_unstable_family_goes_on_to_its_homoclinic_end(btr):
+    pr, orb, ph, d = start_at_hopf(btr, {"b1": 0.0, "b2": -0.5}, "b1", np.zeros(2))
+    prob = CycleContinuationProblem(pr, "b1", orb, ph)
+    br, final = continue_cycle_adaptive(prob, options=ContinuationOptions(direction=d, max_points=120, ds_max=0.5))
+    assert br.status is BranchStatus.HOMOCLINIC, br.message
+    segs = br.meta["segments"]
+    assert segs[0] == 1 and segs[-1] > 4 and final.N == max(segs) == br.u.shape[1] // 2
+    assert br.u[-1, -1] > 40 and np.max(np.abs(br.eigenvalues[-1])) > 1e8  # single shooting stops near 28, 1e5
+    hom = br.special_points[-1]
+    assert abs(hom.data["lam_star"] - B1_STAR) < 1e-9
+    # reversed: the saddle's eigenvalues change sign; the law's rate is the smaller one, 0.58486
+    xs = (0.5 + np.sqrt(0.25 - 4 * B1_STAR)) / 2
+    lam_small = (-xs + np.sqrt(xs * xs + 4 * (2 * xs - 0.5))) / 2
+    assert hom.data["coefficient"] == pytest.approx(1 / lam_small, rel=1e-5)
+    # every row, re-meshed, solves the shooting equations of the final problem
+    for j in np.linspace(0, len(br) - 1, 6).astype(int):
+        final.phase = (final.sys.f(br.u[j, :2], final._p(br.lam[j])), br.u[j, :2])
+        F, _, _ = final.residual_jacobian(br.u[j], br.lam[j])
+        assert np.max(np.abs(F)) < 1e-7 * (1 + np.max(np.abs(br.u[j])))
+
+
+def test_continue_cycle_default_adapts_and_none_keeps_the_count(btr):
+    pr, orb, ph, d = start_at_hopf(btr, {"b1": 0.0, "b2": -0.5}, "b1", np.zeros(2))
+    fixed = continue_cycle(pr, orb, "b1", phase=ph, direction=d, max_points=15, ds_max=0.5, segments=None)
+    auto = continue_cycle(pr, orb, "b1", phase=ph, direction=d, max_points=15, ds_max=0.5)
+    assert fixed.u.shape[1] == 3 and auto.u.shape[1] == 3  # small orbits: one segment
+    np.testing.assert_allclose(auto.u, fixed.u, rtol=0, atol=1e-9)
+
+
+def test_segment_count_from_growth_and_policy_validated(btr):
+    pol = SegmentPolicy(max_growth=1e3, target_growth=10.0, max_segments=16)
+    assert segments_for([np.diag([1e4, 1e-4])], pol) == 4
+    assert segments_for([np.diag([1e2, 1.0])] * 3, pol) == 6
+    assert segments_for([np.diag([1e40, 1.0])], pol) == 16
+    assert segments_for([np.eye(2)], pol) == 1
+    for kw, name in (({"max_growth": 1.0}, "max_growth"), ({"target_growth": 1e4}, "target_growth"),
+                     ({"max_segments": 0}, "max_segments"), ({"retries": -1}, "retries")):
+        with pytest.raises(ValueError, match=name):
+            SegmentPolicy(**kw)
+    # re-meshing: the points of the orbit at k T / N (a second integration, by scipy, agrees)
+    pr, orb, ph, d = start_at_hopf(btr, {"b1": 0.0, "b2": -0.5}, "b1", np.zeros(2), amplitude=0.05)
+    prob = CycleContinuationProblem(pr, "b1", orb, ph)
+    v = remesh(prob, prob.u0, prob.lam0, 4)
+    from scipy.integrate import solve_ivp
+    b1 = prob.lam0
+    f = lambda t, z: [-z[1], -(b1 - 0.5 * z[0] + z[0] ** 2 - z[0] * z[1])]
+    T = v[-1]
+    ref = solve_ivp(f, (0, T), v[:2], t_eval=np.arange(4) * T / 4, rtol=1e-12, atol=1e-14).y.T
+    np.testing.assert_allclose(v[:-1].reshape(4, 2), ref, atol=1e-9)
