@@ -122,3 +122,29 @@ def test_period_law_fits_recover_closed_forms_and_options_validate():
         HomoclinicOptions(tail=2)
     with pytest.raises(ValueError, match="growth"):
         HomoclinicOptions(growth=1.0)
+
+
+def test_homoclinic_curve_of_the_bogdanov_takens_normal_form(bt):
+    """The fixed-period curve from the HOM end follows the loop to the BT point: b1 ~ -(6/25) b2^2."""
+    from bifurc.continuation import ContinuationOptions
+    from bifurc.periodic.continuation import CycleContinuationProblem
+    from bifurc.periodic.homoclinic_curve import continue_homoclinic_curve
+    from bifurc.periodic.segments import continue_cycle_adaptive
+    pr, orb, ph, d = start_at_hopf(bt, {"b1": 0.0, "b2": -0.5}, "b1", np.zeros(2))
+    prob = CycleContinuationProblem(pr, "b1", orb, ph)
+    br, final = continue_cycle_adaptive(prob, options=ContinuationOptions(direction=d, max_points=150, ds_max=0.5))
+    hom = br.special_points[-1]
+    assert hom.kind == "HOM"
+    cur = continue_homoclinic_curve(final, hom, "b2", second_range=(-0.6, -0.05), direction=1, max_points=60,
+                                    ds_max=0.1)
+    assert cur.status is BranchStatus.BOUNDARY and cur.kind == "homoclinic curve"
+    b1, b2 = cur.param("b1"), cur.lam
+    for target, rel in ((-0.3, 1e-9), (-0.1, 1e-5)):  # exp(-lambda T) grows as the saddle slows down
+        j = int(np.argmin(np.abs(b2 - target)))
+        truth = brentq(_manifold_miss, 1.02 * b1[j], 0.98 * b1[j], args=(b2[j],), xtol=1e-15)
+        assert abs(b1[j] - truth) <= rel * abs(truth)
+    ratio = b1 / b2 ** 2
+    assert np.all(np.diff(ratio[b2 < -0.1]) < 0)  # tends to -6/25 as b2 -> 0 (o(b2^2) correction)
+    j = int(np.argmin(np.abs(b2 + 0.1)))
+    assert abs(ratio[j] + 6 / 25) < 0.005
+    assert abs(ratio[0] + 6 / 25) > 0.01  # far from the BT point the correction is visible
