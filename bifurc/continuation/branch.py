@@ -20,6 +20,7 @@ class BranchStatus(enum.Enum):
     CLOSED = "the branch closed on itself"
     INTERRUPTED = "interrupted"
     HOMOCLINIC = "the period diverges: the family ends on a homoclinic loop"
+    GRAZING = "the orbit grazes the boundary of its coordinate chart (the winding switches)"
 
 
 @dataclass

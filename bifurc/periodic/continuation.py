@@ -320,7 +320,9 @@ def finish_cycle_branch(branch: Branch, problem: "CycleContinuationProblem | Non
     Kind ``"periodic orbit"``; every special point (the engine's EP and BP
     too) gets ``period`` and ``multipliers`` in its data. With the ``problem``
     it was computed with, an end whose period diverges becomes ``HOMOCLINIC``
-    (:func:`~bifurc.periodic.homoclinic.mark_homoclinic_ends`). Returns ``branch``.
+    (:func:`~bifurc.periodic.homoclinic.mark_homoclinic_ends`), one that grazes the
+    model's chart boundary ``GRAZING`` (:func:`~bifurc.periodic.grazing.mark_grazing_ends`).
+    Returns ``branch``.
     """
     branch.kind = "periodic orbit"
     for sp in branch.special_points:  # the engine's EP/BP points: period and multipliers too
@@ -328,8 +330,10 @@ def finish_cycle_branch(branch: Branch, problem: "CycleContinuationProblem | Non
         if sp.data.get("multipliers") is None and sp.data.get("eigenvalues") is not None:
             sp.data["multipliers"] = np.asarray(sp.data["eigenvalues"], complex)
     if problem is not None:
+        from .grazing import mark_grazing_ends
         from .homoclinic import mark_homoclinic_ends
         mark_homoclinic_ends(problem, branch)
+        mark_grazing_ends(problem, branch)
     return branch
 
 

@@ -1,0 +1,64 @@
+"""Swinging vesicle orbits that graze alpha = 0 (issue 11, item 1).
+
+Truth: long integrations of our own (scipy DOP853 on the model's right-hand side, not the
+shooting or its integrator) on both sides of the located graze: theta swings (bounded, range
+below pi/2) before it and winds (one half-turn per period, theta modulo pi) after it. The
+exponent of min alpha ~ |eta* - eta|^k is measured on the branch (k = 0.97); separate long
+integrations (not in the test: 25 s each) gave min alpha 5.27e-3, 2.67e-3, 1.30e-3 at
+eta* - 0.008, 0.004, 0.002, i.e. k = 0.98 and 1.04.
+"""
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from bifurc import load_model
+from bifurc.continuation import BranchStatus, ContinuationOptions
+from bifurc.periodic import CycleProblem, cycle_from_integration
+from bifurc.periodic.continuation import CycleContinuationProblem
+from bifurc.periodic.grazing import chart_boundary, grazing_end
+from bifurc.periodic.segments import continue_cycle_adaptive
+
+
+def _attractor(model, eta, t_end=700.0):
+    p = model.param_vector({"eta_in": eta, "gamma": 1.0})
+    s = solve_ivp(lambda t, x: model.rhs(x, p), (0, t_end), [0.3, 0.3], rtol=1e-9, atol=1e-11, method="DOP853",
+                  t_eval=np.linspace(t_end / 2, t_end, 40001))
+    return s.y  # alpha, theta on the second half
+
+
+def test_vesicle_swinging_family_ends_at_the_graze_where_tumbling_begins():
+    m = load_model("vesicle")
+    pr = CycleProblem(m, {"eta_in": 5.8, "gamma": 1.0})
+    orb, _ = cycle_from_integration(pr, None, 500.0)
+    assert orb.converged and orb.winding == {"theta": 0}
+    prob = CycleContinuationProblem(pr, "eta_in", orb)
+    br, fin = continue_cycle_adaptive(prob, options=ContinuationOptions(direction=1, lam_max=6.2, ds=0.01,
+                                                                        ds_max=0.05, max_points=120))
+    # the reproducer ended "left the domain ... the orbit collapsed onto an equilibrium" here
+    assert br.status is BranchStatus.GRAZING, br.message
+    gr = br.special_points[-1]
+    assert gr.kind == "GR" and gr.data["coordinate"] == "alpha"
+    ps = gr.data["lam_star"]
+    assert 5.9093 < ps < 5.9100 and gr.data["minimum"] < 1e-3
+    assert gr.data["exponent"] == pytest.approx(1.0, abs=0.1)  # a transversal passage: linear
+    assert gr.data["winding_before"] == {"theta": 0} and abs(gr.data["winding_after"]["theta"]) == 1
+    # independent: swinging before, winding after
+    a, th = _attractor(m, ps - 0.003)
+    assert np.ptp(th) < np.pi / 2 and np.min(np.abs(a)) > 5e-4
+    a, th = _attractor(m, ps + 0.003)
+    T = gr.data["period"]
+    half_turns = (th[-1] - th[0]) / np.pi
+    assert abs(abs(half_turns) - 350.0 / T) < 2.0  # one half-turn of theta per period (theta mod pi)
+
+
+def test_chart_boundary_and_no_graze_elsewhere():
+    assert chart_boundary(load_model("vesicle")) == 0
+    assert chart_boundary(load_model("vanderpol")) is None
+    m = load_model("vanderpol")
+    from bifurc.periodic import CycleGuess, solve_cycle
+    from bifurc.periodic.continuation import continue_cycle
+    pr = CycleProblem(m, {"mu": 1.0})
+    o = solve_cycle(pr, CycleGuess(np.array([2.0, 0.0]), 6.66))
+    br = continue_cycle(pr, o, "mu", direction=1, max_points=10, ds_max=0.2)
+    prob = CycleContinuationProblem(pr, "mu", o)
+    assert grazing_end(prob, br) is None
