@@ -31,7 +31,7 @@ import numpy as np
 from ..continuation.branch import BranchStatus, SpecialPoint
 from ..errors import IntegrationError
 
-__all__ = ["CHART_BOUNDARIES", "chart_boundary", "orbit_minimum", "GrazingEnd", "grazing_end",
+__all__ = ["CHART_BOUNDARIES", "chart_boundary", "orbit_minimum", "GrazingEnd", "grazing_end", "continue_through_graze",
            "mark_grazing_ends"]
 
 #: models whose chart has a boundary at ``state = 0`` (the symmetry of MODEL.md joins its two sides)
@@ -47,11 +47,21 @@ def chart_boundary(model) -> int | None:
 
 
 def orbit_minimum(problem, u, lam, index: int, samples: int = 4000) -> float:
-    """``min |x_index|`` over the orbit ``u`` of a CycleContinuationProblem (sampled per segment)."""
+    """``min |x_index|`` over the orbit ``u`` of a CycleContinuationProblem (sampled per segment,
+    then twice refined around the smallest sample)."""
     from .segments import _sample
     X, T = problem.sys.unpack(np.asarray(u, float))
-    xs = _sample(problem, u, lam, np.linspace(0.0, T, samples, endpoint=False))
-    return float(np.min(np.abs(xs[:, index])))
+    ts = np.linspace(0.0, T, samples, endpoint=False)
+    v = np.abs(_sample(problem, u, lam, ts)[:, index])
+    best = float(v.min())
+    # the passage near the boundary is fast: zoom twice into the samples around the minimum
+    for _ in range(2):
+        i = int(np.argmin(v))
+        a, b = ts[max(i - 1, 0)], ts[min(i + 1, len(ts) - 1)]
+        ts = np.linspace(a, b, 401)
+        v = np.abs(_sample(problem, u, lam, ts)[:, index])
+        best = min(best, float(v.min()))
+    return best
 
 
 @dataclass
@@ -151,7 +161,14 @@ def grazing_end(problem, branch, end: int = 1, tail: int = 8):
     X, _ = problem.sys.unpack(np.asarray(branch.u[idx[-1]], float))
     if not (np.all(np.diff(m) < 0) and m[-1] < 0.1 * m[0] and m[-1] > 0):
         return None
+    s0 = np.sign(lam[-1] - lam[0])
     lam_star, k, C = _power_fit(lam, m)
+    # the exponent with lam_star held, over the tail less its last point (which sits on the graze
+    # itself, where the fit is dominated by one value of order round-off)
+    d = s0 * (lam_star - lam[:-1])
+    if np.all(d > 0):
+        k, lc = np.polyfit(np.log(d), np.log(m[:-1]), 1)
+        C = float(np.exp(lc))
     s = np.sign(lam[-1] - lam[0])
     after = _winding_after(problem, branch.u[idx[-1]], lam_star + s * max(abs(lam_star - lam[-1]), 1e-3))
     return GrazingEnd(float(lam_star), float(k), float(C), float(m[-1]), float(lam[-1]),
@@ -193,3 +210,111 @@ def mark_grazing_ends(problem, branch, tail: int = 8):
                              f"~ |{branch.param_name}* - {branch.param_name}|^{g.exponent:.3g}); winding "
                              f"{g.winding_before} before, {g.winding_after} after")
     return branch
+
+
+def _to_segments(b, prob, N):
+    """Re-mesh the rows and special points of branch ``b`` of ``prob`` to ``N`` segments, in place."""
+    from .segments import _polish, _problem_with, remesh
+    if prob.N == N:
+        return
+    target = _problem_with(prob, prob.u0, prob.lam0, N, None)
+    b.u = np.array([_polish(target, remesh(prob, u, lam, N), lam) for u, lam in zip(b.u, b.lam)])
+    for sp in b.special_points:
+        sp.u = _polish(target, remesh(prob, sp.u, sp.lam, N), sp.lam)
+
+
+def continue_through_graze(problem, branch, options, method=None, *, transient: float = 300.0):
+    """Go on past the ``GR`` end of ``branch`` with the new winding, as one branch.
+
+    Beyond the graze (``lam* + delta``, ``delta`` twice the last orbit's distance to it, at least
+    1e-3) a long integration from the last orbit settles on the orbit with the winding after
+    (:func:`~bifurc.periodic.start.cycle_from_integration`); it is continued both ways: back to the
+    graze (that walk ends there too, from the other side) and on to the end of the range.
+
+    Parameters
+    ----------
+    problem : CycleContinuationProblem
+        The problem of ``branch``.
+    branch : Branch
+        A cycle branch whose forward end is ``GRAZING`` (:func:`mark_grazing_ends`).
+    options : ContinuationOptions
+        For the continuation beyond (its ``direction`` is ignored).
+    method : PALC, optional
+
+    Returns
+    -------
+    Branch
+        The rows of ``branch``, then those of the new winding in the order of the parameter away
+        from the graze (``s`` continues across the gap at the graze), special points of both;
+        ``meta["winding"]`` one dict per row; status: how the part beyond ended. Unchanged
+        ``branch`` where no orbit with the new winding is found beyond the graze (a warning says so).
+    """
+    from dataclasses import replace
+
+    from ..continuation import PALC
+    from .continuation import CycleContinuationProblem
+    from .cycles import CycleProblem
+    from .segments import continue_cycle_adaptive
+    from .start import cycle_from_integration
+    method = PALC() if method is None else method
+    if branch.status is not BranchStatus.GRAZING:
+        raise ValueError(f"branch status {branch.status!r}; expected GRAZING at its forward end")
+    gr = branch.special_points[-1]
+    after = gr.data.get("winding_after")
+    if not after:
+        branch.warnings.append("no winding measured beyond the graze; not continued through")
+        return branch
+    s = float(np.sign(branch.lam[-1] - branch.lam[-2]))
+    lam_star = float(gr.data["lam_star"])
+    delta = max(2 * abs(lam_star - float(branch.lam[-1])), 1e-3)
+    p_after = problem._p(lam_star + s * delta)
+    X, _ = problem.sys.unpack(np.asarray(branch.u[-1], float))
+    cyc = CycleProblem(problem.model, p_after, after, problem.cycle.backend)
+    try:
+        orb, _ = cycle_from_integration(cyc, X[0], transient, winding=after)
+    except (IntegrationError, ValueError) as exc:
+        branch.warnings.append(f"no orbit with winding {after} beyond the graze: {exc}")
+        return branch
+    if not orb.converged:
+        branch.warnings.append(f"no orbit with winding {after} beyond the graze: {orb.message}")
+        return branch
+    prob2 = CycleContinuationProblem(cyc, problem.param_name, orb, integrator=problem.sys.tol)
+    back, pb = continue_cycle_adaptive(prob2, method, replace(options, direction=-int(s)))
+    on, po = continue_cycle_adaptive(prob2, method, replace(options, direction=int(s)))
+    N = max(problem.N, pb.N, po.N)
+    for b, pq in ((branch, problem), (back, pb), (on, po)):
+        _to_segments(b, pq, N)
+    # rows: the old branch, the new winding from the graze (back reversed) to the end (on)
+    parts = [(branch, slice(None), dict(problem.cycle.winding_map)), (back, slice(None, None, -1), after),
+             (on, slice(1, None), after)]
+    n_old = len(branch)
+    U = np.vstack([b.u[sl] for b, sl, _ in parts])
+    lam = np.concatenate([b.lam[sl] for b, sl, _ in parts])
+    gap = abs(float(back.lam[-1]) - float(branch.lam[-1]))
+    s_new = np.concatenate([branch.s, branch.s[-1] + gap + (back.s[0] - back.s[::-1]),
+                            branch.s[-1] + gap + (back.s[0] - back.s[-1]) + on.s[1:]])
+    st = np.vstack([b.state[sl] for b, sl, _ in parts])
+    pr = np.vstack([b.params[sl] for b, sl, _ in parts])
+    ev = None
+    if all(b.eigenvalues is not None for b, _, _ in parts):
+        ev = np.array([e for b, sl, _ in parts for e in b.eigenvalues[sl]])
+    stable = None
+    if all(b.stable is not None for b, _, _ in parts):
+        stable = np.concatenate([b.stable[sl] for b, sl, _ in parts])
+    sps = list(branch.special_points)
+    nb = len(back)
+    for sp in back.special_points:  # reversed rows: renumber
+        sp.index = n_old + max(nb - 2 - sp.index, 0)
+        sps.append(sp)
+    for sp in on.special_points:
+        sp.index = n_old + nb - 1 + sp.index
+        sps.append(sp)
+    windings = [w for b, sl, w in parts for _ in range(len(b.lam[sl]))]
+    D = np.gradient(np.column_stack([U, lam]), axis=0)
+    nrm = np.linalg.norm(D, axis=1, keepdims=True)
+    from ..continuation import Branch
+    return Branch(U, lam, s_new, st, pr, branch.param_names, branch.param_name, ev, stable, sps, on.status,
+                  on.message, branch.status_backward, branch.message_backward,
+                  branch.warnings + back.warnings + on.warnings, branch.kind,
+                  {"tangent": D / np.where(nrm > 0, nrm, 1), "winding": windings,
+                   "graze_end_other_side": back.status.name})

@@ -62,3 +62,30 @@ def test_chart_boundary_and_no_graze_elsewhere():
     br = continue_cycle(pr, o, "mu", direction=1, max_points=10, ds_max=0.2)
     prob = CycleContinuationProblem(pr, "mu", o)
     assert grazing_end(prob, br) is None
+
+
+def test_vesicle_family_continued_through_the_graze_with_the_new_winding():
+    from bifurc.periodic.grazing import continue_through_graze
+    m = load_model("vesicle")
+    pr = CycleProblem(m, {"eta_in": 5.8, "gamma": 1.0})
+    orb, _ = cycle_from_integration(pr, None, 500.0)
+    prob = CycleContinuationProblem(pr, "eta_in", orb)
+    opts = ContinuationOptions(direction=1, lam_min=5.56, lam_max=6.2, ds=0.01, ds_max=0.05, max_points=120)
+    br, fin = continue_cycle_adaptive(prob, options=opts)
+    assert br.status is BranchStatus.GRAZING
+    full = continue_through_graze(fin, br, opts)
+    assert full.status is BranchStatus.BOUNDARY and full.lam[-1] == pytest.approx(6.2)
+    k = len(br)
+    w = full.meta["winding"]
+    assert w[k - 1] == {"theta": 0} and abs(w[k]["theta"]) == 1 and w[-1] == w[k]
+    # the family is continuous modulo pi across the graze: parameter and period
+    assert abs(full.lam[k] - full.lam[k - 1]) < 1e-3
+    assert abs(full.u[k, -1] - full.u[k - 1, -1]) < 1e-3 * full.u[k, -1]
+    # independent: the tumbling period from a long integration (time per half-turn of theta)
+    j = int(np.argmin(np.abs(full.lam - 6.0)))
+    a, th = _attractor(m, full.lam[j])
+    t = np.linspace(350.0, 700.0, 40001)
+    turns = np.abs(th - th[0]) / np.pi
+    i = np.searchsorted(turns, np.floor(turns[-1]))
+    T_int = (t[i] - t[0]) / np.floor(turns[-1])  # whole half-turns over the time they took
+    assert T_int == pytest.approx(full.u[j, -1], rel=2e-3)
