@@ -58,6 +58,8 @@ class Status(str, enum.Enum):
     MIN_STEP = "min_step", "corrector failed at the minimum step"
     START_FAILED = "start_failed", "the starting point did not converge"
     CLOSED = "closed", "the branch closed on itself"
+    HOMOCLINIC = "homoclinic", "the period diverges: the family ends on a homoclinic loop"
+    GRAZING = "grazing", "the orbit grazes the boundary of its coordinate chart (the winding switches)"
 
     __str__ = str.__str__
     __format__ = str.__format__

@@ -232,6 +232,10 @@ class CycleContinuationProblem(spectrum.MultiplierStability, ZeroProblem):
         mu = point.eigenvalues
         return np.array([float(point.tangent[-1]), spectrum.flip_test(mu), spectrum.ns_test(mu)])
 
+    def finish_branch(self, branch: Branch) -> Branch:
+        """:func:`finish_cycle_branch` of a branch computed with this problem (HOMOCLINIC / GRAZING ends)."""
+        return finish_cycle_branch(branch, self)
+
     def curve_problem(self, sp, second: str, kind: str, first_range=None):
         """The LPC, PD or NS curve through ``sp`` in ``(param, second)`` (:mod:`bifurc.periodic.cycle_curves`)."""
         from .cycle_curves import CycleCurveProblem
@@ -283,23 +287,32 @@ class CycleContinuationProblem(spectrum.MultiplierStability, ZeroProblem):
                              spectrum.is_stable(mu, "map"))
 
 
-def finish_cycle_branch(branch: Branch) -> Branch:
+def finish_cycle_branch(branch: Branch, problem: "CycleContinuationProblem | None" = None) -> Branch:
     """A continuation's branch of a :class:`CycleContinuationProblem` as a cycle branch.
 
     Kind ``"periodic orbit"``; every special point (the engine's EP and BP
-    too) gets ``period`` and ``multipliers`` in its data. Returns ``branch``.
+    too) gets ``period`` and ``multipliers`` in its data. With the ``problem``
+    it was computed with, an end whose period diverges becomes ``HOMOCLINIC``
+    (:func:`~bifurc.periodic.homoclinic.mark_homoclinic_ends`), one that grazes the
+    model's chart boundary ``GRAZING`` (:func:`~bifurc.periodic.grazing.mark_grazing_ends`).
+    Returns ``branch``.
     """
     branch.kind = "periodic orbit"
     for sp in branch.special_points:  # the engine's EP/BP points: period and multipliers too
         sp.data.setdefault("period", float(sp.u[-1]))
         if sp.data.get("multipliers") is None and sp.data.get("eigenvalues") is not None:
             sp.data["multipliers"] = np.asarray(sp.data["eigenvalues"], complex)
+    if problem is not None:
+        from .grazing import mark_grazing_ends
+        from .homoclinic import mark_homoclinic_ends
+        mark_homoclinic_ends(problem, branch)
+        mark_grazing_ends(problem, branch)
     return branch
 
 
 def continue_cycle(problem: CycleProblem, orbit: PeriodicOrbit, param: str, *, lam_range=None,
                    method: PALC = PALC(), options: ContinuationOptions | None = None, phase=None,
-                   integrator=None, **option_kw) -> Branch:
+                   integrator=None, segments="auto", **option_kw) -> Branch:
     """Continue a converged periodic orbit in ``param`` (both ways by default).
 
     Parameters
@@ -316,6 +329,10 @@ def continue_cycle(problem: CycleProblem, orbit: PeriodicOrbit, param: str, *, l
         Default ``ContinuationOptions(direction=0, ds=0.01, ds_max=0.05, **option_kw)``.
     phase : (c, x_ref), optional
         Fixed phase condition (default :func:`phase_functional`).
+    segments : SegmentPolicy or None
+        How the number of shooting segments adapts along the branch
+        (:mod:`bifurc.periodic.segments`; default ``SegmentPolicy()``); None keeps
+        the orbit's segment count (also where ``options.checkpoint`` is set).
 
     Returns
     -------
@@ -333,7 +350,11 @@ def continue_cycle(problem: CycleProblem, orbit: PeriodicOrbit, param: str, *, l
             kw["lam_min"], kw["lam_max"] = float(lam_range[0]), float(lam_range[1])
         kw.update(option_kw)
         options = ContinuationOptions(**kw)
-    return finish_cycle_branch(continuation(prob, method, options))
+    from .segments import SegmentPolicy, continue_cycle_adaptive
+    policy = SegmentPolicy() if isinstance(segments, str) and segments == "auto" else segments
+    if policy is not None and options.checkpoint is None:
+        return continue_cycle_adaptive(prob, method, options, policy)[0]
+    return finish_cycle_branch(continuation(prob, method, options), prob)
 
 
 def distance_to_orbit(model, samples, x) -> float:

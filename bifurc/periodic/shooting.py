@@ -22,7 +22,7 @@ ed. (Springer 2004), sec. 10.3.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -33,6 +33,7 @@ from ..newton import NewtonOptions, newton
 from .cycles import CycleGuess, CycleProblem, PeriodicOrbit
 from ..results import Status
 from .floquet import multipliers as periodic_qr, orbit_factors
+from .roundoff import residual_noise
 
 __all__ = ["SingleShooting", "MultipleShooting", "ShootingOptions", "ShootingSystem", "solve_cycle"]
 
@@ -326,7 +327,10 @@ def solve_cycle(problem: CycleProblem, guess: CycleGuess, method=SingleShooting(
         return failed(Status.DOMAIN, f"the vector field is not finite at the guess: f = {ref[1].tolist()}")
     if np.linalg.norm(ref[1]) == 0:
         return failed(Status.EQUILIBRIUM, "the vector field vanishes at the guess; no phase condition")
-    res = newton(None, None, u0, options.newton, fun_jac=lambda u: sysm.residual_jacobian(u, ref))
+    # a residual at the integrator's round-off (large or strongly contracting orbits) is converged
+    nopt = replace(options.newton, noise=max(options.newton.noise, residual_noise(
+        sysm.backend, sysm.tol, X0, guess.period)))
+    res = newton(None, None, u0, nopt, fun_jac=lambda u: sysm.residual_jacobian(u, ref))
     if not res.converged:
         return failed(res.status, res.message, res.x, res.iterations, res.residual)
     X, T = sysm.unpack(res.x)

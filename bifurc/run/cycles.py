@@ -108,6 +108,7 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
     """
     from ..continuation import continuation
     from ..periodic.continuation import CycleContinuationProblem, finish_cycle_branch, start_at_hopf
+    from ..periodic.segments import continue_cycle_adaptive
     model = model_of(model)
     params = params_of(model, params)
     lam_range = check_range("--range", lam_range)
@@ -136,9 +137,12 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
             raise ValueError(f"the starting cycle did not converge: {orbit.status}: {orbit.message}")
     prob = CycleContinuationProblem(problem, vary, orbit, phase)
     label = f"periodic orbit in {vary}"
+    opts = steps.engine_options(lo, hi, cycle=True, direction=direction)
     with watch(prob, progress, label):
-        branch = finish_cycle_branch(continuation(prob, options=steps.engine_options(lo, hi, cycle=True,
-                                                                                   direction=direction)))
+        if opts.checkpoint is None:  # the shooting segments adapt along the branch (issue 11)
+            branch, prob = continue_cycle_adaptive(prob, options=opts)
+        else:
+            branch = finish_cycle_branch(continuation(prob, options=opts), prob)
     add_orbit_profiles(model, branch, prob.n - 1)
     diagram.add_branch(branch, label)
     cols.append(prob.n - 1)
