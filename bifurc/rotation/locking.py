@@ -24,7 +24,9 @@ cycle with winding ``(s_a p, s_b q)`` by :func:`bifurc.periodic.solve_cycle`
 (period ``p/|f_a|`` or ``q/|f_b|``); maps, the period-``q`` point with
 winding ``p`` by :func:`bifurc.maps.map_fixed_point`; one-angle flows, the
 equilibrium by Newton. No candidate and a relative error bar below
-``qp_tol``: *quasi-periodic* (the irrational estimate with its error). Else
+``qp_tol``: *quasi-periodic* (the irrational estimate with its error). A
+candidate whose orbit converges but is neutral (every nontrivial multiplier on
+the unit circle, a torus filled with periodic orbits): *resonant*. Else
 *chaotic or undecided* (the averages do not settle, or a candidate has no
 converging orbit).
 """
@@ -41,7 +43,7 @@ from .birkhoff import AverageOptions, Frequencies, build_options, frequencies
 __all__ = ["RotationOptions", "RotationResult", "rotation", "simplest_fraction", "name_ratio",
            "locked_orbit", "STATUSES"]
 
-STATUSES = ("locked", "quasi-periodic", "chaotic or undecided", "no rotation", "failed")
+STATUSES = ("locked", "resonant", "quasi-periodic", "chaotic or undecided", "no rotation", "failed")
 
 
 def simplest_fraction(lo: float, hi: float, max_q: int | None = None, max_p: int | None = None):
@@ -278,7 +280,9 @@ def rotation(model, params=None, x0=None, *, angles=None, sections=(),
             return RotationResult(angles, f, e, cand, cand, r, er, True, "locked",
                                   f"{cand[0]}:{cand[1]} orbit converged ({why})", senses, winding, orbit,
                                   mult, av, pd)
-        return RotationResult(angles, f, e, None, cand, r, er, False, "chaotic or undecided",
+        # a neutral p:q orbit: a resonant torus (rational ratio, nothing locks it); else undecided
+        status = "resonant" if "is neutral" in why else "chaotic or undecided"
+        return RotationResult(angles, f, e, None, cand, r, er, False, status,
                               f"the ratio is {cand[0]}:{cand[1]} within its error bar, but {why}", senses,
                               None, None, None, av, pd)
     if rel <= options.qp_tol:
@@ -317,6 +321,8 @@ def locked_orbit(model, p, av: Frequencies, angles, ratio, options: RotationOpti
         mu = np.atleast_1d(fp.multipliers)
         if np.max(np.abs(mu)) > 1 + tol:
             return None, None, None, f"the period-{qn} point found is unstable (|mu| = {np.max(np.abs(mu)):.6g})"
+        if _neutral(mu, tol):
+            return None, None, None, _NEUTRAL.format(f"period-{qn} point", _fmt(mu))
         return fp, {a: s * pn}, mu, f"period {qn}, winding {s * pn}, multipliers {_fmt(mu)}"
     if len(angles) == 1:
         return _equilibrium(model, p, x, angles[0], tol) if pn == 0 else (
@@ -340,7 +346,22 @@ def locked_orbit(model, p, av: Frequencies, angles, ratio, options: RotationOpti
     if mu.size and np.max(np.abs(mu)) > 1 + tol:
         return None, None, None, (f"the {pn}:{qn} orbit found is unstable (|mu| = {np.max(np.abs(mu)):.6g}): "
                                   "the motion is not on it")
+    if _neutral(mu, tol):
+        return None, None, None, _NEUTRAL.format(f"{pn}:{qn} orbit", _fmt(mu))
     return orb, winding, mu, f"period {orb.period:.10g}, multipliers {_fmt(mu)}"
+
+
+#: A p:q orbit whose multipliers all lie on the unit circle is one of a family of periodic orbits
+#: filling a resonant torus (e.g. uncoupled phase oscillators with commensurate frequencies), not
+#: an isolated, attracting locked orbit: the ratio is rational there but nothing locks it.
+_NEUTRAL = ("the {} found is neutral (multipliers {} on the unit circle): a resonant torus "
+            "filled with periodic orbits, not an isolated locked orbit")
+
+
+def _neutral(mu, tol) -> bool:
+    """Whether every nontrivial multiplier is within ``tol`` of the unit circle (none attracts)."""
+    mu = np.atleast_1d(np.asarray(mu))
+    return bool(mu.size) and bool(np.all(np.abs(np.abs(mu) - 1.0) <= tol))
 
 
 def _equilibrium(model, p, x, angle, tol):

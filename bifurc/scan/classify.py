@@ -376,7 +376,8 @@ def classify_one(model, params=None, x0=None, *, sections=(), options: ClassifyO
             ev["ratio"] = [int(v) for v in rot.ratio]
             ev["message"] = rot.message
             return Attractor("locked" if both else "periodic", ev, np.asarray(rot.orbit.x0, float))
-        if rot.status == "quasi-periodic" and len(angles) == 2:
+        if rot.status in ("quasi-periodic", "resonant") and len(angles) == 2:
+            # a resonant torus (a rational ratio with neutral orbits) is a torus too, not a locked state
             evidence["message"] = rot.message
             return Attractor("quasi-periodic", evidence, x)
         why = rot.message

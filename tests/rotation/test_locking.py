@@ -104,3 +104,14 @@ def test_adler_unlocked_at_a_simple_frequency_is_not_undecided():
     u = rotation("adler", {"nu": nu, "K": 1.0}, options=FAST)
     assert u.estimate == pytest.approx(0.5, abs=1e-10)
     assert not u.locked and u.ratio is None and u.status == "quasi-periodic"
+
+
+def test_resonant_torus_is_not_locked():
+    """Kuramoto pair outside the tongue, |omega2 - omega1| = 0.5 > 2K = 0.4: the mean frequencies are
+    (omega1 + omega2)/2 -+ sqrt(0.25 - 0.16)/2 = 0.9, 0.6 (closed form), a 3:2 ratio; but every orbit of
+    the torus is periodic then (the multiplier is exactly 1): nothing locks, so it is not 'locked'."""
+    res = rotation("coupled_phases", {"omega1": 1.0, "omega2": 0.5, "K": 0.2}, options=FAST)
+    f1, f2 = (abs(res.frequencies[a]) * 2 * np.pi for a in ("th1", "th2"))
+    assert f1 == pytest.approx(0.9, abs=1e-6) and f2 == pytest.approx(0.6, abs=1e-6)
+    assert res.candidate == (3, 2) and not res.locked and res.status == "resonant"
+    assert res.ratio is None and "neutral" in res.message
