@@ -66,6 +66,18 @@ __all__ = ["HeyokaBackend", "HAVE_HEYOKA"]
 _MEM = {}
 
 
+class _StepRecorder:
+    """Step callback of ``propagate_until``: the time and state after every accepted step."""
+
+    def __init__(self, n: int):
+        self.n, self.times, self.states = n, [], []
+
+    def __call__(self, ta) -> bool:
+        self.times.append(ta.time)
+        self.states.append(ta.state[:self.n].copy())
+        return True
+
+
 class HeyokaBackend(Backend):
     """heyoka ``taylor_adaptive`` on the model (see module docstring).
 
@@ -82,6 +94,7 @@ class HeyokaBackend(Backend):
         super().__init__(model)
         self.timings = {}
         self._slots = {}
+        self._step_rate = {}  # steps per unit time of each integrator's last recorded run
 
     # -- compilation -----------------------------------------------------------
     def _system(self, variational=None):
@@ -169,17 +182,31 @@ class HeyokaBackend(Backend):
                 xs = xs[np.all(np.isfinite(xs), axis=1)]
                 ts = ts[:len(xs)]
             nsteps = int(res[3]) if len(res) > 3 else 0
-            self._count(nsteps, nsteps)
         else:
-            res = ta.propagate_until(t1, max_steps=max_steps, c_output=True)
-            outcome = self._outcome(ta, res, t1, p, n)
-            c_out = res[4]
-            if c_out is not None:
-                ts = np.asarray(c_out.times, float).copy()
-                xs = np.array(c_out(ts)).reshape(len(ts), -1)[:, :n]
-                xs[0] = x0
+            # Every step is recorded. heyoka's continuous output costs ~2 ms to build plus
+            # ~0.25 us a step; a step callback costs ~1.1-1.5 us a step and nothing fixed: the
+            # callback wins below ~2000 steps (s = 1: 0.08 ms instead of 1.6 ms on the capsule),
+            # so the expected step count (this integrator's last rate) picks the cheaper one.
+            # Both record the same times and states.
+            rate = self._step_rate.get(id(ta))
+            if rate is not None and rate * abs(t1 - t0) < 2000:
+                rec = _StepRecorder(n)
+                res = ta.propagate_until(t1, max_steps=max_steps, callback=rec)
+                outcome = self._outcome(ta, res, t1, p, n)
+                ts = np.array([t0] + rec.times, float)
+                xs = np.vstack([np.asarray(x0, float)[None, :]] + ([np.array(rec.states)] if rec.states else []))
             else:
-                ts, xs = np.array([t0]), np.asarray(x0, float)[None, :]
+                res = ta.propagate_until(t1, max_steps=max_steps, c_output=True)
+                outcome = self._outcome(ta, res, t1, p, n)
+                c_out = res[4]
+                if c_out is not None:
+                    ts = np.asarray(c_out.times, float).copy()
+                    xs = np.array(c_out(ts)).reshape(len(ts), -1)[:, :n]
+                    xs[0] = x0
+                else:
+                    ts, xs = np.array([t0]), np.asarray(x0, float)[None, :]
+            if ts[-1] != t0:
+                self._step_rate[id(ta)] = max(1, int(res[3])) / abs(ts[-1] - t0)
             if ts[-1] != ta.time:
                 ts = np.append(ts, ta.time)
                 xs = np.vstack([xs, ta.state[:n]])

@@ -279,3 +279,19 @@ def test_two_zeros_in_one_step_are_both_found(tmp_path):
         tr = bifurc.integrate(m, [0.1], 3.0, method=method, events=[ev], rtol=1e-10, atol=1e-12)
         want = np.arange(1, 4) * math.pi / 4 - 0.1  # zeros at x = k pi/4 inside (0.1, 3.1)
         np.testing.assert_allclose(tr.events[0].t, want, atol=1e-9)
+
+
+def test_taylor_steps_recorded_by_callback_equal_the_continuous_output():
+    """Short runs record their steps with a step callback, long runs with heyoka's continuous
+    output (cheaper per step): both give the same times and states (and the first call of an
+    integrator, with no step rate known yet, takes the continuous output)."""
+    import numpy as np
+    import bifurc
+    from bifurc.backends import get_backend
+    m = bifurc.load_model("stuart_landau")
+    get_backend(m, "heyoka")._step_rate.clear()
+    first = bifurc.integrate(m, [0.5, 0.1], 30.0)      # no rate yet: continuous output
+    second = bifurc.integrate(m, [0.5, 0.1], 30.0)     # a few hundred steps: the callback
+    assert len(first.t) == len(second.t) > 10
+    assert np.array_equal(first.t, second.t)
+    assert np.max(np.abs(first.x - second.x)) <= 1e-15 * np.max(np.abs(first.x))
