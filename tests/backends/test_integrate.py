@@ -294,4 +294,5 @@ def test_taylor_steps_recorded_by_callback_equal_the_continuous_output():
     second = bifurc.integrate(m, [0.5, 0.1], 30.0)     # a few hundred steps: the callback
     assert len(first.t) == len(second.t) > 10
     assert np.array_equal(first.t, second.t)
-    assert np.max(np.abs(first.x - second.x)) <= 1e-15 * np.max(np.abs(first.x))
+    # the continuous output evaluated at a step time rounds differently from the step state: ulps
+    assert np.max(np.abs(first.x - second.x)) <= 1e-14 * np.max(np.abs(first.x))
