@@ -286,14 +286,16 @@ class _Walker:
         that comes back along itself (tangent reversed) is not a loop. The
         problem's ``closes`` compares points modulo its symmetries, under
         which ``u``'s tangent need not match; there the engine compares the
-        ``lam`` component (the parameter is what no symmetry moves).
+        ``lam`` component (the parameter is what no symmetry moves) at both
+        ends of the step: a step that passes the start and then a fold moves
+        the other way at its end only.
         """
         d = np.sqrt(np.sum((self.w * (Q.z - start.z)) ** 2))
         if d < 0.5 * h and (self.w * Q.tangent) @ (self.w * start.tangent) > 0.9:
             return True
         if not (self.own_loops and self.p.closes(P, Q, start, h)):
             return False
-        return not (Q.tangent[-1] * start.tangent[-1] < 0)
+        return not (Q.tangent[-1] * start.tangent[-1] < 0 and P.tangent[-1] * start.tangent[-1] < 0)
 
     # -- special points ----------------------------------------------------
     def point_on_step(self, zP, tP, sigma):
@@ -519,6 +521,10 @@ class _Walker:
         walk.counts_ok = False
         # closed curve: back at the start, moving the same way
         if o.detect_loops and len(walk.points) > 5 and self.closed(P, Q, walk.points[0], h):
+            # a special point of the closing step past the start is one of the loop's found already
+            first = [sp for sp in walk.specials if sp.index < n_rec - 1]
+            walk.specials[:] = first + [sp for sp in walk.specials if sp.index >= n_rec - 1 and not any(
+                sp.kind == f.kind and abs(sp.lam - f.lam) <= 1e-8 * (1 + abs(f.lam)) for f in first)]
             return walk.end(BranchStatus.CLOSED, BranchStatus.CLOSED.message + f" after arclength {s:.6g}")
         if self.adapt(Q) and o.detect:
             TQ = self.tests(Q)  # borders/sections changed: test values on the new footing

@@ -32,7 +32,7 @@ from .. import spectrum
 from ..spectrum import IMAG_TOL, hopf_test
 from .normal_forms import first_lyapunov, fold_coefficient
 from .problem import PointData, ZeroProblem, basic_violation
-from .tests import refine_bp, refined_data
+from .tests import refine_bp, refined_data, step_passes_start
 
 __all__ = ["EquilibriumProblem", "continue_equilibrium", "hopf_test", "guess_from_integration"]
 
@@ -107,6 +107,18 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
         if why:
             return why
         return self.model.domain_violation(np.asarray(u, float), np.asarray(self._p(lam)))
+
+    def closes(self, previous: PointData, point: PointData, start: PointData, step: float) -> bool:
+        """The step crosses ``lam0`` the way the start left it, at the starting equilibrium modulo the angles.
+
+        Equilibria on an angle (``psi' = nu - K sin psi``) form a closed loop
+        on the cylinder that comes back through another lift of the angle,
+        which the engine's test in ``u`` does not see: the crossing is
+        seen where the step passes through the start modulo the periods
+        (:func:`~bifurc.continuation.tests.step_passes_start`).
+        """
+        return bool(self.model.angles) and step_passes_start(self, self.model, previous, point, start,
+                                                            start.u, step)
 
     def state(self, u):
         return np.asarray(u, float)

@@ -141,6 +141,41 @@ def start_crossing(previous, point, start):
     return (1 - w) * np.asarray(previous.u, float) + w * np.asarray(point.u, float)
 
 
+def step_passes_start(problem, model, previous, point, start, solutions, step) -> bool:
+    """Whether the step ``previous -> point`` passes through one of ``solutions`` the way the start left it.
+
+    For problems whose branches are closed loops modulo angle periods
+    (:meth:`~bifurc.continuation.problem.ZeroProblem.closes`). ``solutions``
+    (k, n) are solutions at ``lam = start.lam`` that count as the start (the
+    start, or every point of its periodic orbit). One counts when, lifted
+    next to the step, it lies within a quarter step of the step's chord in
+    ``u`` and the branch's tangent there (oriented along the step) moves
+    ``lam`` the way the start's did. Unlike the interpolated crossing of
+    ``lam0`` (:func:`start_crossing`) this holds when the step also passes
+    a fold (a coarse step along a tongue's loop of periodic points), where
+    the crossing seen from the step's ends goes the other way or not at all.
+    """
+    from ..angles import lift_difference
+    uP, uQ = np.asarray(previous.u, float), np.asarray(point.u, float)
+    chord = uQ - uP
+    lam0, t0 = float(start.lam), float(start.tangent[-1])
+    if t0 == 0 or not min(previous.lam, point.lam) - step <= lam0 <= max(previous.lam, point.lam) + step:
+        return False
+    for y in np.atleast_2d(np.asarray(solutions, float)):
+        d = lift_difference(model, y, uP)[0]  # y lifted next to the step, relative to its start
+        c = float(np.clip(d @ chord / max(chord @ chord, 1e-300), 0.0, 1.0))
+        if np.linalg.norm(d - c * chord) >= 0.25 * step:
+            continue
+        _, Ju, Jl = problem.residual_jacobian(uP + d, lam0)
+        A = np.column_stack([np.asarray(Ju, float), np.asarray(Jl, float).reshape(-1)])
+        t = np.linalg.svd(A)[2][-1]
+        if t @ np.append(chord, point.lam - previous.lam) < 0:
+            t = -t
+        if t[-1] * t0 > 0:
+            return True
+    return False
+
+
 def _bp_system(problem, z):
     u, lam = z[:-1], z[-1]
     F, Ju, Jl = problem.residual_jacobian(u, lam)

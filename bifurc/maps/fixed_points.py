@@ -29,7 +29,7 @@ import numpy as np
 
 from .. import spectrum
 from ..continuation.problem import PointData, ZeroProblem
-from ..continuation.tests import refine_bp, refined_data, start_crossing
+from ..continuation.tests import refine_bp, refined_data, step_passes_start
 from ..model import load_model
 from ..newton import NewtonOptions, NewtonResult, newton
 from ..angles import Winding, same_point, torus_distance
@@ -253,15 +253,15 @@ class MapFixedPointProblem(spectrum.MultiplierStability, ZeroProblem):
         parameters: node and saddle joined at two folds) is a closed loop on
         the torus that comes back through another lift, or another point of
         the orbit, which the engine's test in ``u`` does not see. Here the
-        step's crossing of ``lam0`` is interpolated; it closes the loop when
-        it lies within a quarter step of a point of the starting orbit
-        (angles modulo their periods).
+        step passes through a point of the starting orbit (angles modulo
+        their periods) moving as the start did
+        (:func:`~bifurc.continuation.tests.step_passes_start`). The
+        interpolated crossing of ``lam0`` missed it where a fold lies inside
+        the step, and the loop was walked again (each fold reported two or
+        three times).
         """
-        u = start_crossing(previous, point, start)
-        if u is None:
-            return False
         xs, _ = map_jacobian_product(self.model, start.u, self.params(start.u, start.lam), self.period)
-        return bool(np.min(torus_distance(self.model, np.asarray(xs[:-1]), u)) < 0.25 * step)
+        return step_passes_start(self, self.model, previous, point, start, np.asarray(xs[:-1]), step)
 
     def curve_problem(self, sp, second: str, kind: str, first_range=None):
         """The LP, PD or NS curve of this period-k point (its winding kept) through ``sp`` in ``(param, second)``."""
