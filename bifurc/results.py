@@ -58,6 +58,7 @@ class Status(str, enum.Enum):
     MIN_STEP = "min_step", "corrector failed at the minimum step"
     START_FAILED = "start_failed", "the starting point did not converge"
     CLOSED = "closed", "the branch closed on itself"
+    HOPF = "hopf", "the cycles shrank onto an equilibrium at a Hopf point"
 
     __str__ = str.__str__
     __format__ = str.__format__
@@ -82,4 +83,5 @@ class Status(str, enum.Enum):
         return None
 
 
-_OK = frozenset({Status.SUCCESS, Status.CONVERGED, Status.MAX_POINTS, Status.BOUNDARY, Status.CLOSED})
+_OK = frozenset({Status.SUCCESS, Status.CONVERGED, Status.MAX_POINTS, Status.BOUNDARY, Status.CLOSED,
+                 Status.HOPF})

@@ -203,6 +203,7 @@ class _Walker:
         self.warnings = [] if warnings is None else warnings  # the walk's list: appended to
         self.adaptive = type(problem).update is not ZeroProblem.update
         self.own_loops = type(problem).closes is not ZeroProblem.closes
+        self.own_ends = type(problem).ends is not ZeroProblem.ends
 
     # -- points ------------------------------------------------------------
     def fj(self, z):
@@ -461,6 +462,14 @@ class _Walker:
                 counters["rejected"] += 1
                 h = max(h * 0.5, o.ds_min)
                 continue
+            if self.own_ends:
+                end = p.ends(P, Q)
+                if end is not None:  # the branch ends inside this step (not a failure): P is its last point
+                    status, msg, sp = end
+                    if sp is not None:
+                        sp.index = n_rec - 1
+                        walk.specials.append(sp)
+                    return walk.end(status, msg)
             TQ = self.tests(Q) if o.detect else None
             # outside the bounds: end at the bound
             # out: (value of a point, the bound it crossed, its name): lam's bounds, or the

@@ -149,6 +149,12 @@ class ZeroProblem:
         (angles defined modulo their periods, a free phase of a periodic
         orbit) says here when two different ``u`` describe the same solution.
         Default False (only the engine's test).
+    ends(previous, point) -> (Status, str, SpecialPoint or None) or None
+        Whether the branch ends inside the step ``previous -> point`` in a way
+        that is no failure (a family of cycles that shrinks onto an
+        equilibrium at a Hopf point): the status, the message and an end
+        point to record; the engine keeps ``previous`` as the last point.
+        Default None.
     domain_violation(u, lam) -> str or None
         Message when ``(u, lam)`` is outside where the problem is defined.
     unknown_bounds() -> sequence of (index, lo, hi, name)
@@ -219,6 +225,9 @@ class ZeroProblem:
 
     def closes(self, previous: PointData, point: PointData, start: PointData, step: float) -> bool:
         return False
+
+    def ends(self, previous: PointData, point: PointData):
+        return None
 
     def unknown_bounds(self):
         return ()

@@ -51,7 +51,8 @@ from ..continuation import (PALC, Branch, ContinuationOptions, PointData, Specia
                             continuation, switch_branch)
 from ..continuation.problem import basic_violation
 from ..continuation.tests import start_crossing
-from ..errors import IntegrationError
+from ..errors import BifurcError, IntegrationError
+from ..results import Status
 from .cycles import CycleProblem, PeriodicOrbit
 from .floquet import multipliers as periodic_qr, orbit_factors
 from .phase import move_section, phase_functional
@@ -149,6 +150,50 @@ class CycleContinuationProblem(spectrum.MultiplierStability, ZeroProblem):
         if max(np.max(np.abs(self.sys.f(x, p))) for x in X) * T < 1e-9:
             return "the orbit collapsed onto an equilibrium"
         return None
+
+    def ends(self, previous: PointData, point: PointData):
+        """The family shrinks onto an equilibrium inside the step: end there, at its Hopf point.
+
+        Continued through zero amplitude, a family born at a Hopf point comes
+        back as the same orbits again (walked a second time, with a false LPC
+        where ``lam`` turns at the Hopf point). Zero amplitude lies inside the
+        step where the flow at ``x_0`` reverses (the orbit came out on the
+        other side of the equilibrium) while the orbits are small. The Hopf
+        point is then located on the equilibrium branch through the mean of
+        the two orbits (:class:`~bifurc.continuation.equilibria.EquilibriumProblem`,
+        the same location as the equilibrium branch's HB).
+        """
+        (XP, TP), (XQ, TQ) = self.sys.unpack(np.asarray(previous.u, float)), self.sys.unpack(np.asarray(point.u, float))
+        fP, fQ = self.sys.f(XP[0], self._p(previous.lam)), self.sys.f(XQ[0], self._p(point.lam))
+        if not fP @ fQ < 0:
+            return None
+        scale = 1.0 + max(np.max(np.abs(XP[0])), np.max(np.abs(XQ[0])))
+        amplitude = min(np.linalg.norm(fP) * TP, np.linalg.norm(fQ) * TQ) / (2 * np.pi)  # ~ radius of a small orbit
+        if amplitude > 0.2 * scale:
+            return None
+        hb = self._hopf_near(0.5 * (XP.mean(axis=0) + XQ.mean(axis=0)), previous.lam, point.lam)
+        if hb is None:
+            where = f"between {self.param_name} = {previous.lam:.10g} and {point.lam:.10g}"
+            return Status.HOPF, f"{Status.HOPF.message} {where} (the Hopf point was not located)", None
+        data = dict(hb.data, reason="the cycles shrink onto the equilibrium")
+        u = self.sys.pack(np.tile(hb.state, (self.N, 1)), 2 * np.pi / float(data.get("omega", np.nan)))
+        sp = SpecialPoint("HB", u, hb.lam, np.asarray(hb.state, float), np.asarray(hb.params, float), 0, data)
+        state = ", ".join(f"{v:.10g}" for v in hb.state)
+        return Status.HOPF, f"{Status.HOPF.message} {self.param_name} = {hb.lam:.10g} (equilibrium {state})", sp
+
+    def _hopf_near(self, x, lam_a, lam_b):
+        """The Hopf point of the equilibrium branch through ``x`` near ``lam`` in [lam_a, lam_b], or None."""
+        from ..continuation.equilibria import EquilibriumProblem
+        lo, hi = min(lam_a, lam_b), max(lam_a, lam_b)
+        pad = (hi - lo) + 1e-6 * (1 + abs(lo))
+        try:
+            prob = EquilibriumProblem(self.model, self.param_name, self._p(0.5 * (lo + hi)), x)
+            br = continuation(prob, PALC(), ContinuationOptions(direction=0, lam_min=lo - pad, lam_max=hi + pad,
+                                                                ds=min(0.01, pad / 4), ds_max=pad, max_points=200))
+        except (BifurcError, ValueError, np.linalg.LinAlgError):
+            return None
+        hbs = [sp for sp in br.special_points if sp.kind == "HB"]
+        return min(hbs, key=lambda sp: abs(sp.lam - 0.5 * (lo + hi))) if hbs else None
 
     def state(self, u):
         return np.asarray(u[:self.n_states], float)
