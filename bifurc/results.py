@@ -46,6 +46,8 @@ class Status(str, enum.Enum):
     DOMAIN = "domain", "left the domain of the model or problem"
     EQUILIBRIUM = "equilibrium", "an equilibrium, not a periodic orbit"
     FAILED = "failed", "failed"
+    APERIODIC = "aperiodic", ("no close return of the integration converged to a periodic orbit: "
+                              "the motion looks aperiodic")
     # runs (trajectories, crossing searches, map orbits)
     TERMINATED = "terminated", "a terminal event was reached"
     NO_CROSSING = "no_crossing", "no counted crossing within max_gap"

@@ -204,5 +204,5 @@ class PeriodicOrbit:
                 "multipliers": [[float(m.real), float(m.imag)] for m in self.multipliers],
                 "trivial_multiplier": [float(np.real(self.trivial_multiplier)),
                                        float(np.imag(self.trivial_multiplier))],
-                "stable": self.stable, "status": self.status, "method": self.method,
+                "stable": self.stable, "status": self.status, "message": self.message, "method": self.method,
                 "iterations": int(self.iterations), "params": dict(self.params)}

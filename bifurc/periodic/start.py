@@ -13,10 +13,13 @@ eigenvector).
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from ..backends.options import IntegratorOptions
 from ..angles import Winding, lift_difference as torus_difference, torus_distance, winding_dict
+from ..results import Status
 from .cycles import CycleGuess
 
 __all__ = ["guess_from_integration", "returns_from_integration", "cycle_from_integration", "guess_from_hopf",
@@ -206,7 +209,14 @@ def cycle_from_integration(problem, x0=None, transient: float = 1000.0, method=N
             first = first or (orbit, g)
     if first is not None:
         return first
-    return orbit, g
+    # None converged: on a chaotic (or quasi-periodic) attractor the close returns are only near
+    # misses, and the last, longest one is where shooting is hopeless; say so instead of its failure.
+    tried = guesses[:max_tries]
+    periods = ", ".join(f"{x.period:.6g}" for x in tried)
+    msg = (f"{Status.APERIODIC.message} (tried {len(tried)} close returns of the integration, periods "
+           f"{periods}; the last: {orbit.status}: {orbit.message}); the attractor may be chaotic or a torus: "
+           "try another start, a guess, or other parameters")
+    return replace(orbit, status=Status.APERIODIC, message=msg), g
 
 
 def hopf_data(model, x_eq, params=None):
