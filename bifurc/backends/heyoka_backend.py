@@ -127,6 +127,7 @@ class HeyokaBackend(Backend):
         st[:] = 0.0
         x0 = np.asarray(x0, float)
         st[:len(x0)] = x0
+        self._started = (x0.copy(), float(t0))  # to find the last valid state if the run turns non-finite
         if self.model.n_params:
             ta.pars[:] = np.asarray(p, float)
         if ta.with_events:
@@ -140,7 +141,9 @@ class HeyokaBackend(Backend):
         if oc == hy.taylor_outcome.time_limit:
             return Status.SUCCESS, ""
         if oc == hy.taylor_outcome.err_nf_state:
-            self._fail("the state became non-finite", ta.time, ta.state[:n], p)
+            t_ok, x_ok = self._last_finite(ta, t1, p, n)
+            self._fail(f"the state became non-finite in the step after t = {t_ok!r} (the last valid time "
+                       "and state)", t_ok, x_ok, p)
         if oc == hy.taylor_outcome.step_limit:
             self._fail(f"max_steps reached before t = {t1}", ta.time, ta.state[:n], p)
         if int(oc) < 0 and int(oc) > -(2**32):  # a terminal event fired: index -k-1
@@ -150,6 +153,29 @@ class HeyokaBackend(Backend):
                            ta.state[:n], p)
             return Status.TERMINATED, "a terminal event was reached"
         self._fail(f"heyoka stopped with outcome {oc}", ta.time, ta.state[:n], p)
+
+    def _last_finite(self, ta, t1, p, n, max_steps=10**6):
+        """The last finite ``(t, x)`` of the run that turned non-finite: it is stepped again from its start.
+
+        heyoka leaves the time or the state NaN after ``err_nf_state``; the
+        error promises the last valid time and state (only on this failure path).
+        """
+        x0, t0 = getattr(self, "_started", (None, None))
+        if x0 is None:
+            return float(ta.time), np.array(ta.state[:n], float)
+        self._reset(ta, x0, t0, p)
+        f, pl = self.model.numeric.raw("f"), np.asarray(p, float).tolist()
+        t_ok, x_ok = float(t0), np.array(x0[:n], float)
+        for _ in range(max_steps):
+            oc, _h = ta.step(max_delta_t=float(t1) - ta.time) if t1 > ta.time else (None, 0.0)
+            x = np.array(ta.state[:n], float)
+            if oc != hy.taylor_outcome.success or not (np.isfinite(ta.time) and np.all(np.isfinite(x))):
+                break
+            with np.errstate(all="ignore"):
+                if not np.all(np.isfinite(f(x.tolist(), pl))):  # finite, but where the field is not
+                    break
+            t_ok, x_ok = float(ta.time), x
+        return t_ok, x_ok
 
     def trajectory(self, x0, t_span, p, *, t_eval=None, events=(), tol=1e-15, max_steps=10**7):
         t0, t1 = self._span(t_span)
