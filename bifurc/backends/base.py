@@ -17,7 +17,8 @@ Rules every implementation follows
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -55,6 +56,37 @@ class Event:
     def __post_init__(self):
         if self.direction not in (-1, 0, 1):
             raise ValueError(f"Event direction = {self.direction!r}; expected -1, 0 or 1")
+
+
+def resolve_event(model, event: Event) -> Event:
+    """``event`` with its expression on ``model``'s symbols.
+
+    The expression may be a string in the model-file grammar (``"y - 1"``)
+    or a sympy expression whose symbols are named like the model's states,
+    parameters and constants (``sympy.Symbol("y")``, which is not the
+    model's own real symbol ``y``); another name is an error naming the
+    valid ones.
+    """
+    import sympy as sp
+    names = {s.name: s for s in model.state_symbols + model.param_symbols + model.constant_symbols}
+    e = event.expr
+    if isinstance(e, str):
+        from ..model.expr import parse_expression
+        return replace(event, expr=parse_expression(e, names))
+    try:
+        e = sp.sympify(e)
+    except (sp.SympifyError, TypeError) as exc:
+        raise ValueError(f"Event expr = {event.expr!r}; expected a string or a sympy expression "
+                         "of the model's states and parameters") from exc
+    known = set(names.values())
+    free = e.free_symbols
+    if free <= known:
+        return event if e is event.expr else replace(event, expr=e)
+    bad = sorted(s.name for s in free if s.name not in names)
+    if bad:
+        raise ValueError(f"Event expr {e}: unknown name(s) {', '.join(bad)}; expected states, parameters or "
+                         f"constants of model {model.name!r}: {', '.join(names)}")
+    return replace(event, expr=e.xreplace({s: names[s.name] for s in free if s not in known}))
 
 
 @dataclass
@@ -231,6 +263,16 @@ class Backend:
     def _fail(self, message, t, x, p):
         raise IntegrationError(f"model {self.model.name!r}: {message}", t=float(t),
                                state=np.asarray(x, float), params=self.model.param_dict(p))
+
+    def _params(self, p):
+        """``p`` as the parameter vector: a mapping of names (missing: defaults) is accepted, as everywhere."""
+        if p is None or isinstance(p, Mapping):
+            return self.model.param_vector(p)
+        return p
+
+    def _events(self, events) -> tuple:
+        """``events`` with each expression on the model's own symbols (:func:`resolve_event`)."""
+        return tuple(resolve_event(self.model, ev) for ev in events)
 
     def _check_start(self, t, x, p):
         """The initial state: in the domain, and the vector field finite there."""

@@ -179,6 +179,8 @@ class HeyokaBackend(Backend):
 
     def trajectory(self, x0, t_span, p, *, t_eval=None, events=(), tol=1e-15, max_steps=10**7):
         t0, t1 = self._span(t_span)
+        p = self._params(p)
+        events = self._events(events)
         n = self.model.n_states
         self._check_start(t0, x0, p)
         ta = self._integrator(tol, tuple(events))
@@ -229,6 +231,7 @@ class HeyokaBackend(Backend):
 
     def flow(self, x0, t_span, p, *, tol=1e-15, max_steps=10**7):
         t0, t1 = self._span(t_span)
+        p = self._params(p)
         self._check_start(t0, x0, p)
         ta = self._integrator(tol)
         self._reset(ta, x0, t0, p)
@@ -239,6 +242,7 @@ class HeyokaBackend(Backend):
 
     def flow_jacobian(self, x0, t_span, p, *, with_params=False, tol=1e-15, max_steps=10**7):
         t0, t1 = self._span(t_span)
+        p = self._params(p)
         n, m = self.model.n_states, self.model.n_params
         self._check_start(t0, x0, p)
         ta = self._integrator(tol, variational="params" if with_params else "vars")
@@ -262,6 +266,7 @@ class HeyokaBackend(Backend):
         parameter set and cached like the others."""
         idx = self._param_indices(params)
         t0, t1 = self._span(t_span)
+        p = self._params(p)
         n = self.model.n_states
         self._check_start(t0, x0, p)
         # one compiled integrator per parameter *set* (sorted); columns put back in the asked order

@@ -85,10 +85,12 @@ class RK4Backend(Backend):
         if events:
             raise ValueError("method 'rk4' does not locate events; use 'taylor' or 'dop853'")
         t0, t1 = self._span(t_span)
+        p = self._params(p)
         ts, xs, n = self._run(x0, t0, t1, p, h, t_eval, max_steps=max_steps)
         return Trajectory(ts, xs, self.model.param_dict(p), "rk4", Status.SUCCESS, "", 4 * n, n, [],
                           self.model.state_names)
 
     def flow(self, x0, t_span, p, *, h=None, max_steps=None):
         t0, t1 = self._span(t_span)
+        p = self._params(p)
         return self._run(x0, t0, t1, p, h, record=False, max_steps=max_steps)[1][-1]

@@ -234,6 +234,8 @@ class ScipyBackend(Backend):
     def trajectory(self, x0, t_span, p, *, t_eval=None, events=(), method="dop853", rtol=1e-10,
                    atol=1e-12, max_step=np.inf, max_steps=10**7):
         t0, t1 = self._span(t_span)
+        p = self._params(p)
+        events = self._events(events)
         ts, ys, nfev, steps, recs, status, message = self._solve(
             self._rhs(p), x0, t0, t1, p, method=method, rtol=rtol, atol=atol, max_step=max_step,
             max_steps=max_steps, t_eval=t_eval, events=events, jac=self._jac(p))
@@ -243,6 +245,7 @@ class ScipyBackend(Backend):
 
     def flow(self, x0, t_span, p, *, method="dop853", rtol=1e-10, atol=1e-12, max_steps=10**7):
         t0, t1 = self._span(t_span)
+        p = self._params(p)
         ts, ys, *_r = self._solve(self._rhs(p), x0, t0, t1, p, method=method, rtol=rtol, atol=atol,
                                   max_steps=max_steps, jac=self._jac(p), record_steps=False)
         return np.asarray(ys[-1], float)
@@ -250,6 +253,7 @@ class ScipyBackend(Backend):
     def flow_jacobian(self, x0, t_span, p, *, with_params=False, method="dop853", rtol=1e-10,
                       atol=1e-12, max_steps=10**7):
         t0, t1 = self._span(t_span)
+        p = self._params(p)
         n, m = self.model.n_states, self.model.n_params
         k = n + (m if with_params else 0)
         S0 = np.zeros((n, k))
@@ -270,6 +274,7 @@ class ScipyBackend(Backend):
         :meth:`Backend.flow_second`), integrated with the model's generated tensors."""
         idx = self._param_indices(params)
         t0, t1 = self._span(t_span)
+        p = self._params(p)
         n, k = self.model.n_states, len(idx)
         y0 = np.zeros(n + n * n + n * k + n ** 3 + n * n * k)
         y0[:n] = np.asarray(x0, float)

@@ -630,6 +630,9 @@ def _check_run(problem, method, options, u0, lam0):
     u0 = np.asarray(u0, float).reshape(-1)
     if u0.shape != (problem.n,):
         raise ValueError(f"u0 has shape {u0.shape}; expected ({problem.n},)")
+    if not options.lam_min <= float(lam0) <= options.lam_max:  # bad input, not a branch that failed
+        raise ValueError(f"the starting value {problem.param_name} = {float(lam0)!r} lies outside lam_range "
+                         f"[{options.lam_min!r}, {options.lam_max!r}]; start inside the range or widen it")
     return u0, float(lam0)
 
 
