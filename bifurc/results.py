@@ -61,6 +61,7 @@ class Status(str, enum.Enum):
     START_FAILED = "start_failed", "the starting point did not converge"
     CLOSED = "closed", "the branch closed on itself"
     HOPF = "hopf", "the cycles shrank onto an equilibrium at a Hopf point"
+    USER_STOP = "user_stop", "reached the requested stop value"
 
     __str__ = str.__str__
     __format__ = str.__format__
@@ -86,4 +87,4 @@ class Status(str, enum.Enum):
 
 
 _OK = frozenset({Status.SUCCESS, Status.CONVERGED, Status.MAX_POINTS, Status.BOUNDARY, Status.CLOSED,
-                 Status.HOPF})
+                 Status.HOPF, Status.USER_STOP})

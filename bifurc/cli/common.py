@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-__all__ = ["parse_assignments", "parse_floats", "parse_range", "parse_winding", "add_model_args", "add_out_arg",
+__all__ = ["parse_assignments", "parse_floats", "parse_range", "parse_winding", "parse_user_points", "add_model_args", "add_out_arg",
            "format_state",
            "print_json",
            "finite_float", "positive_float", "nonnegative_float", "positive_int", "nonnegative_int"]
@@ -121,6 +121,15 @@ def parse_range(text: str) -> tuple:
     if not a < b:
         raise argparse.ArgumentTypeError(f"range {text!r}: expected A < B")
     return a, b
+
+
+def parse_user_points(text: str) -> list:
+    """``"NAME=V1,V2,..."`` -> [(NAME, V1), (NAME, V2), ...] (``--at``, ``--stop-at``)."""
+    name, eq, values = str(text).partition("=")
+    name = name.strip()
+    if not eq or not name or not values.strip():
+        raise argparse.ArgumentTypeError(f"{text!r}: expected NAME=V1,V2,... (a parameter or 'period')")
+    return [(name, float(v)) for v in parse_floats(values, f"value of {name}")]
 
 
 def parse_winding(text: str | None) -> dict | None:

@@ -45,7 +45,9 @@ def refuse(args, flags, why):
 
 
 def steps_of(args):
-    return runs.Steps(ds=args.ds, ds_max=args.ds_max, max_points=args.max_points)
+    flat = lambda lists: tuple(pair for lst in (lists or ()) for pair in lst)  # noqa: E731
+    return runs.Steps(ds=args.ds, ds_max=args.ds_max, max_points=args.max_points,
+                      at=flat(getattr(args, "at", None)), stop_at=flat(getattr(args, "stop_at", None)))
 
 
 def second_of(args, second_range, model):

@@ -16,7 +16,7 @@ import argparse
 
 from .. import run as runs
 from .common import add_model_args, add_out_arg, parse_assignments, parse_floats, parse_range, parse_winding, \
-    positive_float, positive_int
+    parse_user_points, positive_float, positive_int
 from .continuation_output import finish, prepare, refuse, second_of, steps_of
 
 
@@ -44,6 +44,11 @@ def register(sub):
                    help="largest step (default: range/25; cycles: at least 0.05)")
     p.add_argument("--max-points", dest="max_points", type=positive_int, default=2000,
                    help="points per direction (default 2000)")
+    p.add_argument("--at", action="append", type=parse_user_points, default=None, metavar="NAME=V1,V2,...",
+                   help="a located point (UZ) on the branch where parameter NAME (or 'period', with --cycle) "
+                        "takes each value, like AUTO's UZR (repeatable)")
+    p.add_argument("--stop-at", dest="stop_at", action="append", type=parse_user_points, default=None,
+                   metavar="NAME=V", help="end the branch where NAME reaches V, like AUTO's UZSTOP (repeatable)")
     p.add_argument("--plot-state", dest="plot_state", default=None, metavar="NAME",
                    help="state (or parameter) plotted against the parameter (default: the first state)")
     p.add_argument("--progress", dest="progress", action=argparse.BooleanOptionalAction, default=True,

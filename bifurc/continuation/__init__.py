@@ -1,6 +1,6 @@
 """Continuation: the generic engine and the problems built on it.
 
-- :func:`continuation`, :class:`PALC`, :class:`ContinuationOptions` (engine; step by step:
+- :func:`continuation`, :class:`PALC`, :class:`ContinuationOptions`, :class:`UserPoint` (engine; step by step:
   ``engine.start`` / ``engine.step`` / ``engine.result``)
 - :class:`CheckpointOptions`, :class:`CheckpointMismatch` (checkpoints: resume a run in another process)
 - :class:`ZeroProblem`, :class:`PointData` (the contract problems follow)
@@ -13,7 +13,7 @@
 - :func:`first_lyapunov` (Hopf normal form)
 """
 from .branch import Branch, BranchStatus, SpecialPoint
-from .engine import (PALC, ContinuationOptions, branch_point_directions, continuation, correct,
+from .engine import (PALC, ContinuationOptions, UserPoint, branch_point_directions, continuation, correct,
                      switch_branch)
 from .checkpoint import CheckpointMismatch, CheckpointOptions
 from .problem import PointData, ZeroProblem
@@ -22,7 +22,7 @@ from .codim2 import FoldCurveProblem, HopfCurveProblem, continue_codim2  # noqa:
 from .curves import continue_curve  # noqa: E402
 from .normal_forms import first_lyapunov  # noqa: E402
 
-__all__ = ["continuation", "PALC", "ContinuationOptions", "CheckpointOptions", "CheckpointMismatch",
+__all__ = ["continuation", "PALC", "ContinuationOptions", "UserPoint", "CheckpointOptions", "CheckpointMismatch",
            "correct", "switch_branch",
            "branch_point_directions", "ZeroProblem", "PointData", "Branch", "SpecialPoint",
            "BranchStatus", "EquilibriumProblem", "continue_equilibrium", "FoldCurveProblem",

@@ -64,7 +64,7 @@ from .problem import PointData, ZeroProblem
 from .state import ContinuationState, Walk
 from .tests import bp_test, counts_explained, locate_zero, lp_test
 
-__all__ = ["continuation", "start", "step", "result", "PALC", "ContinuationOptions", "CheckpointOptions",
+__all__ = ["continuation", "start", "step", "result", "PALC", "ContinuationOptions", "CheckpointOptions", "UserPoint",
            "correct", "branch_point_directions", "switch_branch"]
 
 
@@ -84,6 +84,49 @@ class PALC:
     def __post_init__(self):
         if not (self.lam_weight > 0 and np.isfinite(self.lam_weight)):
             raise ValueError(f"PALC.lam_weight = {self.lam_weight!r}; expected a positive finite number")
+
+
+@dataclass(frozen=True)
+class UserPoint:
+    """A point wanted on the branch where a quantity takes a value (AUTO's UZR; UZSTOP with ``stop``).
+
+    Parameters
+    ----------
+    name : str
+        The continuation parameter, any other parameter of the problem
+        (``problem.param_names``; on a two-parameter curve the second one), or
+        ``"period"`` (problems with a ``period(u)`` method: cycles).
+    value : float
+    stop : bool
+        End the branch there (status ``USER_STOP``) instead of only recording
+        a ``UZ`` point.
+    """
+
+    name: str
+    value: float
+    stop: bool = False
+
+    def __post_init__(self):
+        if not (isinstance(self.name, str) and self.name):
+            raise ValueError(f"UserPoint.name = {self.name!r}; expected a parameter name or 'period'")
+        if not (isinstance(self.value, (int, float, np.floating, np.integer)) and np.isfinite(self.value)):
+            raise ValueError(f"UserPoint.value = {self.value!r}; expected a finite number")
+
+
+def user_value(problem: ZeroProblem, name: str):
+    """A function ``point -> float`` giving ``name`` (see :class:`UserPoint`) on ``problem``'s points."""
+    if name == problem.param_name:
+        return _lam_of
+    names = tuple(getattr(problem, "param_names", ()) or ())
+    if name in names:
+        i = names.index(name)
+        return lambda pt: float(np.asarray(problem.params(pt.u, pt.lam), float)[i])
+    if name == "period" and callable(getattr(problem, "period", None)):
+        return lambda pt: float(problem.period(pt.u))
+    valid = [problem.param_name] + [n for n in names if n != problem.param_name]
+    if callable(getattr(problem, "period", None)):
+        valid.append("period")
+    raise ValueError(f"user point name {name!r}: expected one of {', '.join(valid)}")
 
 
 @dataclass(frozen=True)
@@ -125,6 +168,10 @@ class ContinuationOptions:
         half a step of it in ``(u, lam)`` and moving the same way, or where
         the problem's :meth:`~bifurc.continuation.problem.ZeroProblem.closes`
         says so (the same solution modulo a symmetry: angle periods, phase).
+    user_points : tuple of UserPoint
+        Points located where a parameter or the period takes a value
+        (special points ``UZ``, data ``name``, ``value``); one with ``stop``
+        ends the branch there (``USER_STOP``).
     checkpoint : CheckpointOptions or None
         Write the engine's state to a file every N points and at the end, so
         that the run can be resumed (:mod:`bifurc.continuation.checkpoint`).
@@ -147,8 +194,11 @@ class ContinuationOptions:
     max_angle: float = 0.3
     detect_loops: bool = True
     checkpoint: CheckpointOptions | None = None
+    user_points: tuple = ()
 
     def __post_init__(self):
+        if not (isinstance(self.user_points, tuple) and all(isinstance(u, UserPoint) for u in self.user_points)):
+            raise ValueError(f"ContinuationOptions.user_points = {self.user_points!r}; expected a tuple of UserPoint")
         for name in ("ds", "ds_min", "ds_max", "locate_tol", "max_angle"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and v > 0 and np.isfinite(v)):
@@ -199,7 +249,10 @@ class _Walker:
         self.w[-1] = method.lam_weight
         self.names = ("LP", "BP")
         self.engine_tests = tuple(t for t in self.names if t in problem.engine_tests)
-        self.test_names = self.engine_tests + tuple(problem.test_names)
+        self.n_builtin = len(self.engine_tests) + len(tuple(problem.test_names))
+        self.user = tuple(options.user_points)
+        self.user_fns = tuple(user_value(problem, up.name) for up in self.user)
+        self.test_names = self.engine_tests + tuple(problem.test_names) + ("UZ",) * len(self.user)
         self.warnings = [] if warnings is None else warnings  # the walk's list: appended to
         self.adaptive = type(problem).update is not ZeroProblem.update
         self.own_loops = type(problem).closes is not ZeroProblem.closes
@@ -257,7 +310,8 @@ class _Walker:
             vals.append(lp_test(pt.Ju, pt.Jlam, pt.tangent) if name == "LP" else
                         bp_test(pt.Ju, pt.Jlam, pt.tangent))
         own = np.asarray(self.p.test_functions(pt), float).reshape(-1) if self.p.test_names else np.zeros(0)
-        return np.concatenate([np.asarray(vals, float), own])
+        user = [fn(pt) - up.value for fn, up in zip(self.user_fns, self.user)]
+        return np.concatenate([np.asarray(vals, float), own, np.asarray(user, float)])
 
     def too_sharp(self, P, Q):
         d = self.w * (Q.z - P.z)
@@ -335,6 +389,11 @@ class _Walker:
             sig, pt, ok = self.locate(zP, tP, h, g, TP[i], TQ[i])
             if pt is None:
                 self.warnings.append(f"{name} between points {index} and {index + 1} could not be located")
+                continue
+            if i >= self.n_builtin:  # a user point: no refinement or confirmation by the problem
+                up = self.user[i - self.n_builtin]
+                found.append((sig, name, pt, {"name": up.name, "value": float(up.value), "stop": up.stop,
+                                              "located": bool(ok)}))
                 continue
             refined = self.p.refine_special(name, pt)
             if refined is not None:
@@ -521,6 +580,16 @@ class _Walker:
             if not at_bound:
                 msg += f" (the point on the bound did not converge; last point at {P.lam:.10g})"
             return walk.end(BranchStatus.BOUNDARY, msg)
+        stops = [f for f in found if f[1] == "UZ" and f[3].get("stop")]
+        if stops:  # the branch ends at the first stop value inside the step (AUTO's UZSTOP)
+            sg0, _, E, d0 = stops[0]
+            for sg, name, pt, data in found:
+                if sg <= sg0:
+                    walk.specials.append(self.special(name, pt, n_rec - 1, data))
+            walk.points.append(E)
+            walk.s.append(s + sg0)
+            walk.recovered.append(failed)
+            return walk.end(BranchStatus.USER_STOP, f"{BranchStatus.USER_STOP.message} {d0['name']} = {d0['value']:.10g}")
         for sg, name, pt, data in found:
             walk.specials.append(self.special(name, pt, n_rec - 1, data))
         s += h
@@ -630,6 +699,8 @@ def _check_run(problem, method, options, u0, lam0):
     u0 = np.asarray(u0, float).reshape(-1)
     if u0.shape != (problem.n,):
         raise ValueError(f"u0 has shape {u0.shape}; expected ({problem.n},)")
+    for up in options.user_points:
+        user_value(problem, up.name)  # an unknown name is refused before computing
     if not options.lam_min <= float(lam0) <= options.lam_max:  # bad input, not a branch that failed
         raise ValueError(f"the starting value {problem.param_name} = {float(lam0)!r} lies outside lam_range "
                          f"[{options.lam_min!r}, {options.lam_max!r}]; start inside the range or widen it")

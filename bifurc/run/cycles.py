@@ -1,6 +1,8 @@
 """Run: find one periodic orbit; continue cycles in one parameter, then a special point in two."""
 from __future__ import annotations
 
+import dataclasses
+
 import time
 from dataclasses import dataclass
 
@@ -118,8 +120,9 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
     t0 = time.perf_counter()
     diagram, cols = BifurcationDiagram(), []
     if start.from_hopf:
-        eq = continue_equilibria(model, vary, lam_range, params=params, start=start.equilibrium, steps=steps,
-                                 progress=progress)
+        # the at/stop-at points are the cycles' (a stop value must not end the branch before its Hopf point)
+        eq = continue_equilibria(model, vary, lam_range, params=params, start=start.equilibrium,
+                                 steps=dataclasses.replace(steps, at=(), stop_at=()), progress=progress)
         branch = eq.diagram.branches[0]
         hb = branch.points_of("HB")
         if not hb:
@@ -145,7 +148,7 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
     if second is not None:
         lo2, hi2 = second.range
         sp, curve = follow_point(prob, branch, second, lam_range,
-                                 steps.engine_options(lo2, hi2, cycle=True, direction=0, check_counts=False),
+                                 steps.engine_options(lo2, hi2, cycle=True, user=False, direction=0, check_counts=False),
                                  CYCLE_CURVES, where="cycle branch")
         diagram.add_branch(curve, f"{sp.kind} curve in ({vary}, {second.name})")
         cols.append(prob.n - 1)

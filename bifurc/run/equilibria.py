@@ -101,7 +101,7 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     if second is not None:
         lo2, hi2 = second.range
         sp, curve = follow_point(problem, branch, second, lam_range,
-                                 steps.engine_options(lo2, hi2, direction=0), curves)
+                                 steps.engine_options(lo2, hi2, user=False, direction=0), curves)
         diagram.add_branch(curve, f"{_CURVE_NAMES.get(sp.kind, sp.kind)} curve in ({vary}, {second.name})")
         cols.append(None)
     turns = {}

@@ -75,21 +75,44 @@ class Steps:
         since their arclength is dominated by the period and the states).
     max_points : int
         Points per direction.
+    at : tuple of (name, value)
+        Points located on the branch where a parameter (or ``"period"``)
+        takes each value, labelled ``UZ`` (AUTO's UZR).
+    stop_at : tuple of (name, value)
+        The branch ends where the quantity reaches the value (AUTO's UZSTOP).
     """
 
     ds: float | None = None
     ds_max: float | None = None
     max_points: int = 2000
+    at: tuple = ()
+    stop_at: tuple = ()
 
     def __post_init__(self):
         _positive("ds", self.ds)
         _positive("ds_max", self.ds_max)
         if not (isinstance(self.max_points, (int, np.integer)) and self.max_points >= 1):
             raise ValueError(f"max_points = {self.max_points!r}: expected an integer >= 1")
+        from ..continuation import UserPoint
+        for field_name in ("at", "stop_at"):
+            pairs = getattr(self, field_name)
+            try:
+                pts = tuple(UserPoint(str(n), float(v), field_name == "stop_at") for n, v in pairs)
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"{field_name} = {pairs!r}: expected (name, finite value) pairs ({exc})") from None
+            object.__setattr__(self, field_name, tuple((u.name, u.value) for u in pts))
 
-    def engine_options(self, lo, hi, *, cycle=False, **kw):
-        """:class:`~bifurc.continuation.ContinuationOptions` over ``[lo, hi]`` (``kw`` passed on)."""
+    def user_points(self):
+        """The :class:`~bifurc.continuation.UserPoint` list of ``at`` and ``stop_at``."""
+        from ..continuation import UserPoint
+        return (tuple(UserPoint(n, v) for n, v in self.at) + tuple(UserPoint(n, v, True) for n, v in self.stop_at))
+
+    def engine_options(self, lo, hi, *, cycle=False, user=True, **kw):
+        """:class:`~bifurc.continuation.ContinuationOptions` over ``[lo, hi]`` (``kw`` passed on;
+        ``user``: with the ``at`` / ``stop_at`` points, not on two-parameter curves)."""
         from ..continuation import ContinuationOptions
+        if user:
+            kw.setdefault("user_points", self.user_points())
         width = hi - lo
         ds_max = self.ds_max
         if ds_max is None:
