@@ -59,8 +59,8 @@ class RK4Backend(Backend):
                       for q, xi in enumerate(xl)]
             tn = t0 + (i + 1) * hh
             if not (all(map(math.isfinite, xl_new)) and (dom is None or all(g > 0 for g in dom(xl_new, pl)))):
-                why = (self.model.domain_violation(np.array(xl_new), p) if all(map(math.isfinite, xl_new))
-                       else "the state became non-finite")
+                with np.errstate(all="ignore"):
+                    why = self.model.domain_violation(np.array(xl_new), p) or "the state is not finite"
                 self._fail(f"{why} in the step after t = {t!r} (the last valid time and state)", t, np.array(xl), p)
             if grid is not None:
                 # cubic Hermite between steps for requested output times
