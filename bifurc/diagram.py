@@ -64,8 +64,20 @@ class BifurcationDiagram:
         return nid
 
     def add_branch(self, branch: Branch, label: str | None = None) -> int:
-        """Add a branch; returns its index. Its special points become nodes."""
+        """Add a branch; returns its index. Its special points become nodes.
+
+        Each special point without one gets a label (``data["label"]``, 1, 2, ...
+        over the whole diagram, continuing after the largest one already in it,
+        as AUTO numbers its labelled points): ``bifurc continue --from DIR
+        --label N`` restarts from it.
+        """
         bid = len(self.branches)
+        nxt = 1 + max((int(sp.data["label"]) for b in self.branches for sp in b.special_points
+                       if isinstance(sp.data.get("label"), (int, np.integer))), default=0)
+        for sp in branch.special_points:
+            if not isinstance(sp.data.get("label"), (int, np.integer)):
+                sp.data["label"] = nxt
+                nxt += 1
         self.branches.append(branch)
         self.labels.append(label or f"{branch.kind or 'branch'} {bid}")
         if self._graph is None:

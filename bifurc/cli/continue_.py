@@ -49,6 +49,11 @@ def register(sub):
                         "takes each value, like AUTO's UZR (repeatable)")
     p.add_argument("--stop-at", dest="stop_at", action="append", type=parse_user_points, default=None,
                    metavar="NAME=V", help="end the branch where NAME reaches V, like AUTO's UZSTOP (repeatable)")
+    p.add_argument("--from", dest="from_dir", default=None, metavar="DIR",
+                   help="restart from a labelled point (--label) of the diagram saved in DIR: from HB the "
+                        "cycles, from BP the other branch, with --second the point's curve; it joins that diagram")
+    p.add_argument("--label", type=positive_int, default=None, metavar="N",
+                   help="(with --from) the label of the special point to restart from (the table's 'label N')")
     p.add_argument("--plot-state", dest="plot_state", default=None, metavar="NAME",
                    help="state (or parameter) plotted against the parameter (default: the first state)")
     p.add_argument("--progress", dest="progress", action=argparse.BooleanOptionalAction, default=True,
@@ -76,6 +81,10 @@ def run(args):
     if args.plot_state is not None and not args.out:
         runs.check_plot_state(runs.load_model(args.model), args.plot_state)
         raise ValueError("--plot-state chooses what branch.png shows; it needs --out DIR")
+    if (args.from_dir is None) != (args.label is None):
+        raise ValueError("--from DIR and --label N go together (restart from the point labelled N in DIR)")
+    if args.from_dir is not None:
+        return _restart(args)
     if args.cycle:
         from .continue_cycle import run as run_cycle
         return run_cycle(args)
@@ -91,4 +100,16 @@ def run(args):
             model, args.vary, (lo, hi), params=parse_assignments(args.set), start=start,
             second=second_of(args, second_range, model), steps=steps_of(args), period=args.period or 1,
             winding=parse_winding(args.winding), progress=bar)
+    return finish(result, args)
+
+
+def _restart(args):
+    """``--from DIR --label N``: continue from a labelled point of a saved diagram."""
+    for dest in ("cycle", "guess", "from_integration", "from_hopf", "x0", "start", "start_from_integration",
+                 "winding", "period"):
+        refuse(args, [dest], "is not used with --from (the labelled point is the start)")
+    model, (lo, hi), second_range = prepare(args)
+    with runs.ProgressBar(args.vary, enabled=args.progress) as bar:
+        result = runs.continue_from(model, args.from_dir, args.label, args.vary, (lo, hi),
+                                    second=second_of(args, second_range, model), steps=steps_of(args), progress=bar)
     return finish(result, args)

@@ -6,6 +6,7 @@ arguments into the same choices (frozen, validated dataclasses of
 
 - :func:`continue_equilibria` (equilibria of flows, fixed points of maps; a special point in two parameters)
 - :func:`continue_cycles` (from an integration, a guess or a Hopf point; LPC, PD, NS in two parameters)
+- :func:`continue_from` (restart from a labelled point of a saved diagram: HB, BP, a curve)
 - :func:`find_cycle` (one periodic orbit), :func:`compute_return_map`, :func:`integrate_model`
 - :func:`save_continuation`, :func:`save_return_map`, :func:`save_cycle` (a run's files as one set)
 """
@@ -18,9 +19,10 @@ from .options import CycleStart, EquilibriumStart, SecondParameter, Steps, optio
 from .progress import ProgressBar
 from .result import FAILED, ContinuationRun
 from .return_map import ReturnMapRun, compute_return_map, save_return_map
+from .restart import continue_from
 from .save import check_out, check_plot_state, save_continuation
 
-__all__ = ["continue_equilibria", "continue_cycles", "find_cycle", "compute_return_map", "integrate_model",
+__all__ = ["continue_equilibria", "continue_cycles", "continue_from", "find_cycle", "compute_return_map", "integrate_model",
            "save_continuation", "save_return_map", "save_integration", "save_cycle", "orbit_profile", "check_out", "check_plot_state", "describe_model",
            "available_models", "load_model", "model_of", "check_curve", "reduced_state", "CycleStart", "EquilibriumStart", "SecondParameter",
            "Steps", "options_from", "ContinuationRun", "CycleRun", "ReturnMapRun", "IntegrationRun", "FAILED",

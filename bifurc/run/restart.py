@@ -1,0 +1,130 @@
+"""Restart from a labelled special point of a saved diagram (AUTO's ``IRS``): ``bifurc continue --from DIR --label N``.
+
+Every special point of a diagram carries a label (``data["label"]``, numbered
+over the diagram by :meth:`~bifurc.diagram.BifurcationDiagram.add_branch`).
+:func:`continue_from` loads the diagram written by
+:func:`~bifurc.run.save_continuation`, finds the point and continues from it:
+
+- ``HB`` of an equilibrium branch: the family of cycles born there;
+- ``BP`` of an equilibrium branch (flows): the other branch through it;
+- with ``second``: the curve of the point's kind (LP, HB of equilibria) in two parameters.
+
+The new branch joins the loaded diagram (the returned run holds the old
+branches and the new one, so that saving it into the same folder keeps one
+diagram).
+"""
+from __future__ import annotations
+
+import copy
+import time
+
+import numpy as np
+
+from .common import model_of
+from .options import EQUILIBRIUM_CURVES, SecondParameter, Steps, check_range
+from .progress import watch
+from .result import ContinuationRun
+
+__all__ = ["continue_from", "find_label"]
+
+
+def find_label(diagram, label: int):
+    """``(special point, branch index)`` of the point labelled ``label``; a ValueError listing the labels."""
+    found = [(sp, i) for i, b in enumerate(diagram.branches) for sp in b.special_points
+             if sp.data.get("label") == int(label)]
+    if not found:
+        have = [f"{sp.data['label']} ({sp.kind})" for b in diagram.branches for sp in b.special_points
+                if "label" in sp.data]
+        raise ValueError(f"--label {label}: no such labelled point in the diagram; labels: {', '.join(have) or 'none'}")
+    return found[0]
+
+
+def _period_column(branch):
+    return branch.u.shape[1] - 1 if "profile_x" in getattr(branch, "meta", {}) else None
+
+
+def continue_from(model, folder, label: int, vary: str, lam_range, *, second: SecondParameter | None = None,
+                  steps: Steps = Steps(), progress=None) -> ContinuationRun:
+    """Continue from the special point labelled ``label`` of the diagram saved in ``folder``.
+
+    Parameters
+    ----------
+    model : str or Model
+        The model the diagram was computed for.
+    folder : path
+        Where :func:`~bifurc.run.save_continuation` wrote ``diagram.json``.
+    label : int
+    vary : str
+        The continuation parameter of the new branch.
+    lam_range : (float, float)
+    second : SecondParameter, optional
+        Follow the point itself in ``(vary, second.name)`` (its kind is the curve's).
+    steps : Steps
+
+    Returns
+    -------
+    ContinuationRun
+        The loaded branches, then the new one.
+
+    Raises
+    ------
+    ValueError
+        No such label, a point of a kind that cannot be restarted from (yet), or bad ranges.
+    """
+    from ..continuation import continuation, switch_branch
+    from ..continuation.equilibria import EquilibriumProblem
+    from ..io import load_diagram
+    model = model_of(model)
+    lam_range = check_range("--range", lam_range)
+    lo, hi = lam_range
+    diagram = load_diagram(folder)
+    sp, bid = find_label(diagram, label)
+    old = diagram.branches[bid]
+    params = dict(zip(old.param_names, np.asarray(sp.params, float).tolist()))
+    if vary not in params:
+        raise ValueError(f"--vary {vary!r}: expected a parameter of the diagram's model: {', '.join(params)}")
+    if not lo <= params[vary] <= hi:
+        raise ValueError(f"{vary} = {params[vary]:g} at label {label} is outside --range {lo:g}:{hi:g}")
+    cols = [_period_column(b) for b in diagram.branches]
+    on_equilibria = old.kind == "equilibrium" and model.kind == "flow"
+    t0 = time.perf_counter()
+    start_orbit, winding = None, {}
+    if second is not None:
+        if not (on_equilibria and sp.kind in EQUILIBRIUM_CURVES):
+            raise ValueError(f"--second from label {label} ({sp.kind} on a {old.kind} branch): only the LP and HB "
+                             "points of equilibria are followed from a saved diagram so far")
+        from .curves import follow_point
+        problem = EquilibriumProblem(model, vary, params, np.asarray(sp.state, float))
+        one = copy.copy(old)
+        one.special_points = [sp]
+        lo2, hi2 = second.range
+        _, branch = follow_point(problem, one, SecondParameter(second.name, second.range, sp.kind), lam_range,
+                                 steps.engine_options(lo2, hi2, user=False, direction=0), EQUILIBRIUM_CURVES)
+        diagram.add_branch(branch, f"{sp.kind} curve in ({vary}, {second.name}) from label {label}")
+        cols.append(None)
+    elif on_equilibria and sp.kind == "HB":
+        from ..periodic.continuation import CycleContinuationProblem, finish_cycle_branch, start_at_hopf
+        from .cycles import add_orbit_profiles
+        problem, orbit, phase, direction = start_at_hopf(model, params, vary, np.asarray(sp.state, float))
+        prob = CycleContinuationProblem(problem, vary, orbit, phase)
+        name = f"periodic orbit in {vary} from label {label}"
+        with watch(prob, progress, name):
+            branch = finish_cycle_branch(continuation(prob, options=steps.engine_options(
+                lo, hi, cycle=True, direction=direction)))
+        add_orbit_profiles(model, branch, prob.n - 1)
+        diagram.add_branch(branch, name)
+        cols.append(prob.n - 1)
+        start_orbit, winding = orbit, dict(problem.winding_map)
+    elif on_equilibria and sp.kind == "BP":
+        problem = EquilibriumProblem(model, vary, params, np.asarray(sp.state, float))
+        name = f"equilibrium in {vary} from label {label} (the other branch)"
+        with watch(problem, progress, name):
+            branch = switch_branch(problem, sp, options=steps.engine_options(lo, hi, direction=0))
+        diagram.add_branch(branch, name)
+        cols.append(None)
+    else:
+        raise ValueError(f"label {label} is a {sp.kind} point on a {old.kind} branch: restarts so far go from HB "
+                         "(the cycles) and BP (the other branch) of equilibria, and with --second from their LP "
+                         "and HB points")
+    return ContinuationRun(diagram, model, params, vary, lam_range, second, cols, winding, start_orbit,
+                           time.perf_counter() - t0)

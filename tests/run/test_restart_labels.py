@@ -1,0 +1,80 @@
+"""Issue 10 item 22: every special point is labelled; ``--from DIR --label N`` restarts from it.
+
+Truth: the Brusselator's Hopf point is at B = 1 + A^2 with omega = A (the cycles start with period
+2 pi / A, and the Hopf curve in (B, A) is B = 1 + A^2); x' = lam x - x^3, y' = -y has the trivial
+branch x = 0 and, through the pitchfork at lam = 0, the branch x^2 = lam.
+"""
+import json
+
+import numpy as np
+import pytest
+
+from bifurc.cli.main import main
+
+PITCH = """name = "pitch"
+kind = "flow"
+[states]
+x = 0.0
+y = 0.0
+[parameters]
+lam = -0.5
+[equations]
+x = "lam*x - x**3"
+y = "-y"
+"""
+
+
+def _json(capsys):
+    return json.loads(capsys.readouterr().out)
+
+
+def test_labels_and_restart_from_hopf(tmp_path, capsys):
+    out = str(tmp_path / "bru")
+    assert main(["continue", "brusselator", "--set", "A=1,B=1", "--vary", "B", "--range", "0.5:3", "--start", "1,1",
+                 "--out", out, "--json", "--no-progress"]) == 0
+    doc = _json(capsys)
+    labels = [sp["label"] for sp in doc["special_points"]]
+    assert labels == list(range(1, len(labels) + 1))
+    hb, = [sp for sp in doc["special_points"] if sp["type"] == "HB"]
+    nodes = json.loads((tmp_path / "bru" / "diagram.json").read_text())["nodes"]
+    assert hb["label"] in [n["data"].get("label") for n in nodes if n["kind"] == "HB"]
+    # the cycles from the Hopf point, joining the diagram
+    assert main(["continue", "brusselator", "--from", out, "--label", str(hb["label"]), "--vary", "B",
+                 "--range", "1.5:2.5", "--out", out, "--json", "--no-progress"]) == 0
+    doc2 = _json(capsys)
+    assert len(doc2["branches"]) == 2
+    assert len(json.loads((tmp_path / "bru" / "diagram.json").read_text())["branches"]) == 2
+    ends = [sp for sp in doc2["special_points"] if sp["branch"] == 1]
+    assert ends and all(sp["params"]["B"] >= 2.0 - 1e-9 for sp in ends)
+    # the curve of the Hopf point in (B, A): B = 1 + A^2
+    assert main(["continue", "brusselator", "--from", out, "--label", str(hb["label"]), "--vary", "B",
+                 "--range", "1.2:3", "--second", "A", "--range", "0.5:1.4", "--json", "--no-progress"]) == 0
+    doc3 = _json(capsys)
+    curve = doc3["branches"][-1]["points"]
+    A = np.array([p["params"]["A"] for p in curve])
+    B = np.array([p["params"]["B"] for p in curve])
+    assert len(A) > 5 and np.allclose(B, 1 + A ** 2, atol=1e-8)
+
+
+def test_restart_from_branch_point(tmp_path, capsys):
+    model = tmp_path / "pitch.toml"
+    model.write_text(PITCH)
+    out = str(tmp_path / "p")
+    assert main(["continue", str(model), "--vary", "lam", "--range=-0.5:1", "--start", "0,0", "--out", out,
+                 "--json", "--no-progress"]) == 0
+    bp, = [sp for sp in _json(capsys)["special_points"] if sp["type"] == "BP"]
+    assert main(["continue", str(model), "--from", out, "--label", str(bp["label"]), "--vary", "lam",
+                 "--range=-0.5:1", "--json", "--no-progress"]) == 0
+    other = _json(capsys)["branches"][-1]["points"]
+    x = np.array([p["state"][0] for p in other])
+    lam = np.array([p["params"]["lam"] for p in other])
+    assert x.min() < -0.9 and x.max() > 0.9 and np.allclose(x ** 2, lam, atol=1e-8)
+
+
+def test_bad_label_is_named(tmp_path, capsys):
+    out = str(tmp_path / "bru")
+    assert main(["continue", "brusselator", "--set", "A=1,B=1", "--vary", "B", "--range", "0.5:3", "--start", "1,1",
+                 "--out", out, "--no-progress"]) == 0
+    capsys.readouterr()
+    assert main(["continue", "brusselator", "--from", out, "--label", "99", "--vary", "B", "--range", "1:3"]) == 2
+    assert "labels: 1 (EP), 2 (HB), 3 (EP)" in capsys.readouterr().err
