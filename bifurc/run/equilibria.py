@@ -95,6 +95,8 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
         raise ValueError(f"{branch.message} (at {vary} = {params[vary]:g} from {', '.join(f'{v:g}' for v in x0)}); "
                          "give a better --start, or --start-from-integration T for a stable equilibrium")
     one_pitchfork_row(branch)
+    if is_map:  # what a restart from its points needs (run.continue_from: the doubled point at a PD)
+        branch.meta.update(period=int(period), winding=dict(winding or {}))
     diagram = BifurcationDiagram()
     diagram.add_branch(branch, label)
     cols = [None]

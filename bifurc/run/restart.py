@@ -7,6 +7,7 @@ over the diagram by :meth:`~bifurc.diagram.BifurcationDiagram.add_branch`).
 
 - ``HB`` of an equilibrium branch: the family of cycles born there;
 - ``BP`` of an equilibrium branch (flows): the other branch through it;
+- ``PD`` of a map's fixed points: the doubled (period-2k) point;
 - with ``second``: the curve of the point's kind (LP, HB of equilibria) in two parameters.
 
 The new branch joins the loaded diagram (the returned run holds the old
@@ -122,6 +123,25 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
             branch = switch_branch(problem, sp, options=steps.engine_options(lo, hi, direction=0))
         diagram.add_branch(branch, name)
         cols.append(None)
+    elif model.kind == "map" and sp.kind == "PD" and "period" in old.meta:
+        # the doubled point: at the flip, the fixed points of f^(2k) have a branch point (multiplier -1 of
+        # f^k is +1 of f^(2k)); the other branch through it is the period-2k orbit
+        from ..continuation import SpecialPoint
+        from ..maps.fixed_points import MapFixedPointProblem
+        k, w = int(old.meta["period"]), dict(old.meta.get("winding") or {})
+        w2 = {a: 2 * int(m) for a, m in w.items()}
+        problem = MapFixedPointProblem(model, vary, params, np.asarray(sp.state, float), period=2 * k,
+                                       winding=w2 or None)
+        t = np.asarray(sp.data["tangent"], float)
+        bp = SpecialPoint("BP", np.asarray(sp.u, float), float(sp.lam), np.asarray(sp.state, float),
+                          np.asarray(sp.params, float), 0, {"tangent": t / np.linalg.norm(t)})
+        name = f"map fixed point (period {2 * k}) in {vary} from label {label}"
+        with watch(problem, progress, name):
+            branch = switch_branch(problem, bp, options=steps.engine_options(lo, hi, direction=0))
+        branch.meta.update(period=2 * k, winding=w2)
+        diagram.add_branch(branch, name)
+        cols.append(None)
+        winding = w2
     else:
         raise ValueError(f"label {label} is a {sp.kind} point on a {old.kind} branch: restarts so far go from HB "
                          "(the cycles) and BP (the other branch) of equilibria, and with --second from their LP "

@@ -78,3 +78,23 @@ def test_bad_label_is_named(tmp_path, capsys):
     capsys.readouterr()
     assert main(["continue", "brusselator", "--from", out, "--label", "99", "--vary", "B", "--range", "1:3"]) == 2
     assert "labels: 1 (EP), 2 (HB), 3 (EP)" in capsys.readouterr().err
+
+
+def test_restart_from_a_map_flip_gives_the_doubled_point(tmp_path, capsys):
+    """Henon (b = 0.3): flip at a = 3 (1 - b)^2 / 4; the period-2 points are
+    x = ((1 - b) +- sqrt(4 a - 3 (1 - b)^2)) / (2 a)."""
+    out = str(tmp_path / "h")
+    assert main(["continue", "henon", "--set", "a=0.1,b=0.3", "--vary", "a", "--range=-0.5:1", "--max-points", "300",
+                 "--out", out, "--json", "--no-progress"]) == 0
+    pd, = [sp for sp in _json(capsys)["special_points"] if sp["type"] == "PD"]
+    assert abs(pd["params"]["a"] - 3 * 0.7 ** 2 / 4) < 1e-9
+    assert main(["continue", "henon", "--from", out, "--label", str(pd["label"]), "--vary", "a", "--range=0:1",
+                 "--json", "--no-progress"]) == 0
+    pts = _json(capsys)["branches"][-1]["points"]
+    a = np.array([p["params"]["a"] for p in pts])
+    x = np.array([p["state"][0] for p in pts])
+    assert a.max() > 0.99 and a.min() > 3 * 0.7 ** 2 / 4 - 1e-7  # born at the flip, on its side only
+    r = np.sqrt(np.maximum(4 * a - 3 * 0.7 ** 2, 0.0))
+    err = np.minimum(abs(x - (0.7 + r) / (2 * a)), abs(x - (0.7 - r) / (2 * a)))
+    away = a > 3 * 0.7 ** 2 / 4 + 1e-6  # at the flip itself x is sqrt-sensitive to a
+    assert away.sum() > 10 and np.max(err[away]) < 1e-8
