@@ -143,6 +143,7 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
         branch = finish_cycle_branch(continuation(prob, options=steps.engine_options(lo, hi, cycle=True,
                                                                                    direction=direction)))
     add_orbit_profiles(model, branch, prob.n - 1)
+    branch.meta["winding"] = dict(problem.winding_map)  # for a restart from its points (run.continue_from)
     diagram.add_branch(branch, label)
     cols.append(prob.n - 1)
     if second is not None:

@@ -7,7 +7,7 @@ over the diagram by :meth:`~bifurc.diagram.BifurcationDiagram.add_branch`).
 
 - ``HB`` of an equilibrium branch: the family of cycles born there;
 - ``BP`` of an equilibrium branch (flows): the other branch through it;
-- ``PD`` of a map's fixed points: the doubled (period-2k) point;
+- ``PD`` of a map's fixed points: the doubled (period-2k) point; of a cycle branch: the doubled cycle;
 - with ``second``: the curve of the point's kind (LP, HB of equilibria) in two parameters.
 
 The new branch joins the loaded diagram (the returned run holds the old
@@ -123,6 +123,19 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
             branch = switch_branch(problem, sp, options=steps.engine_options(lo, hi, direction=0))
         diagram.add_branch(branch, name)
         cols.append(None)
+    elif sp.kind == "PD" and model.kind == "flow" and "profile_x" in old.meta:
+        # the doubled cycle (bifurc.periodic.switch_at_pd), on the branch's own winding
+        from ..periodic import CycleProblem
+        from ..periodic.continuation import finish_cycle_branch, switch_at_pd
+        from .cycles import add_orbit_profiles
+        w = {a: int(m) for a, m in dict(old.meta.get("winding") or {}).items()}
+        problem = CycleProblem(model, params, w or None)
+        name = f"periodic orbit (period doubled) in {vary} from label {label}"
+        branch = switch_at_pd(problem, old, sp, vary, options=steps.engine_options(lo, hi, cycle=True, direction=0))
+        add_orbit_profiles(model, branch, branch.u.shape[1] - 1)
+        diagram.add_branch(branch, name)
+        cols.append(branch.u.shape[1] - 1)
+        winding = {a: 2 * m for a, m in w.items()}
     elif model.kind == "map" and sp.kind == "PD" and "period" in old.meta:
         # the doubled point: at the flip, the fixed points of f^(2k) have a branch point (multiplier -1 of
         # f^k is +1 of f^(2k)); the other branch through it is the period-2k orbit

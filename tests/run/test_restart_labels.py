@@ -98,3 +98,45 @@ def test_restart_from_a_map_flip_gives_the_doubled_point(tmp_path, capsys):
     err = np.minimum(abs(x - (0.7 + r) / (2 * a)), abs(x - (0.7 - r) / (2 * a)))
     away = a > 3 * 0.7 ** 2 / 4 + 1e-6  # at the flip itself x is sqrt-sensitive to a
     assert away.sum() > 10 and np.max(err[away]) < 1e-8
+
+
+ROSSLER = """name = "rossler"
+kind = "flow"
+[states]
+x = 1.0
+y = 1.0
+z = 0.0
+[parameters]
+a = 0.2
+b = 0.2
+c = 2.5
+[equations]
+x = "-y - z"
+y = "x + a*y"
+z = "b + z*(x - c)"
+"""
+
+
+def test_restart_from_a_cycle_flip_gives_the_doubled_cycle(tmp_path, capsys):
+    """Rossler (a = b = 0.2): PD at c = 2.832445028 (issue 10's scipy check); the new orbits close after
+    their period (checked by integrating them) and not after half of it, with period ~ 2 T at the flip."""
+    import bifurc
+    model = tmp_path / "rossler.toml"
+    model.write_text(ROSSLER)
+    out = str(tmp_path / "r")
+    assert main(["continue", str(model), "--cycle", "--set", "c=2.5", "--vary", "c", "--range", "2.5:3.2",
+                 "--from-integration", "200", "--out", out, "--json", "--no-progress"]) == 0
+    pd, = [sp for sp in _json(capsys)["special_points"] if sp["type"] == "PD"]
+    assert abs(pd["params"]["c"] - 2.832445028) < 1e-8
+    assert main(["continue", str(model), "--from", out, "--label", str(pd["label"]), "--vary", "c",
+                 "--range", "2.5:3.2", "--json", "--no-progress"]) == 0
+    pts = _json(capsys)["branches"][-1]["points"]
+    c = np.array([p["params"]["c"] for p in pts])
+    i0 = int(np.argmin(abs(c - pd["params"]["c"])))
+    assert abs(pts[i0]["period"] - 2 * pd["data"]["period"]) < 1e-4
+    i = int(np.argmin(abs(c - 3.0)))
+    m = bifurc.load_model(str(model))
+    x0, T = np.array(pts[i]["state"]), pts[i]["period"]
+    tr = bifurc.integrate(m, x0, T, {"c": c[i]}, t_eval=[0.0, T / 2, T])
+    assert np.max(abs(tr.x[-1] - x0)) < 1e-6
+    assert np.max(abs(tr.x[1] - x0)) > 1e-2
