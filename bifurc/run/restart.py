@@ -8,7 +8,8 @@ over the diagram by :meth:`~bifurc.diagram.BifurcationDiagram.add_branch`).
 - ``HB`` of an equilibrium branch: the family of cycles born there;
 - ``BP`` of an equilibrium branch (flows): the other branch through it;
 - ``PD`` of a map's fixed points: the doubled (period-2k) point; of a cycle branch: the doubled cycle;
-- with ``second``: the curve of the point's kind (LP, HB of equilibria) in two parameters.
+- with ``second``: the curve of the point's kind in two parameters (LP, HB of equilibria; LP, PD, NS
+  of maps; LPC, PD, NS of cycles).
 
 The new branch joins the loaded diagram (the returned run holds the old
 branches and the new one, so that saving it into the same folder keeps one
@@ -42,6 +43,33 @@ def find_label(diagram, label: int):
 
 def _period_column(branch):
     return branch.u.shape[1] - 1 if "profile_x" in getattr(branch, "meta", {}) else None
+
+
+def _curve_problem(model, old, sp, vary, params, label):
+    """The one-parameter problem ``sp`` lies on, for following it in two parameters:
+    ``(problem, kinds, period column or None, cycle?)``."""
+    from .options import CYCLE_CURVES, MAP_CURVES
+    if old.kind == "equilibrium" and sp.kind in EQUILIBRIUM_CURVES:
+        from ..continuation.equilibria import EquilibriumProblem
+        return EquilibriumProblem(model, vary, params, np.asarray(sp.state, float)), EQUILIBRIUM_CURVES, None, False
+    if model.kind == "map" and sp.kind in MAP_CURVES and "period" in old.meta:
+        from ..maps.fixed_points import MapFixedPointProblem
+        w = {a: int(m) for a, m in dict(old.meta.get("winding") or {}).items()}
+        return (MapFixedPointProblem(model, vary, params, np.asarray(sp.state, float), period=int(old.meta["period"]),
+                                     winding=w or None), MAP_CURVES, None, False)
+    if "profile_x" in old.meta and sp.kind in CYCLE_CURVES:
+        from ..periodic import CycleProblem, PeriodicOrbit
+        from ..periodic.continuation import CycleContinuationProblem
+        w = {a: int(m) for a, m in dict(old.meta.get("winding") or {}).items()}
+        cp = CycleProblem(model, params, w or None)
+        u = np.asarray(sp.u, float)
+        X = u[:-1].reshape(-1, model.n_states)
+        orbit = PeriodicOrbit(X[0], float(u[-1]), dict(cp.winding_map), dict(params), np.asarray(sp.params, float),
+                              X, 0.0, 0, "converged", "", "")
+        prob = CycleContinuationProblem(cp, vary, orbit)
+        return prob, CYCLE_CURVES, prob.n - 1, True
+    raise ValueError(f"--second from label {label}: a {sp.kind} point on a {old.kind} branch has no curve to follow "
+                     "(equilibria: LP, HB; maps: LP, PD, NS; cycles: LPC, PD, NS)")
 
 
 def continue_from(model, folder, label: int, vary: str, lam_range, *, second: SecondParameter | None = None,
@@ -91,18 +119,17 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
     t0 = time.perf_counter()
     start_orbit, winding = None, {}
     if second is not None:
-        if not (on_equilibria and sp.kind in EQUILIBRIUM_CURVES):
-            raise ValueError(f"--second from label {label} ({sp.kind} on a {old.kind} branch): only the LP and HB "
-                             "points of equilibria are followed from a saved diagram so far")
         from .curves import follow_point
-        problem = EquilibriumProblem(model, vary, params, np.asarray(sp.state, float))
+        problem, kinds, col, cycle = _curve_problem(model, old, sp, vary, params, label)
         one = copy.copy(old)
         one.special_points = [sp]
         lo2, hi2 = second.range
+        opts = (steps.engine_options(lo2, hi2, cycle=True, user=False, direction=0, check_counts=False) if cycle
+                else steps.engine_options(lo2, hi2, user=False, direction=0))
         _, branch = follow_point(problem, one, SecondParameter(second.name, second.range, sp.kind), lam_range,
-                                 steps.engine_options(lo2, hi2, user=False, direction=0), EQUILIBRIUM_CURVES)
+                                 opts, kinds)
         diagram.add_branch(branch, f"{sp.kind} curve in ({vary}, {second.name}) from label {label}")
-        cols.append(None)
+        cols.append(col)
     elif on_equilibria and sp.kind == "HB":
         from ..periodic.continuation import CycleContinuationProblem, finish_cycle_branch, start_at_hopf
         from .cycles import add_orbit_profiles

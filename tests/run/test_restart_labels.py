@@ -140,3 +140,36 @@ def test_restart_from_a_cycle_flip_gives_the_doubled_cycle(tmp_path, capsys):
     tr = bifurc.integrate(m, x0, T, {"c": c[i]}, t_eval=[0.0, T / 2, T])
     assert np.max(abs(tr.x[-1] - x0)) < 1e-6
     assert np.max(abs(tr.x[1] - x0)) > 1e-2
+
+
+def test_second_from_a_map_flip_is_the_flip_curve(tmp_path, capsys):
+    """Henon: the flip curve is a = 3 (1 - b)^2 / 4."""
+    out = str(tmp_path / "h")
+    assert main(["continue", "henon", "--set", "a=0.1,b=0.3", "--vary", "a", "--range=-0.5:1", "--max-points", "300",
+                 "--out", out, "--json", "--no-progress"]) == 0
+    pd, = [sp for sp in _json(capsys)["special_points"] if sp["type"] == "PD"]
+    assert main(["continue", "henon", "--from", out, "--label", str(pd["label"]), "--vary", "a", "--range=-0.5:1",
+                 "--second", "b", "--range=-0.5:0.5", "--json", "--no-progress"]) == 0
+    pts = _json(capsys)["branches"][-1]["points"]
+    a = np.array([p["params"]["a"] for p in pts])
+    b = np.array([p["params"]["b"] for p in pts])
+    assert len(a) > 10 and np.ptp(b) > 0.5 and np.allclose(a, 3 * (1 - b) ** 2 / 4, atol=1e-9)
+
+
+def test_second_from_a_cycle_flip_is_a_flip_curve(tmp_path, capsys):
+    """Rossler: at a point of the PD curve in (c, b), the cycle solved alone has a multiplier -1."""
+    model = tmp_path / "rossler.toml"
+    model.write_text(ROSSLER)
+    out = str(tmp_path / "r")
+    assert main(["continue", str(model), "--cycle", "--set", "c=2.5", "--vary", "c", "--range", "2.5:3.2",
+                 "--from-integration", "200", "--out", out, "--json", "--no-progress"]) == 0
+    pd, = [sp for sp in _json(capsys)["special_points"] if sp["type"] == "PD"]
+    assert main(["continue", str(model), "--from", out, "--label", str(pd["label"]), "--vary", "c",
+                 "--range", "2.5:3.2", "--second", "b", "--range", "0.15:0.3", "--json", "--no-progress"]) == 0
+    pts = _json(capsys)["branches"][-1]["points"]
+    p = max(pts, key=lambda q: abs(q["params"]["b"] - 0.2))  # the farthest from the start
+    assert abs(p["params"]["b"] - 0.2) > 0.04
+    from bifurc import run
+    alone = run.find_cycle(str(model), p["params"], run.CycleStart(guess=list(p["state"]) + [p["period"]]))
+    assert alone.orbit.converged
+    assert np.min(abs(np.asarray(alone.orbit.multipliers) + 1)) < 1e-5
