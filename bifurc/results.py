@@ -46,6 +46,8 @@ class Status(str, enum.Enum):
     DOMAIN = "domain", "left the domain of the model or problem"
     EQUILIBRIUM = "equilibrium", "an equilibrium, not a periodic orbit"
     FAILED = "failed", "failed"
+    APERIODIC = "aperiodic", ("no close return of the integration converged to a periodic orbit: "
+                              "the motion looks aperiodic")
     # runs (trajectories, crossing searches, map orbits)
     TERMINATED = "terminated", "a terminal event was reached"
     NO_CROSSING = "no_crossing", "no counted crossing within max_gap"
@@ -60,6 +62,8 @@ class Status(str, enum.Enum):
     CLOSED = "closed", "the branch closed on itself"
     HOMOCLINIC = "homoclinic", "the period diverges: the family ends on a homoclinic loop"
     GRAZING = "grazing", "the orbit grazes the boundary of its coordinate chart (the winding switches)"
+    HOPF = "hopf", "the cycles shrank onto an equilibrium at a Hopf point"
+    USER_STOP = "user_stop", "reached the requested stop value"
 
     __str__ = str.__str__
     __format__ = str.__format__
@@ -84,4 +88,5 @@ class Status(str, enum.Enum):
         return None
 
 
-_OK = frozenset({Status.SUCCESS, Status.CONVERGED, Status.MAX_POINTS, Status.BOUNDARY, Status.CLOSED})
+_OK = frozenset({Status.SUCCESS, Status.CONVERGED, Status.MAX_POINTS, Status.BOUNDARY, Status.CLOSED,
+                 Status.HOPF, Status.USER_STOP})

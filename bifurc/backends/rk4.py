@@ -59,7 +59,9 @@ class RK4Backend(Backend):
                       for q, xi in enumerate(xl)]
             tn = t0 + (i + 1) * hh
             if not (all(map(math.isfinite, xl_new)) and (dom is None or all(g > 0 for g in dom(xl_new, pl)))):
-                self._check_state(tn, np.array(xl_new), p)  # raises, naming the reason
+                with np.errstate(all="ignore"):
+                    why = self.model.domain_violation(np.array(xl_new), p) or "the state is not finite"
+                self._fail(f"{why} in the step after t = {t!r} (the last valid time and state)", t, np.array(xl), p)
             if grid is not None:
                 # cubic Hermite between steps for requested output times
                 x, x_new = np.array(xl), np.array(xl_new)
@@ -83,10 +85,12 @@ class RK4Backend(Backend):
         if events:
             raise ValueError("method 'rk4' does not locate events; use 'taylor' or 'dop853'")
         t0, t1 = self._span(t_span)
+        p = self._params(p)
         ts, xs, n = self._run(x0, t0, t1, p, h, t_eval, max_steps=max_steps)
         return Trajectory(ts, xs, self.model.param_dict(p), "rk4", Status.SUCCESS, "", 4 * n, n, [],
                           self.model.state_names)
 
     def flow(self, x0, t_span, p, *, h=None, max_steps=None):
         t0, t1 = self._span(t_span)
+        p = self._params(p)
         return self._run(x0, t0, t1, p, h, record=False, max_steps=max_steps)[1][-1]

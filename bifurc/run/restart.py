@@ -1,0 +1,190 @@
+"""Restart from a labelled special point of a saved diagram (AUTO's ``IRS``): ``bifurc continue --from DIR --label N``.
+
+Every special point of a diagram carries a label (``data["label"]``, numbered
+over the diagram by :meth:`~bifurc.diagram.BifurcationDiagram.add_branch`).
+:func:`continue_from` loads the diagram written by
+:func:`~bifurc.run.save_continuation`, finds the point and continues from it:
+
+- ``HB`` of an equilibrium branch: the family of cycles born there;
+- ``BP`` of an equilibrium branch (flows): the other branch through it;
+- ``PD`` of a map's fixed points: the doubled (period-2k) point; of a cycle branch: the doubled cycle;
+- with ``second``: the curve of the point's kind in two parameters (LP, HB of equilibria; LP, PD, NS
+  of maps; LPC, PD, NS of cycles).
+
+The new branch joins the loaded diagram (the returned run holds the old
+branches and the new one, so that saving it into the same folder keeps one
+diagram).
+"""
+from __future__ import annotations
+
+import copy
+import time
+
+import numpy as np
+
+from .common import model_of
+from .options import EQUILIBRIUM_CURVES, SecondParameter, Steps, check_range
+from .progress import watch
+from .result import ContinuationRun
+
+__all__ = ["continue_from", "find_label"]
+
+
+def find_label(diagram, label: int):
+    """``(special point, branch index)`` of the point labelled ``label``; a ValueError listing the labels."""
+    found = [(sp, i) for i, b in enumerate(diagram.branches) for sp in b.special_points
+             if sp.data.get("label") == int(label)]
+    if not found:
+        have = [f"{sp.data['label']} ({sp.kind})" for b in diagram.branches for sp in b.special_points
+                if "label" in sp.data]
+        raise ValueError(f"--label {label}: no such labelled point in the diagram; labels: {', '.join(have) or 'none'}")
+    return found[0]
+
+
+def _period_column(branch):
+    return branch.u.shape[1] - 1 if "profile_x" in getattr(branch, "meta", {}) else None
+
+
+def _curve_problem(model, old, sp, vary, params, label):
+    """The one-parameter problem ``sp`` lies on, for following it in two parameters:
+    ``(problem, kinds, period column or None, cycle?)``."""
+    from .options import CYCLE_CURVES, MAP_CURVES
+    if old.kind == "equilibrium" and sp.kind in EQUILIBRIUM_CURVES:
+        from ..continuation.equilibria import EquilibriumProblem
+        return EquilibriumProblem(model, vary, params, np.asarray(sp.state, float)), EQUILIBRIUM_CURVES, None, False
+    if model.kind == "map" and sp.kind in MAP_CURVES and "period" in old.meta:
+        from ..maps.fixed_points import MapFixedPointProblem
+        w = {a: int(m) for a, m in dict(old.meta.get("winding") or {}).items()}
+        return (MapFixedPointProblem(model, vary, params, np.asarray(sp.state, float), period=int(old.meta["period"]),
+                                     winding=w or None), MAP_CURVES, None, False)
+    if "profile_x" in old.meta and sp.kind in CYCLE_CURVES:
+        from ..periodic import CycleProblem, PeriodicOrbit
+        from ..periodic.continuation import CycleContinuationProblem
+        w = {a: int(m) for a, m in dict(old.meta.get("winding") or {}).items()}
+        cp = CycleProblem(model, params, w or None)
+        u = np.asarray(sp.u, float)
+        X = u[:-1].reshape(-1, model.n_states)
+        orbit = PeriodicOrbit(X[0], float(u[-1]), dict(cp.winding_map), dict(params), np.asarray(sp.params, float),
+                              X, 0.0, 0, "converged", "", "")
+        prob = CycleContinuationProblem(cp, vary, orbit)
+        return prob, CYCLE_CURVES, prob.n - 1, True
+    raise ValueError(f"--second from label {label}: a {sp.kind} point on a {old.kind} branch has no curve to follow "
+                     "(equilibria: LP, HB; maps: LP, PD, NS; cycles: LPC, PD, NS)")
+
+
+def continue_from(model, folder, label: int, vary: str, lam_range, *, second: SecondParameter | None = None,
+                  steps: Steps = Steps(), progress=None) -> ContinuationRun:
+    """Continue from the special point labelled ``label`` of the diagram saved in ``folder``.
+
+    Parameters
+    ----------
+    model : str or Model
+        The model the diagram was computed for.
+    folder : path
+        Where :func:`~bifurc.run.save_continuation` wrote ``diagram.json``.
+    label : int
+    vary : str
+        The continuation parameter of the new branch.
+    lam_range : (float, float)
+    second : SecondParameter, optional
+        Follow the point itself in ``(vary, second.name)`` (its kind is the curve's).
+    steps : Steps
+
+    Returns
+    -------
+    ContinuationRun
+        The loaded branches, then the new one.
+
+    Raises
+    ------
+    ValueError
+        No such label, a point of a kind that cannot be restarted from (yet), or bad ranges.
+    """
+    from ..continuation import continuation, switch_branch
+    from ..continuation.equilibria import EquilibriumProblem
+    from ..io import load_diagram
+    model = model_of(model)
+    lam_range = check_range("--range", lam_range)
+    lo, hi = lam_range
+    diagram = load_diagram(folder)
+    sp, bid = find_label(diagram, label)
+    old = diagram.branches[bid]
+    params = dict(zip(old.param_names, np.asarray(sp.params, float).tolist()))
+    if vary not in params:
+        raise ValueError(f"--vary {vary!r}: expected a parameter of the diagram's model: {', '.join(params)}")
+    if not lo <= params[vary] <= hi:
+        raise ValueError(f"{vary} = {params[vary]:g} at label {label} is outside --range {lo:g}:{hi:g}")
+    cols = [_period_column(b) for b in diagram.branches]
+    on_equilibria = old.kind == "equilibrium" and model.kind == "flow"
+    t0 = time.perf_counter()
+    start_orbit, winding = None, {}
+    if second is not None:
+        from .curves import follow_point
+        problem, kinds, col, cycle = _curve_problem(model, old, sp, vary, params, label)
+        one = copy.copy(old)
+        one.special_points = [sp]
+        lo2, hi2 = second.range
+        opts = (steps.engine_options(lo2, hi2, cycle=True, user=False, direction=0, check_counts=False) if cycle
+                else steps.engine_options(lo2, hi2, user=False, direction=0))
+        _, branch = follow_point(problem, one, SecondParameter(second.name, second.range, sp.kind), lam_range,
+                                 opts, kinds)
+        diagram.add_branch(branch, f"{sp.kind} curve in ({vary}, {second.name}) from label {label}")
+        cols.append(col)
+    elif on_equilibria and sp.kind == "HB":
+        from ..periodic.continuation import CycleContinuationProblem, finish_cycle_branch, start_at_hopf
+        from .cycles import add_orbit_profiles
+        problem, orbit, phase, direction = start_at_hopf(model, params, vary, np.asarray(sp.state, float))
+        prob = CycleContinuationProblem(problem, vary, orbit, phase)
+        name = f"periodic orbit in {vary} from label {label}"
+        with watch(prob, progress, name):
+            branch = finish_cycle_branch(continuation(prob, options=steps.engine_options(
+                lo, hi, cycle=True, direction=direction)))
+        add_orbit_profiles(model, branch, prob.n - 1)
+        diagram.add_branch(branch, name)
+        cols.append(prob.n - 1)
+        start_orbit, winding = orbit, dict(problem.winding_map)
+    elif on_equilibria and sp.kind == "BP":
+        problem = EquilibriumProblem(model, vary, params, np.asarray(sp.state, float))
+        name = f"equilibrium in {vary} from label {label} (the other branch)"
+        with watch(problem, progress, name):
+            branch = switch_branch(problem, sp, options=steps.engine_options(lo, hi, direction=0))
+        diagram.add_branch(branch, name)
+        cols.append(None)
+    elif sp.kind == "PD" and model.kind == "flow" and "profile_x" in old.meta:
+        # the doubled cycle (bifurc.periodic.switch_at_pd), on the branch's own winding
+        from ..periodic import CycleProblem
+        from ..periodic.continuation import finish_cycle_branch, switch_at_pd
+        from .cycles import add_orbit_profiles
+        w = {a: int(m) for a, m in dict(old.meta.get("winding") or {}).items()}
+        problem = CycleProblem(model, params, w or None)
+        name = f"periodic orbit (period doubled) in {vary} from label {label}"
+        branch = switch_at_pd(problem, old, sp, vary, options=steps.engine_options(lo, hi, cycle=True, direction=0))
+        add_orbit_profiles(model, branch, branch.u.shape[1] - 1)
+        diagram.add_branch(branch, name)
+        cols.append(branch.u.shape[1] - 1)
+        winding = {a: 2 * m for a, m in w.items()}
+    elif model.kind == "map" and sp.kind == "PD" and "period" in old.meta:
+        # the doubled point: at the flip, the fixed points of f^(2k) have a branch point (multiplier -1 of
+        # f^k is +1 of f^(2k)); the other branch through it is the period-2k orbit
+        from ..continuation import SpecialPoint
+        from ..maps.fixed_points import MapFixedPointProblem
+        k, w = int(old.meta["period"]), dict(old.meta.get("winding") or {})
+        w2 = {a: 2 * int(m) for a, m in w.items()}
+        problem = MapFixedPointProblem(model, vary, params, np.asarray(sp.state, float), period=2 * k,
+                                       winding=w2 or None)
+        t = np.asarray(sp.data["tangent"], float)
+        bp = SpecialPoint("BP", np.asarray(sp.u, float), float(sp.lam), np.asarray(sp.state, float),
+                          np.asarray(sp.params, float), 0, {"tangent": t / np.linalg.norm(t)})
+        name = f"map fixed point (period {2 * k}) in {vary} from label {label}"
+        with watch(problem, progress, name):
+            branch = switch_branch(problem, bp, options=steps.engine_options(lo, hi, direction=0))
+        branch.meta.update(period=2 * k, winding=w2)
+        diagram.add_branch(branch, name)
+        cols.append(None)
+        winding = w2
+    else:
+        raise ValueError(f"label {label} is a {sp.kind} point on a {old.kind} branch: restarts so far go from HB "
+                         "(the cycles) and BP (the other branch) of equilibria, and with --second from their LP "
+                         "and HB points")
+    return ContinuationRun(diagram, model, params, vary, lam_range, second, cols, winding, start_orbit,
+                           time.perf_counter() - t0)
