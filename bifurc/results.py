@@ -89,4 +89,4 @@ class Status(str, enum.Enum):
 
 
 _OK = frozenset({Status.SUCCESS, Status.CONVERGED, Status.MAX_POINTS, Status.BOUNDARY, Status.CLOSED,
-                 Status.HOPF, Status.USER_STOP})
+                 Status.HOPF, Status.USER_STOP, Status.HOMOCLINIC, Status.GRAZING})
