@@ -116,9 +116,42 @@ def plot_diagram(diagram, x=None, y=0, ax=None, state_names=None):
     return ax
 
 
+def _overlapping(labels, renderer) -> bool:
+    """Whether any two visible, non-empty tick labels overlap on the canvas."""
+    boxes = [t.get_window_extent(renderer) for t in labels if t.get_visible() and t.get_text()]
+    return any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1:])
+
+
+def keep_ticks_apart(fig) -> None:
+    """Fewer ticks, then slanted labels, on every axis whose tick labels overlap.
+
+    Parameter values of a branch in a narrow range print with many digits
+    (5.7484816, 5.7484818, ...), and matplotlib's default ticks then run into
+    each other.
+    """
+    from matplotlib.ticker import MaxNLocator
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        for axis, labels in ((ax.xaxis, ax.get_xticklabels), (ax.yaxis, ax.get_yticklabels)):
+            for nbins in (6, 4, 3):
+                fig.canvas.draw()
+                if not _overlapping(labels(), renderer):
+                    break
+                axis.set_major_locator(MaxNLocator(nbins=nbins))
+            else:
+                fig.canvas.draw()
+                if axis is ax.xaxis and _overlapping(labels(), renderer):
+                    for t in labels():
+                        t.set_rotation(30)
+                        t.set_horizontalalignment("right")
+
+
 def save_figure(ax, path, dpi=120):
     """Save the figure of ``ax`` as PNG (or any suffix matplotlib knows) and close it."""
     fig = ax.figure
+    fig.set_dpi(dpi)
+    fig.tight_layout()
+    keep_ticks_apart(fig)
     fig.tight_layout()
     fig.savefig(path, dpi=dpi)
     plt.close(fig)
@@ -226,6 +259,7 @@ def plot_return_map(run, path):
     saved to ``path``."""
     ax = return_map_axes(run)
     ax.figure.tight_layout()
+    keep_ticks_apart(ax.figure)
     ax.figure.savefig(path)
     plt.close(ax.figure)
 
@@ -278,6 +312,7 @@ def plot_orbit_profile(model, t, x, path, title=""):
     if title:
         axes[0, 0].set_title(title, fontsize=8)
     fig.tight_layout()
+    keep_ticks_apart(fig)
     fig.savefig(path, dpi=120)
     plt.close(fig)
 

@@ -13,6 +13,8 @@ pairs and the diagonal ``u_{n+1} = u_n``).
 """
 from __future__ import annotations
 
+import argparse
+
 import numpy as np
 
 from .. import run as runs
@@ -53,6 +55,8 @@ def register(sub):
                    help="fixed points of the K-th iterate of the (Poincaré) map (default 1)")
     add_out_arg(p, "folder for return_map.csv, .npz and .png")
     p.add_argument("--json", action="store_true", help="print one JSON document")
+    p.add_argument("--progress", dest="progress", action=argparse.BooleanOptionalAction, default=True,
+                   help="a progress bar of the crossings on stderr for runs over ~2 s (default on)")
     p.set_defaults(func=run)
 
 
@@ -64,10 +68,13 @@ def run(args):
     if args.out:
         runs.check_out(args.out)
     integ = {"method": args.method, "tol": args.tol, "rtol": args.rtol, "atol": args.atol}
-    res = runs.compute_return_map(args.model, args.coord, params=parse_assignments(args.set), section=args.section,
-                                  x0=None if args.x0 is None else parse_floats(args.x0, "--x0"), n=args.n,
-                                  transient=args.transient, trajectories=args.trajectories, workers=args.workers,
-                                  lo=args.lo, integrator=integ, fixed_points=args.fixed_points, period=args.period)
+    with runs.ProgressBar("crossings", unit="crossing", enabled=args.progress) as bar:
+        res = runs.compute_return_map(args.model, args.coord, params=parse_assignments(args.set),
+                                      section=args.section,
+                                      x0=None if args.x0 is None else parse_floats(args.x0, "--x0"), n=args.n,
+                                      transient=args.transient, trajectories=args.trajectories,
+                                      workers=args.workers, lo=args.lo, integrator=integ,
+                                      fixed_points=args.fixed_points, period=args.period, progress=bar.advance)
     doc = _doc(res, args)
     if args.out:
         doc["files"] = runs.save_return_map(res, args.out)

@@ -88,7 +88,7 @@ def _section(model, section):
 
 
 def section_crossings(model, section, x0=None, params=None,
-                      options: ReturnMapOptions = ReturnMapOptions()) -> Crossings:
+                      options: ReturnMapOptions = ReturnMapOptions(), progress=None) -> Crossings:
     """Integrate from ``x0`` and collect ``options.n`` counted crossings of ``section``.
 
     Parameters
@@ -100,6 +100,11 @@ def section_crossings(model, section, x0=None, params=None,
         Initial state (default: the model's).
     params : dict, optional
     options : ReturnMapOptions
+
+    progress : callable, optional
+        ``progress(k)`` after each integrated chunk of a trajectory, with the
+        number ``k`` of crossings it added (a progress bar; the chunks and so the
+        numbers are the same with or without it).
 
     Returns
     -------
@@ -160,7 +165,7 @@ def section_crossings(model, section, x0=None, params=None,
     left = int(options.n)
     for j, xs0 in enumerate(starts):
         want = -(-left // (B - j))  # ceil: share what is left among the trajectories left
-        run = _scalar_run(be, opts, fns, (sec.event(),), xs0, t, p, want, options)
+        run = _scalar_run(be, opts, fns, (sec.event(),), xs0, t, p, want, options, progress)
         parts.append(run)
         left -= len(run[0])
         statuses.append(run[2:4])
@@ -180,7 +185,7 @@ def section_crossings(model, section, x0=None, params=None,
                      calls + sum(r[6] for r in parts), t_ends, x_ends, be.work_since(before))
 
 
-def _scalar_run(be, opts, fns, ev, x, t, p, want, options):
+def _scalar_run(be, opts, fns, ev, x, t, p, want, options, progress=None):
     """One trajectory from ``(t, x)``: (ts, xs, status, message, t_end, x_end, calls)."""
     policy = options.chunks
     chunk = policy.first()
@@ -210,8 +215,11 @@ def _scalar_run(be, opts, fns, ev, x, t, p, want, options):
                         pass
                 raise exc
             calls += 1
-            if _collect(fns, tr, p, ts, xs):
+            k = _collect(fns, tr, p, ts, xs)
+            if k:
                 t_last = ts[-1]
+            if progress is not None:
+                progress(min(k, max(want - (len(ts) - k), 0)))
             x, t = tr.x[-1].copy(), float(tr.t[-1])
             chunk = policy.next(chunk, len(ts), want, t, t_start)
     except IntegrationError as exc:

@@ -130,7 +130,7 @@ def diagonal_candidates(rmap, k=1, max_candidates=4) -> list:
 
 
 def return_map(model, section, coord, x0=None, params=None,
-               options: ReturnMapOptions = ReturnMapOptions(), lo=None) -> ReturnMap:
+               options: ReturnMapOptions = ReturnMapOptions(), lo=None, progress=None) -> ReturnMap:
     """The return map of ``coord`` at the counted crossings of ``section``.
 
     Parameters
@@ -144,6 +144,8 @@ def return_map(model, section, coord, x0=None, params=None,
     lo : float, optional
         Lower end of the reduction interval of a periodic coordinate
         (default ``-period/2``).
+    progress : callable, optional
+        ``progress(k)`` with the crossings each chunk added (see :func:`section_crossings`).
 
     Returns
     -------
@@ -152,7 +154,7 @@ def return_map(model, section, coord, x0=None, params=None,
     model = load_model(model)
     lo = check_lo(lo)  # a bad lo or coordinate fails before the integration
     coordinate_function(model, coord)
-    cr = section_crossings(model, section, x0, params, options)
+    cr = section_crossings(model, section, x0, params, options, progress=progress)
     v, u, period, lo = coordinate_values(model, coord, cr.x.reshape(-1, model.n_states), params, lo)
     return make_return_map(coord, period, lo, v, u, cr)
 

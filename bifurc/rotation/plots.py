@@ -36,6 +36,8 @@ def plot_staircase(st, path):
     ax2.set_xlabel(st.parameter)
     fig.suptitle("staircase: plateaus between located folds", fontsize=9)
     fig.tight_layout()
+    from ..plot import keep_ticks_apart
+    keep_ticks_apart(fig)
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
@@ -68,6 +70,8 @@ def plot_tongues(tm, path):
     ax.set_ylabel(tm.y)
     ax.set_title("tongues: fold curves of the p:q orbits", fontsize=9)
     fig.tight_layout()
+    from ..plot import keep_ticks_apart
+    keep_ticks_apart(fig)
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path

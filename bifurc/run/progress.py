@@ -63,6 +63,11 @@ class ProgressBar:
         if value is not None:
             self.bar.set_postfix_str(f"{self.name} = {value:.8g}", refresh=False)
 
+    def advance(self, k: int, label=None):
+        """Count ``k`` more units (e.g. crossings of a return map)."""
+        for _ in range(int(k)):
+            self(self.name if label is None else label)
+
     def close(self):
         if self.bar is not None:
             if time.perf_counter() - self.t0 >= self.delay:

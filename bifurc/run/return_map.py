@@ -66,7 +66,7 @@ class ReturnMapRun:
 
 def compute_return_map(model, coord: str, *, params=None, section=None, x0=None, n: int = 2000,
                        transient: float = 0.0, trajectories: int = 1, workers: int = 1, lo=None,
-                       integrator=None, fixed_points: int = 3, period: int = 1) -> ReturnMapRun:
+                       integrator=None, fixed_points: int = 3, period: int = 1, progress=None) -> ReturnMapRun:
     """The return map ``u_n -> u_{n+1}`` of ``coord``: at ``section`` for a flow, of the iterates for a map.
 
     Parameters
@@ -125,7 +125,7 @@ def compute_return_map(model, coord: str, *, params=None, section=None, x0=None,
         integ = IntegratorOptions(**dict(integrator or {}))
         opts = ReturnMapOptions(n=n, transient=transient, integrator=integ, trajectories=trajectories,
                                 workers=workers)
-        rm = return_map(model, section, coord, x0, params, opts, lo=lo)
+        rm = return_map(model, section, coord, x0, params, opts, lo=lo, progress=progress)
         fps = []
         if fixed_points > 0:
             pmap = PoincareMap(model, rm.crossings.section, params, PoincareOptions(integrator=integ))

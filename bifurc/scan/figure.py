@@ -78,5 +78,7 @@ def plot_phase_diagram(pd, path, *, title=None, reference=None):
     if shown or reference:
         ax.legend(fontsize=7, loc="best")
     fig.tight_layout()
+    from ..plot import keep_ticks_apart
+    keep_ticks_apart(fig)
     fig.savefig(path, dpi=120)
     plt.close(fig)

@@ -118,3 +118,18 @@ def test_errors_show_where(capsys):
     assert "--n 1: expected at least 2" in capsys.readouterr().err
     assert main(["return-map", "capsule", "--section", "theta=0", "--coord", "phi", "--method", "rk4"]) == 2
     assert "rk4" in capsys.readouterr().err
+
+
+def test_progress_counts_the_crossings_and_changes_no_number():
+    """Issue 10 item 19: the return map reports its crossings as they come (a progress bar), and the
+    crossings are the same with and without it (the chunks do not change)."""
+    import numpy as np
+    from bifurc import run
+    seen = []
+    kw = dict(params={"k_e": 1, "eta_in": 6, "gamma": 0.95}, section="theta=0,alpha>0.2", n=60,
+              transient=100.0, fixed_points=0)
+    a = run.compute_return_map("capsule", "phi", progress=seen.append, **kw)
+    b = run.compute_return_map("capsule", "phi", **kw)
+    ca, cb = a.return_map.crossings, b.return_map.crossings
+    assert sum(seen) == 60 == len(ca.t) and len(seen) >= 1
+    assert np.array_equal(ca.t, cb.t) and np.array_equal(ca.x, cb.x)

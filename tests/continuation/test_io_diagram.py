@@ -53,3 +53,25 @@ def test_diagram_joins_branches_at_the_branch_point(tmp_path, lorenz_diagram):
     assert d2.graph.number_of_edges() == d.graph.number_of_edges()
     png = save_figure(plot_diagram(d2, y="x", state_names=m.state_names), tmp_path / "d.png")
     assert png.stat().st_size > 1000
+
+
+def test_saved_figures_keep_tick_labels_apart(tmp_path):
+    """Issue 10 item 16: parameter values in a narrow range print with many digits; the saved figure
+    has no two tick labels overlapping (checked on the drawn canvas)."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from bifurc.plot import _overlapping, save_figure
+    fig, ax = plt.subplots(figsize=(6, 4))
+    x = np.linspace(5.74848163, 5.74848171, 50)
+    ax.plot(x, np.sin(1e7 * x))
+    ax.ticklabel_format(useOffset=False)
+    fig.set_dpi(120)
+    fig.tight_layout()
+    fig.canvas.draw()
+    assert _overlapping(ax.get_xticklabels(), fig.canvas.get_renderer())  # the defaults collide here
+    save_figure(ax, tmp_path / "t.png")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    FigureCanvasAgg(fig).draw()  # save_figure closed the figure: draw it again as it was saved
+    assert not _overlapping(ax.get_xticklabels(), fig.canvas.get_renderer())
+    assert not _overlapping(ax.get_yticklabels(), fig.canvas.get_renderer())
+    assert (tmp_path / "t.png").stat().st_size > 0
