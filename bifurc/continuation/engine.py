@@ -884,13 +884,17 @@ def branch_point_directions(problem: ZeroProblem, sp: SpecialPoint):
 
 
 def switch_branch(problem: ZeroProblem, sp: SpecialPoint, method: PALC = PALC(),
-                  options: ContinuationOptions = ContinuationOptions(), *, h: float | None = None) -> Branch:
+                  options: ContinuationOptions = ContinuationOptions(), *, h: float | None = None,
+                  one_side: bool = False) -> Branch:
     """Continue the other branch through a branch point ``sp`` (both ways).
 
     The first point of each half is the correction of ``z_BP +- h t_new``
     (``t_new`` from :func:`branch_point_directions`), with ``h = options.ds``
     by default; the halves are then continued as usual and merged, so the
-    result starts near the BP on one side and passes through it.
+    result starts near the BP on one side and passes through it. With
+    ``one_side`` only the ``+t_new`` half is walked (where the two halves are
+    the same solutions, e.g. the doubled family at a period doubling, whose
+    halves differ by a shift of time).
     """
     _, t_new = branch_point_directions(problem, sp)
     if h is not None:
@@ -899,13 +903,15 @@ def switch_branch(problem: ZeroProblem, sp: SpecialPoint, method: PALC = PALC(),
     # both halves start at the branch point itself, leaving it along -+t_new
     starts = [{"direction": 1 if sgn * t_new[-1] >= 0 else -1, "u0": np.asarray(sp.u, float).copy(),
                "lam0": float(sp.lam), "corrected": True, "t_start": sgn * t_new} for sgn in (-1.0, 1.0)]
+    if one_side:
+        starts = starts[1:]
     options = replace(options, checkpoint=None)
     state = _new_state(problem, method, options, starts[0]["u0"], starts[0]["lam0"], "switch", starts)
     while not state.done:
         step(problem, state)
     halves = [_branch_of(problem, w, state.interrupted and i == len(state.walks) - 1)
               for i, w in enumerate(state.walks)]
-    if len(halves) < 2:  # interrupted in the first half
+    if len(halves) < 2:  # one side only, or interrupted in the first half
         return halves[0]
     back, fwd = halves
     merged = _merge(back, fwd)

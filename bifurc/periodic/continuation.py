@@ -421,7 +421,7 @@ def distance_to_orbit(model, samples, x) -> float:
     return best
 
 
-def switch_at_pd(problem: CycleProblem, branch: Branch, sp: SpecialPoint, param: str, *,
+def switch_at_pd(problem: CycleProblem, branch: Branch, sp: SpecialPoint, param: str, *, lam_range=None,
                  method: PALC = PALC(), options: ContinuationOptions | None = None, integrator=None,
                  **option_kw) -> Branch:
     """Continue the period-doubled family born at a ``PD`` point of ``branch``.
@@ -430,7 +430,10 @@ def switch_at_pd(problem: CycleProblem, branch: Branch, sp: SpecialPoint, param:
     doubled shooting problem, and at the PD point that problem has a branch
     point: the multiplier -1 of the single orbit is +1 of the double one. The
     engine's :func:`~bifurc.continuation.switch_branch` takes the other
-    branch there.
+    branch there, on one side: the two sides of that pitchfork are the same
+    orbits shifted by ``T`` (walking both lists every orbit twice). The
+    options are those of :func:`continue_cycle` (``lam_range``, ``options`` or
+    the engine's keywords).
 
     Returns
     -------
@@ -456,9 +459,11 @@ def switch_at_pd(problem: CycleProblem, branch: Branch, sp: SpecialPoint, param:
                        {"tangent": t2 / np.linalg.norm(t2)})
     if options is None:
         kw = {"ds": 0.01, "ds_max": 0.05, "max_points": 200}
+        if lam_range is not None:
+            kw["lam_min"], kw["lam_max"] = float(lam_range[0]), float(lam_range[1])
         kw.update(option_kw)
         options = ContinuationOptions(**kw)
-    br = finish_cycle_branch(switch_branch(prob2, sp2, method, options))
+    br = finish_cycle_branch(switch_branch(prob2, sp2, method, options, one_side=True))
     # Seen from the doubled family, the PD point is a pitchfork (the old orbit
     # traversed twice, a multiplier +1): the engine may report it as LPC/BP
     # where the two halves join. It is the PD itself, not a new point.

@@ -83,6 +83,10 @@ def test_rossler_period_doubling_and_switch(rossler):
     # the doubled family: born with period 2 T_PD, and at c = 3.5 it is the attractor a long
     # integration finds (period two: the detected return takes about twice the single period)
     dbl = switch_at_pd(pr, br, pd, "c", lam_min=2.5, lam_max=3.5)
+    # issue 10 item 7: each doubled orbit once (the pitchfork's two sides are the same orbits
+    # shifted by T): no two points share (c, period)
+    key = np.round(np.column_stack([dbl.lam, dbl.u[:, -1]]), 9)
+    assert len(np.unique(key, axis=0)) == len(dbl)
     i0 = np.argmin(np.abs(dbl.lam - pd.lam))
     assert dbl.u[i0, -1] == pytest.approx(2 * pd.data["period"], rel=1e-3)
     assert dbl.lam.max() == pytest.approx(3.5)
