@@ -61,9 +61,13 @@ __all__ = ["AverageOptions", "Frequencies", "frequencies", "weight", "weight_int
 
 ESTIMATORS = ("weighted", "plain")
 
-#: The weight's argument is clamped to [EPS, 1 - EPS], where exp(-1/(s(1-s))) < 1e-320 (a double's 0):
-#: the quadrature's right-hand side stays finite at the window's ends and beyond it.
-_EPS = 1.0 / 740.0
+#: The weight's argument is clamped to [EPS, 1 - EPS], where exp(-1/(s(1-s))) < 1.6e-18: the
+#: quadrature's right-hand side stays finite at the window's ends and beyond it, and the flat weight
+#: there (relative to its integral 0.00703: < 6e-18 of the average) is far below a double's
+#: resolution of the sums. A smaller EPS costs steps for nothing: the bump's Taylor radius near the
+#: clamp is ~T EPS^2, so heyoka steps finely there (EPS = 1/740, where the weight is below 1e-320,
+#: took 51 ms instead of 40 ms for T = 6000 on the capsule, with the same sums to every printed digit).
+_EPS = 1.0 / 40.0
 
 
 def weight(s):
