@@ -568,8 +568,12 @@ class _Walker:
                     continue
             break
         if out is not None:
+            value, bound, _ = out
+            inside = np.sign(value(P) - bound)
             for sg, name, pt, data in found:
-                if sg < (sig if E is not None else h):
+                # before the bound along the step, and on the branch's side of it (a point located
+                # near a degenerate end can land a little past the bound: it is not on the branch)
+                if sg < (sig if E is not None else h) and np.sign(value(pt) - bound) != -inside:
                     walk.specials.append(self.special(name, pt, n_rec - 1, data))
             if at_bound:
                 walk.points.append(E)

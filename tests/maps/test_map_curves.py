@@ -129,6 +129,21 @@ def test_curve_ends_at_the_first_parameters_bound():
     assert np.all(c.param("a") <= 1.0 + 1e-12)
 
 
+def test_no_special_point_past_the_bound():
+    """The 1/3 tongue's edges run to K = 0, where the circle map is a rotation and the fold
+    degenerates: a point located there must not lie past the bound K >= 0 (one did, at -2.5e-5)."""
+    m = bifurc.load_model("circle_map")
+    fp = map_fixed_point(m, [0.1], {"Omega": 0.34, "K": 0.8}, period=3, winding=[1])
+    prob = MapFixedPointProblem(m, "Omega", {"Omega": 0.34, "K": 0.8}, fp.x, period=3, winding=[1])
+    br = continuation(prob, options=ContinuationOptions(direction=0, lam_min=0.3, lam_max=0.4))
+    lps = [s for s in br.special_points if s.kind == "LP"]
+    assert len(lps) == 2
+    for sp in lps:
+        c = continue_curve(prob, sp, "K", kind="LP", first_range=(-0.2, 0.6), second_range=(0.0, 1.0))
+        assert all(-1e-9 <= s.lam <= 1 + 1e-9 for s in c.special_points)
+        assert np.all(c.lam >= -1e-9) and np.all(c.lam <= 1 + 1e-9)
+
+
 # -- normal forms of the codimension-two points -----------------------------------------------
 def _model(tmp_path, name, states, eqs, a, b):
     f = tmp_path / f"{name}.toml"
