@@ -110,6 +110,39 @@ class Branch:
         except ValueError:
             raise KeyError(f"parameter {name!r} not in {list(self.param_names)}") from None
 
+    def ends(self) -> list:
+        """``(end, status, message)`` of each walked end: ``+1`` the forward end, ``-1`` the backward one."""
+        out = [(1, self.status, self.message)]
+        if self.status_backward is not None:
+            out.append((-1, self.status_backward, self.message_backward))
+        return out
+
+    def end_index(self, end: int) -> int:
+        """Row of the forward (``end = 1``) or backward (``end = -1``) end."""
+        return len(self) - 1 if end == 1 else 0
+
+    def mark_end(self, end: int, kind: str, data: dict, status, message: str) -> SpecialPoint:
+        """Re-end the branch at one of its ends: a special point ``kind`` there, and the new status.
+
+        For ends that a check after the run explains better than the engine could
+        (a family whose period diverges, an orbit grazing its chart's boundary):
+        the point goes first (backward end) or last (forward end) of
+        :attr:`special_points`; ``data`` gets the end's previous status and message.
+        """
+        i = self.end_index(end)
+        st, msg = ("status", "message") if end == 1 else ("status_backward", "message_backward")
+        data = {**data, "previous_status": getattr(self, st).name, "previous_message": getattr(self, msg)}
+        sp = SpecialPoint(kind, np.asarray(self.u[i], float).copy(), float(self.lam[i]),
+                          np.asarray(self.state[i], float).copy(), np.asarray(self.params[i], float).copy(),
+                          i, data)
+        if end == 1:
+            self.special_points.append(sp)
+        else:
+            self.special_points.insert(0, sp)
+        setattr(self, st, status)
+        setattr(self, msg, message)
+        return sp
+
     def points_of(self, kind: str) -> list:
         """Special points of one kind, in branch order."""
         return [sp for sp in self.special_points if sp.kind == kind]

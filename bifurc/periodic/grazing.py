@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..continuation.branch import BranchStatus, SpecialPoint
+from ..continuation.branch import BranchStatus
 from ..errors import IntegrationError
 
 __all__ = ["CHART_BOUNDARIES", "chart_boundary", "orbit_minimum", "GrazingEnd", "grazing_end", "continue_through_graze",
@@ -183,32 +183,20 @@ def mark_grazing_ends(problem, branch, tail: int = 8):
     ``coordinate``, ``exponent``, ``coefficient``, ``winding_before``, ``winding_after``, ``period``
     and ``previous_status``. Returns ``branch`` (changed in place).
     """
-    ends = [(1, "status", "message")]
-    if branch.status_backward is not None:
-        ends.append((-1, "status_backward", "message_backward"))
-    for end, st, msg in ends:
-        if getattr(branch, st) not in (BranchStatus.MIN_STEP, BranchStatus.DOMAIN):
+    for end, status, _ in branch.ends():
+        if status not in (BranchStatus.MIN_STEP, BranchStatus.DOMAIN):
             continue
         g = grazing_end(problem, branch, end, tail)
         if g is None:
             continue
-        i = len(branch) - 1 if end == 1 else 0
         data = {"lam_star": g.lam_star, "minimum": g.minimum, "coordinate": g.coordinate, "exponent": g.exponent,
                 "coefficient": g.coefficient, "winding_before": g.winding_before, "winding_after": g.winding_after,
-                "period": float(branch.u[i, -1]), "previous_status": getattr(branch, st).name,
-                "previous_message": getattr(branch, msg)}
-        sp = SpecialPoint("GR", np.asarray(branch.u[i], float).copy(), float(branch.lam[i]),
-                          np.asarray(branch.state[i], float).copy(), np.asarray(branch.params[i], float).copy(),
-                          i, data)
-        if end == 1:
-            branch.special_points.append(sp)
-        else:
-            branch.special_points.insert(0, sp)
-        setattr(branch, st, BranchStatus.GRAZING)
-        setattr(branch, msg, f"the orbit grazes {g.coordinate} = 0 at {branch.param_name}* = {g.lam_star:.10g} "
-                             f"(min |{g.coordinate}| = {g.minimum:.3g} at {branch.param_name} = {g.lam_end:.10g}, "
-                             f"~ |{branch.param_name}* - {branch.param_name}|^{g.exponent:.3g}); winding "
-                             f"{g.winding_before} before, {g.winding_after} after")
+                "period": float(branch.u[branch.end_index(end), -1])}
+        branch.mark_end(end, "GR", data, BranchStatus.GRAZING,
+                        f"the orbit grazes {g.coordinate} = 0 at {branch.param_name}* = {g.lam_star:.10g} "
+                        f"(min |{g.coordinate}| = {g.minimum:.3g} at {branch.param_name} = {g.lam_end:.10g}, "
+                        f"~ |{branch.param_name}* - {branch.param_name}|^{g.exponent:.3g}); winding "
+                        f"{g.winding_before} before, {g.winding_after} after")
     return branch
 
 

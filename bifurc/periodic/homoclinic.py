@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..continuation.branch import BranchStatus, SpecialPoint
+from ..continuation.branch import BranchStatus
 from ..newton import NewtonOptions, newton
 
 __all__ = ["HomoclinicOptions", "HomoclinicEnd", "homoclinic_end", "mark_homoclinic_ends", "fit_period_law"]
@@ -359,28 +359,15 @@ def mark_homoclinic_ends(problem, branch, options: HomoclinicOptions = Homoclini
     Branch
         ``branch``, changed in place.
     """
-    ends = [(1, "status", "message")]
-    if branch.status_backward is not None:
-        ends.append((-1, "status_backward", "message_backward"))
-    for end, st, msg in ends:
-        if getattr(branch, st) not in (BranchStatus.MIN_STEP, BranchStatus.MAX_POINTS, BranchStatus.DOMAIN):
+    for end, status, _ in branch.ends():
+        if status not in (BranchStatus.MIN_STEP, BranchStatus.MAX_POINTS, BranchStatus.DOMAIN):
             continue
         h = homoclinic_end(problem, branch, end, options)
         if h is None:
             continue
-        i = len(branch) - 1 if end == 1 else 0
         data = {"lam_star": h.lam_star, "kind": h.kind, "law": h.law, "coefficient": h.coefficient,
                 "coefficient_fitted": h.coefficient_fitted, "lam_star_fitted": h.lam_star_fitted,
                 "equilibrium": h.equilibrium, "eigenvalues": h.eigenvalues, "period": h.period,
-                "distance": h.distance, "fit_residual": h.fit_residual,
-                "previous_status": getattr(branch, st).name, "previous_message": getattr(branch, msg)}
-        sp = SpecialPoint("HOM", np.asarray(branch.u[i], float).copy(), float(branch.lam[i]),
-                          np.asarray(branch.state[i], float).copy(), np.asarray(branch.params[i], float).copy(),
-                          i, data)
-        if end == 1:
-            branch.special_points.append(sp)
-        else:
-            branch.special_points.insert(0, sp)
-        setattr(branch, st, BranchStatus.HOMOCLINIC)
-        setattr(branch, msg, h.describe(branch.param_name))
+                "distance": h.distance, "fit_residual": h.fit_residual}
+        branch.mark_end(end, "HOM", data, BranchStatus.HOMOCLINIC, h.describe(branch.param_name))
     return branch
