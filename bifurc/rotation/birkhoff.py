@@ -137,16 +137,8 @@ class AverageOptions:
     @classmethod
     def from_dict(cls, d: dict) -> "AverageOptions":
         """Build from a mapping; an unknown key is an error naming the valid ones."""
-        return build_options(cls, d)
-
-
-def build_options(cls, d):
-    """``cls(**d)`` for a frozen options dataclass; an unknown key names the valid ones."""
-    valid = [f.name for f in fields(cls)]
-    bad = [k for k in d if k not in valid]
-    if bad:
-        raise ValueError(f"{cls.__name__}: unknown option(s) {bad}; valid: {valid}")
-    return cls(**d)
+        from ..run.options import options_from
+        return options_from(cls, d)
 
 
 @dataclass

@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..model import load_model
-from .birkhoff import AverageOptions, Frequencies, build_options, frequencies
+from .birkhoff import AverageOptions, Frequencies, frequencies
 
 __all__ = ["RotationOptions", "RotationResult", "rotation", "simplest_fraction", "name_ratio",
            "locked_orbit", "STATUSES"]
@@ -146,7 +146,8 @@ class RotationOptions:
     @classmethod
     def from_dict(cls, d: dict) -> "RotationOptions":
         """Build from a mapping; an unknown key is an error naming the valid ones."""
-        return build_options(cls, d)
+        from ..run.options import options_from
+        return options_from(cls, d)
 
 
 @dataclass

@@ -36,7 +36,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..model import load_model
-from .birkhoff import build_options
 from .locking import RotationOptions, RotationResult, rotation
 
 __all__ = ["StaircaseOptions", "Staircase", "Sample", "Plateau", "staircase", "rho_of", "locate_edges"]
@@ -96,7 +95,8 @@ class StaircaseOptions:
     @classmethod
     def from_dict(cls, d: dict) -> "StaircaseOptions":
         """Build from a mapping; an unknown key is an error naming the valid ones."""
-        return build_options(cls, d)
+        from ..run.options import options_from
+        return options_from(cls, d)
 
 
 def rho_of(res: RotationResult) -> float:

@@ -36,7 +36,6 @@ from fractions import Fraction
 import numpy as np
 
 from ..model import load_model
-from .birkhoff import build_options
 from .staircase import Plateau, StaircaseOptions, staircase
 
 __all__ = ["TongueOptions", "Tongue", "TongueMap", "tongues", "farey_tree", "map_fold_curve", "FoldCurve"]
@@ -119,7 +118,8 @@ class TongueOptions:
     @classmethod
     def from_dict(cls, d: dict) -> "TongueOptions":
         """Build from a mapping; an unknown key is an error naming the valid ones."""
-        return build_options(cls, d)
+        from ..run.options import options_from
+        return options_from(cls, d)
 
 
 @dataclass

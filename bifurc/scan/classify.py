@@ -102,8 +102,8 @@ class ClassifyOptions:
     @classmethod
     def from_dict(cls, d: dict) -> "ClassifyOptions":
         """Build from a mapping; an unknown key is an error naming the valid ones."""
-        from ..rotation.birkhoff import build_options
-        return build_options(cls, d)
+        from ..run.options import options_from
+        return options_from(cls, d)
 
 
 @dataclass

@@ -65,8 +65,8 @@ class LyapunovOptions:
     @classmethod
     def from_dict(cls, d: dict) -> "LyapunovOptions":
         """Build from a mapping; an unknown key is an error naming the valid ones."""
-        from ..rotation.birkhoff import build_options
-        return build_options(cls, d)
+        from ..run.options import options_from
+        return options_from(cls, d)
 
 
 @dataclass

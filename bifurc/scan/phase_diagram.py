@@ -69,11 +69,11 @@ class PhaseDiagramOptions:
     @classmethod
     def from_dict(cls, d: dict) -> "PhaseDiagramOptions":
         """Build from a mapping (``classify`` may be a dict); an unknown key names the valid ones."""
-        from ..rotation.birkhoff import build_options
         d = dict(d)
         if isinstance(d.get("classify"), dict):
             d["classify"] = ClassifyOptions.from_dict(d["classify"])
-        return build_options(cls, d)
+        from ..run.options import options_from
+        return options_from(cls, d)
 
 
 @dataclass
