@@ -55,14 +55,14 @@ from ..errors import BifurcError, IntegrationError
 from ..results import Status
 from .cycles import CycleProblem, PeriodicOrbit
 from .floquet import multipliers as periodic_qr, orbit_factors
-from .phase import move_section, phase_functional
+from .phase import MovingSectionState, move_section, phase_functional
 from .shooting import ShootingSystem
 
 __all__ = ["CycleContinuationProblem", "continue_cycle", "switch_at_pd", "phase_functional", "start_at_hopf",
            "distance_to_orbit", "finish_cycle_branch", "move_section"]
 
 
-class CycleContinuationProblem(spectrum.MultiplierStability, ZeroProblem):
+class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability, ZeroProblem):
     """Periodic orbits of ``problem.model`` continued in the parameter ``param``.
 
     Parameters
@@ -205,15 +205,6 @@ class CycleContinuationProblem(spectrum.MultiplierStability, ZeroProblem):
     def reset(self):
         self.phase = self.phase0
         self._start_orbit = None
-
-    def get_state(self) -> dict:
-        """The phase section now: ``{"phase_normal": c, "phase_point": x_ref}`` (plain arrays)."""
-        return {"phase_normal": np.array(self.phase[0], float), "phase_point": np.array(self.phase[1], float)}
-
-    def set_state(self, state: dict) -> None:
-        """Put the phase section where :meth:`get_state` found it."""
-        if state:
-            self.phase = (np.array(state["phase_normal"], float), np.array(state["phase_point"], float))
 
     def update(self, point: PointData):
         """Move the phase section through ``x_0`` of the accepted ``point``, normal to the flow there.

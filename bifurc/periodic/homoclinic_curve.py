@@ -23,13 +23,13 @@ import numpy as np
 from ..continuation import PALC, Branch, ContinuationOptions, PointData, SpecialPoint, ZeroProblem, continuation
 from ..continuation.problem import basic_violation
 from ..errors import IntegrationError
-from .continuation import move_section
+from .phase import MovingSectionState, move_section
 from .shooting import ShootingSystem
 
 __all__ = ["HomoclinicCurveProblem", "continue_homoclinic_curve"]
 
 
-class HomoclinicCurveProblem(ZeroProblem):
+class HomoclinicCurveProblem(MovingSectionState, ZeroProblem):
     """Orbits of fixed period ``T`` in two parameters (unknowns ``[x_0 .. x_{N-1}, first]``, ``lam = second``).
 
     Parameters
@@ -109,13 +109,6 @@ class HomoclinicCurveProblem(ZeroProblem):
 
     def reset(self):
         self.phase = self.phase0
-
-    def get_state(self) -> dict:
-        return {"phase_normal": np.array(self.phase[0], float), "phase_point": np.array(self.phase[1], float)}
-
-    def set_state(self, state: dict) -> None:
-        if state:
-            self.phase = (np.array(state["phase_normal"], float), np.array(state["phase_point"], float))
 
     def update(self, point: PointData):
         phase = move_section(self.sys, point, self._p(point.u, point.lam), self.n - 1)

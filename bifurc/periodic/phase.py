@@ -16,7 +16,7 @@ from ..continuation.problem import PointData
 from .cycles import CycleProblem
 from .shooting import ShootingSystem
 
-__all__ = ["phase_functional", "move_section"]
+__all__ = ["phase_functional", "move_section", "MovingSectionState"]
 
 
 def phase_functional(problem: CycleProblem, x_ref, hopf_q=None):
@@ -77,3 +77,20 @@ def move_section(sys: ShootingSystem, point: PointData, p, row: int):
     point.Ju[row, :n] = c
     point.Jlam[row] = 0.0
     return c, X[0].copy()
+
+
+class MovingSectionState:
+    """``get_state`` / ``set_state`` of a zero problem whose phase section ``self.phase`` moves.
+
+    The state is ``{"phase_normal": c, "phase_point": x_ref}`` (plain arrays), so
+    a checkpointed branch resumes on the section it had reached.
+    """
+
+    def get_state(self) -> dict:
+        """The phase section now: ``{"phase_normal": c, "phase_point": x_ref}`` (plain arrays)."""
+        return {"phase_normal": np.array(self.phase[0], float), "phase_point": np.array(self.phase[1], float)}
+
+    def set_state(self, state: dict) -> None:
+        """Put the phase section where :meth:`get_state` found it."""
+        if state:
+            self.phase = (np.array(state["phase_normal"], float), np.array(state["phase_point"], float))
