@@ -131,19 +131,21 @@ def keep_ticks_apart(fig) -> None:
     """
     from matplotlib.ticker import MaxNLocator
     renderer = fig.canvas.get_renderer()
-    for ax in fig.axes:
-        for axis, labels in ((ax.xaxis, ax.get_xticklabels), (ax.yaxis, ax.get_yticklabels)):
-            for nbins in (6, 4, 3):
-                fig.canvas.draw()
-                if not _overlapping(labels(), renderer):
-                    break
-                axis.set_major_locator(MaxNLocator(nbins=nbins))
-            else:
-                fig.canvas.draw()
-                if axis is ax.xaxis and _overlapping(labels(), renderer):
-                    for t in labels():
-                        t.set_rotation(30)
-                        t.set_horizontalalignment("right")
+    fig.canvas.draw()  # one draw tells which axes need anything (usually none)
+    crowded = [(axis, labels) for ax in fig.axes
+               for axis, labels in ((ax.xaxis, ax.get_xticklabels), (ax.yaxis, ax.get_yticklabels))
+               if _overlapping(labels(), renderer)]
+    for axis, labels in crowded:
+        for nbins in (6, 4, 3):
+            axis.set_major_locator(MaxNLocator(nbins=nbins))
+            fig.canvas.draw()
+            if not _overlapping(labels(), renderer):
+                break
+        else:
+            if axis is axis.axes.xaxis:
+                for t in labels():
+                    t.set_rotation(30)
+                    t.set_horizontalalignment("right")
 
 
 def save_figure(ax, path, dpi=120):
