@@ -282,7 +282,7 @@ def rotation(model, params=None, x0=None, *, angles=None, sections=(),
                                   f"{cand[0]}:{cand[1]} orbit converged ({why})", senses, winding, orbit,
                                   mult, av, pd)
         # a neutral p:q orbit: a resonant torus (rational ratio, nothing locks it); else undecided
-        status = "resonant" if "is neutral" in why else "chaotic or undecided"
+        status = "resonant" if mult is not None and _neutral(mult, options.stable_tol) else "chaotic or undecided"
         return RotationResult(angles, f, e, None, cand, r, er, False, status,
                               f"the ratio is {cand[0]}:{cand[1]} within its error bar, but {why}", senses,
                               None, None, None, av, pd)
@@ -302,7 +302,8 @@ def locked_orbit(model, p, av: Frequencies, angles, ratio, options: RotationOpti
     -------
     (orbit or None, winding dict or None, multipliers or None, str)
         The orbit when it converged with no multiplier outside the unit
-        circle (+ ``stable_tol``), else None and why not.
+        circle (+ ``stable_tol``), else None and why not; for a neutral
+        orbit (a resonant torus) None with its multipliers.
     """
     pn, qn = ratio
     f = av.frequencies
@@ -323,7 +324,7 @@ def locked_orbit(model, p, av: Frequencies, angles, ratio, options: RotationOpti
         if np.max(np.abs(mu)) > 1 + tol:
             return None, None, None, f"the period-{qn} point found is unstable (|mu| = {np.max(np.abs(mu)):.6g})"
         if _neutral(mu, tol):
-            return None, None, None, _NEUTRAL.format(f"period-{qn} point", _fmt(mu))
+            return None, None, mu, _NEUTRAL.format(f"period-{qn} point", _fmt(mu))
         return fp, {a: s * pn}, mu, f"period {qn}, winding {s * pn}, multipliers {_fmt(mu)}"
     if len(angles) == 1:
         return _equilibrium(model, p, x, angles[0], tol) if pn == 0 else (
@@ -348,7 +349,7 @@ def locked_orbit(model, p, av: Frequencies, angles, ratio, options: RotationOpti
         return None, None, None, (f"the {pn}:{qn} orbit found is unstable (|mu| = {np.max(np.abs(mu)):.6g}): "
                                   "the motion is not on it")
     if _neutral(mu, tol):
-        return None, None, None, _NEUTRAL.format(f"{pn}:{qn} orbit", _fmt(mu))
+        return None, None, mu, _NEUTRAL.format(f"{pn}:{qn} orbit", _fmt(mu))
     return orb, winding, mu, f"period {orb.period:.10g}, multipliers {_fmt(mu)}"
 
 
