@@ -272,20 +272,22 @@ class HeyokaBackend(Backend):
         p = self._params(p)
         n, m = self.model.n_states, self.model.n_params
         self._check_start(t0, x0, p)
-        ta = self._integrator(tol, variational="params" if with_params else "vars")
+        # One variational integrator, with the parameter sensitivities, serves both: loading a
+        # compiled variational integrator from the cache costs ~80 ms (16 LLVM modules in compact
+        # mode), about a hundred flows of the capsule's; the extra columns cost little per step.
+        ta = self._integrator(tol, variational="params")
         self._reset(ta, x0, t0, p)
-        k = n + (m if with_params else 0)
+        k = n + m
         # heyoka orders the first-order sensitivities row by row: d x_i / d arg_j.
-        S0 = np.zeros((n, k))
-        S0[:, :n] = np.eye(n)
-        ta.state[n:n + n * k] = S0.ravel()
+        ta.state[n:n + n * k].reshape(n, k)[:, :n] = np.eye(n)  # d x0 / d x0 = I; d x0 / dp = 0
         res = ta.propagate_until(t1, max_steps=max_steps)
         self._count(res[3], res[3])
         self._outcome(ta, res, t1, p, n)
-        S = ta.state[n:n + n * k].reshape(n, k)
+        st = ta.state
+        S = st[n:n + n * k].reshape(n, k)
         if with_params:
-            return ta.state[:n].copy(), S[:, :n].copy(), S[:, n:].copy()
-        return ta.state[:n].copy(), S.copy()
+            return st[:n].copy(), S[:, :n].copy(), S[:, n:].copy()
+        return st[:n].copy(), S[:, :n].copy()
 
     def flow_second(self, x0, t_span, p, *, params=None, tol=1e-15, max_steps=10**7, **_):
         """Second-order variational equations (heyoka ``var_ode_sys(..., order=2)``); see
