@@ -39,7 +39,8 @@ from .. import spectrum
 from ..errors import IntegrationError
 from ..backends import SECOND_ORDER_BACKENDS
 from .phase import move_section, phase_functional
-from .second_order import GRADIENTS, border_vectors, curve_gradient, ns_gradient, segment_derivatives
+from .second_order import (GRADIENTS, border_vectors, curve_gradient, directional_derivatives, ns_gradient,
+                           segment_derivatives)
 from .floquet import multipliers as periodic_qr
 from ..continuation.branch import Branch, SpecialPoint
 from ..continuation.curves import critical_multipliers, multiplier_tests, pair_event, pair_is_complex
@@ -93,13 +94,17 @@ class CycleCurveProblem(ZeroProblem):
             raise ValueError(f"curve kind = {kind!r}; expected one of {CURVES}")
         if gradient not in GRADIENTS + ("auto",):
             raise ValueError(f"gradient = {gradient!r}; expected one of {GRADIENTS + ('auto',)}")
-        # "auto": exact with multiple shooting, forward differences with single shooting.
-        # Measured on the capsule's 1:1 LPC curve (analyses/bench/cycle_curves.py): the
-        # order-2 variational system costs ~12 first-order integrations, so with one
-        # segment the n + 1 forward differences are cheaper (fd/exact time 0.65-0.81),
-        # with 4 segments exact wins (1.26x); the curves agree to 1e-9 either way.
+        # "auto": on LPC and PD curves the derivative along the null vector (one more
+        # first-order integration per segment: 2 per Jacobian with single shooting, where
+        # forward differences of g take n + 4 and the order-2 system costs ~12; the capsule's
+        # 1:1 LPC curve, analyses/bench/cycle_curves.py). On NS curves g is no bordered
+        # scalar: exact with multiple shooting, forward differences with single shooting
+        # (fd/exact time 0.65-0.81 with one segment, exact 1.26x faster with 4).
+        if gradient == "directional" and kind == "NS":
+            raise ValueError("gradient = 'directional' is for LPC and PD curves (a bordered g); "
+                             "expected 'exact', 'fd' or 'auto' on an NS curve")
         if gradient == "auto":
-            gradient = "exact" if base.N > 1 else "fd"
+            gradient = "directional" if kind != "NS" else ("exact" if base.N > 1 else "fd")
         if gradient == "exact" and base.sys.backend.name not in SECOND_ORDER_BACKENDS:
             gradient = "fd"  # rk4 has no second-order flow
         self.gradient = gradient
@@ -182,9 +187,11 @@ class CycleCurveProblem(ZeroProblem):
 
         Exact (``gradient="exact"``: ``d`` the segments' second-order derivatives,
         :mod:`bifurc.periodic.second_order`, ``-w^T dA v`` for LPC and PD, the
-        derivative of the pair product for NS), or by forward differences (each
-        needs the flow's Jacobian at a shifted point: n + 1 extra variational
-        integrations per Jacobian).
+        derivative of the pair product for NS), with ``-w^T dA v`` from the
+        derivatives of the segments along ``v`` (``gradient="directional"``: ``d`` a
+        :class:`~bifurc.periodic.second_order.DirectionalDerivatives`, one extra
+        integration per segment), or by forward differences (each needs the flow's
+        Jacobian at a shifted point: n + 3 extra evaluations of every segment per Jacobian).
         """
         if d is not None:
             num = self.model.numeric
@@ -222,7 +229,13 @@ class CycleCurveProblem(ZeroProblem):
         else:
             e = self._eval(u, lam, params=True)
         c, x_ref = self.phase
-        g = self._g(e)
+        if self.gradient == "directional":  # LPC, PD: g, v, w from one bordered solve, then dA along v
+            A = self._matrix(e["Phis"], self._shoot_jac(e))
+            v, _, g = self.borders.solve(A)
+            d = directional_derivatives(b.sys, e["w"], e["p"], (self.i1, self.i2), e["ends"], e["Phis"],
+                                        e["dp"], v[:b.N * b.n_states], step=self.fd_step)
+        else:
+            g = self._g(e)
         F = np.concatenate((b.sys.matching(e["w"], e["ends"]), [c @ (e["X"][0] - x_ref)], [g]))
         J = np.zeros((self.n, self.n))
         J[:self.m, :self.m] = self._shoot_jac(e)

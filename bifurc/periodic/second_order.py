@@ -29,6 +29,18 @@ One second-order variational integration per segment thus replaces the
 ``N n + 3`` first-order ones of forward differences, and the gradient is exact
 to the integrator's accuracy instead of to the square root of its rounding.
 
+Only the contractions ``sum_l Phi_xx[:, l, :] v_l`` and ``sum_l Phi_xp[:, l, :] v_l``
+enter ``dg`` (``v`` is contracted, ``w`` too), and by the symmetry of second
+derivatives they are the derivatives of ``Phi_k`` and ``d e_k/dp`` along ``v_k``:
+
+    sum_l Phi_xx[i, l, j] v_l = d/de Phi_k(x_k + e v_k)[i, j],
+
+so one first-order variational integration per segment at ``x_k + e v_k``
+(:func:`directional_derivatives`, a forward difference along ``v_k``) gives them
+to ``O(e)``: ``N`` integrations per Jacobian instead of ``N (N n + 3)`` (forward
+differences of ``g``) or ``N`` second-order ones (each ~12 first-order ones on
+the capsule).
+
 References
 ----------
 W. Govaerts, Numerical Methods for Bifurcations of Dynamical Equilibria
@@ -44,11 +56,11 @@ import numpy as np
 
 from ..errors import IntegrationError
 
-__all__ = ["SegmentDerivatives", "segment_derivatives", "border_vectors", "curve_gradient", "ns_gradient",
-           "GRADIENTS"]
+__all__ = ["SegmentDerivatives", "segment_derivatives", "DirectionalDerivatives", "directional_derivatives",
+           "border_vectors", "curve_gradient", "ns_gradient", "GRADIENTS"]
 
 #: Values of the ``gradient`` option of the curve problems.
-GRADIENTS = ("exact", "fd")
+GRADIENTS = ("exact", "fd", "directional")
 
 
 @dataclass(frozen=True)
@@ -114,6 +126,82 @@ def segment_derivatives(system, u, p, params) -> SegmentDerivatives:
                               sum(r.nsteps for r in rs))
 
 
+@dataclass(frozen=True)
+class DirectionalDerivatives:
+    """First derivatives of every shooting segment and their derivatives along one direction each.
+
+    Attributes
+    ----------
+    ends, Phis : ndarray (N, n), (N, n, n)
+        As in :class:`SegmentDerivatives`.
+    dp : ndarray (N, n, k)
+        ``d e_k / d p_a`` for the ``k`` parameters ``params``.
+    Dx : ndarray (N, n, n)
+        ``sum_l d^2 e_k / d x_l d x_j v_{k,l}``: the derivative of ``Phi_k`` along ``v_k``.
+    Dp : ndarray (N, n, k)
+        ``sum_l d^2 e_k / d x_l d p_a v_{k,l}``.
+    directions : ndarray (N, n)
+        The ``v_k``.
+    params : tuple of int
+    N : int
+    """
+
+    ends: np.ndarray
+    Phis: np.ndarray
+    dp: np.ndarray
+    Dx: np.ndarray
+    Dp: np.ndarray
+    directions: np.ndarray
+    params: tuple
+    N: int
+
+
+def directional_derivatives(system, u, p, params, ends, Phis, dp_all, directions,
+                            step: float = 1e-7) -> DirectionalDerivatives:
+    """The segments' second derivatives along ``directions`` by forward differences of their Jacobians.
+
+    Parameters
+    ----------
+    system : ShootingSystem
+    u : ndarray (N n + 1,)
+        Mesh and period.
+    p : ndarray (n_params,)
+    params : sequence of int
+        Parameters of ``dp`` and ``Dp``.
+    ends, Phis, dp_all : ndarray (N, n), (N, n, n), (N, n, n_params)
+        The segments at ``u`` (``ShootingSystem.segments_eval(..., params=True)``).
+    directions : ndarray (N, n)
+        ``v_k`` of each segment.
+    step : float
+        Largest change of a state component: segment ``k`` is integrated again from
+        ``x_k + e v_k`` with ``e = step / max|v_k|`` (one first-order variational
+        integration; none where ``v_k = 0``).
+
+    Raises
+    ------
+    IntegrationError
+        For a period that is not positive, or a failed integration.
+    """
+    X, T = system.unpack(np.asarray(u, float))
+    if not (T > 0 and np.isfinite(T)):
+        raise IntegrationError(f"period T = {T!r} is not positive")
+    h = T / system.N
+    cols = list(params)
+    V = np.asarray(directions, float).reshape(system.N, system.n)
+    Dx = np.zeros_like(Phis)
+    Dp = np.zeros((system.N, system.n, len(cols)))
+    for s in range(system.N):
+        vmax = float(np.max(np.abs(V[s])))
+        if vmax == 0.0:
+            continue
+        e = step / vmax
+        _, Phi_e, dp_e = system.backend.flow_jacobian(X[s] + e * V[s], h, p, with_params=True, **system.tol)
+        Dx[s] = (Phi_e - Phis[s]) / e
+        Dp[s] = (dp_e[:, cols] - dp_all[s][:, cols]) / e
+    return DirectionalDerivatives(np.asarray(ends, float), np.asarray(Phis, float),
+                                  np.asarray(dp_all, float)[:, :, cols], Dx, Dp, V, tuple(params), system.N)
+
+
 def border_vectors(A, b, c):
     """``(g, v, w)`` of the bordered matrix ``[[A, b], [c^T, 0]]`` (see module docstring).
 
@@ -155,7 +243,8 @@ def curve_gradient(kind, d: SegmentDerivatives, p, v, w, jac, param_jac, f=None)
     kind : {"LPC", "PD"}
         ``A`` is the phase-conditioned shooting Jacobian (LPC; its phase row is constant)
         or the cyclic matrix of the ``Phi_k`` (PD).
-    d : SegmentDerivatives
+    d : SegmentDerivatives or DirectionalDerivatives
+        The latter along the segments' blocks of ``v`` (to the accuracy of its differences).
     p : ndarray (n_params,)
     v, w : ndarray
         From :func:`border_vectors` of the same ``A`` (length ``N n + 1`` for LPC, ``N n`` for PD).
@@ -171,14 +260,16 @@ def curve_gradient(kind, d: SegmentDerivatives, p, v, w, jac, param_jac, f=None)
     grad = np.zeros(N * n + 1 + k)
     vT = float(v[N * n]) if kind == "LPC" else 0.0
     cols = list(d.params)
+    directional = isinstance(d, DirectionalDerivatives)
     for s in range(N):
         vs, ws = v[s * n:(s + 1) * n], w[s * n:(s + 1) * n]
         A = jac(d.ends[s], p)
         Phi = d.Phis[s]
-        # w_s^T (dPhi_s/dx_s[j]) v_s, with dPhi/dx_j = Phi_xx[:, :, j] (symmetric in the last two)
-        gx = np.einsum("i,ilj,l->j", ws, d.Phi_xx[s], vs)
+        # w_s^T (dPhi_s/dx_s[j]) v_s, with dPhi/dx_j = Phi_xx[:, :, j] (symmetric in the last two):
+        # w_s^T Dx_s with Dx_s the derivative of Phi_s along v_s (see the module docstring)
+        gx = ws @ d.Dx[s] if directional else np.einsum("i,ilj,l->j", ws, d.Phi_xx[s], vs)
         gT = ws @ (A @ (Phi @ vs)) / N
-        gp = np.einsum("i,ila,l->a", ws, d.Phi_xp[s], vs)
+        gp = ws @ d.Dp[s] if directional else np.einsum("i,ila,l->a", ws, d.Phi_xp[s], vs)
         if kind == "LPC":
             wA = ws @ A
             gx = gx + (wA @ Phi) * vT / N
