@@ -62,6 +62,11 @@ def locate_zero(g: Callable, a: float, b: float, ga: float, gb: float, *, xtol: 
         evaluation succeeded).
     """
     x, gx, payload = None, None, None
+    for end, g_end in ((a, ga), (b, gb)):
+        if g_end == 0.0:  # the zero is an end (a branch started on a bound): no bisection to it
+            gx, payload = g(end)
+            if gx is not None:
+                return end, gx, payload, True
     for _ in range(max_iter):
         if abs(b - a) <= xtol:
             break
