@@ -55,6 +55,7 @@ from ..errors import BifurcError, IntegrationError
 from ..results import Status
 from .cycles import CycleProblem, PeriodicOrbit
 from .floquet import multipliers as periodic_qr, orbit_factors
+from .last_eval import LastEvaluation
 from .phase import MovingSectionState, move_section, phase_functional
 from .shooting import ShootingSystem
 
@@ -115,6 +116,7 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         self.phase = self.phase0
         self.moving_phase = bool(moving_phase)
         self._start_orbit = None  # (start point, samples of its orbit) for closes()
+        self._last_eval = LastEvaluation()
 
     # -- the zero problem -------------------------------------------------------
     def _p(self, lam):
@@ -134,11 +136,16 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
 
     def residual_jacobian(self, u, lam):
         u = np.asarray(u, float)
-        p, X, T, ends, Phis, dl = self._evaluate(u, lam)
         c, x_ref = self.phase
+        key = LastEvaluation.key(u, [lam], c, x_ref, self.cycle.p)  # a walk's start is evaluated twice in a row
+        hit = self._last_eval.get(key)
+        if hit is not None:
+            return hit
+        p, X, T, ends, Phis, dl = self._evaluate(u, lam)
         F = np.concatenate((self.sys.matching(u, ends), [c @ (X[0] - x_ref)]))
         J = self.sys.jacobian(ends, Phis, p, c)
         Jl = np.concatenate((dl.reshape(-1), [0.0]))
+        self._last_eval.put(key, (F, J, Jl))
         return F, J, Jl
 
     def domain_violation(self, u, lam):

@@ -38,9 +38,10 @@ import numpy as np
 from .. import spectrum
 from ..errors import IntegrationError
 from ..backends import SECOND_ORDER_BACKENDS
+from .last_eval import LastEvaluation
 from .phase import move_section, phase_functional
-from .second_order import (GRADIENTS, border_vectors, curve_gradient, directional_derivatives, ns_gradient,
-                           segment_derivatives)
+from .second_order import (GRADIENTS, DirectionalDerivatives, along_direction, border_vectors, curve_gradient,
+                           directional_derivatives, ns_gradient, segment_derivatives)
 from .floquet import multipliers as periodic_qr
 from ..continuation.branch import Branch, SpecialPoint
 from ..continuation.curves import critical_multipliers, multiplier_tests, pair_event, pair_is_complex
@@ -100,11 +101,8 @@ class CycleCurveProblem(ZeroProblem):
         # 1:1 LPC curve, analyses/bench/cycle_curves.py). On NS curves g is no bordered
         # scalar: exact with multiple shooting, forward differences with single shooting
         # (fd/exact time 0.65-0.81 with one segment, exact 1.26x faster with 4).
-        if gradient == "directional" and kind == "NS":
-            raise ValueError("gradient = 'directional' is for LPC and PD curves (a bordered g); "
-                             "expected 'exact', 'fd' or 'auto' on an NS curve")
         if gradient == "auto":
-            gradient = "directional" if kind != "NS" else ("exact" if base.N > 1 else "fd")
+            gradient = "directional"
         if gradient == "exact" and base.sys.backend.name not in SECOND_ORDER_BACKENDS:
             gradient = "fd"  # rk4 has no second-order flow
         self.gradient = gradient
@@ -136,6 +134,7 @@ class CycleCurveProblem(ZeroProblem):
         self.phase = self.phase0
         self.moving_phase = bool(moving_phase)
         self.borders = None
+        self._last_eval = LastEvaluation()
         if kind in ("LPC", "PD"):
             e = self._eval(self.u0, self.lam0)
             self.borders = Borders(self._matrix(e["Phis"], self._shoot_jac(e)))
@@ -196,7 +195,14 @@ class CycleCurveProblem(ZeroProblem):
         if d is not None:
             num = self.model.numeric
             if self.kind_name == "NS":
-                grad = ns_gradient(d, e["X"], e["p"], num.J, num.Jp, self.base.sys.f)
+                along = None
+                if isinstance(d, DirectionalDerivatives):
+                    sys_, h, cols = self.base.sys, e["T"] / self.base.N, [self.i1, self.i2]
+
+                    def along(s, direction):
+                        return along_direction(sys_, e["X"][s], h, e["p"], cols, e["Phis"][s], e["dp"][s],
+                                               direction, self.fd_step)
+                grad = ns_gradient(d, e["X"], e["p"], num.J, num.Jp, self.base.sys.f, along=along)
             else:
                 A = self._matrix(e["Phis"], self._shoot_jac(e))
                 _, v, w = border_vectors(A, self.borders.b, self.borders.c)
@@ -214,6 +220,15 @@ class CycleCurveProblem(ZeroProblem):
     # -- the zero problem -----------------------------------------------------
     def residual_jacobian(self, u, lam):
         u = np.asarray(u, float)
+        state = (self.borders.b, self.borders.c) if self.borders is not None else ()
+        key = LastEvaluation.key(u, [lam], *self.phase, *state, self.p_fixed)  # each walk's start: twice
+        hit = self._last_eval.get(key)
+        if hit is None:
+            hit = self._residual_jacobian(u, lam)
+            self._last_eval.put(key, hit)
+        return hit
+
+    def _residual_jacobian(self, u, lam):
         b = self.base
         d = None
         if self.gradient == "exact":  # one second-order integration per segment: rows and g's gradient
@@ -229,13 +244,17 @@ class CycleCurveProblem(ZeroProblem):
         else:
             e = self._eval(u, lam, params=True)
         c, x_ref = self.phase
-        if self.gradient == "directional":  # LPC, PD: g, v, w from one bordered solve, then dA along v
+        if self.gradient == "directional" and self.borders is not None:
+            # LPC, PD: g, v, w from one bordered solve, then dA along v
             A = self._matrix(e["Phis"], self._shoot_jac(e))
             v, _, g = self.borders.solve(A)
             d = directional_derivatives(b.sys, e["w"], e["p"], (self.i1, self.i2), e["ends"], e["Phis"],
                                         e["dp"], v[:b.N * b.n_states], step=self.fd_step)
         else:
             g = self._g(e)
+            if self.gradient == "directional":  # NS: the directions come out of the gradient itself
+                d = DirectionalDerivatives(e["ends"], e["Phis"], e["dp"][:, :, [self.i1, self.i2]], None, None,
+                                           None, (self.i1, self.i2), b.N)
         F = np.concatenate((b.sys.matching(e["w"], e["ends"]), [c @ (e["X"][0] - x_ref)], [g]))
         J = np.zeros((self.n, self.n))
         J[:self.m, :self.m] = self._shoot_jac(e)

@@ -57,7 +57,7 @@ import numpy as np
 from ..errors import IntegrationError
 
 __all__ = ["SegmentDerivatives", "segment_derivatives", "DirectionalDerivatives", "directional_derivatives",
-           "border_vectors", "curve_gradient", "ns_gradient", "GRADIENTS"]
+           "along_direction", "border_vectors", "curve_gradient", "ns_gradient", "GRADIENTS"]
 
 #: Values of the ``gradient`` option of the curve problems.
 GRADIENTS = ("exact", "fd", "directional")
@@ -191,15 +191,23 @@ def directional_derivatives(system, u, p, params, ends, Phis, dp_all, directions
     Dx = np.zeros_like(Phis)
     Dp = np.zeros((system.N, system.n, len(cols)))
     for s in range(system.N):
-        vmax = float(np.max(np.abs(V[s])))
-        if vmax == 0.0:
-            continue
-        e = step / vmax
-        _, Phi_e, dp_e = system.backend.flow_jacobian(X[s] + e * V[s], h, p, with_params=True, **system.tol)
-        Dx[s] = (Phi_e - Phis[s]) / e
-        Dp[s] = (dp_e[:, cols] - dp_all[s][:, cols]) / e
+        Dx[s], Dp[s] = along_direction(system, X[s], h, p, cols, Phis[s], dp_all[s], V[s], step)
     return DirectionalDerivatives(np.asarray(ends, float), np.asarray(Phis, float),
                                   np.asarray(dp_all, float)[:, :, cols], Dx, Dp, V, tuple(params), system.N)
+
+
+def along_direction(system, x, h, p, cols, Phi, dp_all, direction, step: float = 1e-7):
+    """``(Dx (n, n), Dp (n, k))``: the derivatives of one segment's ``Phi`` and ``d e/dp[cols]`` along
+    ``direction``, by a forward difference from ``x`` (see :func:`directional_derivatives`; zeros,
+    without an integration, for a zero direction)."""
+    direction = np.asarray(direction, float)
+    vmax = float(np.max(np.abs(direction)))
+    if vmax == 0.0:
+        return np.zeros_like(Phi), np.zeros((len(x), len(cols)))
+    e = step / vmax
+    _, Phi_e, dp_e = system.backend.flow_jacobian(np.asarray(x, float) + e * direction, h, p, with_params=True,
+                                                  **system.tol)
+    return (Phi_e - Phi) / e, (dp_e[:, cols] - np.asarray(dp_all)[:, cols]) / e
 
 
 def border_vectors(A, b, c):
@@ -307,7 +315,7 @@ def _completion(v, dvs):
     return Qf * sign, dQ
 
 
-def ns_gradient(d: SegmentDerivatives, X, p, jac, param_jac, f):
+def ns_gradient(d, X, p, jac, param_jac, f, along=None):
     """Exact gradient of the NS defining function in ``(x_0 .. x_{N-1}, T, p_params)``.
 
     ``g = prod_{i<j} (mu_i mu_j - 1)`` over the eigenvalues of the product of the reduced
@@ -318,14 +326,25 @@ def ns_gradient(d: SegmentDerivatives, X, p, jac, param_jac, f):
     ``f_p(x_k)``); ``dmu_i = l_i dP r_i`` for simple eigenvalues (left and right
     eigenvectors of the product ``P``).
 
+    The second derivatives enter through ``T_s(M) = dg(L_s Q_{s+1}^T M Q_s R_s)``, linear in
+    ``M``: ``T_s(M) = sum H_s * M`` with ``H_s`` (n, n) of rank ``<= n - 1``. With its singular
+    value decomposition ``H_s = sum_r sigma_r a_r b_r^T``, ``T_s(Phi_xx[:, :, j]) = sum_r sigma_r
+    a_r^T (d/de Phi_s(x_s + e b_r))[:, j]`` (the symmetry of second derivatives): ``n - 1``
+    derivatives of ``Phi_s`` along the ``b_r`` (``along``) replace ``Phi_xx`` and ``Phi_xp``.
+
     Parameters
     ----------
     d : SegmentDerivatives
+        Or, with ``along``, anything with ``ends``, ``Phis``, ``params`` and ``N``.
     X : ndarray (N, n)
         Mesh points (the segment starts).
     p : ndarray (n_params,)
     jac, param_jac, f : callable
         ``J(x, p)``, ``f_p(x, p)`` and ``f(x, p)`` of the vector field.
+    along : callable, optional
+        ``along(s, b) -> (Dx (n, n), Dp (n, k))``: the derivatives of segment ``s``'s ``Phi``
+        and ``d e/dp`` along ``b`` (:func:`along_direction`); without it ``d.Phi_xx`` and
+        ``d.Phi_xp`` are used.
     """
     N, n = d.N, d.ends.shape[1]
     k = len(d.params)
@@ -371,18 +390,35 @@ def ns_gradient(d: SegmentDerivatives, X, p, jac, param_jac, f):
 
     def dP_of(dBs):  # dBs: {segment: dB}
         return sum(Ls[s] @ dB @ Rs[s] for s, dB in dBs.items())
+
+    def T_s(s, M):  # the second-derivative term of segment s (see the docstring)
+        return dg(Ls[s] @ Qs[(s + 1) % N].T @ M @ Qs[s] @ Rs[s])
+    # sec_x[s, j] = T_s(Phi_xx[s][:, :, j]), sec_p[s, a] = T_s(Phi_xp[s][:, :, a])
+    sec_x, sec_p = np.zeros((N, n)), np.zeros((N, k))
+    for s in range(N):
+        if along is None:
+            sec_x[s] = [T_s(s, d.Phi_xx[s][:, :, j]) for j in range(n)]
+            sec_p[s] = [T_s(s, d.Phi_xp[s][:, :, a]) for a in range(k)]
+            continue
+        H = np.array([[T_s(s, np.outer(ei, ej)) for ej in np.eye(n)] for ei in np.eye(n)])
+        U, sig, Vt = np.linalg.svd(H)
+        for r in range(n):
+            if sig[r] <= 1e-13 * max(sig[0], 1e-300):
+                break
+            Dx, Dp = along(s, Vt[r])
+            sec_x[s] += sig[r] * (U[:, r] @ Dx)
+            sec_p[s] += sig[r] * (U[:, r] @ Dp)
     grad = np.zeros(N * n + 1 + k)
     for s in range(N):
         sp = (s - 1) % N  # B_{s-1} has Q_s on its left
         for j in range(n):
-            dBs = {s: Qs[(s + 1) % N].T @ (d.Phi_xx[s][:, :, j] @ Qs[s] + d.Phis[s] @ dQx[s][j])}
+            dBs = {s: Qs[(s + 1) % N].T @ (d.Phis[s] @ dQx[s][j])}
             dBs[sp] = dBs.get(sp, 0) + dQx[s][j].T @ d.Phis[sp] @ Qs[sp]
-            grad[s * n + j] = dg(dP_of(dBs))
+            grad[s * n + j] = dg(dP_of(dBs)) + sec_x[s, j]
     grad[N * n] = dg(dP_of({s: Qs[(s + 1) % N].T @ jac(d.ends[s], p) @ d.Phis[s] @ Qs[s] / N
                             for s in range(N)}))
     for a in range(k):
-        dBs = {s: Qs[(s + 1) % N].T @ d.Phi_xp[s][:, :, a] @ Qs[s]
-               + dQp[(s + 1) % N][a].T @ d.Phis[s] @ Qs[s] + Qs[(s + 1) % N].T @ d.Phis[s] @ dQp[s][a]
+        dBs = {s: dQp[(s + 1) % N][a].T @ d.Phis[s] @ Qs[s] + Qs[(s + 1) % N].T @ d.Phis[s] @ dQp[s][a]
                for s in range(N)}
-        grad[N * n + 1 + a] = dg(dP_of(dBs))
+        grad[N * n + 1 + a] = dg(dP_of(dBs)) + sec_p[:, a].sum()
     return grad
