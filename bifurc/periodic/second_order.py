@@ -403,7 +403,9 @@ def ns_gradient(d, X, p, jac, param_jac, f, along=None):
         H = np.array([[T_s(s, np.outer(ei, ej)) for ej in np.eye(n)] for ei in np.eye(n)])
         U, sig, Vt = np.linalg.svd(H)
         for r in range(n):
-            if sig[r] <= 1e-13 * max(sig[0], 1e-300):
+            # rank <= n - 1 in exact arithmetic; the rest is rounding (~1e-12 of sig[0]) and a term
+            # below 1e-9 of the largest is far below the differences' own error (~1e-7)
+            if sig[r] <= 1e-9 * max(sig[0], 1e-300):
                 break
             Dx, Dp = along(s, Vt[r])
             sec_x[s] += sig[r] * (U[:, r] @ Dx)
