@@ -22,9 +22,14 @@ section starts through the special point and moves with the curve (the
 moving Poincaré section of :mod:`bifurc.periodic.continuation`). Both are the
 problem's saved state (:meth:`CycleCurveProblem.get_state`). The shooting
 rows have exact derivatives (variational equations with parameter
-sensitivities); ``g``'s gradient is by forward differences of ``g`` in
-:meth:`CycleCurveProblem.defining_gradient`, the one place that exact
-second-order variational equations replace.
+sensitivities); ``g``'s gradient (:meth:`CycleCurveProblem.defining_gradient`)
+needs the flow's second derivatives, contracted: by default
+(``gradient="directional"``) they are differences of the segments' Jacobians
+along one direction (LPC, PD: the null vector ``v``) or ``n - 1`` directions
+(NS) per segment (:mod:`bifurc.periodic.second_order`), ``1 + 1`` or ``n``
+first-order integrations per segment and Jacobian; ``"exact"`` integrates the
+second-order variational equations, ``"fd"`` differences ``g`` itself in every
+unknown (``N n + 3`` evaluations of every segment).
 
 Codimension-two points (:func:`bifurc.continuation.curves.multiplier_tests`):
 strong resonances R1-R4, LPNS and PDNS on NS curves; LPPD and LPNS on LPC
@@ -70,9 +75,13 @@ class CycleCurveProblem(ZeroProblem):
         Name of ``p2``, the continuation parameter of the curve.
     kind : {"LPC", "PD", "NS"}
     fd_step : float
-        Relative step of the forward differences of ``g``.
+        Relative step of the forward differences of ``g`` (``"fd"``); the largest change of a
+        state component along a direction (``"directional"``).
     first_range : (float, float), optional
         Bounds of ``p1``; the curve ends where it leaves them.
+    gradient : {"auto", "directional", "exact", "fd"}
+        How ``g``'s gradient is computed (module docstring; "auto" is "directional";
+        "exact" becomes "fd" on a backend without second-order variational equations).
     moving_phase : bool
         Move the phase section through every accepted point (as
         :class:`~bifurc.periodic.continuation.CycleContinuationProblem` does;
@@ -95,12 +104,10 @@ class CycleCurveProblem(ZeroProblem):
             raise ValueError(f"curve kind = {kind!r}; expected one of {CURVES}")
         if gradient not in GRADIENTS + ("auto",):
             raise ValueError(f"gradient = {gradient!r}; expected one of {GRADIENTS + ('auto',)}")
-        # "auto": on LPC and PD curves the derivative along the null vector (one more
-        # first-order integration per segment: 2 per Jacobian with single shooting, where
-        # forward differences of g take n + 4 and the order-2 system costs ~12; the capsule's
-        # 1:1 LPC curve, analyses/bench/cycle_curves.py). On NS curves g is no bordered
-        # scalar: exact with multiple shooting, forward differences with single shooting
-        # (fd/exact time 0.65-0.81 with one segment, exact 1.26x faster with 4).
+        # "auto": the second derivatives along directions (LPC, PD: 2 first-order integrations
+        # per segment and Jacobian, NS: n; forward differences of g take 1 + N n + 3 per
+        # segment, the order-2 system ~12 per segment on the capsule; per point on the
+        # capsule's curves (analyses/bench/cycle_curves.py) 2-3x less time than either).
         if gradient == "auto":
             gradient = "directional"
         if gradient == "exact" and base.sys.backend.name not in SECOND_ORDER_BACKENDS:
@@ -367,7 +374,7 @@ def continue_cycle_curve(base: "CycleContinuationProblem", sp: SpecialPoint, sec
     method, options
         Default options: both directions, ``ds = 0.005``, ``ds_max = 0.05``,
         200 points; ``option_kw`` override them.
-    gradient : {"auto", "exact", "fd"}
+    gradient : {"auto", "directional", "exact", "fd"}
         How the gradient of the defining function is computed (see
         :class:`CycleCurveProblem`).
 
