@@ -26,19 +26,25 @@ __all__ = ["guess_from_integration", "returns_from_integration", "cycle_from_int
            "solve_from_hopf", "hopf_data", "torus_distance", "torus_difference"]
 
 
-def _closest_on_polyline(model, X, i, xa):
-    """Smallest distance from ``xa`` to the sampled path on [i-1, i+1] (straight pieces): (dist, s)."""
-    best = (np.inf, float(i))
-    for j in (i - 1, i):
-        a = torus_difference(model, X[j], xa)[0]
-        b = a + (X[j + 1] - X[j])  # same lift step, so no wrap inside a piece
-        v = b - a
-        vv = float(v @ v)
-        s = 0.0 if vv == 0 else min(max(-float(a @ v) / vv, 0.0), 1.0)
-        dist = float(np.linalg.norm(a + s * v))
-        if dist < best[0]:
-            best = (dist, j + s)
-    return best
+def _closest_on_polyline(D, X, cand):
+    """Smallest distance from ``xa`` to the sampled path on ``[i-1, i+1]`` (straight pieces), for every
+    candidate sample ``i`` in ``cand`` (k,): ``(dist (k,), s (k,))`` with ``s`` the fractional sample index.
+
+    ``D`` (m, n) is ``X - xa`` with the angles reduced (:func:`torus_difference` of every sample); a piece
+    ``[j, j+1]`` keeps the lift step ``X[j+1] - X[j]``, so nothing wraps inside it.
+    """
+    best_d = np.full(len(cand), np.inf)
+    best_s = cand.astype(float)
+    for j in (cand - 1, cand):
+        a = D[j]
+        v = X[j + 1] - X[j]
+        vv = np.einsum("ij,ij->i", v, v)
+        s = np.where(vv == 0, 0.0, np.clip(-np.einsum("ij,ij->i", a, v) / np.where(vv == 0, 1.0, vv), 0.0, 1.0))
+        dist = np.linalg.norm(a + s[:, None] * v, axis=1)
+        closer = dist < best_d  # ties keep the earlier piece
+        best_d = np.where(closer, dist, best_d)
+        best_s = np.where(closer, j + s, best_s)
+    return best_d, best_s
 
 
 def guess_from_integration(problem, x0=None, transient: float = 1000.0, *, window: float | None = None,
@@ -81,7 +87,8 @@ def guess_from_integration(problem, x0=None, transient: float = 1000.0, *, windo
         torus, chaotic, an equilibrium, or the window too short); the message
         gives the closest return found.
     """
-    guesses, msg = _returns(problem, x0, transient, window, samples_per_unit, return_tol, min_period, tol)
+    guesses, msg = _returns(problem, x0, transient, window, samples_per_unit, return_tol, min_period, tol,
+                            limit=1)
     if not guesses:
         raise ValueError(msg)
     return guesses[0]
@@ -98,7 +105,14 @@ def returns_from_integration(problem, x0=None, transient: float = 1000.0, *, win
     return _returns(problem, x0, transient, window, samples_per_unit, return_tol, min_period, tol)[0]
 
 
-def _returns(problem, x0, transient, window, samples_per_unit, return_tol, min_period, tol):
+def _returns(problem, x0, transient, window, samples_per_unit, return_tol, min_period, tol, *, winding=None,
+             limit=None, first=None):
+    """The close returns as guesses in time order, and a message when there is none.
+
+    ``winding`` (a dict) keeps only returns with that winding, ``limit`` stops after that many
+    guesses (a long integration has hundreds of returns; a caller trying a few needs only those),
+    ``first`` (a dict, filled in) receives the winding of the earliest return.
+    """
     model = problem.model
     if not (transient >= 0 and np.isfinite(transient)):
         raise ValueError(f"transient = {transient!r}; expected a finite number >= 0")
@@ -115,20 +129,22 @@ def _returns(problem, x0, transient, window, samples_per_unit, return_tol, min_p
     tr = be.trajectory(xa, (0.0, window), problem.p, t_eval=t, **tol)
     X = tr.x
     t = tr.t[:len(X)]
-    d = torus_distance(model, X, xa)
+    D = torus_difference(model, X, xa)
+    d = np.linalg.norm(D, axis=1)  # torus_distance(model, X, xa)
     i_min = 5 if min_period is None else max(int(np.searchsorted(t, min_period)), 1)
     # Local minima of the sampled distance after the initial departure (vectorised: a long
     # integration has ~10^5 samples).
     idx = np.arange(max(i_min, 1), len(d) - 1)
-    cand = idx[(d[idx] <= d[idx - 1]) & (d[idx] <= d[idx + 1])].tolist()
+    cand = idx[(d[idx] <= d[idx - 1]) & (d[idx] <= d[idx + 1])]
     scale = np.max(d) if len(X) else 1.0
     if scale < 1e-9:
         raise ValueError("the trajectory does not move (an equilibrium?); no cycle to detect")
-    refined = [(i,) + _closest_on_polyline(model, X, i, xa) for i in cand]
-    good = [r for r in refined if r[1] < return_tol]
-    if not good:
-        best = min(refined, key=lambda r: r[1]) if refined else None
-        msg = (f"closest return {best[1]:.3g} at t = {best[2] * (t[1] - t[0]):.6g}" if best else "no return")
+    dist, s_ret = _closest_on_polyline(D, X, cand)
+    good = np.flatnonzero(dist < return_tol)
+    if not len(good):
+        j = int(np.argmin(dist)) if len(dist) else None
+        msg = (f"closest return {dist[j]:.3g} at t = {s_ret[j] * (t[1] - t[0]):.6g}" if j is not None
+               else "no return")
         return [], (f"no return of the trajectory within return_tol = {return_tol} in a window of "
                     f"{window:g} after a transient of {transient:g} ({msg}); try a longer transient "
                     "or window, or a larger return_tol")
@@ -137,14 +153,19 @@ def _returns(problem, x0, transient, window, samples_per_unit, return_tol, min_p
     # of hundreds of returns cost O(returns * samples). Read-only, as the guesses share it.
     X.flags.writeable = False
     t.flags.writeable = False
-    for i, _, s_ret in good:
+    for g in good:
+        i = int(cand[g])
+        w = winding_dict(model, Winding.from_lift(model, X[i] - xa))
+        if first is not None and not first:
+            first.update(w)
+        if winding is not None and w != winding:
+            continue
         # Linear interpolation between samples: T to O(dt^2); Newton fixes the rest.
-        T = float(s_ret * (t[1] - t[0]))
-        dx = X[i] - xa
-        w = Winding.from_lift(model, dx)
+        T = float(s_ret[g] * (t[1] - t[0]))
         keep = int(np.searchsorted(t, T, side="left"))  # t is increasing: t[:keep] is t < T
-        out.append(CycleGuess(xa, T, mesh=X[:keep], times=t[:keep], winding=winding_dict(model, w),
-                              source="integration"))
+        out.append(CycleGuess(xa, T, mesh=X[:keep], times=t[:keep], winding=w, source="integration"))
+        if limit is not None and len(out) >= limit:
+            break
     return out, ""
 
 
@@ -188,18 +209,17 @@ def cycle_from_integration(problem, x0=None, transient: float = 1000.0, method=N
     from .shooting import ShootingOptions, SingleShooting, solve_cycle
     method = SingleShooting() if method is None else method
     options = ShootingOptions() if options is None else options
+    want = winding_dict(problem.model, winding) if winding is not None else None
+    first_w = {}  # the earliest return's winding: one period; later ones are its multiples
     guesses, msg = _returns(problem, x0, transient, kw.pop("window", None), kw.pop("samples_per_unit", 20.0),
-                            return_tol, kw.pop("min_period", None), kw)
-    if not guesses:
+                            return_tol, kw.pop("min_period", None), kw, winding=want, limit=max_tries,
+                            first=first_w)
+    if not guesses and not first_w:
         raise ValueError(msg)
-    if winding is not None:
-        want = winding_dict(problem.model, winding)
-        first_w = guesses[0].winding  # the earliest return: one period; later ones are its multiples
-        guesses = [g for g in guesses if g.winding == want]
-        if not guesses:
-            fmt = lambda w: ",".join(f"{k}={v}" for k, v in w.items())  # noqa: E731
-            raise ValueError(f"no close return with winding {fmt(want)} after a transient of {transient:g}: "
-                             f"the orbit turns {fmt(first_w)} per period; try --winding {fmt(first_w)}")
+    if not guesses:
+        fmt = lambda w: ",".join(f"{k}={v}" for k, v in w.items())  # noqa: E731
+        raise ValueError(f"no close return with winding {fmt(want)} after a transient of {transient:g}: "
+                         f"the orbit turns {fmt(first_w)} per period; try --winding {fmt(first_w)}")
     first = None
     for g in guesses[:max_tries]:
         orbit = solve_cycle(CycleProblem(problem.model, problem.p, g.winding, problem.backend), g, method, options)
