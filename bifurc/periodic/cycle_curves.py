@@ -196,7 +196,8 @@ class CycleCurveProblem(ZeroProblem):
         derivative of the pair product for NS), with ``-w^T dA v`` from the
         derivatives of the segments along ``v`` (``gradient="directional"``: ``d`` a
         :class:`~bifurc.periodic.second_order.DirectionalDerivatives`, one extra
-        integration per segment), or by forward differences (each needs the flow's
+        integration per segment; on NS curves ``n - 1``, along directions the gradient
+        itself picks), or by forward differences (each needs the flow's
         Jacobian at a shifted point: n + 3 extra evaluations of every segment per Jacobian).
         """
         if d is not None:
