@@ -31,7 +31,7 @@ import numpy as np
 from ..continuation.branch import BranchStatus
 from ..errors import IntegrationError
 
-__all__ = ["CHART_BOUNDARIES", "chart_boundary", "orbit_minimum", "GrazingEnd", "grazing_end", "continue_through_graze",
+__all__ = ["CHART_BOUNDARIES", "chart_boundary", "minimum_of", "orbit_minimum", "GrazingEnd", "grazing_end", "continue_through_graze",
            "mark_grazing_ends"]
 
 #: models whose chart has a boundary at ``state = 0`` (the symmetry of MODEL.md joins its two sides)
@@ -46,22 +46,59 @@ def chart_boundary(model) -> int | None:
     return model.state_index(name)
 
 
-def orbit_minimum(problem, u, lam, index: int, samples: int = 4000) -> float:
-    """``min |x_index|`` over the orbit ``u`` of a CycleContinuationProblem (sampled per segment,
-    then twice refined around the smallest sample)."""
-    from .segments import _sample
-    X, T = problem.sys.unpack(np.asarray(u, float))
-    ts = np.linspace(0.0, T, samples, endpoint=False)
-    v = np.abs(_sample(problem, u, lam, ts)[:, index])
-    best = float(v.min())
-    # the passage near the boundary is fast: zoom twice into the samples around the minimum
-    for _ in range(2):
-        i = int(np.argmin(v))
-        a, b = ts[max(i - 1, 0)], ts[min(i + 1, len(ts) - 1)]
-        ts = np.linspace(a, b, 401)
-        v = np.abs(_sample(problem, u, lam, ts)[:, index])
-        best = min(best, float(v.min()))
-    return best
+def minimum_of(sys, u, p, index: int, around: float | None = None):
+    """The minimum of ``|x_index|`` over the orbit ``u = [x_0 .. x_{N-1}, T]`` of a ShootingSystem at ``p``.
+
+    Samples (4000 over the period, or 401 over ``+-2 %`` of it around the phase ``around`` of a
+    previous minimum), then zooms around the smallest sample (201 samples over two spacings) until
+    the samples there differ by less than ``1e-6`` of the minimum: the passage near the boundary is
+    fast (its duration is of the order of the minimum over the speed), so the zoom goes on until it
+    resolves it. Each sample is integrated from the mesh point that starts its segment.
+
+    Returns
+    -------
+    (k, t_rel, value, phase)
+        Segment, time from its start, ``min |x_index|``, and the time over the period.
+    """
+    X, T = sys.unpack(np.asarray(u, float))
+    h = T / sys.N
+
+    def values(ts):
+        out = np.empty(len(ts))
+        k_of = np.minimum((ts // h).astype(int), sys.N - 1)
+        for k in np.unique(k_of):
+            sel = np.nonzero(k_of == k)[0]
+            rel = ts[sel] - k * h
+            if rel.max() <= 0:
+                out[sel] = abs(X[k, index])
+                continue
+            tr = sys.backend.trajectory(X[k], (0.0, float(rel.max())), p, t_eval=rel, **sys.tol)
+            if len(tr.t) < len(sel):
+                raise IntegrationError("the orbit could not be re-integrated to its minimum")
+            out[sel] = np.abs(tr.x[:len(sel), index])
+        return out
+
+    full = around is None
+    center, half, count = (T / 2, T / 2, 4000) if full else (float(around) * T, 0.02 * T, 401)
+    for it in range(16):
+        grid = center + np.linspace(-half, half, count)
+        ts, inv = np.unique(np.mod(grid, T), return_inverse=True)  # a window may wrap around t = 0
+        vals = values(ts)[inv]
+        i = int(np.argmin(vals))
+        if it == 0 and not full and i in (0, count - 1):
+            return minimum_of(sys, u, p, index)  # the minimum moved out of the window
+        best, t_best = float(vals[i]), float(np.mod(grid[i], T))
+        spacing = 2 * half / (count - 1)
+        if float(np.max(np.abs(np.diff(vals)))) < 1e-6 * best:
+            break
+        center, half, count = grid[i], spacing, 201
+    k = min(int(t_best // h), sys.N - 1)
+    return k, t_best - k * h, best, t_best / T
+
+
+def orbit_minimum(problem, u, lam, index: int) -> float:
+    """``min |x_index|`` over the orbit ``u`` of a CycleContinuationProblem (:func:`minimum_of`)."""
+    return minimum_of(problem.sys, u, problem._p(lam), index)[2]
 
 
 @dataclass
@@ -163,6 +200,10 @@ def grazing_end(problem, branch, end: int = 1, tail: int = 8):
         return None
     s0 = np.sign(lam[-1] - lam[0])
     lam_star, k, C = _power_fit(lam, m)
+    if m[-1] < 1e-3 * m[-2]:
+        # the last orbit sits on the graze: the secant of the last two points (a linear law over a
+        # distance of order m[-1]) places it to ~m[-1], where the power fit's p* is off by its misfit
+        lam_star = float(lam[-1] + s0 * m[-1] * abs(lam[-1] - lam[-2]) / (m[-2] - m[-1]))
     # the exponent with lam_star held, over the tail less its last point (which sits on the graze
     # itself, where the fit is dominated by one value of order round-off)
     d = s0 * (lam_star - lam[:-1])
