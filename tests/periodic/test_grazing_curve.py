@@ -1,0 +1,59 @@
+"""The vesicle's SW/TB boundary in (eta_in, gamma) as a GR curve (issue 11, item 1).
+
+Truth: (1) one-parameter GR ends of our own at fixed gamma (cycle continuation in eta_in from a
+swinging orbit found by integration, its end located by the branch's own minima of alpha); (2) long
+scipy integrations (DOP853, not the shooting's integrator) on both sides of curve points: theta
+swings before the graze and winds after it.
+"""
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from bifurc import load_model
+from bifurc.continuation import BranchStatus, ContinuationOptions
+from bifurc.periodic import CycleProblem, cycle_from_integration
+from bifurc.periodic.continuation import CycleContinuationProblem
+from bifurc.periodic.grazing_curve import continue_grazing_curve
+from bifurc.periodic.segments import continue_cycle_adaptive
+
+
+def _graze_end(m, gamma, eta_start):
+    pr = CycleProblem(m, {"eta_in": eta_start, "gamma": gamma})
+    orb, _ = cycle_from_integration(pr, None, 500.0)
+    assert orb.converged and orb.winding == {"theta": 0}
+    prob = CycleContinuationProblem(pr, "eta_in", orb)
+    br, fin = continue_cycle_adaptive(prob, options=ContinuationOptions(direction=1, lam_max=6.5, ds=0.01,
+                                                                        ds_max=0.05, max_points=150))
+    assert br.status is BranchStatus.GRAZING, br.message
+    return br, fin
+
+
+def _theta(m, eta, gamma, t_end=600.0):
+    p = m.param_vector({"eta_in": eta, "gamma": gamma})
+    s = solve_ivp(lambda t, x: m.rhs(x, p), (0, t_end), [0.3, 0.3], rtol=1e-9, atol=1e-11, method="DOP853",
+                  t_eval=np.linspace(t_end / 2, t_end, 20001))
+    return s.y[1]
+
+
+def test_vesicle_grazing_curve_matches_one_parameter_ends_and_simulation():
+    m = load_model("vesicle")
+    br, fin = _graze_end(m, 1.0, 5.8)
+    gr = br.special_points[-1]
+    curve = continue_grazing_curve(fin, gr, "gamma", second_range=(0.8, 1.25), max_points=3, ds=0.05,
+                                   ds_max=0.05)
+    assert curve.kind == "grazing curve" and len(curve) >= 5
+    g, e = curve.lam, curve.meta["graze_first"]
+    assert np.all(np.isfinite(e))
+    i0 = int(np.argmin(np.abs(g - 1.0)))
+    assert e[i0] == pytest.approx(gr.data["lam_star"], abs=3e-8)
+    # the boundary moves: eta_in* increases with gamma here
+    assert np.all(np.diff(e[np.argsort(g)]) > 0)
+    for i in (0, len(curve) - 1):  # the curve's two ends: one-parameter ends at their gamma
+        gam = float(g[i])
+        b1, _ = _graze_end(m, gam, float(e[i]) - 0.1)
+        assert float(b1.special_points[-1].data["lam_star"]) == pytest.approx(float(e[i]), abs=3e-8)
+    i = len(curve) - 1
+    gam, eta = float(g[i]), float(e[i])
+    before, after = _theta(m, eta - 0.004, gam), _theta(m, eta + 0.004, gam)
+    assert np.ptp(before) < np.pi / 2  # swinging
+    assert abs(after[-1] - after[0]) > 5 * np.pi  # winding (tumbling)
