@@ -182,6 +182,8 @@ def cycle_branch_doc(b, bid, label, period_col):
         pt["period"] = float(b.u[i, period_col])
         if b.eigenvalues is not None:
             pt["multipliers"] = complex_pairs(b.eigenvalues[i])
+        if isinstance(b.meta.get("windings"), list):  # a branch continued through a graze
+            pt["winding"] = b.meta["windings"][i]
     return d
 
 

@@ -36,7 +36,7 @@ def register(sub):
                    help="then follow a special point in (--vary, --second)")
     p.add_argument("--curve", default=None, metavar="KIND",
                    help="(with --second) special point to follow: LP or HB for equilibria, LP, PD or NS for "
-                        "maps, LPC, PD or NS with --cycle (default: the first one found)")
+                        "maps, LPC, PD, NS or GR (the graze of the chart boundary) with --cycle (default: the first one found)")
     add_out_arg(p, "folder for the branch files (diagram.json, branch_<i>.json/.npz) and the PNGs")
     p.add_argument("--json", action="store_true", help="print one JSON document")
     p.add_argument("--ds", type=positive_float, default=None, help="initial step (default: range/200)")
@@ -72,6 +72,9 @@ def register(sub):
     p.add_argument("--period", type=positive_int, default=None, metavar="K",
                    help="(maps) continue the fixed points of the K-th iterate (default 1)")
     p.add_argument("--segments", type=positive_int, default=1, help="(--cycle) shooting segments (1 = single)")
+    p.add_argument("--through-graze", dest="through_graze", action="store_true",
+                   help="(--cycle) go on past a graze of the chart boundary (GR, alpha = 0 of the capsule and "
+                        "vesicle) with the new winding, as one branch (each point's winding in the JSON)")
     p.add_argument("--x0", default=None, metavar="X1,...,XN",
                    help="(--cycle) initial state of --from-integration (default: the model's)")
     p.set_defaults(func=run)
@@ -90,6 +93,7 @@ def run(args):
         return run_cycle(args)
     for dest in ("guess", "from_integration", "from_hopf", "x0"):
         refuse(args, [dest], "needs --cycle (it sets how a periodic orbit starts)")
+    refuse(args, ["through_graze"], "needs --cycle (it continues periodic orbits past a graze)")
     if args.segments != 1:
         raise ValueError("--segments needs --cycle (shooting segments of a periodic orbit)")
     model, (lo, hi), second_range = prepare(args)
@@ -106,7 +110,7 @@ def run(args):
 def _restart(args):
     """``--from DIR --label N``: continue from a labelled point of a saved diagram."""
     for dest in ("cycle", "guess", "from_integration", "from_hopf", "x0", "start", "start_from_integration",
-                 "winding", "period"):
+                 "winding", "period", "through_graze"):
         refuse(args, [dest], "is not used with --from (the labelled point is the start)")
     model, (lo, hi), second_range = prepare(args)
     with runs.ProgressBar(args.vary, enabled=args.progress) as bar:

@@ -1,8 +1,8 @@
 """``bifurc continue MODEL --cycle ...``: continue periodic orbits; LPC, PD, NS; their curves.
 
     bifurc continue MODEL --cycle --set ... --vary NAME --range A:B [--winding ANGLE=INT,...]
-        (--from-integration T | --guess X1,...,XN,T | --from-hopf) [--segments N]
-        [--second NAME --range C:D --curve LPC|PD|NS] [--out DIR] [--json]
+        (--from-integration T | --guess X1,...,XN,T | --from-hopf) [--segments N] [--through-graze]
+        [--second NAME --range C:D --curve LPC|PD|NS|GR] [--out DIR] [--json]
 
 Called by :mod:`bifurc.cli.continue_` (which parses the arguments) when
 ``--cycle`` is given; calls :func:`bifurc.run.continue_cycles`. The JSON
@@ -29,5 +29,6 @@ def run(args):
                             winding=parse_winding(args.winding), segments=args.segments, equilibrium=eq)
     with runs.ProgressBar(args.vary, enabled=args.progress) as bar:
         result = runs.continue_cycles(model, args.vary, (lo, hi), params=parse_assignments(args.set), start=start,
-                                      second=second_of(args, second_range, model), steps=steps_of(args), progress=bar)
+                                      second=second_of(args, second_range, model), steps=steps_of(args), progress=bar,
+                                      through_graze=args.through_graze)
     return finish(result, args)

@@ -656,7 +656,8 @@ def continue_curve(problem, sp, second: str, *, kind=None, first_range=None, sec
     branch.kind = prob.kind
     if isinstance(prob, CurveProblem) and prob.kind_name == "HB" and len(branch):
         _hopf_meta(prob, branch)
-    return branch
+    finish = getattr(prob, "finish_curve", None)  # a curve problem's own per-row data (GR: the graze)
+    return branch if finish is None else finish(branch)
 
 
 def default_options(second_range=None, steps=None) -> ContinuationOptions:

@@ -273,7 +273,11 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         return finish_cycle_branch(branch, self)
 
     def curve_problem(self, sp, second: str, kind: str, first_range=None):
-        """The LPC, PD or NS curve through ``sp`` in ``(param, second)`` (:mod:`bifurc.periodic.cycle_curves`)."""
+        """The LPC, PD or NS curve through ``sp`` in ``(param, second)`` (:mod:`bifurc.periodic.cycle_curves`);
+        ``GR``: the grazing curve (:mod:`bifurc.periodic.grazing_curve`)."""
+        if kind == "GR":
+            from .grazing_curve import graze_start
+            return graze_start(self, sp, second, first_range=first_range)
         from .cycle_curves import CycleCurveProblem
         return CycleCurveProblem(self, sp, second, kind, first_range=first_range)
 

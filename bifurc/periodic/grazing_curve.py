@@ -68,6 +68,9 @@ class GrazingCurveProblem(MovingSectionState, ZeroProblem):
 
     kind = "grazing curve"
     engine_tests = ()
+    #: steps of :func:`~bifurc.continuation.curves.continue_curve` (its default options)
+    default_steps = {"ds": 0.01, "ds_max": 0.05, "max_points": 200}
+    eps_graze = 1e-8
 
     def __init__(self, cycle, first: str, second: str, mesh, period: float, eps: float = 1e-8,
                  integrator=None, first_range=None, t_min=None):
@@ -179,6 +182,10 @@ class GrazingCurveProblem(MovingSectionState, ZeroProblem):
         if state and state.get("t_min_fraction") is not None:
             self._frac = float(state["t_min_fraction"])
 
+    def finish_curve(self, branch: Branch) -> Branch:
+        """:func:`finish_grazing_curve` (the hook of :func:`~bifurc.continuation.curves.continue_curve`)."""
+        return finish_grazing_curve(self, branch, self.eps_graze)
+
     def held_at(self, u, lam, eps: float, eps_from: float | None = None):
         """The orbit ``u`` (held minimum ``eps_from``, default ``self.eps``) carried at fixed ``lam`` to the
         held minimum ``eps``: Newton down (or up) a geometric sequence, each stage predicted along
@@ -283,7 +290,8 @@ def continue_grazing_curve(problem, sp: SpecialPoint, second: str, *, eps: float
     Branch
         Kind ``"grazing curve"``; rows ``[x_0 .. x_{N-1}, T, first]`` (orbits with min ``|x_b| = eps``
         at ``x_0``), ``lam`` the second parameter; ``meta["graze_first"]`` and ``meta["graze_period"]``
-        the first parameter and the period carried to ``eps = 0`` per row, ``meta["eps"]``,
+        the first parameter and the period carried to ``eps = 0`` per row (``params`` hold the former where
+        it was found: the curve of the graze itself; ``u[:, -1]`` stays the row's own), ``meta["eps"]``,
         ``meta["first"]``, ``meta["coordinate"]``.
     """
     gp = graze_start(problem, sp, second, eps=eps, first_range=first_range)
@@ -310,6 +318,9 @@ def finish_grazing_curve(gp: GrazingCurveProblem, br: Branch, eps_graze: float =
             failed += 1
     if failed:
         br.warnings.append(f"{failed} of {len(br)} rows could not be carried to the graze (graze_first NaN)")
+    ok = np.isfinite(first)
+    br.params = np.array(br.params, float)
+    br.params[ok, gp.ia] = first[ok]  # what the table and the plots show: the graze itself
     br.meta.update(graze_first=first, graze_period=period, eps=gp.eps, eps_graze=float(eps_graze), first=gp.first,
                    coordinate=gp.model.state_names[gp.ib])
     return br

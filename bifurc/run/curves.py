@@ -32,7 +32,7 @@ def _continue(problem, sp, second, first_range, options):
         return continue_codim2(problem.model, sp, problem.param_name, second.name, options=options,
                                first_range=first_range)
     from ..periodic.continuation import CycleContinuationProblem
-    if isinstance(problem, CycleContinuationProblem):
+    if isinstance(problem, CycleContinuationProblem) and sp.kind != "GR":
         from ..periodic.codim2 import continue_cycle_curve
         return continue_cycle_curve(problem, sp, second.name, first_range=first_range, options=options)
     try:

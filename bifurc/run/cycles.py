@@ -92,10 +92,12 @@ def find_cycle(model, params=None, start: CycleStart = CycleStart()) -> CycleRun
 
 
 def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleStart = CycleStart(),
-                    second=None, steps: Steps = Steps(), progress=None) -> ContinuationRun:
+                    second=None, steps: Steps = Steps(), progress=None, through_graze: bool = False) -> ContinuationRun:
     """Continue periodic orbits in ``vary`` inside ``lam_range``, started from an integration, a guess or
     (``start.from_hopf``) the first Hopf point of the equilibrium branch; with ``second``, follow the
-    branch's first LPC, PD or NS point (``second.curve``) in two parameters.
+    branch's first LPC, PD, NS or GR point (``second.curve``) in two parameters. With ``through_graze``, a
+    forward end that grazes the chart boundary (``GR``) goes on past it with the new winding, as one branch
+    (:func:`~bifurc.periodic.grazing.continue_through_graze`; ``meta["windings"]`` one dict per row).
 
     Returns
     -------
@@ -146,6 +148,11 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
             branch, prob = continue_cycle_adaptive(prob, options=opts)
         else:
             branch = finish_cycle_branch(continuation(prob, options=opts), prob)
+        if through_graze and branch.status.name == "GRAZING":
+            from ..periodic.grazing import continue_through_graze
+            branch = continue_through_graze(prob, branch, opts)
+            if "winding" in branch.meta:
+                branch.meta["windings"] = branch.meta.pop("winding")
     add_orbit_profiles(model, branch, prob.n - 1)
     branch.meta["winding"] = dict(problem.winding_map)  # for a restart from its points (run.continue_from)
     diagram.add_branch(branch, label)

@@ -18,7 +18,7 @@ __all__ = ["Steps", "SecondParameter", "EquilibriumStart", "CycleStart", "option
 #: The special points a two-parameter curve can follow, by what the branch is made of.
 EQUILIBRIUM_CURVES = ("LP", "HB")
 MAP_CURVES = ("LP", "PD", "NS")
-CYCLE_CURVES = ("LPC", "PD", "NS")
+CYCLE_CURVES = ("LPC", "PD", "NS", "GR")
 
 
 def options_from(cls, mapping):

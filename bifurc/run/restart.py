@@ -9,7 +9,7 @@ over the diagram by :meth:`~bifurc.diagram.BifurcationDiagram.add_branch`).
 - ``BP`` of an equilibrium branch (flows): the other branch through it;
 - ``PD`` of a map's fixed points: the doubled (period-2k) point; of a cycle branch: the doubled cycle;
 - with ``second``: the curve of the point's kind in two parameters (LP, HB of equilibria; LP, PD, NS
-  of maps; LPC, PD, NS of cycles).
+  of maps; LPC, PD, NS, GR (the grazing curve) of cycles).
 
 The new branch joins the loaded diagram (the returned run holds the old
 branches and the new one, so that saving it into the same folder keeps one
@@ -69,7 +69,7 @@ def _curve_problem(model, old, sp, vary, params, label):
         prob = CycleContinuationProblem(cp, vary, orbit)
         return prob, CYCLE_CURVES, prob.n - 1, True
     raise ValueError(f"--second from label {label}: a {sp.kind} point on a {old.kind} branch has no curve to follow "
-                     "(equilibria: LP, HB; maps: LP, PD, NS; cycles: LPC, PD, NS)")
+                     "(equilibria: LP, HB; maps: LP, PD, NS; cycles: LPC, PD, NS, GR)")
 
 
 def continue_from(model, folder, label: int, vary: str, lam_range, *, second: SecondParameter | None = None,

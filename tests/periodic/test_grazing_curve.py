@@ -57,3 +57,37 @@ def test_vesicle_grazing_curve_matches_one_parameter_ends_and_simulation():
     before, after = _theta(m, eta - 0.004, gam), _theta(m, eta + 0.004, gam)
     assert np.ptp(before) < np.pi / 2  # swinging
     assert abs(after[-1] - after[0]) > 5 * np.pi  # winding (tumbling)
+
+
+def _cli_json(argv, capsys):
+    import json
+
+    from bifurc.cli.main import main
+    assert main(argv + ["--no-progress", "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_cli_through_graze_one_branch_with_both_windings(capsys):
+    d = _cli_json(["continue", "vesicle", "--cycle", "--set", "eta_in=5.8,gamma=1", "--vary", "eta_in",
+                   "--range", "5.79:6.0", "--from-integration", "500", "--through-graze"], capsys)
+    b = d["branches"][-1]
+    assert b["status"] == "BOUNDARY"
+    w = [p["winding"] for p in b["points"]]
+    k = next(i for i, x in enumerate(w) if x != {"theta": 0})
+    assert w[0] == {"theta": 0} and all(x == {"theta": -1} for x in w[k:])  # one switch, at the graze
+    eta = [p["params"]["eta_in"] for p in b["points"]]
+    gr = [s for s in d["special_points"] if s["type"] == "GR"]
+    assert len(gr) == 1 and eta[k - 1] <= gr[0]["params"]["eta_in"] + 1e-8 < eta[k] + 1e-8
+    assert eta[-1] == pytest.approx(6.0)
+
+
+def test_cli_curve_gr(capsys):
+    d = _cli_json(["continue", "vesicle", "--cycle", "--set", "eta_in=5.8,gamma=1", "--vary", "eta_in",
+                   "--range", "5.79:6.2", "--from-integration", "500", "--second", "gamma", "--range", "0.99:1.01",
+                   "--curve", "GR", "--ds", "0.01"], capsys)
+    b = d["branches"][-1]
+    assert b["kind"] == "grazing curve" and b["status"] == "BOUNDARY"
+    at1 = min(b["points"], key=lambda p: abs(p["params"]["gamma"] - 1.0))
+    gr = next(s for s in d["special_points"] if s["type"] == "GR")
+    assert at1["params"]["gamma"] == pytest.approx(1.0, abs=1e-9)
+    assert at1["params"]["eta_in"] == pytest.approx(gr["data"]["lam_star"], abs=3e-8)
