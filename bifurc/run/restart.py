@@ -9,7 +9,9 @@ over the diagram by :meth:`~bifurc.diagram.BifurcationDiagram.add_branch`).
 - ``BP`` of an equilibrium branch (flows): the other branch through it;
 - ``PD`` of a map's fixed points: the doubled (period-2k) point; of a cycle branch: the doubled cycle;
 - with ``second``: the curve of the point's kind in two parameters (LP, HB of equilibria; LP, PD, NS
-  of maps; LPC, PD, NS, GR (the grazing curve) of cycles).
+  of maps; LPC, PD, NS, GR (the grazing curve) of cycles);
+- with ``second`` and curve ``HOM``, from a BT point of a fold or Hopf curve: the homoclinic curve
+  (:mod:`bifurc.periodic.homoclinic_bt`; the Hopf curve and the cycles on the way join the diagram too).
 
 The new branch joins the loaded diagram (the returned run holds the old
 branches and the new one, so that saving it into the same folder keeps one
@@ -72,6 +74,29 @@ def _curve_problem(model, old, sp, vary, params, label):
                      "(equilibria: LP, HB; maps: LP, PD, NS; cycles: LPC, PD, NS, GR)")
 
 
+def _homoclinic_from(model, old, sp, vary, lam_range, second, label, diagram, cols):
+    """``--curve HOM`` from a BT point of a fold or Hopf curve: the Hopf curve to a start, the cycles from
+    it to their homoclinic end, the homoclinic curve (:func:`~bifurc.periodic.homoclinic_bt.homoclinic_from_bt`);
+    the three join ``diagram``. Returns the homoclinic curve."""
+    from ..periodic.homoclinic_bt import homoclinic_from_bt
+    from .cycles import add_orbit_profiles
+    if sp.kind != "BT" or model.kind != "flow":
+        raise ValueError(f"--curve HOM from label {label}: expected a BT point of a fold or Hopf curve of a flow's "
+                         f"equilibria, not a {sp.kind} point on a {old.kind} branch")
+    params = dict(zip(old.param_names, np.asarray(sp.params, float).tolist()))
+    state = np.asarray(sp.state, float)[:model.n_states]
+    got = homoclinic_from_bt(model, params, state, vary, second.name, first_range=lam_range,
+                             second_range=second.range)
+    diagram.add_branch(got.hopf, f"Hopf curve in ({vary}, {second.name}) from label {label}")
+    cols.append(None)
+    add_orbit_profiles(model, got.cycles, got.cycles.u.shape[1] - 1)
+    diagram.add_branch(got.cycles, f"periodic orbit in {vary} (to the homoclinic loop)")
+    cols.append(got.cycles.u.shape[1] - 1)
+    diagram.add_branch(got.curve, f"homoclinic curve in ({vary}, {second.name}) from label {label}")
+    cols.append(None)
+    return got.curve
+
+
 def continue_from(model, folder, label: int, vary: str, lam_range, *, second: SecondParameter | None = None,
                   steps: Steps = Steps(), progress=None) -> ContinuationRun:
     """Continue from the special point labelled ``label`` of the diagram saved in ``folder``.
@@ -118,7 +143,9 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
     on_equilibria = old.kind == "equilibrium" and model.kind == "flow"
     t0 = time.perf_counter()
     start_orbit, winding = None, {}
-    if second is not None:
+    if second is not None and second.curve == "HOM":
+        branch = _homoclinic_from(model, old, sp, vary, lam_range, second, label, diagram, cols)
+    elif second is not None:
         from .curves import follow_point
         problem, kinds, col, cycle = _curve_problem(model, old, sp, vary, params, label)
         one = copy.copy(old)

@@ -148,3 +148,42 @@ def test_homoclinic_curve_of_the_bogdanov_takens_normal_form(bt):
     j = int(np.argmin(np.abs(b2 + 0.1)))
     assert abs(ratio[j] + 6 / 25) < 0.005
     assert abs(ratio[0] + 6 / 25) > 0.01  # far from the BT point the correction is visible
+
+
+# -- the homoclinic curve from a BT point found on a fold curve: continue --from DIR --label N --curve HOM
+
+
+def _run(argv, capsys):
+    import json
+
+    from bifurc.cli.main import main
+    assert main(argv + ["--no-progress", "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_homoclinic_curve_from_the_bt_point_of_a_fold_curve(tmp_path, capsys):
+    model = tmp_path / "bt_normal_form_test.toml"
+    model.write_text(BT)
+    out = tmp_path / "run"
+    d = _run(["continue", str(model), "--set", "b1=-0.3,b2=-0.5", "--start=-1.2,0", "--vary", "b1", "--range=-1:1",
+              "--second", "b2", "--range=-1:0.5", "--curve", "LP", "--out", str(out)], capsys)
+    bt = next(s for s in d["special_points"] if s["type"] == "BT")
+    assert abs(bt["params"]["b1"]) < 1e-9 and abs(bt["params"]["b2"]) < 1e-9  # the BT point is (0, 0)
+    d = _run(["continue", str(model), "--from", str(out), "--label", str(bt["label"]), "--vary", "b1",
+              "--range=-1:1", "--second", "b2", "--range=-0.6:0.2", "--curve", "HOM", "--out", str(out)], capsys)
+    kinds = [b["kind"] for b in d["branches"]]
+    assert kinds[-3:] == ["Hopf curve", "periodic orbit", "homoclinic curve"]
+    assert d["branches"][-2]["status"] == "HOMOCLINIC"
+    pts = d["branches"][-1]["points"]
+    b1 = np.array([p["params"]["b1"] for p in pts])
+    b2 = np.array([p["params"]["b2"] for p in pts])
+    assert b2.min() <= -0.6 + 1e-9 and np.all(b2 < 0)  # the homoclinic side: b2 < 0
+    ratio = b1 / b2 ** 2
+    sel = b2 < -0.1
+    o = np.argsort(b2[sel])
+    assert np.all(np.diff(ratio[sel][o]) < 0)  # b1 / b2^2 falls towards -6/25 as b2 -> 0
+    j = int(np.argmin(np.abs(b2 + 0.12)))
+    assert abs(ratio[j] + 6 / 25) < 0.006
+    j = int(np.argmin(np.abs(b2 + 0.4)))
+    truth = brentq(_manifold_miss, 1.02 * b1[j], 0.98 * b1[j], args=(b2[j],), xtol=1e-15)
+    assert abs(b1[j] - truth) <= 1e-7 * abs(truth)  # exp(-lambda T) at the held period (measured 1.0e-8)
