@@ -65,7 +65,7 @@ from .state import ContinuationState, Walk
 from .tests import bp_test, counts_explained, locate_zero, lp_test
 
 __all__ = ["continuation", "start", "step", "result", "PALC", "ContinuationOptions", "CheckpointOptions", "UserPoint",
-           "correct", "branch_point_directions", "switch_branch"]
+           "correct", "branch_point_directions", "switch_branch", "start_walk", "merge_branches"]
 
 
 @dataclass(frozen=True)
@@ -749,6 +749,28 @@ def start(problem: ZeroProblem, method: PALC = PALC(), options: ContinuationOpti
     dirs = (-1, 1) if options.direction == 0 else (options.direction,)
     starts = [{"direction": d, "u0": u0.copy(), "lam0": lam0, "corrected": False, "t_start": None} for d in dirs]
     return _new_state(problem, method, options, u0, lam0, "both" if options.direction == 0 else "one", starts)
+
+
+def start_walk(problem: ZeroProblem, method: PALC, options: ContinuationOptions, u0, lam0, *,
+               corrected: bool = False, tangent=None) -> ContinuationState:
+    """The state of a one-way continuation (``options.direction`` is +1 or -1) from ``(u0, lam0)``.
+
+    With ``corrected`` the start is taken as a solution; with ``tangent`` (n + 1,) the walk leaves
+    along it (a walk that goes on from a point of another problem, as the adaptive shooting
+    segments do). Advance it with :func:`step`; checkpoints as for :func:`start`'s states.
+    """
+    u0, lam0 = _check_run(problem, method, options, u0, lam0)
+    if options.direction not in (-1, 1):
+        raise ValueError(f"options.direction = {options.direction!r}; expected -1 or 1 for one walk")
+    spec = {"direction": options.direction, "u0": u0.copy(), "lam0": lam0, "corrected": bool(corrected),
+            "t_start": None if tangent is None else np.asarray(tangent, float).copy()}
+    return _new_state(problem, method, options, u0, lam0, "one", [spec])
+
+
+def merge_branches(back: Branch, fwd: Branch, shared_start: bool = True) -> Branch:
+    """One branch from a backward and a forward half from one start (the backward half reversed first);
+    with ``shared_start=False`` from two starts (no point dropped). As :func:`continuation` joins its walks."""
+    return _merge(back, fwd, shared_start)
 
 
 def step(problem: ZeroProblem, state: ContinuationState) -> ContinuationState:

@@ -372,7 +372,7 @@ def continue_cycle(problem: CycleProblem, orbit: PeriodicOrbit, param: str, *, l
     segments : SegmentPolicy or None
         How the number of shooting segments adapts along the branch
         (:mod:`bifurc.periodic.segments`; default ``SegmentPolicy()``); None keeps
-        the orbit's segment count (also where ``options.checkpoint`` is set).
+        the orbit's segment count.
 
     Returns
     -------
@@ -392,7 +392,7 @@ def continue_cycle(problem: CycleProblem, orbit: PeriodicOrbit, param: str, *, l
         options = ContinuationOptions(**kw)
     from .segments import SegmentPolicy, continue_cycle_adaptive
     policy = SegmentPolicy() if isinstance(segments, str) and segments == "auto" else segments
-    if policy is not None and options.checkpoint is None:
+    if policy is not None:
         return continue_cycle_adaptive(prob, method, options, policy)[0]
     return finish_cycle_branch(continuation(prob, method, options), prob)
 

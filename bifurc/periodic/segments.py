@@ -26,7 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..continuation import PALC, Branch, BranchStatus, ContinuationOptions
-from ..continuation.engine import _merge, _new_state, result, step
+from ..continuation.checkpoint import load_checkpoint, save_checkpoint
+from ..continuation.engine import merge_branches, result, start_walk, step
 from ..errors import IntegrationError
 from .cycles import PeriodicOrbit
 
@@ -162,8 +163,60 @@ def _problem_with(prob, u, lam, segments, phase):
     return new
 
 
+def _remesh_to(prob, walk, policy, n_min):
+    """The segment count the last point of ``walk`` asks for (None: keep ``prob.N``)."""
+    fac = prob.factors(walk.points[-1])
+    g = segment_growth(fac)
+    if g.max() > policy.max_growth and prob.N < policy.max_segments:
+        return max(segments_for(fac, policy), prob.N + 1)
+    if prob.N > 1 and g.max() ** 4 < policy.target_growth:  # far below: fewer segments do
+        k = max(segments_for(fac, policy), n_min)
+        if k < prob.N // 2:
+            return k
+    return None
+
+
+def _piece(prob, method, opts, spec, policy, n_min, ck, path):
+    """One engine walk of ``prob`` from ``spec`` until it ends or asks for another segment count.
+
+    With checkpoint options ``ck`` its state is written to ``path`` every ``ck.every`` points and
+    when it stops, and read back from there where ``ck.resume`` and the file exists (a walk that
+    stopped for a re-mesh is re-read as stopped: the decision is taken again on its last point).
+    Returns ``(state, new segment count or None)``.
+    """
+    import os
+    if ck is not None and ck.resume and os.path.exists(path):
+        state = load_checkpoint(path, prob, method, opts, spec["u0"], spec["lam0"])
+    else:
+        state = start_walk(prob, method, opts, spec["u0"], spec["lam0"], corrected=spec["corrected"],
+                           tangent=spec["t_start"])
+    new_n, last = None, state.accepted
+    walk = state.current
+    if walk is not None and walk.ended and walk.status is BranchStatus.MAX_POINTS and len(walk.points) >= 2 \
+            and walk.message.startswith("re-meshed"):
+        new_n = _remesh_to(prob, walk, policy, n_min)  # a resumed piece that had stopped for a re-mesh
+    while not state.done and new_n is None:
+        step(prob, state)
+        walk = state.current
+        if not walk.ended and len(walk.points) >= 2:
+            new_n = _remesh_to(prob, walk, policy, n_min)
+            if new_n is not None:
+                walk.end(BranchStatus.MAX_POINTS, f"re-meshed to {new_n} segments")
+        if ck is not None and not state.interrupted and state.accepted - last >= ck.every:
+            save_checkpoint(path, prob, state)
+            last = state.accepted
+    if ck is not None and not state.interrupted:
+        save_checkpoint(path, prob, state)
+    return state, new_n
+
+
 def _walk_one_way(prob, method, options, direction, policy):
-    """One direction, re-meshing as needed: list of (problem, Branch) pieces."""
+    """One direction, re-meshing as needed: list of (problem, Branch) pieces.
+
+    With ``options.checkpoint`` (path ``P``) piece ``k`` of this direction is checkpointed in
+    ``P.<d>k`` (``d`` is ``b`` or ``f``); a resumed run replays the finished pieces from their files
+    (each re-mesh is a function of the piece's last point) and goes on from the last one.
+    """
     from dataclasses import replace
     pieces = []
     start_u, start_lam, t_start, corrected = prob.u0, prob.lam0, None, False
@@ -171,28 +224,13 @@ def _walk_one_way(prob, method, options, direction, policy):
     n_min = prob.N  # never fewer segments than the run started with
     budget = options.max_points
     ds = options.ds
+    ck = options.checkpoint
     while True:
-        opts = replace(options, direction=direction, max_points=max(budget, 2), ds=ds)
-        spec = {"direction": direction, "u0": np.asarray(start_u, float).copy(), "lam0": float(start_lam),
-                "corrected": corrected, "t_start": t_start}
-        state = _new_state(prob, method, opts, spec["u0"], spec["lam0"], "one", [spec])
-        new_n = None
-        while not state.done:
-            step(prob, state)
-            walk = state.current
-            if walk.ended or len(walk.points) < 2:
-                continue
-            g = segment_growth(prob.factors(walk.points[-1]))
-            if g.max() > policy.max_growth and prob.N < policy.max_segments:
-                new_n = max(segments_for(prob.factors(walk.points[-1]), policy), prob.N + 1)
-                walk.end(BranchStatus.MAX_POINTS, f"re-meshed to {new_n} segments")
-                break
-            if prob.N > 1 and g.max() ** 4 < policy.target_growth:  # far below: fewer segments do
-                k = max(segments_for(prob.factors(walk.points[-1]), policy), n_min)
-                if k < prob.N // 2:
-                    new_n = k
-                    walk.end(BranchStatus.MAX_POINTS, f"re-meshed to {new_n} segments")
-                    break
+        opts = replace(options, direction=direction, max_points=max(budget, 2), ds=ds, checkpoint=None)
+        spec = {"u0": np.asarray(start_u, float).copy(), "lam0": float(start_lam), "corrected": corrected,
+                "t_start": t_start}
+        path = None if ck is None else f"{ck.path}.{'b' if direction < 0 else 'f'}{len(pieces)}"
+        state, new_n = _piece(prob, method, opts, spec, policy, n_min, ck, path)
         walk = state.current
         if (new_n is None and walk.status is BranchStatus.MIN_STEP and retries > 0
                 and prob.N < policy.max_segments and len(walk.points) >= 2):
@@ -201,7 +239,7 @@ def _walk_one_way(prob, method, options, direction, policy):
         br = result(prob, state)
         pieces.append((prob, br))
         budget -= len(br) - (1 if len(pieces) > 1 else 0)
-        if new_n is None or budget <= 1:
+        if new_n is None or budget <= 1 or state.interrupted:
             return pieces
         P, Q = walk.points[-2], walk.points[-1]
         ds = float(min(max(walk.h, options.ds_min), options.ds_max))  # go on with the step reached
@@ -285,7 +323,10 @@ def continue_cycle_adaptive(prob, method: PALC = PALC(), options: ContinuationOp
         ``policy.max_growth``.
     method : PALC
     options : ContinuationOptions
-        ``direction == 0`` runs both ways (the backward piece first, as the engine does).
+        ``direction == 0`` runs both ways (the backward piece first, as the engine does). With
+        ``options.checkpoint`` (path ``P``) each piece of each direction is checkpointed in its own
+        file beside it (``P.b0``, ``P.b1``, ..., ``P.f0``, ...); with ``checkpoint.resume`` a run
+        that was killed goes on from those files and gives the same points.
     policy : SegmentPolicy
 
     Returns
@@ -314,6 +355,6 @@ def continue_cycle_adaptive(prob, method: PALC = PALC(), options: ContinuationOp
     else:
         back, fwd = joined
         segs = back.meta.get("segments", []) + fwd.meta.get("segments", [])
-        br = _merge(back, fwd)
+        br = merge_branches(back, fwd)
         br.meta["segments"] = segs
     return final.finish_branch(br), final

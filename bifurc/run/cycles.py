@@ -110,8 +110,7 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
     ValueError
         A bad choice, no Hopf point to start at, or a starting cycle that did not converge.
     """
-    from ..continuation import continuation
-    from ..periodic.continuation import CycleContinuationProblem, finish_cycle_branch, start_at_hopf
+    from ..periodic.continuation import CycleContinuationProblem, start_at_hopf
     from ..periodic.segments import continue_cycle_adaptive
     model = model_of(model)
     params = params_of(model, params)
@@ -143,11 +142,8 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
     prob = CycleContinuationProblem(problem, vary, orbit, phase)
     label = f"periodic orbit in {vary}"
     opts = steps.engine_options(lo, hi, cycle=True, direction=direction)
-    with watch(prob, progress, label):
-        if opts.checkpoint is None:  # the shooting segments adapt along the branch (issue 11)
-            branch, prob = continue_cycle_adaptive(prob, options=opts)
-        else:
-            branch = finish_cycle_branch(continuation(prob, options=opts), prob)
+    with watch(prob, progress, label):  # the shooting segments adapt along the branch (issue 11)
+        branch, prob = continue_cycle_adaptive(prob, options=opts)
         if through_graze and branch.status.name == "GRAZING":
             from ..periodic.grazing import continue_through_graze
             branch = continue_through_graze(prob, branch, opts)

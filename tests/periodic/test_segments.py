@@ -87,3 +87,41 @@ def test_segment_count_from_growth_and_policy_validated(btr):
     T = v[-1]
     ref = solve_ivp(f, (0, T), v[:2], t_eval=np.arange(4) * T / 4, rtol=1e-12, atol=1e-14).y.T
     np.testing.assert_allclose(v[:-1].reshape(4, 2), ref, atol=1e-9)
+
+
+class _Killed(Exception):
+    """Stands for the process being killed (the engine does not catch it)."""
+
+
+def test_adaptive_segments_checkpoint_resume_gives_the_same_points(btr, tmp_path, monkeypatch):
+    from bifurc.continuation import CheckpointOptions
+    pr, orb, ph, d = start_at_hopf(btr, {"b1": 0.0, "b2": -0.5}, "b1", np.zeros(2))
+    base = dict(direction=d, max_points=60, ds_max=0.5)
+    calls = {"n": 0, "kill": None}
+    rj = CycleContinuationProblem.residual_jacobian
+
+    def counted(self, u, lam):  # every piece's problem; killed part-way where asked
+        calls["n"] += 1
+        if calls["kill"] is not None and calls["n"] > calls["kill"]:
+            raise _Killed()
+        return rj(self, u, lam)
+
+    monkeypatch.setattr(CycleContinuationProblem, "residual_jacobian", counted)
+    whole, _ = continue_cycle_adaptive(CycleContinuationProblem(pr, "b1", orb, ph),
+                                       options=ContinuationOptions(**base))
+    assert len(set(whole.meta["segments"])) > 1  # the run re-meshes: several pieces
+    ck = CheckpointOptions(str(tmp_path / "run.ck"), every=3, resume=True)
+    n_whole = calls["n"]
+    calls.update(kill=int(0.7 * n_whole), n=0)
+    with pytest.raises(_Killed):
+        continue_cycle_adaptive(CycleContinuationProblem(pr, "b1", orb, ph),
+                                options=ContinuationOptions(**base, checkpoint=ck))
+    assert len(list(tmp_path.glob("run.ck.*"))) >= 2  # finished pieces and the killed one
+    calls.update(kill=None, n=0)
+    again, _ = continue_cycle_adaptive(CycleContinuationProblem(pr, "b1", orb, ph),
+                                       options=ContinuationOptions(**base, checkpoint=ck))
+    assert calls["n"] < 0.6 * n_whole  # resumed from the files, not recomputed
+    assert again.meta["segments"] == whole.meta["segments"] and again.status is whole.status
+    np.testing.assert_array_equal(again.lam, whole.lam)
+    np.testing.assert_array_equal(again.u, whole.u)
+    assert [sp.kind for sp in again.special_points] == [sp.kind for sp in whole.special_points]
