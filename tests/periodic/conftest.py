@@ -1,5 +1,19 @@
-"""Fixtures of the periodic-orbit tests: models written as TOML files (not built in)."""
+"""Fixtures of the periodic-orbit tests: models written as TOML files (not built in). Tests marked ``slow``
+here are skipped unless a marker expression is given (``pytest -m slow tests/periodic``)."""
+from pathlib import Path
+
 import pytest
+
+HERE = Path(__file__).resolve().parent
+
+
+def pytest_collection_modifyitems(config, items):
+    if config.getoption("markexpr", ""):
+        return
+    skip = pytest.mark.skip(reason="slow periodic-orbit case: run with -m slow")
+    for item in items:
+        if "slow" in item.keywords and HERE in Path(str(item.fspath)).resolve().parents:
+            item.add_marker(skip)
 
 from bifurc import load_model
 
