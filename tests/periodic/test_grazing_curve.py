@@ -91,3 +91,17 @@ def test_cli_curve_gr(capsys):
     gr = next(s for s in d["special_points"] if s["type"] == "GR")
     assert at1["params"]["gamma"] == pytest.approx(1.0, abs=1e-9)
     assert at1["params"]["eta_in"] == pytest.approx(gr["data"]["lam_star"], abs=3e-8)
+
+
+def test_cli_curve_gr_from_a_labelled_gr_point(tmp_path, capsys):
+    out = str(tmp_path / "run")
+    d = _cli_json(["continue", "vesicle", "--cycle", "--set", "eta_in=5.8,gamma=1", "--vary", "eta_in",
+                   "--range", "5.79:6.2", "--from-integration", "500", "--out", out], capsys)
+    gr = next(s for s in d["special_points"] if s["type"] == "GR")
+    d = _cli_json(["continue", "vesicle", "--from", out, "--label", str(gr["label"]), "--vary", "eta_in",
+                   "--range", "5.79:6.2", "--second", "gamma", "--range", "0.995:1.005", "--curve", "GR",
+                   "--ds", "0.01", "--out", out], capsys)
+    b = d["branches"][-1]
+    assert b["kind"] == "grazing curve" and len(d["branches"]) == 2  # it joined the saved diagram
+    at1 = min(b["points"], key=lambda p: abs(p["params"]["gamma"] - 1.0))
+    assert at1["params"]["eta_in"] == pytest.approx(gr["data"]["lam_star"], abs=3e-8)
