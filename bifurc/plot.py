@@ -95,7 +95,11 @@ def plot_branch(branch, x=None, y=0, ax=None, state_names=None, color=None, labe
             if not (np.isfinite(sx) and np.isfinite(sy)):
                 continue
             ax.plot(sx, sy, _MARKERS.get(sp.kind, "o"), color="k", ms=5)
-            ax.annotate(sp.kind, (sx, sy), textcoords="offset points", xytext=(4, 4), fontsize=8)
+            text = sp.kind
+            if sp.kind == "GR" and sp.data.get("winding_before") is not None and sp.data.get("winding_after"):
+                w = lambda d: ",".join(f"{a} {m}" for a, m in d.items())  # noqa: E731
+                text = f"GR (winding {w(sp.data['winding_before'])} -> {w(sp.data['winding_after'])})"
+            ax.annotate(text, (sx, sy), textcoords="offset points", xytext=(4, 4), fontsize=8)
     ax.set_xlabel(x if isinstance(x, str) else "")
     if not callable(y):
         ax.set_ylabel(y if isinstance(y, str) else (state_names[y] if state_names is not None else f"x[{y}]"))

@@ -317,11 +317,23 @@ def continue_through_graze(problem, branch, options, method=None, *, transient: 
              (on, slice(1, None), after)]
     n_old = len(branch)
     U = np.vstack([b.u[sl] for b, sl, _ in parts])
+    # the orbits beyond on the lift of the angles nearest the graze's (the long integration that found
+    # them drifted by whole turns): every mesh point shifted by the same multiple of each angle's period
+    n = problem.n_states
+    P = np.asarray(problem.model.periods, float)
+    ang = np.isfinite(P) & (P > 0)
+    lift = np.zeros(n)
+    if np.any(ang) and len(U) > n_old:
+        lift[ang] = np.round((U[n_old - 1, :n][ang] - U[n_old, :n][ang]) / P[ang]) * P[ang]
+        U[n_old:, :-1] += np.tile(lift, (U.shape[1] - 1) // n)
+        for sp in back.special_points + on.special_points:
+            sp.u = np.asarray(sp.u, float) + np.append(np.tile(lift, (len(sp.u) - 1) // n), 0.0)
+            sp.state = np.asarray(sp.state, float) + lift
     lam = np.concatenate([b.lam[sl] for b, sl, _ in parts])
     gap = abs(float(back.lam[-1]) - float(branch.lam[-1]))
     s_new = np.concatenate([branch.s, branch.s[-1] + gap + (back.s[0] - back.s[::-1]),
                             branch.s[-1] + gap + (back.s[0] - back.s[-1]) + on.s[1:]])
-    st = np.vstack([b.state[sl] for b, sl, _ in parts])
+    st = U[:, :n].copy()
     pr = np.vstack([b.params[sl] for b, sl, _ in parts])
     ev = None
     if all(b.eigenvalues is not None for b, _, _ in parts):
