@@ -3,6 +3,7 @@
     bifurc continue MODEL --set NAME=VALUE,... --vary NAME --range A:B
         [--start x1,x2,... | --start-from-integration T] [--period K --winding ANGLE=INT,...  (maps)]
         [--second NAME --range C:D [--curve LP|HB|PD|NS]] --out DIR [--json]
+    bifurc continue MODEL --from DIR --label N --vary NAME --range A:B --second NAME --range C:D [--curve HOM]
 
 Parses the arguments, calls :func:`bifurc.run.continue_equilibria` (or, with
 --cycle, :func:`bifurc.run.continue_cycles` through
@@ -36,7 +37,8 @@ def register(sub):
                    help="then follow a special point in (--vary, --second)")
     p.add_argument("--curve", default=None, metavar="KIND",
                    help="(with --second) special point to follow: LP or HB for equilibria, LP, PD or NS for "
-                        "maps, LPC, PD, NS or GR (the graze of the chart boundary) with --cycle (default: the first one found)")
+                        "maps, LPC, PD, NS or GR (the graze of the chart boundary) with --cycle, HOM with "
+                        "--from a BT point (the homoclinic curve) (default: the first one found)")
     add_out_arg(p, "folder for the branch files (diagram.json, branch_<i>.json/.npz) and the PNGs")
     p.add_argument("--json", action="store_true", help="print one JSON document")
     p.add_argument("--ds", type=positive_float, default=None, help="initial step (default: range/200)")

@@ -31,7 +31,8 @@ import numpy as np
 from ..continuation.branch import BranchStatus
 from ..errors import IntegrationError
 
-__all__ = ["CHART_BOUNDARIES", "chart_boundary", "minimum_of", "orbit_minimum", "GrazingEnd", "grazing_end", "continue_through_graze",
+__all__ = ["CHART_BOUNDARIES", "chart_boundary", "minimum_of", "orbit_minimum", "GrazingEnd", "grazing_end",
+           "continue_through_graze",
            "mark_grazing_ends"]
 
 #: models whose chart has a boundary at ``state = 0`` (the symmetry of MODEL.md joins its two sides)
