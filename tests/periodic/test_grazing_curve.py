@@ -39,8 +39,8 @@ def test_vesicle_grazing_curve_matches_one_parameter_ends_and_simulation():
     m = load_model("vesicle")
     br, fin = _graze_end(m, 1.0, 5.8)
     gr = br.special_points[-1]
-    curve = continue_grazing_curve(fin, gr, "gamma", second_range=(0.8, 1.25), max_points=3, ds=0.05,
-                                   ds_max=0.05)
+    curve = continue_grazing_curve(fin, gr, "gamma", second_range=(0.8, 1.25), max_points=3, ds=0.3,
+                                   ds_max=0.3)  # gamma 0.971 .. 1.035
     assert curve.kind == "grazing curve" and len(curve) >= 5
     g, e = curve.lam, curve.meta["graze_first"]
     assert np.all(np.isfinite(e))
@@ -48,7 +48,8 @@ def test_vesicle_grazing_curve_matches_one_parameter_ends_and_simulation():
     assert e[i0] == pytest.approx(gr.data["lam_star"], abs=3e-8)
     # the boundary moves: eta_in* increases with gamma here
     assert np.all(np.diff(e[np.argsort(g)]) > 0)
-    for i in (0, len(curve) - 1):  # the curve's two ends: one-parameter ends at their gamma
+    assert np.ptp(g) > 0.05
+    for i in (0, len(curve) - 1):  # the curve's two ends: one-parameter ends at their gamma (measured 6e-9, 7e-11)
         gam = float(g[i])
         b1, _ = _graze_end(m, gam, float(e[i]) - 0.1)
         assert float(b1.special_points[-1].data["lam_star"]) == pytest.approx(float(e[i]), abs=3e-8)
