@@ -280,7 +280,11 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         return finish_cycle_branch(branch, self)
 
     def curve_problem(self, sp, second: str, kind: str, first_range=None):
-        """The LPC, PD or NS curve through ``sp`` in ``(param, second)`` (:mod:`bifurc.periodic.cycle_curves`)."""
+        """The LPC, PD or NS curve through ``sp`` in ``(param, second)`` (:mod:`bifurc.periodic.cycle_curves`);
+        ``GR``: the grazing curve (:mod:`bifurc.periodic.grazing_curve`)."""
+        if kind == "GR":
+            from .grazing_curve import graze_start
+            return graze_start(self, sp, second, first_range=first_range)
         from .cycle_curves import CycleCurveProblem
         return CycleCurveProblem(self, sp, second, kind, first_range=first_range)
 
@@ -375,7 +379,7 @@ def continue_cycle(problem: CycleProblem, orbit: PeriodicOrbit, param: str, *, l
     segments : SegmentPolicy or None
         How the number of shooting segments adapts along the branch
         (:mod:`bifurc.periodic.segments`; default ``SegmentPolicy()``); None keeps
-        the orbit's segment count (also where ``options.checkpoint`` is set).
+        the orbit's segment count.
 
     Returns
     -------
@@ -395,7 +399,7 @@ def continue_cycle(problem: CycleProblem, orbit: PeriodicOrbit, param: str, *, l
         options = ContinuationOptions(**kw)
     from .segments import SegmentPolicy, continue_cycle_adaptive
     policy = SegmentPolicy() if isinstance(segments, str) and segments == "auto" else segments
-    if policy is not None and options.checkpoint is None:
+    if policy is not None:
         return continue_cycle_adaptive(prob, method, options, policy)[0]
     return finish_cycle_branch(continuation(prob, method, options), prob)
 
