@@ -1,0 +1,50 @@
+"""Defects found by trying bifurc as a new user, second round (one test per defect, each failing before
+its fix). The models are written here, with their closed forms."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from bifurc.cli.main import main
+
+#: The Bautin normal form in Cartesian coordinates, with a decoupled third state:
+#: r' = r (mu + c r^2 - r^4), theta' = omega, z' = -z + x^2. Hopf at mu = 0, with (MatCont's
+#: normalisation <q, q> = 1, so that r^2 = 2 |z|^2) l1 = 2 c / omega and, at c = 0, l2 = -4 / omega;
+#: cycles r^2 = (c +- sqrt(c^2 + 4 mu)) / 2, their fold (LPC) at mu = -c^2 / 4, r^2 = c / 2, period
+#: 2 pi / omega, multipliers 1 and exp(-2 pi / omega).
+BAUTIN = """
+name = "bautin3d"
+kind = "flow"
+[states]
+x = 0.0
+y = 0.0
+z = 0.0
+[parameters]
+mu = {default = -0.1, min = -2, max = 2}
+omega = 1.0
+c = 1.0
+[definitions]
+r2 = "x**2 + y**2"
+[equations]
+x = "(mu + c*r2 - r2**2)*x - omega*y"
+y = "omega*x + (mu + c*r2 - r2**2)*y"
+z = "-z + x**2"
+"""
+
+
+@pytest.fixture
+def bautin(tmp_path):
+    f = tmp_path / "bautin.toml"
+    f.write_text(BAUTIN)
+    return str(f)
+
+
+def test_bautin_point_prints_l2(bautin, capsys):
+    """The README says the Hopf curve's Bautin point (GH) comes 'with the second Lyapunov coefficient l2',
+    and diagram.json has it, but the table printed only 'omega=1'."""
+    assert main(["continue", bautin, "--vary", "mu", "--range", "-1:1", "--second", "c", "--range", "-1:2",
+                 "--no-progress"]) == 0
+    gh, = [line for line in capsys.readouterr().out.splitlines() if line.startswith("GH")]
+    assert "l2=-4 " in gh + " ", gh
