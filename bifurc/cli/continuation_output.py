@@ -111,7 +111,8 @@ def run_doc(result):
 
 def finish(result, args):
     """Write the files (--out), print the document (--json) or the text; the exit status: 1 when a
-    branch ended by failure (the corrector at its minimum step, a start that did not converge), else 0."""
+    branch ended by failure (the corrector at its minimum step, a start that did not converge), 130 when one
+    was interrupted (Ctrl-C), else 0."""
     doc = run_doc(result)
     if args.out:
         doc["files"] = runs.save_continuation(result, args.out, getattr(args, "plot_state", None))
@@ -129,6 +130,10 @@ def finish(result, args):
     emit(doc, args, header, result.diagram, result.wall_s, details)
     for f in doc["failures"]:
         print(f"bifurc: branch {f['branch']} ended by failure: {f['message']}", file=sys.stderr)
+    if any("interrupted" in (b.status, b.status_backward) for b in result.diagram.branches):  # a str Status
+        # Ctrl-C: the points so far are printed and written, but the run is not complete (as main's 130)
+        print("bifurc: interrupted; the points computed so far are kept", file=sys.stderr)
+        return 130
     return 1 if doc["failures"] else 0
 
 

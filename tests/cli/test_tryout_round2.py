@@ -48,3 +48,25 @@ def test_bautin_point_prints_l2(bautin, capsys):
                  "--no-progress"]) == 0
     gh, = [line for line in capsys.readouterr().out.splitlines() if line.startswith("GH")]
     assert "l2=-4 " in gh + " ", gh
+
+
+def test_interrupted_continuation_exits_130(monkeypatch, tmp_path, capsys):
+    """Ctrl-C during ``bifurc continue`` kept the points ('ends: interrupted; points so far kept') but the
+    exit status was 0, as for a complete branch; every other subcommand exits 130 when interrupted."""
+    import bifurc.continuation.engine as engine
+    real, calls = engine._Walker.advance, []
+
+    def advance(self, walk, counters):
+        calls.append(1)
+        if len(calls) == 6:
+            raise KeyboardInterrupt
+        return real(self, walk, counters)
+
+    monkeypatch.setattr(engine._Walker, "advance", advance)
+    rc = main(["continue", "brusselator", "--set", "A=1,B=1", "--vary", "B", "--range", "0.5:3", "--start", "1,1",
+               "--no-progress", "--out", str(tmp_path / "o")])
+    cap = capsys.readouterr()
+    assert "interrupted" in cap.out
+    assert rc == 130, rc
+    assert "interrupted" in cap.err
+    assert (tmp_path / "o" / "branch_0.npz").exists()  # the points so far are still written
