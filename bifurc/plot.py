@@ -42,6 +42,20 @@ def _sp_value(branch, sp, what, state_names):
     return float(sp.state[int(what)])
 
 
+def _between(branch, sp):
+    """``(k, w)``: ``sp`` lies between branch points ``k`` and ``k + 1`` at the fraction ``w`` in [0, 1] (the
+    projection of its ``u`` on the chord; ``w = 0`` at an end or on a one-point branch)."""
+    n = len(branch)
+    k = min(max(int(sp.index), 0), n - 1)
+    if k + 1 >= n:
+        return (k, 0.0) if n < 2 else (n - 2, 1.0)
+    u = np.asarray(branch.u, float)
+    du = u[k + 1] - u[k]
+    d = float(du @ du)
+    w = float((np.asarray(sp.u, float) - u[k]) @ du) / d if d > 0 else 0.0
+    return k, (min(max(w, 0.0), 1.0) if np.isfinite(w) else 0.0)
+
+
 def plot_branch(branch, x=None, y=0, ax=None, state_names=None, color=None, label=None, annotate=True):
     """Plot one branch: ``y`` against ``x`` (default: the continuation parameter).
 
@@ -89,9 +103,12 @@ def plot_branch(branch, x=None, y=0, ax=None, state_names=None, color=None, labe
             if sp.kind == "EP":
                 continue
             sx, sy = _sp_value(branch, sp, x, state_names), _sp_value(branch, sp, y, state_names)
-            k = min(max(int(sp.index), 0), len(X) - 1)
-            sx = X[k] if sx is None else sx  # a callable: the value at the nearest point of the branch
-            sy = Y[k] if sy is None else sy
+            k, w = _between(branch, sp)
+            # a callable (a cycle's max or min over the orbit): interpolated between the branch points the
+            # special point lies between (the value at one of them put fold markers off the drawn curve)
+            k1 = min(k + 1, len(X) - 1)
+            sx = X[k] + w * (X[k1] - X[k]) if sx is None else sx
+            sy = Y[k] + w * (Y[k1] - Y[k]) if sy is None else sy
             if not (np.isfinite(sx) and np.isfinite(sy)):
                 continue
             ax.plot(sx, sy, _MARKERS.get(sp.kind, "o"), color="k", ms=5)

@@ -70,3 +70,24 @@ def test_interrupted_continuation_exits_130(monkeypatch, tmp_path, capsys):
     assert rc == 130, rc
     assert "interrupted" in cap.err
     assert (tmp_path / "o" / "branch_0.npz").exists()  # the points so far are still written
+
+
+def test_fold_of_cycles_marker_sits_on_the_max_curve(bautin):
+    """branch.png of cycles draws max/min x over each orbit, but the LPC marker took the max at one
+    neighbouring branch point (x = 0.664 on the Bautin cycles, where the curve's nose is sqrt(c/2) = 0.7071)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from bifurc import run
+    from bifurc.plot import continuation_axes
+    res = run.continue_cycles(bautin, "mu", (-1.0, 1.0), params={"mu": -0.1},
+                              start=run.CycleStart(from_hopf=True, equilibrium=run.EquilibriumStart([0.0, 0.0, 0.0])))
+    lpc, = res.branches[1].points_of("LPC")
+    assert abs(lpc.lam + 0.25) < 1e-8  # mu = -c^2/4
+    ax, _ = continuation_axes(res, "x")
+    marks = [ln for ln in ax.lines if ln.get_marker() == "o" and len(ln.get_xdata()) == 1
+             and abs(ln.get_xdata()[0] + 0.25) < 1e-8]
+    plt.close(ax.figure)
+    assert len(marks) == 1
+    assert abs(marks[0].get_ydata()[0] - np.sqrt(0.5)) < 5e-3, marks[0].get_ydata()
