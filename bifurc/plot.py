@@ -300,6 +300,9 @@ def return_map_axes(run):
         if period:
             lo = min(lo, float(np.floor(lo / period * 2) * period / 2))
             hi = lo + period if hi - lo <= period else hi
+        span = 1e-2 * max(abs(lo), abs(hi), 1.0)  # pairs on a converged orbit agree to roundoff:
+        if hi - lo < span:  # show them as one point on a readable scale, not the roundoff magnified
+            lo, hi = 0.5 * (lo + hi) - span, 0.5 * (lo + hi) + span
         ax.plot([lo, hi], [lo, hi], "k--", lw=0.8, label="diagonal")
         ax.set_xlim(lo, hi)
         ax.set_ylim(lo, hi)

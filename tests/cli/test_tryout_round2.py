@@ -91,3 +91,27 @@ def test_fold_of_cycles_marker_sits_on_the_max_curve(bautin):
     plt.close(ax.figure)
     assert len(marks) == 1
     assert abs(marks[0].get_ydata()[0] - np.sqrt(0.5)) < 5e-3, marks[0].get_ydata()
+
+
+def test_return_map_of_a_converged_orbit_is_not_zoomed_into_roundoff():
+    """return_map.png of the van der Pol cycle after a long transient: the pairs agree to ~1e-13, and the
+    axes spanned just that (tick labels '-1.001, -1.501' under an offset '1e-13-2.0086' printed over the
+    axis label). A user expects the one point, with the diagonal, on a readable scale."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from bifurc import run
+    from bifurc.plot import return_map_axes
+    rm = run.compute_return_map("vanderpol", "y", params={"mu": 1.0}, section="x=0, up", n=8, transient=300.0)
+    pairs = rm.return_map.pairs
+    assert np.ptp(pairs) < 1e-9  # converged onto the cycle
+    ax = return_map_axes(rm)
+    ax.figure.canvas.draw()
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    offsets = ax.xaxis.get_offset_text().get_text() + ax.yaxis.get_offset_text().get_text()
+    plt.close(ax.figure)
+    u = float(pairs[0, 0])
+    assert x0 < u < x1 and y0 < u < y1
+    assert x1 - x0 >= 1e-3 * abs(u) and y1 - y0 >= 1e-3 * abs(u), (x0, x1)
+    assert offsets == "", offsets
