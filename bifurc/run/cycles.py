@@ -187,15 +187,18 @@ def add_orbit_profiles(model, branch, period_col: int, samples: int = 100):
 
 
 def orbit_profile(model, params, orbit, n: int = 400):
-    """The orbit over one period on ``n`` equal time steps: ``(t (n+1,), x (n+1, n_states))`` (angles as lifts).
+    """The orbit over one period on ``n`` equal time steps: ``(t (n+1,), x (n+1, n_states))`` (angles as lifts,
+    shifted by whole turns so that they start reduced into ``[-P/2, P/2)``, as the printed state).
 
     Integrated from ``orbit.x0`` with the default (Taylor) integrator.
     """
+    from ..angles import reduce_angles
     from ..integrate import integrate
     T = float(orbit.period)
     t = np.linspace(0.0, T, n + 1)
-    tr = integrate(model, np.asarray(orbit.x0, float), T, params, t_eval=t)
-    return np.asarray(tr.t, float), np.asarray(tr.x, float)
+    x0 = np.asarray(orbit.x0, float)
+    tr = integrate(model, x0, T, params, t_eval=t)
+    return np.asarray(tr.t, float), np.asarray(tr.x, float) - (x0 - reduce_angles(model, x0))
 
 
 def save_cycle(found: CycleRun, folder, doc) -> list:

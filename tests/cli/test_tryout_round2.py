@@ -115,3 +115,46 @@ def test_return_map_of_a_converged_orbit_is_not_zoomed_into_roundoff():
     assert x0 < u < x1 and y0 < u < y1
     assert x1 - x0 >= 1e-3 * abs(u) and y1 - y0 >= 1e-3 * abs(u), (x0, x1)
     assert offsets == "", offsets
+
+
+#: A forced van der Pol oscillator with the forcing phase as an angle: strongly forced (A = 3) it locks
+#: 1:1 onto the forcing, a cycle of period 2 pi / w along which th turns once.
+FORCED = """
+name = "forced_vdp"
+kind = "flow"
+[states]
+x = 1.0
+y = 0.0
+th = 0.0
+[parameters]
+mu = 1.0
+A = 3.0
+w = 1.1
+[angles]
+th = "2*pi"
+[equations]
+x = "y"
+y = "mu*(1 - x**2)*y - x + A*cos(th)"
+th = "w"
+"""
+
+
+@pytest.fixture
+def forced(tmp_path):
+    f = tmp_path / "forced.toml"
+    f.write_text(FORCED)
+    return str(f)
+
+
+def test_cycle_profile_starts_at_the_reduced_angle(forced, tmp_path, capsys):
+    """``bifurc cycle`` printed 'th = 0.4426 (mod 6.28319, winding 1)' but cycle.png and cycle.npz had th
+    from 1100 to 1106 (the lift after the default 1000 time units of transient)."""
+    out = tmp_path / "cyc"
+    assert main(["cycle", forced, "--out", str(out), "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert abs(doc["period"] - 2 * np.pi / 1.1) < 1e-9
+    d = np.load(out / "cycle.npz")
+    th = d["x"][:, 2]
+    assert -np.pi <= th[0] < np.pi, th[0]
+    assert np.allclose(d["x"][0], doc["state_reduced"], atol=1e-9)
+    assert abs(th[-1] - th[0] - 2 * np.pi) < 1e-9  # one turn per period
