@@ -161,6 +161,11 @@ def poincare_fixed_point(pmap: PoincareMap, x0, period: int = 1, winding=None,
         return _failed(chart.point(res.x) if np.all(np.isfinite(res.x)) else x0, period, n,
                        f"Newton: {res.message}", res)
     x = chart.point(res.x)
+    speed = float(np.max(np.abs(model.rhs(x, pmap.p))))
+    if speed <= 1e-8 * (1.0 + float(np.max(np.abs(x)))):
+        # the crossings spiral into an equilibrium on the section: there P(x) = x, but no orbit returns
+        return _failed(x, period, n, f"Newton converged onto an equilibrium (|f| = {speed:.1e}), not a "
+                                     "periodic orbit")
     try:
         imgs, D = pmap.iterate(x, period, jacobian=True)
     except IntegrationError as exc:

@@ -158,3 +158,14 @@ def test_cycle_profile_starts_at_the_reduced_angle(forced, tmp_path, capsys):
     assert -np.pi <= th[0] < np.pi, th[0]
     assert np.allclose(d["x"][0], doc["state_reduced"], atol=1e-9)
     assert abs(th[-1] - th[0] - 2 * np.pi) < 1e-9  # one turn per period
+
+
+def test_no_poincare_fixed_point_at_an_equilibrium(bautin, capsys):
+    """Bautin at mu = -0.5 (c = 1) has no cycle (r^2 = (1 +- sqrt(1 + 4 mu))/2 is not real); the trajectory
+    spirals into the origin. ``return-map --section x=0`` reported 'fixed point: y = 2.6e-23  T = 6.225
+    multipliers [0.0433, 0.00198] stable': Newton converged onto the equilibrium, where the flow vanishes."""
+    rc = main(["return-map", bautin, "--set", "mu=-0.5", "--x0", "0.1,0,0", "--section", "x=0", "--coord", "y",
+               "--n", "10", "--json", "--no-progress"])
+    doc = json.loads(capsys.readouterr().out)
+    assert rc == 0
+    assert doc["fixed_points"] == [], doc["fixed_points"]
