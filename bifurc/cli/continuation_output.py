@@ -46,6 +46,11 @@ def refuse(args, flags, why):
 
 def steps_of(args):
     flat = lambda lists: tuple(pair for lst in (lists or ()) for pair in lst)  # noqa: E731
+    for flag, dest in (("--at", "at"), ("--stop-at", "stop_at")):
+        for name, v in flat(getattr(args, dest, None)):
+            if name not in (args.vary, "period"):  # any other parameter is constant along the branch
+                raise ValueError(f"{flag} {name}={v:g}: {name!r} does not change along the branch; expected the "
+                                 f"varied parameter {args.vary!r} (or 'period', with --cycle)")
     return runs.Steps(ds=args.ds, ds_max=args.ds_max, max_points=args.max_points,
                       at=flat(getattr(args, "at", None)), stop_at=flat(getattr(args, "stop_at", None)))
 

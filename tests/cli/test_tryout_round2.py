@@ -169,3 +169,12 @@ def test_no_poincare_fixed_point_at_an_equilibrium(bautin, capsys):
     doc = json.loads(capsys.readouterr().out)
     assert rc == 0
     assert doc["fixed_points"] == [], doc["fixed_points"]
+
+
+@pytest.mark.parametrize("flag", ["--at", "--stop-at"])
+def test_user_point_on_a_parameter_that_is_not_varied_is_refused(bautin, capsys, flag):
+    """``--stop-at c=0.5`` on a branch in mu (c is 1 all along it) was accepted and did nothing: the branch
+    ran to its bounds. A flag that would be ignored is refused (exit 2), naming it and the varied parameter."""
+    assert main(["continue", bautin, "--vary", "mu", "--range", "-1:1", flag, "c=0.5", "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "c=0.5" in err and "mu" in err, err
