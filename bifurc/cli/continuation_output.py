@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -84,6 +85,11 @@ def prepare(args):
     model = runs.load_model(args.model)
     first, second = split_ranges(args)
     runs.check_plot_state(model, getattr(args, "plot_state", None))
+    src = getattr(args, "from_dir", None)
+    if src is not None and not (Path(src) / "diagram.json").is_file() and not (Path(src).suffix == ".json"
+                                                                           and Path(src).is_file()):
+        raise ValueError(f"--from {src}: no diagram.json there; expected a folder written by "
+                         "'bifurc continue --out DIR'")
     if args.out:
         runs.check_out(args.out)
     return model, first, second

@@ -178,3 +178,13 @@ def test_user_point_on_a_parameter_that_is_not_varied_is_refused(bautin, capsys,
     assert main(["continue", bautin, "--vary", "mu", "--range", "-1:1", flag, "c=0.5", "--no-progress"]) == 2
     err = capsys.readouterr().err
     assert "c=0.5" in err and "mu" in err, err
+
+
+def test_from_a_folder_with_no_diagram_is_bad_input(tmp_path, capsys):
+    """``--from nodir --label 1`` ended in a FileNotFoundError traceback with exit 1; bad input exits 2 with
+    the flag and the value named."""
+    rc = main(["continue", "brusselator", "--from", str(tmp_path / "nodir"), "--label", "1", "--vary", "B",
+               "--range", "0.5:3"])
+    err = capsys.readouterr().err
+    assert rc == 2, err
+    assert "--from" in err and "nodir" in err and "Traceback" not in err
