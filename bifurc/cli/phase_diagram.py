@@ -35,11 +35,14 @@ def register(sub):
     p.add_argument("--x0", action="append", default=None, metavar="V1,V2,...",
                    help="an initial state tried at every point (repeat for several; default: the model's)")
     p.add_argument("--transient", type=positive_float, default=500.0, help="time before measuring (default 500)")
-    p.add_argument("-T", dest="T", type=positive_float, default=1000.0, help="averaging window (default 1000)")
+    p.add_argument("-T", "--T", dest="T", type=positive_float, default=1000.0,
+                   help="averaging window (default 1000)")
     p.add_argument("--no-trace", dest="trace", action="store_false", help="sample every boundary (no continuation)")
     p.add_argument("--resume", action="store_true", help="continue the run in --out")
     p.add_argument("--out", required=True, help="run folder: cells.jsonl, boundaries.jsonl, phase_diagram.png/.json")
     p.add_argument("--json", action="store_true", help="print the JSON document")
+    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=True,
+                   help="progress bar on stderr (default on; --no-progress: off, as in continue)")
     p.set_defaults(func=run)
 
 
@@ -74,7 +77,7 @@ def run(args):
         ex = make_executor("process")
     with ex:
         pd = phase_diagram(args.model, params, args.x, args.x_range, args.y, args.y_range, options=opts,
-                           executor=ex, out=args.out, resume=args.resume, progress=True)
+                           executor=ex, out=args.out, resume=args.resume, progress=args.progress)
     doc = pd.to_dict()
     doc["model"] = model.name
     out = Path(args.out)

@@ -188,3 +188,15 @@ def test_from_a_folder_with_no_diagram_is_bad_input(tmp_path, capsys):
     err = capsys.readouterr().err
     assert rc == 2, err
     assert "--from" in err and "nodir" in err and "Traceback" not in err
+
+
+def test_phase_diagram_takes_T_and_no_progress_as_the_other_subcommands(tmp_path, capsys):
+    """``bifurc phase-diagram ... --T 50 --no-progress`` was refused ('unrecognized arguments'): its window
+    was spelled -T only and it had no --no-progress, unlike integrate, rotation, staircase and continue."""
+    argv = ["phase-diagram", "vesicle", "--x", "eta_in", "--x-range", "4:8", "--y", "gamma", "--y-range", "0.5:2",
+            "--resolution", "2", "--coarse", "2", "--transient", "10", "--T", "50", "--serial", "--no-trace",
+            "--no-progress", "--out", str(tmp_path / "pd"), "--json"]
+    assert main(argv) == 0
+    cap = capsys.readouterr()
+    assert len(json.loads(cap.out)["cells"]) == 4
+    assert "phase diagram:" not in cap.err  # no progress bar
