@@ -383,7 +383,7 @@ class _Walker:
         """Locate every sign change between P and Q: list of (sigma, kind, point, data)."""
         found = []
         for i, name in enumerate(self.test_names):
-            if not (TP[i] * TQ[i] < 0):
+            if not (np.sign(TP[i]) * np.sign(TQ[i]) < 0):  # signs: the product of two values may overflow
                 continue
             g = (lambda pt, i=i: float(self.tests(pt)[i]))
             sig, pt, ok = self.locate(zP, tP, h, g, TP[i], TQ[i])

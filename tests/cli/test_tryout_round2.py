@@ -200,3 +200,26 @@ def test_phase_diagram_takes_T_and_no_progress_as_the_other_subcommands(tmp_path
     cap = capsys.readouterr()
     assert len(json.loads(cap.out)["cells"]) == 4
     assert "phase diagram:" not in cap.err  # no progress bar
+
+
+def test_branch_running_to_a_log_singularity_raises_no_overflow_warning(tmp_path):
+    """x' = sqrt(mu) - x, y' = log(x) - y: the equilibria x = sqrt(mu), y = log(mu)/2 run off to y = -inf as
+    mu -> 0. Following them printed 'RuntimeWarning: overflow encountered in scalar multiply' (the product
+    of two test-function values, compared with 0 to see a sign change) to the user."""
+    import warnings
+
+    from bifurc import run
+    f = tmp_path / "logm.toml"
+    f.write_text('name = "logm"\n[states]\nx = 1.0\ny = 0.0\n[parameters]\nmu = 1.0\n'
+                 '[equations]\nx = "sqrt(mu) - x"\ny = "log(x) - y"\n')
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        res = run.continue_equilibria(str(f), "mu", (-1.0, 2.0), params={"mu": 1.0},
+                                      start=run.EquilibriumStart([1.0, 0.0]))
+    b = res.branches[0]
+    mu = b.param("mu")
+    assert np.allclose(b.state[:, 0], np.sqrt(mu), rtol=1e-8)
+    assert np.allclose(b.state[:, 1], 0.5 * np.log(mu), rtol=1e-8, atol=1e-8)
+    assert mu.min() < 1e-100  # it did follow the branch far down
+    bad = [str(w.message) for w in caught if issubclass(w.category, RuntimeWarning)]
+    assert not bad, bad
