@@ -225,6 +225,21 @@ def _mark_failures(ax, run, y, cols):
             keyed = True
 
 
+def _unzoom_roundoff(ax, rel: float = 1e-9, tiny: float = 1e-12) -> None:
+    """A y axis whose data agree to ``rel`` (a constant, e.g. the period of a family of isochronous cycles)
+    spans 2% of their size instead, and data all below ``tiny`` (an equilibrium at 0 to Newton's accuracy)
+    span +-0.05 about 0: matplotlib would stretch the roundoff over the whole axis."""
+    y0, y1 = ax.dataLim.intervaly
+    scale = max(abs(y0), abs(y1))
+    if not np.isfinite(scale) or scale == 0:
+        return
+    if scale < tiny:
+        ax.set_ylim(-0.05, 0.05)
+    elif y1 - y0 < rel * scale:
+        mid = 0.5 * (y0 + y1)
+        ax.set_ylim(mid - 1e-2 * scale, mid + 1e-2 * scale)
+
+
 def continuation_axes(run, plot_state=None):
     """``(axes of the one-parameter branches, [(curve, label), ...])`` of a ContinuationRun (see
     :func:`plot_continuation`); a failed end is marked by a red cross."""
@@ -249,6 +264,7 @@ def continuation_axes(run, plot_state=None):
             plot_branch(b, x=run.vary, y=f, ax=ax, state_names=names, color=color,
                         label=(f"{lab}: {suffix}" if suffix else lab) if k == 0 else None, annotate=k == 0)
     _mark_failures(ax, run, y, cols)
+    _unzoom_roundoff(ax)
     ax.set_xlabel(run.vary)
     ax.set_ylabel(y)
     style_legend(ax)

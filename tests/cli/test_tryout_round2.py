@@ -223,3 +223,45 @@ def test_branch_running_to_a_log_singularity_raises_no_overflow_warning(tmp_path
     assert mu.min() < 1e-100  # it did follow the branch far down
     bad = [str(w.message) for w in caught if issubclass(w.category, RuntimeWarning)]
     assert not bad, bad
+
+
+def test_constant_period_is_not_plotted_as_magnified_roundoff(bautin):
+    """The Bautin cycles all have period 2 pi / omega; ``--plot-state period`` drew branch.png on a y axis
+    spanning 1e-13 (offset '1e-13+6.283185307'), the roundoff of the period drawn as spikes."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from bifurc import run
+    from bifurc.plot import continuation_axes
+    res = run.continue_cycles(bautin, "mu", (-1.0, 1.0), params={"mu": 0.5},
+                              start=run.CycleStart(guess=(1.17, 0.0, 0.5, 6.28)))
+    T = res.branches[0].u[:, -1]
+    assert np.allclose(T, 2 * np.pi, rtol=1e-11)
+    ax, _ = continuation_axes(res, "period")
+    ax.figure.canvas.draw()
+    y0, y1 = ax.get_ylim()
+    offset = ax.yaxis.get_offset_text().get_text()
+    plt.close(ax.figure)
+    assert y0 < 2 * np.pi < y1 and y1 - y0 > 1e-3, (y0, y1)
+    assert offset == "", offset
+
+
+def test_equilibrium_at_zero_to_newton_accuracy_is_drawn_at_zero(bautin):
+    """The Bautin origin found by Newton from (0.1, 0, 0) is x ~ 5e-24: branch.png's y axis ran over
+    [-2e-24, 5e-24] (offset '1e-24') and drew the residual as a curve."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from bifurc import run
+    from bifurc.plot import continuation_axes
+    res = run.continue_equilibria(bautin, "mu", (-1.0, 1.0), start=run.EquilibriumStart([0.1, 0.0, 0.0]))
+    x = res.branches[0].state[:, 0]
+    assert np.max(np.abs(x)) < 1e-12
+    ax, _ = continuation_axes(res, "x")
+    ax.figure.canvas.draw()
+    y0, y1 = ax.get_ylim()
+    offset = ax.yaxis.get_offset_text().get_text()
+    plt.close(ax.figure)
+    assert y0 <= -0.01 and y1 >= 0.01 and offset == "", (y0, y1, offset)
