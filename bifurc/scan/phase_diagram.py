@@ -264,7 +264,7 @@ def phase_diagram(model, params, x: str, x_range, y: str, y_range, *,
                         bar.set_postfix_str(rec["label"][:24])
     except KeyboardInterrupt as exc:
         status = "interrupted"
-        message = (f"interrupted ({exc or 'Ctrl-C'}) after {computed} new points; "
+        message = (f"interrupted ({str(exc) or 'Ctrl-C'}) after {computed} new points; "
                    + (f"they are kept in {out}: resume with resume=True (--resume)" if out else "nothing was saved"))
     finally:
         if own:

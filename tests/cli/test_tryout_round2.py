@@ -265,3 +265,20 @@ def test_equilibrium_at_zero_to_newton_accuracy_is_drawn_at_zero(bautin):
     offset = ax.yaxis.get_offset_text().get_text()
     plt.close(ax.figure)
     assert y0 <= -0.01 and y1 >= 0.01 and offset == "", (y0, y1, offset)
+
+
+def test_interrupted_phase_diagram_message_has_no_empty_parentheses(tmp_path):
+    """Ctrl-C in ``bifurc phase-diagram`` printed 'interrupted () after 42 new points' (a KeyboardInterrupt
+    has no text, yet the exception object is truthy, so the 'Ctrl-C' fallback never showed)."""
+    from bifurc.scan.executors import SerialExecutor
+    from bifurc.scan.phase_diagram import PhaseDiagramOptions, phase_diagram
+
+    class Interrupting(SerialExecutor):
+        def run(self, fn, tasks):
+            raise KeyboardInterrupt
+
+    pd = phase_diagram("vesicle", {}, "eta_in", (4.0, 8.0), "gamma", (0.5, 2.0),
+                       options=PhaseDiagramOptions(resolution=2, coarse=2), executor=Interrupting(),
+                       out=str(tmp_path / "pd"))
+    assert pd.status == "interrupted"
+    assert "()" not in pd.message and "Ctrl-C" in pd.message, pd.message
