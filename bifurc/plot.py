@@ -84,31 +84,42 @@ def plot_branch(branch, x=None, y=0, ax=None, state_names=None, color=None, labe
     # Hopf curves: solid on the Hopf part, dashed on the neutral-saddle part (meta["hopf"])
     stable = branch.meta.get("hopf", branch.stable)
     stable = np.asarray(stable, bool) if stable is not None else np.ones(len(branch), bool)
+    marks = {}  # special point -> where it is drawn
+    for sp in branch.special_points:
+        sx, sy = _sp_value(branch, sp, x, state_names), _sp_value(branch, sp, y, state_names)
+        k, w = _between(branch, sp)
+        # a callable (a cycle's max or min over the orbit): interpolated between the branch points the
+        # special point lies between (the value at one of them put fold markers off the drawn curve)
+        k1 = min(k + 1, len(X) - 1)
+        sx = X[k] + w * (X[k1] - X[k]) if sx is None else sx
+        sy = Y[k] + w * (Y[k1] - Y[k]) if sy is None else sy
+        marks[id(sp)] = (k, float(sx), float(sy))
     line = None
-    # split into runs of equal stability; consecutive runs share their end point
+    # runs of equal stability; where the stability changes between points j and j + 1 the chord is split
+    # at the special point located there (else halfway), so a solid line never runs past a PD or a Hopf point
     i = 0
-    while i < len(X) - 1 or (len(X) == 1 and i == 0):
+    while i < len(X):
         j = i
         while j + 1 < len(X) and stable[j + 1] == stable[i]:
             j += 1
-        seg = slice(i, min(j + 2, len(X)))
+        xs, ys = list(X[i:j + 1]), list(Y[i:j + 1])
+        if i > 0:
+            xs.insert(0, cut[0])
+            ys.insert(0, cut[1])
+        if j + 1 < len(X):
+            at = [(mx, my) for sp in branch.special_points if sp.kind != "EP"
+                  for (mk, mx, my) in [marks[id(sp)]] if mk == j and np.isfinite(mx) and np.isfinite(my)]
+            cut = at[0] if at else (0.5 * (X[j] + X[j + 1]), 0.5 * (Y[j] + Y[j + 1]))
+            xs.append(cut[0])
+            ys.append(cut[1])
         kw = dict(color=color if line is None else line.get_color(), lw=1.5)
-        line = ax.plot(X[seg], Y[seg], "-" if stable[i] else "--",
-                       label=label if i == 0 else None, **kw)[0]
+        line = ax.plot(xs, ys, "-" if stable[i] else "--", label=label if i == 0 else None, **kw)[0]
         i = j + 1
-        if len(X) == 1:
-            break
     if annotate:
         for sp in branch.special_points:
             if sp.kind == "EP":
                 continue
-            sx, sy = _sp_value(branch, sp, x, state_names), _sp_value(branch, sp, y, state_names)
-            k, w = _between(branch, sp)
-            # a callable (a cycle's max or min over the orbit): interpolated between the branch points the
-            # special point lies between (the value at one of them put fold markers off the drawn curve)
-            k1 = min(k + 1, len(X) - 1)
-            sx = X[k] + w * (X[k1] - X[k]) if sx is None else sx
-            sy = Y[k] + w * (Y[k1] - Y[k]) if sy is None else sy
+            _, sx, sy = marks[id(sp)]
             if not (np.isfinite(sx) and np.isfinite(sy)):
                 continue
             ax.plot(sx, sy, _MARKERS.get(sp.kind, "o"), color="k", ms=5)

@@ -282,3 +282,27 @@ def test_interrupted_phase_diagram_message_has_no_empty_parentheses(tmp_path):
                        out=str(tmp_path / "pd"))
     assert pd.status == "interrupted"
     assert "()" not in pd.message and "Ctrl-C" in pd.message, pd.message
+
+
+def test_stable_line_ends_at_the_period_doubling(capsys):
+    """Henon (b = 0.3): the fixed point is stable for -(1-b)^2/4 < a < 3(1-b)^2/4 = 0.3675 (closed form).
+    branch.png drew the solid line on to the first unstable point, a = 0.4186, one step past the PD."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from bifurc import run
+    from bifurc.plot import continuation_axes
+    res = run.continue_equilibria("henon", "a", (-1.0, 1.0), params={"a": 0.1, "b": 0.3},
+                                  steps=run.Steps(max_points=100))
+    pd, = res.branches[0].points_of("PD")
+    assert abs(pd.lam - 0.3675) < 1e-9
+    ax, _ = continuation_axes(res, "x")
+    solid = [ln for ln in ax.lines if ln.get_linestyle() == "-" and len(ln.get_xdata()) > 1]
+    dashed = [ln for ln in ax.lines if ln.get_linestyle() == "--" and len(ln.get_xdata()) > 1]
+    plt.close(ax.figure)
+    xs = np.concatenate([ln.get_xdata() for ln in solid])
+    assert abs(xs.max() - 0.3675) < 1e-9, xs.max()  # the stable part ends at the PD
+    assert abs(xs.min() + 0.1225) < 1e-9, xs.min()  # and starts at the fold
+    xd = np.concatenate([ln.get_xdata() for ln in dashed])
+    assert np.any(np.abs(xd - 0.3675) < 1e-9)  # the unstable part starts there
