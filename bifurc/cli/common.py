@@ -82,6 +82,8 @@ def parse_assignments(text: str | None, flag: str = "--set") -> dict:
         k, v = (s.strip() for s in item.split("=", 1))
         if not k:
             raise argparse.ArgumentTypeError(f"{flag} item {item!r}: expected NAME=VALUE (no name)")
+        if k in out:
+            raise argparse.ArgumentTypeError(f"{flag} {text!r}: {k!r} is given twice; expected each name once")
         try:
             out[k] = float(v)
         except ValueError:

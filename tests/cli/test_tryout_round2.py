@@ -306,3 +306,10 @@ def test_stable_line_ends_at_the_period_doubling(capsys):
     assert abs(xs.min() + 0.1225) < 1e-9, xs.min()  # and starts at the fold
     xd = np.concatenate([ln.get_xdata() for ln in dashed])
     assert np.any(np.abs(xd - 0.3675) < 1e-9)  # the unstable part starts there
+
+
+def test_set_naming_a_parameter_twice_is_refused(bautin, capsys):
+    """``--set mu=1,mu=2`` ran with mu = 2 and said nothing; which value was meant is unknown: exit 2."""
+    assert main(["integrate", bautin, "--set", "mu=1,mu=2", "--T", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "mu" in err and "twice" in err, err
