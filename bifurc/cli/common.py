@@ -168,10 +168,18 @@ def add_out_arg(p: argparse.ArgumentParser, what: str):
                         "replaced as a set; others are left alone)")
 
 
+class _JoinSet(argparse.Action):
+    """A repeated ``--set`` adds its items to the earlier ones (argparse would keep only the last)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        prev = getattr(namespace, self.dest, "")
+        setattr(namespace, self.dest, f"{prev},{values}" if prev else values)
+
+
 def add_model_args(p: argparse.ArgumentParser):
     p.add_argument("model", help="built-in model name (see 'bifurc models') or a .toml/.py file")
-    p.add_argument("--set", dest="set", default="", metavar="NAME=VALUE,...",
-                   help="parameter values, e.g. eta_in=5,gamma=0.05")
+    p.add_argument("--set", dest="set", default="", metavar="NAME=VALUE,...", action=_JoinSet,
+                   help="parameter values, e.g. eta_in=5,gamma=0.05 (repeatable)")
 
 
 def _clean(o):

@@ -313,3 +313,10 @@ def test_set_naming_a_parameter_twice_is_refused(bautin, capsys):
     assert main(["integrate", bautin, "--set", "mu=1,mu=2", "--T", "1"]) == 2
     err = capsys.readouterr().err
     assert "mu" in err and "twice" in err, err
+
+
+def test_repeated_set_flags_add_up(bautin, capsys):
+    """``--set mu=1 --set c=2`` ran with mu = -0.1 (the default): the second --set replaced the first."""
+    assert main(["integrate", bautin, "--set", "mu=1", "--set", "c=2", "--T", "1", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["params"] == {"mu": 1.0, "omega": 1.0, "c": 2.0}
+    assert main(["integrate", bautin, "--set", "mu=1", "--set", "mu=2", "--T", "1"]) == 2  # one name twice
