@@ -91,6 +91,9 @@ class Steps:
     def __post_init__(self):
         _positive("ds", self.ds)
         _positive("ds_max", self.ds_max)
+        if self.ds is not None and self.ds_max is not None and self.ds > self.ds_max:
+            raise ValueError(f"ds = {self.ds!r} (--ds) exceeds ds_max = {self.ds_max!r} (--ds-max); expected "
+                             "ds <= ds_max")
         if not (isinstance(self.max_points, (int, np.integer)) and self.max_points >= 1):
             raise ValueError(f"max_points = {self.max_points!r}: expected an integer >= 1")
         from ..continuation import UserPoint

@@ -320,3 +320,16 @@ def test_repeated_set_flags_add_up(bautin, capsys):
     assert main(["integrate", bautin, "--set", "mu=1", "--set", "c=2", "--T", "1", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["params"] == {"mu": 1.0, "omega": 1.0, "c": 2.0}
     assert main(["integrate", bautin, "--set", "mu=1", "--set", "mu=2", "--T", "1"]) == 2  # one name twice
+
+
+def test_initial_step_above_the_largest_step_is_refused(capsys):
+    """``--ds 0.5 --ds-max 0.1`` ran 6 points with steps of 0.5: the largest step was raised to --ds without a
+    word. Contradictory steps are bad input (exit 2), naming both."""
+    from bifurc import run
+    with pytest.raises(ValueError, match="ds_max"):
+        run.Steps(ds=0.5, ds_max=0.1)
+    assert main(["continue", "brusselator", "--vary", "B", "--range", "0.5:3", "--start", "1,3", "--ds", "0.5",
+                 "--ds-max", "0.1", "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "0.5" in err and "0.1" in err
+    run.Steps(ds=0.1, ds_max=0.1)  # equal is fine
