@@ -81,6 +81,11 @@ def run(args):
           f"{args.x} = {at:g} ({tm.seconds:.1f} s)")
     for t in tm.tongues:
         print(f"  {t.p}:{t.q}  edges of {', '.join(str(len(e.points)) for e in t.edges)} points")
-        for e in t.ends:
-            print(f"      {e}")
+        for e in t.ends:  # {"edge": "lo"|"hi", "ends": [...]} per edge, then {"tongue": how it closes}
+            if isinstance(e, dict) and "edge" in e:
+                print(f"      {e['edge']} edge: {'; '.join(map(str, e.get('ends', []))) or 'no end recorded'}")
+            elif isinstance(e, dict):
+                print("      " + "; ".join(f"{k}: {v}" for k, v in e.items()))
+            else:
+                print(f"      {e}")
     return 0

@@ -333,3 +333,15 @@ def test_initial_step_above_the_largest_step_is_refused(capsys):
     err = capsys.readouterr().err
     assert "0.5" in err and "0.1" in err
     run.Steps(ds=0.1, ds_max=0.1)  # equal is fine
+
+
+def test_tongues_text_output_has_no_python_dict_reprs(capsys):
+    """``bifurc tongues`` printed how each edge ended as Python dicts: "{'edge': 'lo', 'ends': ['reached the
+    parameter bound K = 1', ...]}"; the text output is sentences, the JSON has the structure."""
+    argv = ["tongues", "circle_map", "--x", "K", "--x-range", "0.9:1", "--y", "Omega", "--y-range", "0.45:0.55",
+            "--set", "K=1", "--T", "200", "--transient", "10", "--samples", "3", "--max-samples", "3",
+            "--max-points", "3", "--no-progress"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "1:2" in out and "lo edge" in out and "hi edge" in out, out
+    assert "{'" not in out and "['" not in out, out
