@@ -192,6 +192,9 @@ def style_legend(ax, hopf=False):
     """The branch labels, then what solid and dashed mean (on Hopf curves: Hopf / neutral saddle)."""
     from matplotlib.lines import Line2D
     handles, labels = ax.get_legend_handles_labels()
+    # a branch is keyed by its colour alone (its first run may be dashed; the keys below say what dashes mean)
+    handles = [Line2D([], [], color=h.get_color(), lw=1.5, ls="-") if isinstance(h, Line2D) and h.get_linestyle()
+               in ("-", "--") else h for h in handles]
     solid, dashed = ("Hopf", "neutral saddle") if hopf else ("stable", "unstable")
     handles += [Line2D([], [], color="k", lw=1.2, ls="-"), Line2D([], [], color="k", lw=1.2, ls="--")]
     labels += [f"solid: {solid}", f"dashed: {dashed}"]

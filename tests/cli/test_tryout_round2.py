@@ -345,3 +345,25 @@ def test_tongues_text_output_has_no_python_dict_reprs(capsys):
     out = capsys.readouterr().out
     assert "1:2" in out and "lo edge" in out and "hi edge" in out, out
     assert "{'" not in out and "['" not in out, out
+
+
+def test_branch_legend_keys_are_solid_colour_samples(bautin):
+    """The legend keys each branch by its colour, then says 'solid: stable, dashed: unstable'; but a branch
+    whose first run was unstable (the Bautin cycles from the subcritical Hopf point) had a dashed key, which
+    read as 'this branch is unstable'."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from bifurc import run
+    from bifurc.plot import continuation_axes
+    res = run.continue_cycles(bautin, "mu", (-1.0, 1.0), params={"mu": -0.1},
+                              start=run.CycleStart(from_hopf=True, equilibrium=run.EquilibriumStart([0.0, 0.0, 0.0])))
+    ax, _ = continuation_axes(res, "x")
+    leg = ax.get_legend()
+    keys = {t.get_text(): h for t, h in zip(leg.get_texts(), leg.legend_handles)}
+    plt.close(ax.figure)
+    cyc = [k for k in keys if k.startswith("periodic orbit")]
+    assert len(cyc) == 1
+    assert keys[cyc[0]].get_linestyle() == "-", keys[cyc[0]].get_linestyle()
+    assert keys["dashed: unstable"].get_linestyle() == "--"
