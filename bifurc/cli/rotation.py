@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 
 from ..run import load_model
+from ..run.common import state_vector
 from ..rotation.birkhoff import ESTIMATORS, AverageOptions
 from ..rotation.locking import RotationOptions, rotation
 from .common import add_model_args, nonnegative_float, parse_assignments, parse_floats, positive_float, \
@@ -70,7 +71,7 @@ def run(args):
         raise ValueError(f"model {model.name!r} has no angle states; rotation numbers need one")
     if args.section and model.kind == "map":
         raise ValueError("--section is for flows; a map's oscillations are its iterates")
-    x0 = None if args.x0 is None else parse_floats(args.x0, "--x0")
+    x0 = None if args.x0 is None else state_vector(model, parse_floats(args.x0, "--x0"), "--x0")
     res = rotation(model, params, x0, angles=angles, sections=tuple(args.section), options=rotation_options(args))
     doc = res.to_dict(model)
     doc["model"] = model.name

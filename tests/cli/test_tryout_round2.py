@@ -367,3 +367,11 @@ def test_branch_legend_keys_are_solid_colour_samples(bautin):
     assert len(cyc) == 1
     assert keys[cyc[0]].get_linestyle() == "-", keys[cyc[0]].get_linestyle()
     assert keys["dashed: unstable"].get_linestyle() == "--"
+
+
+def test_rotation_x0_of_the_wrong_length_names_the_flag_and_the_states(forced, capsys):
+    """``bifurc rotation forced.toml --x0 1,2`` said 'x0 has shape (2,); expected (3,)'; the other subcommands
+    name the flag and the states ('--x0 1, 2: expected 3 numbers (x, y, th)')."""
+    assert main(["rotation", forced, "--x0", "1,2"]) == 2
+    err = capsys.readouterr().err
+    assert "--x0" in err and "(x, y, th)" in err, err
