@@ -85,6 +85,9 @@ def prepare(args):
     model = runs.load_model(args.model)
     first, second = split_ranges(args)
     runs.check_plot_state(model, getattr(args, "plot_state", None))
+    if getattr(args, "plot_state", None) == "period" and not getattr(args, "cycle", False) \
+            and getattr(args, "from_dir", None) is None:  # (a restart from HB may give cycles)
+        raise ValueError("--plot-state period: equilibria have no period; it plots cycle branches (--cycle)")
     src = getattr(args, "from_dir", None)
     if src is not None and not (Path(src) / "diagram.json").is_file() and not (Path(src).suffix == ".json"
                                                                            and Path(src).is_file()):

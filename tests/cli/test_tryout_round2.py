@@ -375,3 +375,14 @@ def test_rotation_x0_of_the_wrong_length_names_the_flag_and_the_states(forced, c
     assert main(["rotation", forced, "--x0", "1,2"]) == 2
     err = capsys.readouterr().err
     assert "--x0" in err and "(x, y, th)" in err, err
+
+
+def test_plot_state_period_without_cycles_is_refused(bautin, tmp_path, capsys):
+    """``--plot-state period`` on equilibria (no --cycle) wrote an empty branch.png (axes 0..1, no line) and
+    exited 0; equilibria have no period, so the flag is bad input there, refused before computing."""
+    out = tmp_path / "o"
+    rc = main(["continue", bautin, "--vary", "mu", "--range", "-1:1", "--start", "0,0,0", "--plot-state", "period",
+               "--out", str(out), "--no-progress"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "--plot-state" in err and "--cycle" in err, err
+    assert not out.exists()
