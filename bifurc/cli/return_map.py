@@ -18,6 +18,7 @@ import argparse
 import numpy as np
 
 from .. import run as runs
+from ..run.return_map import minimal_period
 from .common import (add_model_args, add_out_arg, finite_float, nonnegative_float, nonnegative_int, parse_assignments,
                      parse_floats, positive_float, positive_int, print_json)
 
@@ -86,7 +87,8 @@ def run(args):
 
 
 def _fp_doc(model, fp, u):
-    doc = {"coord": float(u), "state": dict(zip(model.state_names, fp.x.tolist())), "period": fp.period}
+    doc = {"coord": float(u), "state": dict(zip(model.state_names, fp.x.tolist())), "period": fp.period,
+           "minimal_period": minimal_period(model, fp)}
     if hasattr(fp, "return_time"):
         doc["return_time"] = fp.return_time
     doc.update({"winding": {k: int(w) for k, w in zip(model.state_names, fp.winding) if k in model.angles},
@@ -123,7 +125,8 @@ def _print_text(doc):
         mu = ", ".join(f"{re:.6g}{im:+.3g}j" if im else f"{re:.6g}" for re, im in fp["multipliers"])
         extra = f"  T = {fp['return_time']:.10g}" if "return_time" in fp else ""
         w = ",".join(f"{k}={v}" for k, v in fp["winding"].items())
-        what = "fixed point" if fp["period"] == 1 else f"orbit {g} (period {fp['period']})"
+        what = ("fixed point" + (f" (found as one of the {fp['period']}-fold iterate)" if fp["period"] > 1 else "")
+                if fp["minimal_period"] == 1 else f"orbit {g} (period {fp['minimal_period']})")
         where = ", ".join(f"{p['coord']:.10g}" for p in pts)
         print(f"{what}: {doc['coord']} = {where}{extra}" + (f"  winding {w}" if w else "")
               + f"  multipliers [{mu}]  {'stable' if fp['stable'] else 'unstable'}")

@@ -8,7 +8,7 @@ import numpy as np
 
 from .common import model_of, params_of, state_vector
 
-__all__ = ["ReturnMapRun", "compute_return_map", "save_return_map", "orbit_groups", "map_graph"]
+__all__ = ["ReturnMapRun", "compute_return_map", "save_return_map", "orbit_groups", "minimal_period", "map_graph"]
 
 
 def orbit_groups(model, fixed_points) -> list:
@@ -24,6 +24,16 @@ def orbit_groups(model, fixed_points) -> list:
                                                      for row in np.atleast_2d(fixed_points[i].orbit))), None)
         groups.append(max(groups, default=-1) + 1 if g is None else g)
     return groups
+
+
+def minimal_period(model, fp) -> int:
+    """The least ``m`` (a divisor of ``fp.period``) with ``f^m(x) = x`` along ``fp.orbit`` (its ``k`` iterates):
+    a fixed point of ``f`` found as one of ``f^2`` has minimal period 1."""
+    from ..maps.fixed_points import same_point
+    k = int(fp.period)
+    orbit = np.atleast_2d(fp.orbit)
+    return next((m for m in range(1, k) if k % m == 0 and len(orbit) > m and same_point(model, orbit[m], orbit[0])),
+                k)
 
 
 @dataclass

@@ -386,3 +386,20 @@ def test_plot_state_period_without_cycles_is_refused(bautin, tmp_path, capsys):
     err = capsys.readouterr().err
     assert rc == 2 and "--plot-state" in err and "--cycle" in err, err
     assert not out.exists()
+
+
+def test_period_one_point_found_as_a_fixed_point_of_the_square_is_named_so(capsys):
+    """Henon (b = 0.3) at a = 0.2 < 3 (1 - b)^2 / 4 has no period-2 orbit, only the fixed point
+    x* = (b - 1 + sqrt((1 - b)^2 + 4 a)) / (2 a) = 1.0894542. ``return-map henon --period 2`` printed it as
+    'orbit 0 (period 2)'."""
+    a, b = 0.2, 0.3
+    xs = (b - 1 + np.sqrt((1 - b) ** 2 + 4 * a)) / (2 * a)
+    argv = ["return-map", "henon", "--set", f"a={a},b={b}", "--coord", "x", "--n", "100", "--transient", "100",
+            "--period", "2"]
+    assert main(argv + ["--json"]) == 0
+    fps = json.loads(capsys.readouterr().out)["fixed_points"]
+    assert fps and all(abs(fp["coord"] - xs) < 1e-9 for fp in fps)
+    assert all(fp["period"] == 2 and fp["minimal_period"] == 1 for fp in fps)
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "(period 2)" not in out and "fixed point" in out, out
