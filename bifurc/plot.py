@@ -42,6 +42,20 @@ def _sp_value(branch, sp, what, state_names):
     return float(sp.state[int(what)])
 
 
+def _between(branch, sp):
+    """``(k, w)``: ``sp`` lies between branch points ``k`` and ``k + 1`` at the fraction ``w`` in [0, 1] (the
+    projection of its ``u`` on the chord; ``w = 0`` at an end or on a one-point branch)."""
+    n = len(branch)
+    k = min(max(int(sp.index), 0), n - 1)
+    if k + 1 >= n:
+        return (k, 0.0) if n < 2 else (n - 2, 1.0)
+    u = np.asarray(branch.u, float)
+    du = u[k + 1] - u[k]
+    d = float(du @ du)
+    w = float((np.asarray(sp.u, float) - u[k]) @ du) / d if d > 0 else 0.0
+    return k, (min(max(w, 0.0), 1.0) if np.isfinite(w) else 0.0)
+
+
 def plot_branch(branch, x=None, y=0, ax=None, state_names=None, color=None, label=None, annotate=True):
     """Plot one branch: ``y`` against ``x`` (default: the continuation parameter).
 
@@ -70,28 +84,42 @@ def plot_branch(branch, x=None, y=0, ax=None, state_names=None, color=None, labe
     # Hopf curves: solid on the Hopf part, dashed on the neutral-saddle part (meta["hopf"])
     stable = branch.meta.get("hopf", branch.stable)
     stable = np.asarray(stable, bool) if stable is not None else np.ones(len(branch), bool)
+    marks = {}  # special point -> where it is drawn
+    for sp in branch.special_points:
+        sx, sy = _sp_value(branch, sp, x, state_names), _sp_value(branch, sp, y, state_names)
+        k, w = _between(branch, sp)
+        # a callable (a cycle's max or min over the orbit): interpolated between the branch points the
+        # special point lies between (the value at one of them put fold markers off the drawn curve)
+        k1 = min(k + 1, len(X) - 1)
+        sx = X[k] + w * (X[k1] - X[k]) if sx is None else sx
+        sy = Y[k] + w * (Y[k1] - Y[k]) if sy is None else sy
+        marks[id(sp)] = (k, float(sx), float(sy))
     line = None
-    # split into runs of equal stability; consecutive runs share their end point
+    # runs of equal stability; where the stability changes between points j and j + 1 the chord is split
+    # at the special point located there (else halfway), so a solid line never runs past a PD or a Hopf point
     i = 0
-    while i < len(X) - 1 or (len(X) == 1 and i == 0):
+    while i < len(X):
         j = i
         while j + 1 < len(X) and stable[j + 1] == stable[i]:
             j += 1
-        seg = slice(i, min(j + 2, len(X)))
+        xs, ys = list(X[i:j + 1]), list(Y[i:j + 1])
+        if i > 0:
+            xs.insert(0, cut[0])
+            ys.insert(0, cut[1])
+        if j + 1 < len(X):
+            at = [(mx, my) for sp in branch.special_points if sp.kind != "EP"
+                  for (mk, mx, my) in [marks[id(sp)]] if mk == j and np.isfinite(mx) and np.isfinite(my)]
+            cut = at[0] if at else (0.5 * (X[j] + X[j + 1]), 0.5 * (Y[j] + Y[j + 1]))
+            xs.append(cut[0])
+            ys.append(cut[1])
         kw = dict(color=color if line is None else line.get_color(), lw=1.5)
-        line = ax.plot(X[seg], Y[seg], "-" if stable[i] else "--",
-                       label=label if i == 0 else None, **kw)[0]
+        line = ax.plot(xs, ys, "-" if stable[i] else "--", label=label if i == 0 else None, **kw)[0]
         i = j + 1
-        if len(X) == 1:
-            break
     if annotate:
         for sp in branch.special_points:
             if sp.kind == "EP":
                 continue
-            sx, sy = _sp_value(branch, sp, x, state_names), _sp_value(branch, sp, y, state_names)
-            k = min(max(int(sp.index), 0), len(X) - 1)
-            sx = X[k] if sx is None else sx  # a callable: the value at the nearest point of the branch
-            sy = Y[k] if sy is None else sy
+            _, sx, sy = marks[id(sp)]
             if not (np.isfinite(sx) and np.isfinite(sy)):
                 continue
             ax.plot(sx, sy, _MARKERS.get(sp.kind, "o"), color="k", ms=5)
@@ -168,6 +196,9 @@ def style_legend(ax, hopf=False):
     """The branch labels, then what solid and dashed mean (on Hopf curves: Hopf / neutral saddle)."""
     from matplotlib.lines import Line2D
     handles, labels = ax.get_legend_handles_labels()
+    # a branch is keyed by its colour alone (its first run may be dashed; the keys below say what dashes mean)
+    handles = [Line2D([], [], color=h.get_color(), lw=1.5, ls="-") if isinstance(h, Line2D) and h.get_linestyle()
+               in ("-", "--") else h for h in handles]
     solid, dashed = ("Hopf", "neutral saddle") if hopf else ("stable", "unstable")
     handles += [Line2D([], [], color="k", lw=1.2, ls="-"), Line2D([], [], color="k", lw=1.2, ls="--")]
     labels += [f"solid: {solid}", f"dashed: {dashed}"]
@@ -212,6 +243,21 @@ def _mark_failures(ax, run, y, cols):
             keyed = True
 
 
+def _unzoom_roundoff(ax, rel: float = 1e-9, tiny: float = 1e-12) -> None:
+    """A y axis whose data agree to ``rel`` (a constant, e.g. the period of a family of isochronous cycles)
+    spans 2% of their size instead, and data all below ``tiny`` (an equilibrium at 0 to Newton's accuracy)
+    span +-0.05 about 0: matplotlib would stretch the roundoff over the whole axis."""
+    y0, y1 = ax.dataLim.intervaly
+    scale = max(abs(y0), abs(y1))
+    if not np.isfinite(scale) or scale == 0:
+        return
+    if scale < tiny:
+        ax.set_ylim(-0.05, 0.05)
+    elif y1 - y0 < rel * scale:
+        mid = 0.5 * (y0 + y1)
+        ax.set_ylim(mid - 1e-2 * scale, mid + 1e-2 * scale)
+
+
 def continuation_axes(run, plot_state=None):
     """``(axes of the one-parameter branches, [(curve, label), ...])`` of a ContinuationRun (see
     :func:`plot_continuation`); a failed end is marked by a red cross."""
@@ -236,6 +282,7 @@ def continuation_axes(run, plot_state=None):
             plot_branch(b, x=run.vary, y=f, ax=ax, state_names=names, color=color,
                         label=(f"{lab}: {suffix}" if suffix else lab) if k == 0 else None, annotate=k == 0)
     _mark_failures(ax, run, y, cols)
+    _unzoom_roundoff(ax)
     ax.set_xlabel(run.vary)
     ax.set_ylabel(y)
     style_legend(ax)
@@ -287,6 +334,9 @@ def return_map_axes(run):
         if period:
             lo = min(lo, float(np.floor(lo / period * 2) * period / 2))
             hi = lo + period if hi - lo <= period else hi
+        span = 1e-2 * max(abs(lo), abs(hi), 1.0)  # pairs on a converged orbit agree to roundoff:
+        if hi - lo < span:  # show them as one point on a readable scale, not the roundoff magnified
+            lo, hi = 0.5 * (lo + hi) - span, 0.5 * (lo + hi) + span
         ax.plot([lo, hi], [lo, hi], "k--", lw=0.8, label="diagonal")
         ax.set_xlim(lo, hi)
         ax.set_ylim(lo, hi)

@@ -82,6 +82,8 @@ def parse_assignments(text: str | None, flag: str = "--set") -> dict:
         k, v = (s.strip() for s in item.split("=", 1))
         if not k:
             raise argparse.ArgumentTypeError(f"{flag} item {item!r}: expected NAME=VALUE (no name)")
+        if k in out:
+            raise argparse.ArgumentTypeError(f"{flag} {text!r}: {k!r} is given twice; expected each name once")
         try:
             out[k] = float(v)
         except ValueError:
@@ -166,10 +168,18 @@ def add_out_arg(p: argparse.ArgumentParser, what: str):
                         "replaced as a set; others are left alone)")
 
 
+class _JoinSet(argparse.Action):
+    """A repeated ``--set`` adds its items to the earlier ones (argparse would keep only the last)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        prev = getattr(namespace, self.dest, "")
+        setattr(namespace, self.dest, f"{prev},{values}" if prev else values)
+
+
 def add_model_args(p: argparse.ArgumentParser):
     p.add_argument("model", help="built-in model name (see 'bifurc models') or a .toml/.py file")
-    p.add_argument("--set", dest="set", default="", metavar="NAME=VALUE,...",
-                   help="parameter values, e.g. eta_in=5,gamma=0.05")
+    p.add_argument("--set", dest="set", default="", metavar="NAME=VALUE,...", action=_JoinSet,
+                   help="parameter values, e.g. eta_in=5,gamma=0.05 (repeatable)")
 
 
 def _clean(o):

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -31,7 +32,7 @@ CYCLE_KINDS = ("LPC", "PD", "NS")
 #: data printed in the table, under names no model parameter or state can have ("nf.a": the fold's
 #: normal-form coefficient, which a model with a parameter ``a`` would read as its own; "ns.theta": the
 #: rotation angle of the NS multipliers exp(+-i theta), "ns.turns" = theta / 2 pi)
-PRINTED_DATA = (("omega", "omega"), ("l1", "l1"), ("criticality", "criticality"), ("a", "nf.a"),
+PRINTED_DATA = (("omega", "omega"), ("l1", "l1"), ("l2", "l2"), ("criticality", "criticality"), ("a", "nf.a"),
                 ("fold", "pitchfork"), ("fold_a", "nf.a"), ("l1_curve", "l1_curve"),
                 ("theta", "ns.theta"), ("angle", "ns.theta"), ("rotation_number", "ns.turns"))
 
@@ -46,6 +47,11 @@ def refuse(args, flags, why):
 
 def steps_of(args):
     flat = lambda lists: tuple(pair for lst in (lists or ()) for pair in lst)  # noqa: E731
+    for flag, dest in (("--at", "at"), ("--stop-at", "stop_at")):
+        for name, v in flat(getattr(args, dest, None)):
+            if name not in (args.vary, "period"):  # any other parameter is constant along the branch
+                raise ValueError(f"{flag} {name}={v:g}: {name!r} does not change along the branch; expected the "
+                                 f"varied parameter {args.vary!r} (or 'period', with --cycle)")
     return runs.Steps(ds=args.ds, ds_max=args.ds_max, max_points=args.max_points,
                       at=flat(getattr(args, "at", None)), stop_at=flat(getattr(args, "stop_at", None)))
 
@@ -79,6 +85,14 @@ def prepare(args):
     model = runs.load_model(args.model)
     first, second = split_ranges(args)
     runs.check_plot_state(model, getattr(args, "plot_state", None))
+    if getattr(args, "plot_state", None) == "period" and not getattr(args, "cycle", False) \
+            and getattr(args, "from_dir", None) is None:  # (a restart from HB may give cycles)
+        raise ValueError("--plot-state period: equilibria have no period; it plots cycle branches (--cycle)")
+    src = getattr(args, "from_dir", None)
+    if src is not None and not (Path(src) / "diagram.json").is_file() and not (Path(src).suffix == ".json"
+                                                                           and Path(src).is_file()):
+        raise ValueError(f"--from {src}: no diagram.json there; expected a folder written by "
+                         "'bifurc continue --out DIR'")
     if args.out:
         runs.check_out(args.out)
     return model, first, second
@@ -111,7 +125,8 @@ def run_doc(result):
 
 def finish(result, args):
     """Write the files (--out), print the document (--json) or the text; the exit status: 1 when a
-    branch ended by failure (the corrector at its minimum step, a start that did not converge), else 0."""
+    branch ended by failure (the corrector at its minimum step, a start that did not converge), 130 when one
+    was interrupted (Ctrl-C), else 0."""
     doc = run_doc(result)
     if args.out:
         doc["files"] = runs.save_continuation(result, args.out, getattr(args, "plot_state", None))
@@ -129,6 +144,10 @@ def finish(result, args):
     emit(doc, args, header, result.diagram, result.wall_s, details)
     for f in doc["failures"]:
         print(f"bifurc: branch {f['branch']} ended by failure: {f['message']}", file=sys.stderr)
+    if any("interrupted" in (b.status, b.status_backward) for b in result.diagram.branches):  # a str Status
+        # Ctrl-C: the points so far are printed and written, but the run is not complete (as main's 130)
+        print("bifurc: interrupted; the points computed so far are kept", file=sys.stderr)
+        return 130
     return 1 if doc["failures"] else 0
 
 
