@@ -19,14 +19,32 @@ SUBCOMMANDS.append("staircase")
 SUBCOMMANDS.append("tongues")
 SUBCOMMANDS.append("bench")
 SUBCOMMANDS.append("phase_diagram")
+#: Command names that differ from their module's (``continue_`` registers ``continue``).
+_MODULE_OF = {"continue": "continue_", "return-map": "return_map", "phase-diagram": "phase_diagram"}
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _command_module(argv):
+    """The module of the subcommand ``argv`` names (its first word that is not an option), or None."""
+    for a in argv:
+        if not a.startswith("-"):
+            name = _MODULE_OF.get(a, a)
+            return name if name in SUBCOMMANDS and "_" not in a else None  # a command, not a module name
+        if a in ("-h", "--help", "--version"):
+            return None
+    return None
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The parser of every subcommand; with ``only`` (a module of :data:`SUBCOMMANDS`), of that one alone.
+
+    A run registers only the subcommand it runs: importing every subcommand's module costs
+    ~0.1 s at start-up (the rotation commands import their numerics to build their choices).
+    """
     from .. import __version__
     parser = argparse.ArgumentParser(prog="bifurc", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"bifurc {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    for name in SUBCOMMANDS:
+    for name in SUBCOMMANDS if only is None else [only]:
         try:
             mod = importlib.import_module(f".{name}", __package__)
         except ModuleNotFoundError as exc:
@@ -68,8 +86,9 @@ def join_negative_values(argv, valued):
 
 
 def main(argv=None) -> int:
-    parser = build_parser()
-    argv = join_negative_values(list(sys.argv[1:] if argv is None else argv), _valued_options(parser))
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(_command_module(argv))
+    argv = join_negative_values(argv, _valued_options(parser))
     try:
         args = parser.parse_args(argv)
         return int(args.func(args) or 0)

@@ -10,20 +10,36 @@ arguments into the same choices (frozen, validated dataclasses of
 - :func:`find_cycle` (one periodic orbit), :func:`compute_return_map`, :func:`integrate_model`
 - :func:`save_continuation`, :func:`save_return_map`, :func:`save_cycle` (a run's files as one set)
 """
-from .common import check_curve, model_of, reduced_state
-from .cycles import CycleRun, continue_cycles, find_cycle, orbit_profile, save_cycle
-from .equilibria import continue_equilibria
-from .integrate import IntegrationRun, integrate_model, save_integration
-from .models import available_models, describe_model, load_model
-from .options import CycleStart, EquilibriumStart, SecondParameter, Steps, options_from
-from .progress import ProgressBar
-from .result import FAILED, ContinuationRun
-from .return_map import ReturnMapRun, compute_return_map, save_return_map
-from .restart import continue_from
-from .save import check_out, check_plot_state, save_continuation
+import importlib
+
+# Names load their module on first use (PEP 562): a CLI run imports only the task it runs
+# (``run.cycles`` pulls in the periodic-orbit and rotation machinery, ~0.1 s, that a continuation of
+# equilibria never uses).
+_LAZY = {
+    "check_curve": "common", "model_of": "common", "reduced_state": "common", "CycleRun": "cycles",
+    "continue_cycles": "cycles", "find_cycle": "cycles", "orbit_profile": "cycles", "save_cycle": "cycles",
+    "continue_equilibria": "equilibria", "IntegrationRun": "integrate", "integrate_model": "integrate", "save_integration": "integrate",
+    "available_models": "models", "describe_model": "models", "load_model": "models", "CycleStart": "options",
+    "EquilibriumStart": "options", "SecondParameter": "options", "Steps": "options", "options_from": "options",
+    "ProgressBar": "progress", "FAILED": "result", "ContinuationRun": "result", "ReturnMapRun": "return_map",
+    "compute_return_map": "return_map", "save_return_map": "return_map", "continue_from": "restart", "check_out": "save",
+    "check_plot_state": "save", "save_continuation": "save",
+}
 
 __all__ = ["continue_equilibria", "continue_cycles", "continue_from", "find_cycle", "compute_return_map", "integrate_model",
            "save_continuation", "save_return_map", "save_integration", "save_cycle", "orbit_profile", "check_out", "check_plot_state", "describe_model",
            "available_models", "load_model", "model_of", "check_curve", "reduced_state", "CycleStart", "EquilibriumStart", "SecondParameter",
            "Steps", "options_from", "ContinuationRun", "CycleRun", "ReturnMapRun", "IntegrationRun", "FAILED",
            "ProgressBar"]
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
