@@ -199,16 +199,33 @@ def continue_equilibrium(model, param: str, params=None, x0=None, *, lam_range=N
     return continuation(prob, method, options)
 
 
-def guess_from_integration(model, params=None, T: float = 1000.0, x0=None, method: str = "taylor"):
+def guess_from_integration(model, params=None, T: float = 1000.0, x0=None, method: str | None = None):
     """Final state of an integration over ``[0, T]``: a guess of a stable equilibrium.
 
     Angles are wrapped into ``[-period/2, period/2)`` (the integration follows
-    their lifts). Raises :class:`~bifurc.errors.IntegrationError` when the
-    integration fails.
+    their lifts). ``method`` names an integrator of :func:`bifurc.integrate`;
+    None (default) integrates a small system with the Dormand-Prince pair of
+    :func:`~bifurc.continuation.settle.settle` (no integrator library to load: the guess
+    only seeds Newton's method), and with ``"taylor"`` where that would take too many
+    steps (a stiff system) or the system is large. Raises
+    :class:`~bifurc.errors.IntegrationError` when the integration fails.
     """
-    from ..integrate import integrate
     if not (T > 0 and np.isfinite(T)):
         raise ValueError(f"T = {T!r}; expected a positive finite time")
-    tr = integrate(model, x0, float(T), model.param_dict(params), method=method)
+    x = None
+    if method is None and model.kind == "flow" and model.n_states <= _SETTLE_MAX_STATES:
+        from .settle import settle
+        x0 = model.x0 if x0 is None else np.asarray(x0, float)
+        if x0.shape != (model.n_states,):
+            raise ModelError(f"x0 has shape {x0.shape}; expected ({model.n_states},) for states "
+                             f"{', '.join(model.state_names)}")
+        x = settle(model, x0, float(T), model.param_vector(params), rtol=1e-12, atol=1e-14)
+    if x is None:
+        from ..integrate import integrate
+        x = integrate(model, x0, float(T), model.param_dict(params), method=method or "taylor").x[-1]
     from ..angles import reduce_angles
-    return reduce_angles(model, tr.x[-1])
+    return reduce_angles(model, x)
+
+
+#: Largest system whose integration guess :func:`guess_from_integration` runs in plain numpy.
+_SETTLE_MAX_STATES = 8
