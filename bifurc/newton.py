@@ -6,6 +6,7 @@ convergence criteria, damping and failure reporting are the same everywhere.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -125,6 +126,9 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
     """
     from .errors import IntegrationError
 
+    # Small systems (a continuation point of a 2- or 3-state model) spend most of an iteration in
+    # numpy's per-call overhead: the norms here are the ndarray methods and math.sqrt of a dot
+    # product (the same numbers as np.max(np.abs(.)) and np.linalg.norm, a fraction of the cost).
     x = np.array(x0, dtype=float)
     if fun_jac is None:
         fun_jac = lambda z: (fun(z), jac(z))
@@ -134,9 +138,13 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
                 return np.linalg.solve(J, F)
             return np.linalg.lstsq(J, F, rcond=None)[0]
     hist = []
+    isfinite, sqrt = np.isfinite, math.sqrt
+
+    def amax(v):
+        return float(abs(v).max()) if v.size else 0.0
 
     def at_noise(r, dx, x):  # a residual at round-off that the full Newton step cannot improve
-        return r <= options.noise and float(np.max(np.abs(dx))) <= options.step_tol * (1 + float(np.max(np.abs(x))))
+        return r <= options.noise and amax(dx) <= options.step_tol * (1 + amax(x))
 
     dx = None
     try:
@@ -145,9 +153,9 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
         return NewtonResult(x, NewtonStatus.DOMAIN, np.inf, 0, None, hist)
     F = np.asarray(F, float)
     for it in range(options.max_iter + 1):
-        if not (np.all(np.isfinite(F)) and np.all(np.isfinite(J))):
+        if not (isfinite(F).all() and isfinite(J).all()):
             return NewtonResult(x, NewtonStatus.NOT_FINITE, np.inf, it, None, hist)
-        r = float(np.max(np.abs(F))) if F.size else 0.0
+        r = amax(F)
         hist.append(r)
         if it == 0 and r <= options.tol:  # the start already solves the problem
             return NewtonResult(x, NewtonStatus.CONVERGED, r, 0, J, hist)
@@ -157,20 +165,23 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
             dx = solve(J, F)
         except np.linalg.LinAlgError:
             return NewtonResult(x, NewtonStatus.SINGULAR, r, it, J, hist)
-        if not np.all(np.isfinite(dx)):
+        if not isfinite(dx).all():
             return NewtonResult(x, NewtonStatus.SINGULAR, r, it, J, hist)
-        lam, n2 = 1.0, float(np.linalg.norm(F))
+        lam, n2 = 1.0, sqrt(float(F @ F))
         for _ in range(options.max_halvings + 1):
             x_new = x - lam * dx
             try:
                 F_new, J_new = fun_jac(x_new)
                 F_new = np.asarray(F_new, float)
-                ok = np.all(np.isfinite(F_new))
+                ok = isfinite(F_new).all()
             except IntegrationError:
                 ok = False
-            if ok and (not options.damping or np.linalg.norm(F_new) < n2 or lam == 1.0 and
-                       np.linalg.norm(F_new) <= n2 * (1 + 1e-12) or r <= options.tol):
+            if ok and not options.damping:
                 break
+            if ok:
+                n2_new = sqrt(float(F_new @ F_new))
+                if n2_new < n2 or lam == 1.0 and n2_new <= n2 * (1 + 1e-12) or r <= options.tol:
+                    break
             if not options.damping:
                 break
             lam *= 0.5
@@ -180,16 +191,16 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
             return NewtonResult(x, NewtonStatus.NO_DESCENT, r, it, J, hist)
         if not ok:
             return NewtonResult(x, NewtonStatus.DOMAIN, r, it, J, hist)
-        step = lam * float(np.max(np.abs(dx)))
+        step = lam * amax(dx)
         x, F, J = x_new, F_new, J_new
-        r_new = float(np.max(np.abs(F))) if F.size else 0.0
-        if r_new <= options.tol and step <= options.step_tol * (1 + float(np.max(np.abs(x)))):
+        r_new = amax(F)
+        if r_new <= options.tol and step <= options.step_tol * (1 + amax(x)):
             hist.append(r_new)
             return NewtonResult(x, NewtonStatus.CONVERGED, r_new, it + 1, J, hist)
         if r_new > 0.5 * r and at_noise(r_new, lam * dx, x):  # stalled at round-off
             hist.append(r_new)
             return NewtonResult(x, NewtonStatus.CONVERGED, r_new, it + 1, J, hist)
-    r = float(np.max(np.abs(F))) if F.size else 0.0
+    r = amax(F)
     if r <= options.tol or (dx is not None and at_noise(r, dx, x)):
         return NewtonResult(x, NewtonStatus.CONVERGED, r, options.max_iter, J, hist)
     return NewtonResult(x, NewtonStatus.MAX_ITERATIONS, r, options.max_iter, J, hist)

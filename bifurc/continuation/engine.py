@@ -266,11 +266,17 @@ class _Walker:
     def correct(self, z_pred, t):
         """Newton on [F; w t . (z - z_pred)] = 0; returns (z, NewtonResult)."""
         wt = self.w * t
+        n = self.p.n
 
-        def fun_jac(z):
-            F, Ju, Jl = self.fj(z)
-            G = np.append(F, wt @ (z - z_pred))
-            J = np.vstack([np.column_stack([Ju, Jl]), wt[None, :]])
+        def fun_jac(z):  # [F; wt.(z - z_pred)] and its Jacobian, filled in place of stacking
+            F, Ju, Jl = self.p.residual_jacobian(z[:-1], z[-1])
+            G = np.empty(n + 1)
+            G[:n] = F
+            G[n] = wt @ (z - z_pred)
+            J = np.empty((n + 1, n + 1))
+            J[:n, :n] = Ju
+            J[:n, n] = np.asarray(Jl, float).reshape(-1)
+            J[n] = wt
             return G, J
 
         res = newton(None, None, z_pred, self.o.newton, fun_jac=fun_jac)
