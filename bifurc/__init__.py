@@ -27,7 +27,6 @@ imported on first use, so ``import bifurc`` stays fast):
 """
 import importlib
 
-from .backends import Event, Trajectory, get_backend
 from .errors import BifurcError, IntegrationError, ModelError, ParameterError, ParseError
 from .integrate import integrate
 from .model import DomainConstraint, Model, Parameter, available_models, load_model
@@ -35,6 +34,7 @@ from .model import DomainConstraint, Model, Parameter, available_models, load_mo
 __version__ = "0.1.0"
 
 _LAZY = {
+    "Event": "backends", "Trajectory": "backends", "get_backend": "backends",
     "PALC": "continuation", "ContinuationOptions": "continuation",
     "continue_equilibrium": "continuation", "continue_codim2": "continuation", "continue_curve": "continuation",
     "Branch": "continuation", "SpecialPoint": "continuation",

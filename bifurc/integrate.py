@@ -7,17 +7,25 @@ from __future__ import annotations
 
 import numpy as np
 
-from .backends import Event, Trajectory
-from .backends.base import time_span
-from .backends.options import IntegratorOptions, resolve_method
 from .errors import ModelError
 from .model import load_model
 
+# The backends (integrator wrappers, ~0.05 s to import) load on the first integration: ``import
+# bifurc`` binds ``integrate`` without them, and a run that integrates nothing never loads them.
+
 __all__ = ["integrate", "resolve_method"]
+
+
+def __getattr__(name):
+    if name == "resolve_method":
+        from .backends.options import resolve_method
+        return resolve_method
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 def integrate(model, x0=None, t_span=100.0, params=None, method="taylor", tol=None, *,
               rtol=None, atol=None, h=None, t_eval=None, events=(), backend=None,
-              max_steps=10**7, options=None) -> Trajectory:
+              max_steps=10**7, options=None) -> "Trajectory":
     """Integrate a flow from ``x0`` over ``t_span``.
 
     Parameters
@@ -65,6 +73,9 @@ def integrate(model, x0=None, t_span=100.0, params=None, method="taylor", tol=No
     ParameterError, ModelError, ValueError
         For bad parameters, states or options.
     """
+    from .backends import Event
+    from .backends.base import time_span
+    from .backends.options import IntegratorOptions, resolve_method
     model = load_model(model)
     if model.kind != "flow":
         raise ModelError(f"model {model.name!r} is a map; iterate it with bifurc.maps.iterate")

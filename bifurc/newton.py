@@ -12,6 +12,7 @@ from typing import Callable
 
 import numpy as np
 
+from . import small_linalg
 from .results import Status
 
 __all__ = ["newton", "NewtonOptions", "NewtonResult", "NewtonStatus"]
@@ -135,7 +136,7 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
     if solve is None:
         def solve(J, F):
             if J.shape[0] == J.shape[1]:
-                return np.linalg.solve(J, F)
+                return small_linalg.solve(J, F)
             return np.linalg.lstsq(J, F, rcond=None)[0]
     hist = []
     isfinite, sqrt = np.isfinite, math.sqrt

@@ -56,7 +56,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import spectrum
+from .. import small_linalg, spectrum
 from .branch import Branch
 from .defining import Borders, bialternate, compound2, compound2_derivative
 from .engine import PALC, ContinuationOptions, continuation
@@ -371,7 +371,7 @@ class CurveProblem(ZeroProblem):
 
     # -- spectrum -------------------------------------------------------------
     def eigenvalues(self, point: PointData):
-        ev = np.linalg.eigvals(self.spectrum_matrix(point)).astype(complex)
+        ev = small_linalg.eigvals(np.asarray(self.spectrum_matrix(point), float)).astype(complex)
         return ev[np.argsort(-np.abs(ev), kind="stable")] if self.where == "map" else ev
 
     def critical(self, ev):

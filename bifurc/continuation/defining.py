@@ -22,6 +22,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import small_linalg
+
 __all__ = ["bialternate", "compound2", "compound2_derivative", "bordered_solve", "Borders"]
 
 
@@ -100,8 +102,8 @@ def bordered_solve(M, b, c):
     A[m, :m] = c
     rhs = np.zeros(m + 1)
     rhs[m] = 1.0
-    vg = np.linalg.solve(A, rhs)
-    wg = np.linalg.solve(A.T, rhs)
+    vg = small_linalg.solve(A, rhs)
+    wg = small_linalg.solve(A.T, rhs)
     return vg[:m], wg[:m], float(vg[m])
 
 

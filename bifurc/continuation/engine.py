@@ -56,6 +56,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from .. import small_linalg
 from ..errors import BifurcError, IntegrationError
 from ..newton import NewtonOptions, newton
 from .branch import Branch, BranchStatus, SpecialPoint
@@ -287,11 +288,15 @@ class _Walker:
 
     def tangent(self, Ju, Jl, t_prev):
         """Unit tangent (in the weighted norm) oriented like ``t_prev``."""
-        A = np.vstack([np.column_stack([Ju, Jl]), (self.w * t_prev)[None, :]])
-        rhs = np.zeros(self.p.n + 1)
+        n = self.p.n
+        A = np.empty((n + 1, n + 1))
+        A[:n, :n] = Ju
+        A[:n, n] = np.asarray(Jl, float).reshape(-1)
+        A[n] = self.w * t_prev
+        rhs = np.zeros(n + 1)
         rhs[-1] = 1.0
         try:
-            t = np.linalg.solve(A, rhs)
+            t = small_linalg.solve(A, rhs)
         except np.linalg.LinAlgError:
             t = _null_vector(np.column_stack([Ju, Jl]))
             if (self.w * t) @ t_prev < 0:

@@ -28,7 +28,7 @@ import numpy as np
 from ..errors import ModelError
 from .branch import Branch
 from .engine import PALC, ContinuationOptions, continuation
-from .. import spectrum
+from .. import small_linalg, spectrum
 from ..spectrum import IMAG_TOL, hopf_test
 from .normal_forms import first_lyapunov, fold_coefficient
 from .problem import PointData, ZeroProblem, basic_violation
@@ -128,7 +128,7 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
 
     # -- stability ------------------------------------------------------------
     def eigenvalues(self, point: PointData):
-        return np.linalg.eigvals(point.Ju).astype(complex)
+        return small_linalg.eigvals(point.Ju).astype(complex)
 
     def test_functions(self, point: PointData):
         return np.array([hopf_test(point.eigenvalues)]) if self.test_names else np.zeros(0)

@@ -23,6 +23,8 @@ from typing import Callable
 
 import numpy as np
 
+from .. import small_linalg
+
 __all__ = ["lp_test", "bp_test", "locate_zero", "counts_explained", "start_crossing", "refine_branch_point",
            "refine_bp", "refined_data"]
 
@@ -34,8 +36,12 @@ def lp_test(Ju, Jlam, tangent) -> float:
 
 def bp_test(Ju, Jlam, tangent) -> float:
     """Branch-point test: ``det [[F_u, F_lam], [t^T]]`` (shape (n+1, n+1))."""
-    A = np.vstack([np.column_stack([Ju, Jlam]), tangent[None, :]])
-    return float(np.linalg.det(A))
+    n = len(tangent) - 1
+    A = np.empty((n + 1, n + 1))
+    A[:n, :n] = Ju
+    A[:n, n] = np.asarray(Jlam, float).reshape(-1)
+    A[n] = tangent
+    return float(small_linalg.det(A))
 
 
 def locate_zero(g: Callable, a: float, b: float, ga: float, gb: float, *, xtol: float = 1e-12,

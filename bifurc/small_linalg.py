@@ -1,0 +1,54 @@
+"""``numpy.linalg``'s solve, eigvals and det for the small real matrices of a continuation step.
+
+A continuation point of a 2- or 3-state system solves several 3 x 3 systems and takes the
+eigenvalues of a 2 x 2 Jacobian; ``numpy.linalg``'s wrappers spend most of that time in their
+Python checks (``solve`` ~10 us of which ~2 us is LAPACK, ``eigvals`` ~25 us). These functions
+call the same LAPACK gufuncs (``numpy.linalg._umath_linalg``, what the wrappers call) on real
+float64 input, so they return the same numbers bit for bit; anything else (complex or integer
+input, stacks, a singular or non-finite matrix, a numpy without those gufuncs) goes to the
+public function, which raises its usual :class:`numpy.linalg.LinAlgError`.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["solve", "eigvals", "det"]
+
+try:  # private to numpy, stable since numpy 1.8: the public wrappers are the fallback
+    from numpy.linalg import _umath_linalg as _U
+    _SOLVE1, _EIGVALS, _DET = _U.solve1, _U.eigvals, _U.det
+except (ImportError, AttributeError):  # pragma: no cover - numpy without the gufuncs
+    _SOLVE1 = _EIGVALS = _DET = None
+
+_F8 = np.dtype(float)
+
+
+def _plain(a, ndim) -> bool:
+    return type(a) is np.ndarray and a.dtype == _F8 and a.ndim == ndim
+
+
+def solve(A, b):
+    """``numpy.linalg.solve(A, b)`` (same result); fast path for real ``A`` (n, n) and ``b`` (n,)."""
+    if _SOLVE1 is not None and _plain(A, 2) and _plain(b, 1) and A.shape[0] == A.shape[1] == b.shape[0]:
+        with np.errstate(all="ignore"):
+            x = _SOLVE1(A, b, signature="dd->d")
+        if np.isfinite(x).all():
+            return x
+    return np.linalg.solve(A, b)  # singular (raises LinAlgError), non-finite, or not a plain case
+
+
+def eigvals(A):
+    """``numpy.linalg.eigvals(A)`` (same result: real when every eigenvalue is); fast path for real (n, n)."""
+    if _EIGVALS is not None and _plain(A, 2) and A.shape[0] == A.shape[1] and np.isfinite(A).all():
+        with np.errstate(all="ignore"):
+            w = _EIGVALS(A, signature="d->D")
+        if np.isfinite(w).all():
+            return w.real.copy() if not w.imag.any() else w
+    return np.linalg.eigvals(A)
+
+
+def det(A) -> float:
+    """``numpy.linalg.det(A)`` for a real square matrix (same result)."""
+    if _DET is not None and _plain(A, 2) and A.shape[0] == A.shape[1]:
+        return _DET(A, signature="d->d")
+    return np.linalg.det(A)

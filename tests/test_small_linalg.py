@@ -1,0 +1,29 @@
+"""bifurc.small_linalg returns numpy.linalg's numbers bit for bit, and its errors."""
+import numpy as np
+import pytest
+
+from bifurc import small_linalg as S
+
+
+def test_same_numbers_as_numpy_linalg():
+    rng = np.random.default_rng(7)
+    for n in (1, 2, 3, 4, 6):
+        for _ in range(50):
+            A, b = rng.standard_normal((n, n)), rng.standard_normal(n)
+            assert np.array_equal(S.solve(A, b), np.linalg.solve(A, b))
+            assert np.array_equal(S.solve(A.T, b), np.linalg.solve(A.T, b))
+            e, ref = S.eigvals(A), np.linalg.eigvals(A)
+            assert e.dtype == ref.dtype and np.array_equal(e, ref)
+            assert S.det(A) == np.linalg.det(A)
+    sym = np.array([[2.0, 1.0], [1.0, 3.0]])  # real eigenvalues come back real, as numpy's
+    assert S.eigvals(sym).dtype == float and np.allclose(np.sort(S.eigvals(sym)), [(5 - 5 ** .5) / 2, (5 + 5 ** .5) / 2])
+
+
+def test_singular_and_other_cases_go_to_numpy():
+    with pytest.raises(np.linalg.LinAlgError):
+        S.solve(np.zeros((2, 2)), np.ones(2))
+    with pytest.raises(np.linalg.LinAlgError):
+        S.eigvals(np.array([[np.nan, 0.0], [0.0, 1.0]]))
+    C = np.array([[1j, 0.0], [0.0, 2.0]])
+    assert np.array_equal(S.solve(C, np.ones(2)), np.linalg.solve(C, np.ones(2)))
+    assert np.array_equal(S.solve(np.eye(2), np.ones((2, 2))), np.eye(2) @ np.ones((2, 2)))
