@@ -219,6 +219,9 @@ def guess_from_integration(model, params=None, T: float = 1000.0, x0=None, metho
         if x0.shape != (model.n_states,):
             raise ModelError(f"x0 has shape {x0.shape}; expected ({model.n_states},) for states "
                              f"{', '.join(model.state_names)}")
+        # tolerances: the start is the guess itself where its residual is below Newton's tol
+        # (1e-11), so the guess is the branch's first point; at 1e-12 it lies within ~1e-11 of
+        # the Taylor integration's (at 1e-10 the printed start moved by 1e-9)
         x = settle(model, x0, float(T), model.param_vector(params), rtol=1e-12, atol=1e-14)
     if x is None:
         from ..integrate import integrate

@@ -22,9 +22,9 @@ from ..errors import IntegrationError
 
 __all__ = ["settle"]
 
-# Dormand-Prince 5(4): nodes c, stages a, 5th-order weights b (FSAL: b is the last row of a),
-# and e = b - b_hat (the embedded 4th-order solution's difference).
-_C = (0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0)
+# Dormand-Prince 5(4) (nodes 0, 1/5, 3/10, 4/5, 8/9, 1, 1: unused, the models' fields are
+# autonomous): stages a, 5th-order weights b (FSAL: b is the last row of a), and
+# e = b - b_hat (the embedded 4th-order solution's difference).
 _A = ((),
       (1 / 5,),
       (3 / 40, 9 / 40),
@@ -33,7 +33,6 @@ _A = ((),
       (9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656),
       (35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84))
 _E = np.array((71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40))
-_ROWS = [np.array(a) for a in _A]
 
 
 def settle(model, x0, T: float, p, *, rtol: float = 1e-10, atol: float = 1e-12, max_steps: int = 20000):
@@ -71,42 +70,55 @@ def settle(model, x0, T: float, p, *, rtol: float = 1e-10, atol: float = 1e-12, 
     why = model.domain_violation(y, np.asarray(pl))
     if why:
         raise IntegrationError(f"initial state: {why}", t=0.0, state=y, params=model.param_dict(pl))
-    check = bool(model.domain_descriptions)
-    k = np.empty((7, y.size))
-    k[0] = f(y.tolist(), pl)
-    if not np.all(np.isfinite(k[0])):
+    domain = model.numeric.raw("domain") if model.domain_descriptions else None
+    k1 = f(y.tolist(), pl).tolist()
+    if not all(map(math.isfinite, k1)):
         raise IntegrationError("the vector field is not finite at the initial state", t=0.0, state=y,
                                params=model.param_dict(pl))
+    y = y.tolist()
+    n = len(y)
     # Initial step (Hairer et al., sec. II.4): h with h |f| ~ 0.01 |y|, at most T.
-    scale = atol + rtol * np.abs(y)
-    d0, d1 = np.sqrt(np.mean((y / scale) ** 2)), np.sqrt(np.mean((k[0] / scale) ** 2))
+    sc = [atol + rtol * abs(v) for v in y]
+    d0 = math.sqrt(sum((v / c) ** 2 for v, c in zip(y, sc)) / n)
+    d1 = math.sqrt(sum((v / c) ** 2 for v, c in zip(k1, sc)) / n)
     h = min(T, 0.01 * d0 / d1 if d0 > 1e-5 and d1 > 1e-5 else 1e-6)
+    (a21,), (a31, a32), (a41, a42, a43), (a51, a52, a53, a54), (a61, a62, a63, a64, a65), \
+        (a71, _, a73, a74, a75, a76) = _A[1:]
+    e1, _, e3, e4, e5, e6, e7 = _E.tolist()
     t, steps = 0.0, 0
+    # The stages in plain Python floats, unrolled: for a few states this is ~2x faster than
+    # numpy's per-call overhead on arrays of two or three entries.
     while t < T:
         if steps >= max_steps:
             return None
         steps += 1
         h = min(h, T - t)
-        for s in range(1, 7):
-            y_new = y + h * (_ROWS[s] @ k[:s])  # at s = 6 the 5th-order solution
-            k[s] = f(y_new.tolist(), pl)
-        err_vec = h * (_E @ k)
-        scale = atol + rtol * np.maximum(np.abs(y), np.abs(y_new))
-        err = math.sqrt(float(np.mean((err_vec / scale) ** 2)))
+        k2 = f([v + h * a21 * q1 for v, q1 in zip(y, k1)], pl).tolist()
+        k3 = f([v + h * (a31 * q1 + a32 * q2) for v, q1, q2 in zip(y, k1, k2)], pl).tolist()
+        k4 = f([v + h * (a41 * q1 + a42 * q2 + a43 * q3) for v, q1, q2, q3 in zip(y, k1, k2, k3)], pl).tolist()
+        k5 = f([v + h * (a51 * q1 + a52 * q2 + a53 * q3 + a54 * q4)
+                for v, q1, q2, q3, q4 in zip(y, k1, k2, k3, k4)], pl).tolist()
+        k6 = f([v + h * (a61 * q1 + a62 * q2 + a63 * q3 + a64 * q4 + a65 * q5)
+                for v, q1, q2, q3, q4, q5 in zip(y, k1, k2, k3, k4, k5)], pl).tolist()
+        y_new = [v + h * (a71 * q1 + a73 * q3 + a74 * q4 + a75 * q5 + a76 * q6)
+                 for v, q1, q3, q4, q5, q6 in zip(y, k1, k3, k4, k5, k6)]  # the 5th-order solution
+        k7 = f(y_new, pl).tolist()
+        err = math.sqrt(sum((h * (e1 * q1 + e3 * q3 + e4 * q4 + e5 * q5 + e6 * q6 + e7 * q7)
+                             / (atol + rtol * max(abs(v), abs(w)))) ** 2
+                            for v, w, q1, q3, q4, q5, q6, q7 in zip(y, y_new, k1, k3, k4, k5, k6, k7)) / n)
         if not math.isfinite(err):  # NaN from the field (outside its domain): a smaller step
             h *= 0.2
             if h < 1e-14 * max(1.0, t):
-                raise IntegrationError("state is not finite", t=t, state=y, params=model.param_dict(pl))
+                raise IntegrationError("state is not finite", t=t, state=np.array(y), params=model.param_dict(pl))
             continue
         if err <= 1.0:
-            if check:
-                why = model.domain_violation(y_new, np.asarray(pl))
-                if why:
-                    raise IntegrationError(why, t=t + h, state=y, params=model.param_dict(pl))
+            if domain is not None and not all(g > 0 for g in domain(y_new, pl)):
+                raise IntegrationError(model.domain_violation(np.array(y_new), np.asarray(pl)) or "left the domain",
+                                       t=t + h, state=np.array(y), params=model.param_dict(pl))
             t = T if T - (t + h) <= 1e-15 * T else t + h
             y = y_new
-            k[0] = k[6]  # first stage of the next step (FSAL)
+            k1 = k7  # first stage of the next step (FSAL)
             h *= min(5.0, 0.9 * err ** -0.2) if err > 0 else 5.0
         else:
             h *= max(0.2, 0.9 * err ** -0.2)
-    return y
+    return np.array(y)
