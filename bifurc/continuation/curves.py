@@ -135,7 +135,8 @@ class FlowPoints(_Points):
         return np.asarray(self.model.numeric.C(y, p, u, v, w), complex)
 
     def domain_violation(self, y, p):
-        return self.model.domain_violation(np.asarray(y, float), p)
+        y, p = np.asarray(y, float), np.asarray(p, float)
+        return self.model.domain_violation(y, p, checked=y.shape == (self.ny,) and p.shape == (self.model.n_params,))
 
 
 class MapPoints(_Points):
@@ -219,7 +220,8 @@ class MapPoints(_Points):
         return c
 
     def domain_violation(self, y, p):
-        return self.model.domain_violation(np.asarray(y, float), p)
+        y, p = np.asarray(y, float), np.asarray(p, float)
+        return self.model.domain_violation(y, p, checked=y.shape == (self.ny,) and p.shape == (self.model.n_params,))
 
 
 def _defining_matrix(where, kind, A):

@@ -511,8 +511,12 @@ class Model:
         g = self.numeric.domain(x, p)
         return bool(np.all(g > 0))
 
-    def domain_violation(self, x, p) -> "str | None":
+    def domain_violation(self, x, p, *, checked: bool = False) -> "str | None":
         """Description of the first violated domain constraint at ``x`` (p a vector), else None.
+
+        ``checked=True``: the caller passes float arrays of the model's shapes, validated once
+        where its problem was built (a continuation's corrector asks at every point), and
+        the shape checks are skipped.
 
         Raises
         ------
@@ -520,18 +524,19 @@ class Model:
             If ``x`` does not have shape ``(n_states,)`` (every integrator checks its
             initial state here, so a wrong shape is named before any number is computed).
         """
-        x = np.asarray(x, dtype=float)
-        if x.shape != (self.n_states,):
-            raise ModelError(f"state has shape {x.shape}; expected ({self.n_states},) for "
-                             f"states {', '.join(self._states)}")
-        p = np.asarray(p, dtype=float)
-        if p.shape != (self.n_params,):
-            raise ParameterError(f"parameter vector has shape {p.shape}; expected ({self.n_params},) "
-                                 f"for {', '.join(self.param_names)} (see Model.param_vector)")
-        if not np.all(np.isfinite(x)):
+        if not checked:
+            x = np.asarray(x, dtype=float)
+            if x.shape != (self.n_states,):
+                raise ModelError(f"state has shape {x.shape}; expected ({self.n_states},) for "
+                                 f"states {', '.join(self._states)}")
+            p = np.asarray(p, dtype=float)
+            if p.shape != (self.n_params,):
+                raise ParameterError(f"parameter vector has shape {p.shape}; expected ({self.n_params},) "
+                                     f"for {', '.join(self.param_names)} (see Model.param_vector)")
+        if not np.isfinite(x).all():
             return "state is not finite"
         if self._domain_desc:
-            g = self.numeric.domain(np.asarray(x, float), np.asarray(p, float))
+            g = self.numeric.raw("domain")(x.tolist(), p.tolist())
             for gi, d in zip(g, self._domain_desc):
                 if not gi > 0:
                     return f"left the domain {d}"
