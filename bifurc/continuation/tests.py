@@ -68,6 +68,14 @@ def locate_zero(g: Callable, a: float, b: float, ga: float, gb: float, *, xtol: 
         evaluation succeeded).
     """
     x, gx, payload = None, None, None
+    for end, g_end in ((a, ga), (b, gb)):
+        if g_end == 0.0:
+            # an end is the zero (a branch that starts on a parameter bound): its point, at
+            # once, not the ~35 halvings towards it that regula falsi takes from a zero end
+            gx, payload = g(end)
+            if gx == 0.0:
+                return end, gx, payload, True
+            break
     for _ in range(max_iter):
         if abs(b - a) <= xtol:
             break
