@@ -122,7 +122,7 @@ class FlowPoints(_Points):
     def evaluate(self, y, p):
         """``F (n,), F_y (n, n), F_(p1,p2) (n, 2), A (n, n), A_z (n + 2, n, n)`` for z = (y, p1, p2)."""
         f, J, Jp, d2, Jpp = self._local(y, np.asarray(p, float).tolist())
-        dA = np.concatenate((np.moveaxis(d2, 2, 0), Jpp))
+        dA = np.concatenate((d2.transpose(2, 0, 1), Jpp))
         return f, J, Jp, J, dA
 
     def spectrum_matrix(self, Fy):
@@ -306,6 +306,7 @@ class CurveProblem(ZeroProblem):
         self.crossings = dict(tests)
         A = points.evaluate(self.u0[:-1], self.p0)[3]
         self.borders = Borders(self._matrix(A))
+        self._l1_memo = {}  # l1 by (state, parameters, kappa) bytes: the GH test's values, reused by the branch's meta
 
     # -- pieces ---------------------------------------------------------------
     def _p(self, u, lam):
@@ -322,6 +323,20 @@ class CurveProblem(ZeroProblem):
 
     def _matrix(self, A):
         return _defining_matrix(self.where, self.kind_name, A)
+
+    def l1_at(self, x, p, kappa, A=None) -> float:
+        """First Lyapunov coefficient at state ``x``, parameters ``p`` (``kappa = omega^2``; ``A = f_x``
+        there, the generated Jacobian where not given).
+
+        Computed once per point: the GH test (again after the borders adapt) and the branch's
+        per-point ``meta["l1"]`` ask for the same points; ``A`` is the generated Jacobian at
+        ``x, p`` either way, so ``x, p, kappa`` determine the value.
+        """
+        key = (np.asarray(x, float).tobytes(), np.asarray(p, float).tobytes(), float(kappa))
+        if key not in self._l1_memo:
+            A = self.model.numeric.J(x, p) if A is None else A
+            self._l1_memo[key] = _l1(self.model, x, p, A, kappa)
+        return self._l1_memo[key]
 
     def spectrum_matrix(self, point: PointData):
         """``A`` at a point (from its stored Jacobian)."""
@@ -418,7 +433,7 @@ class CurveProblem(ZeroProblem):
         if self.kind_name == "HB":
             kappa, _ = _kappa(ev)
             out["BT"] = kappa
-            out["GH"] = _l1(self.model, x, p, A, kappa)
+            out["GH"] = self.l1_at(x, p, kappa, A)
             if "ZH" in names:
                 out["ZH"] = float(np.linalg.det(A))
         elif self.where == "flow":
@@ -463,7 +478,7 @@ class CurveProblem(ZeroProblem):
             nd = spectrum.ns_data(point.eigenvalues)
             return _ns_coefficient(self.points, x, p, A, nd["multiplier"]) if nd else float("nan")
         if self.kind_name == "HB":
-            return _l1(self.model, x, p, A, _kappa(point.eigenvalues)[0])
+            return self.l1_at(x, p, _kappa(point.eigenvalues)[0], A)
         q, pl = null_vectors(A if self.where == "flow" else A - np.eye(self.ns))
         return float(0.5 * np.real(pl @ self.points.bilinear(x, p, q, q)))
 
@@ -674,7 +689,6 @@ def _hopf_meta(prob, branch):
     kap, l1 = np.full(len(branch), np.nan), np.full(len(branch), np.nan)
     for i in range(len(branch)):
         kap[i], _ = _kappa(branch.eigenvalues[i])
-        A = prob.model.numeric.J(branch.state[i], branch.params[i])
-        l1[i] = _l1(prob.model, branch.state[i], branch.params[i], A, kap[i])
+        l1[i] = prob.l1_at(branch.state[i], branch.params[i], kap[i])  # the GH test's value, where it ran
     branch.meta["kappa"], branch.meta["l1"] = kap, l1
     branch.meta["hopf"] = kap > 0
