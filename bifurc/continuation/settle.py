@@ -10,7 +10,9 @@ Any explicit Runge-Kutta step keeps an equilibrium fixed, so a run that settles 
 equilibrium ends on it to rounding, as the Taylor integrator does.
 
 Stiff systems would need many steps: past ``max_steps`` accepted and rejected steps
-:func:`settle` returns None and the caller integrates with a library integrator instead.
+:func:`settle` returns None and the caller integrates with a library integrator instead (the
+default budget, 5000 steps, is ~0.05 s: what a chaotic or stiff run wastes before it hands over;
+the vesicle's 200 time units take ~500).
 """
 from __future__ import annotations
 
@@ -35,7 +37,7 @@ _A = ((),
 _E = np.array((71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40))
 
 
-def settle(model, x0, T: float, p, *, rtol: float = 1e-10, atol: float = 1e-12, max_steps: int = 10000):
+def settle(model, x0, T: float, p, *, rtol: float = 1e-10, atol: float = 1e-12, max_steps: int = 5000):
     """The state of ``model``'s flow at time ``T`` from ``x0`` (Dormand-Prince 5(4), adaptive step).
 
     Parameters
