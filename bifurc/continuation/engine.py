@@ -56,6 +56,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from .. import small_linalg
 from ..errors import BifurcError, IntegrationError
 from ..newton import NewtonOptions, newton
 from .branch import Branch, BranchStatus, SpecialPoint
@@ -266,11 +267,17 @@ class _Walker:
     def correct(self, z_pred, t):
         """Newton on [F; w t . (z - z_pred)] = 0; returns (z, NewtonResult)."""
         wt = self.w * t
+        n = self.p.n
 
-        def fun_jac(z):
-            F, Ju, Jl = self.fj(z)
-            G = np.append(F, wt @ (z - z_pred))
-            J = np.vstack([np.column_stack([Ju, Jl]), wt[None, :]])
+        def fun_jac(z):  # [F; wt.(z - z_pred)] and its Jacobian, filled in place of stacking
+            F, Ju, Jl = self.p.residual_jacobian(z[:-1], z[-1])
+            G = np.empty(n + 1)
+            G[:n] = F
+            G[n] = wt @ (z - z_pred)
+            J = np.empty((n + 1, n + 1))
+            J[:n, :n] = Ju
+            J[:n, n] = np.asarray(Jl, float).reshape(-1)
+            J[n] = wt
             return G, J
 
         res = newton(None, None, z_pred, self.o.newton, fun_jac=fun_jac)
@@ -281,11 +288,15 @@ class _Walker:
 
     def tangent(self, Ju, Jl, t_prev):
         """Unit tangent (in the weighted norm) oriented like ``t_prev``."""
-        A = np.vstack([np.column_stack([Ju, Jl]), (self.w * t_prev)[None, :]])
-        rhs = np.zeros(self.p.n + 1)
+        n = self.p.n
+        A = np.empty((n + 1, n + 1))
+        A[:n, :n] = Ju
+        A[:n, n] = np.asarray(Jl, float).reshape(-1)
+        A[n] = self.w * t_prev
+        rhs = np.zeros(n + 1)
         rhs[-1] = 1.0
         try:
-            t = np.linalg.solve(A, rhs)
+            t = small_linalg.solve(A, rhs)
         except np.linalg.LinAlgError:
             t = _null_vector(np.column_stack([Ju, Jl]))
             if (self.w * t) @ t_prev < 0:

@@ -28,7 +28,7 @@ import numpy as np
 from ..errors import ModelError
 from .branch import Branch
 from .engine import PALC, ContinuationOptions, continuation
-from .. import spectrum
+from .. import small_linalg, spectrum
 from ..spectrum import IMAG_TOL, hopf_test
 from .normal_forms import first_lyapunov, fold_coefficient
 from .problem import PointData, ZeroProblem, basic_violation
@@ -106,7 +106,8 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
         why = basic_violation(u, lam, [(self._param, lam)])
         if why:
             return why
-        return self.model.domain_violation(np.asarray(u, float), np.asarray(self._p(lam)))
+        # u: the corrector's (n,) floats; the parameter vector built here: no shape checks per point
+        return self.model.domain_violation(np.asarray(u, float), np.asarray(self._p(lam), float), checked=True)
 
     def closes(self, previous: PointData, point: PointData, start: PointData, step: float) -> bool:
         """The step crosses ``lam0`` the way the start left it, at the starting equilibrium modulo the angles.
@@ -128,7 +129,7 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
 
     # -- stability ------------------------------------------------------------
     def eigenvalues(self, point: PointData):
-        return np.linalg.eigvals(point.Ju).astype(complex)
+        return small_linalg.eigvals(point.Ju).astype(complex)
 
     def test_functions(self, point: PointData):
         return np.array([hopf_test(point.eigenvalues)]) if self.test_names else np.zeros(0)
@@ -199,16 +200,36 @@ def continue_equilibrium(model, param: str, params=None, x0=None, *, lam_range=N
     return continuation(prob, method, options)
 
 
-def guess_from_integration(model, params=None, T: float = 1000.0, x0=None, method: str = "taylor"):
+def guess_from_integration(model, params=None, T: float = 1000.0, x0=None, method: str | None = None):
     """Final state of an integration over ``[0, T]``: a guess of a stable equilibrium.
 
     Angles are wrapped into ``[-period/2, period/2)`` (the integration follows
-    their lifts). Raises :class:`~bifurc.errors.IntegrationError` when the
-    integration fails.
+    their lifts). ``method`` names an integrator of :func:`bifurc.integrate`;
+    None (default) integrates a small system with the Dormand-Prince pair of
+    :func:`~bifurc.continuation.settle.settle` (no integrator library to load: the guess
+    only seeds Newton's method), and with ``"taylor"`` where that would take too many
+    steps (a stiff system) or the system is large. Raises
+    :class:`~bifurc.errors.IntegrationError` when the integration fails.
     """
-    from ..integrate import integrate
     if not (T > 0 and np.isfinite(T)):
         raise ValueError(f"T = {T!r}; expected a positive finite time")
-    tr = integrate(model, x0, float(T), model.param_dict(params), method=method)
+    x = None
+    if method is None and model.kind == "flow" and model.n_states <= _SETTLE_MAX_STATES:
+        from .settle import settle
+        x0 = model.x0 if x0 is None else np.asarray(x0, float)
+        if x0.shape != (model.n_states,):
+            raise ModelError(f"x0 has shape {x0.shape}; expected ({model.n_states},) for states "
+                             f"{', '.join(model.state_names)}")
+        # tolerances: the start is the guess itself where its residual is below Newton's tol
+        # (1e-11), so the guess is the branch's first point; at 1e-12 it lies within ~1e-11 of
+        # the Taylor integration's (at 1e-10 the printed start moved by 1e-9)
+        x = settle(model, x0, float(T), model.param_vector(params), rtol=1e-12, atol=1e-14)
+    if x is None:
+        from ..integrate import integrate
+        x = integrate(model, x0, float(T), model.param_dict(params), method=method or "taylor").x[-1]
     from ..angles import reduce_angles
-    return reduce_angles(model, tr.x[-1])
+    return reduce_angles(model, x)
+
+
+#: Largest system whose integration guess :func:`guess_from_integration` runs in plain numpy.
+_SETTLE_MAX_STATES = 8

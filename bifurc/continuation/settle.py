@@ -1,0 +1,126 @@
+"""The end state of a short integration of a small flow, without an integrator library.
+
+A continuation that starts from an integration (``--start-from-integration T``) needs only the
+state at ``T``, as a guess that Newton's method then corrects. For a system of a few states
+heyoka costs more to load (its import, the compiled integrator, its first call: ~0.2 s) than
+the whole continuation; :func:`settle` integrates with the embedded Dormand-Prince 5(4) pair
+(Hairer, Norsett & Wanner, *Solving Ordinary Differential Equations I*, 2nd ed., Springer 1993,
+sec. II.5, Table 5.2; step control of sec. II.4) on the model's generated right-hand side.
+Any explicit Runge-Kutta step keeps an equilibrium fixed, so a run that settles on a stable
+equilibrium ends on it to rounding, as the Taylor integrator does.
+
+Stiff systems would need many steps: past ``max_steps`` accepted and rejected steps
+:func:`settle` returns None and the caller integrates with a library integrator instead (the
+default budget, 5000 steps, is ~0.05 s: what a chaotic or stiff run wastes before it hands over;
+the vesicle's 200 time units take ~500).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import IntegrationError
+
+__all__ = ["settle"]
+
+# Dormand-Prince 5(4) (nodes 0, 1/5, 3/10, 4/5, 8/9, 1, 1: unused, the models' fields are
+# autonomous): stages a, 5th-order weights b (FSAL: b is the last row of a), and
+# e = b - b_hat (the embedded 4th-order solution's difference).
+_A = ((),
+      (1 / 5,),
+      (3 / 40, 9 / 40),
+      (44 / 45, -56 / 15, 32 / 9),
+      (19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729),
+      (9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656),
+      (35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84))
+_E = np.array((71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40))
+
+
+def settle(model, x0, T: float, p, *, rtol: float = 1e-10, atol: float = 1e-12, max_steps: int = 5000):
+    """The state of ``model``'s flow at time ``T`` from ``x0`` (Dormand-Prince 5(4), adaptive step).
+
+    Parameters
+    ----------
+    model : Model
+        A flow.
+    x0 : array_like, shape (n,)
+        Initial state (angles as lifts).
+    T : float
+        Final time (> 0), in the model's time unit.
+    p : array_like, shape (m,)
+        Parameter vector (:meth:`Model.param_vector`).
+    rtol, atol : float
+        Local error tolerances of the step control (relative, absolute).
+    max_steps : int
+        Budget of steps (accepted and rejected).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,), or None
+        The state at ``T``; None when the budget ran out (a stiff system: use an implicit or
+        Taylor integrator).
+
+    Raises
+    ------
+    IntegrationError
+        The state left the model's domain or turned non-finite (the last valid state attached).
+    """
+    f = model.numeric.raw("f")
+    pl = np.asarray(p, float).tolist()
+    y = np.array(x0, float)
+    why = model.domain_violation(y, np.asarray(pl))
+    if why:
+        raise IntegrationError(f"initial state: {why}", t=0.0, state=y, params=model.param_dict(pl))
+    domain = model.numeric.raw("domain") if model.domain_descriptions else None
+    k1 = f(y.tolist(), pl).tolist()
+    if not all(map(math.isfinite, k1)):
+        raise IntegrationError("the vector field is not finite at the initial state", t=0.0, state=y,
+                               params=model.param_dict(pl))
+    y = y.tolist()
+    n = len(y)
+    # Initial step (Hairer et al., sec. II.4): h with h |f| ~ 0.01 |y|, at most T.
+    sc = [atol + rtol * abs(v) for v in y]
+    d0 = math.sqrt(sum((v / c) ** 2 for v, c in zip(y, sc)) / n)
+    d1 = math.sqrt(sum((v / c) ** 2 for v, c in zip(k1, sc)) / n)
+    h = min(T, 0.01 * d0 / d1 if d0 > 1e-5 and d1 > 1e-5 else 1e-6)
+    (a21,), (a31, a32), (a41, a42, a43), (a51, a52, a53, a54), (a61, a62, a63, a64, a65), \
+        (a71, _, a73, a74, a75, a76) = _A[1:]
+    e1, _, e3, e4, e5, e6, e7 = _E.tolist()
+    t, steps = 0.0, 0
+    # The stages in plain Python floats, unrolled: for a few states this is ~2x faster than
+    # numpy's per-call overhead on arrays of two or three entries.
+    while t < T:
+        if steps >= max_steps:
+            return None
+        steps += 1
+        h = min(h, T - t)
+        k2 = f([v + h * a21 * q1 for v, q1 in zip(y, k1)], pl).tolist()
+        k3 = f([v + h * (a31 * q1 + a32 * q2) for v, q1, q2 in zip(y, k1, k2)], pl).tolist()
+        k4 = f([v + h * (a41 * q1 + a42 * q2 + a43 * q3) for v, q1, q2, q3 in zip(y, k1, k2, k3)], pl).tolist()
+        k5 = f([v + h * (a51 * q1 + a52 * q2 + a53 * q3 + a54 * q4)
+                for v, q1, q2, q3, q4 in zip(y, k1, k2, k3, k4)], pl).tolist()
+        k6 = f([v + h * (a61 * q1 + a62 * q2 + a63 * q3 + a64 * q4 + a65 * q5)
+                for v, q1, q2, q3, q4, q5 in zip(y, k1, k2, k3, k4, k5)], pl).tolist()
+        y_new = [v + h * (a71 * q1 + a73 * q3 + a74 * q4 + a75 * q5 + a76 * q6)
+                 for v, q1, q3, q4, q5, q6 in zip(y, k1, k3, k4, k5, k6)]  # the 5th-order solution
+        k7 = f(y_new, pl).tolist()
+        err = math.sqrt(sum((h * (e1 * q1 + e3 * q3 + e4 * q4 + e5 * q5 + e6 * q6 + e7 * q7)
+                             / (atol + rtol * max(abs(v), abs(w)))) ** 2
+                            for v, w, q1, q3, q4, q5, q6, q7 in zip(y, y_new, k1, k3, k4, k5, k6, k7)) / n)
+        if not math.isfinite(err):  # NaN from the field (outside its domain): a smaller step
+            h *= 0.2
+            if h < 1e-14 * max(1.0, t):
+                raise IntegrationError("state is not finite", t=t, state=np.array(y), params=model.param_dict(pl))
+            continue
+        if err <= 1.0:
+            if domain is not None and not all(g > 0 for g in domain(y_new, pl)):
+                raise IntegrationError(model.domain_violation(np.array(y_new), np.asarray(pl)) or "left the domain",
+                                       t=t + h, state=np.array(y), params=model.param_dict(pl))
+            t = T if T - (t + h) <= 1e-15 * T else t + h
+            y = y_new
+            k1 = k7  # first stage of the next step (FSAL)
+            h *= min(5.0, 0.9 * err ** -0.2) if err > 0 else 5.0
+        else:
+            h *= max(0.2, 0.9 * err ** -0.2)
+    return np.array(y)
