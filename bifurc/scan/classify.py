@@ -74,6 +74,17 @@ class ClassifyOptions:
         another start on the same torus).
     tol : float
         Integrator tolerance.
+    periodic_tol : float
+        Largest relative error bar of the turning angles' frequencies for
+        which an unstable ``p:q`` orbit's doubled ``2p:2q`` orbit is sought:
+        the averages over a periodic orbit (doubled or not) converge to ~1e-10
+        over the window, while intermittent or chaotic motion leaves error
+        bars of 1e-4 to 1e-2 (the capsule at k_e = 10), where the search
+        (Newton on a long multi-turn orbit) costs seconds and never converges.
+    reuse : bool
+        A start whose state after the transient lies on a periodic orbit
+        already found (it returns to itself after that orbit's period, with
+        its winding) joins that attractor without being classified again.
     """
 
     transient: float = 500.0
@@ -86,9 +97,12 @@ class ClassifyOptions:
     lyapunov_dt: float = 0.5
     chaos_floor: float = 0.02
     tol: float = 1e-13
+    periodic_tol: float = 1e-3
+    reuse: bool = True
 
     def __post_init__(self):
-        for name in ("transient", "T", "qp_tol", "eq_tol", "lyapunov_T", "lyapunov_dt", "chaos_floor", "tol"):
+        for name in ("transient", "T", "qp_tol", "eq_tol", "lyapunov_T", "lyapunov_dt", "chaos_floor", "tol",
+                     "periodic_tol"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise ValueError(f"ClassifyOptions.{name} = {v!r}; expected a finite number >= 0")
@@ -96,6 +110,8 @@ class ClassifyOptions:
             raise ValueError(f"ClassifyOptions.T = {self.T!r}; expected a positive number")
         if not (isinstance(self.max_q, int) and self.max_q >= 1):
             raise ValueError(f"ClassifyOptions.max_q = {self.max_q!r}; expected an integer >= 1")
+        if not isinstance(self.reuse, bool):
+            raise ValueError(f"ClassifyOptions.reuse = {self.reuse!r}; expected True or False")
         if self.lyapunov not in ("auto", "always", "never"):
             raise ValueError(f"ClassifyOptions.lyapunov = {self.lyapunov!r}; expected 'auto', 'always' or 'never'")
 
@@ -327,16 +343,54 @@ def classify_one(model, params=None, x0=None, *, sections=(), options: ClassifyO
         swinging ``"theta=0,alpha<0.2"``).
     options : ClassifyOptions
     """
-    from ..rotation import AverageOptions, RotationOptions, rotation
-    from ..rotation.locking import locked_orbit
     model = load_model(model)
     p = model.param_vector(params)
-    x = np.array(model.x0 if x0 is None else x0, float)
-    be = get_backend(model)
+    x, failed = _transient(model, p, model.x0 if x0 is None else x0, options)
+    if failed is not None:
+        return failed
+    return _settled(model, p, x, sections, options)
+
+
+def _transient(model, p, x0, options):
+    """The state after the transient, and None; or the start and an undecided Attractor saying why."""
+    x = np.array(x0, float)
     try:
-        x = be.flow(x, (0.0, options.transient), p, tol=options.tol)
+        return get_backend(model).flow(x, (0.0, options.transient), p, tol=options.tol), None
     except IntegrationError as exc:
-        return Attractor("undecided", {"message": f"the transient failed: {exc}"}, x)
+        return x, Attractor("undecided", {"message": f"the transient failed: {exc}"}, x)
+
+
+def _on_orbit(model, p, x, att, options) -> bool:
+    """Whether ``x`` lies on the periodic attractor ``att``: back to itself after its period, with its winding.
+
+    A state after the transient that returns to itself after the period of
+    a stable orbit already found (to 1e-7 relative) is on that orbit or on
+    one of the same period and winding, which :func:`_same` merges anyway.
+    """
+    from ..angles import winding_shift
+    ev = att.evidence
+    if att.kind not in ("periodic", "locked", "period-doubled") or "period" not in ev:
+        return False
+    try:
+        y = get_backend(model).flow(np.asarray(x, float), (0.0, float(ev["period"])), p, tol=options.tol)
+    except IntegrationError:
+        return False
+    d = y - x - winding_shift(model, ev.get("winding") or None)
+    return bool(np.all(np.isfinite(d)) and np.max(np.abs(d)) < 1e-7 * (1.0 + np.max(np.abs(x))))
+
+
+def _relative_error(rot, angles) -> float:
+    """Largest error bar of the turning angles' frequencies relative to the frequency (inf if none turns)."""
+    f, e = rot.frequencies, rot.errors
+    rel = [e[a] / abs(f[a]) for a in angles
+           if rot.senses.get(a, 0) != 0 and a in e and abs(f.get(a, 0.0)) > 0 and math.isfinite(e[a])]
+    return max(rel) if rel else math.inf
+
+
+def _settled(model, p, x, sections, options):
+    """:func:`classify_one` after the transient: the attractor the state ``x`` is on."""
+    from ..rotation import AverageOptions, RotationOptions, rotation
+    from ..rotation.locking import locked_orbit
     eq = _equilibrium(model, p, x, options)
     if eq is not None:
         return eq
@@ -384,7 +438,12 @@ def classify_one(model, params=None, x0=None, *, sections=(), options: ClassifyO
         torus = _section_torus(model, p, rot, angles, sections, ropts, evidence)
         if torus is not None:
             return torus
-        if rot.candidate is not None and len(angles) == 2:
+        if rot.candidate is not None and len(angles) == 2 and _relative_error(rot, angles) > options.periodic_tol:
+            # the averages do not converge like a periodic orbit's: no orbit, doubled or not, is the attractor
+            why = f"{why}; frequencies' relative error {_relative_error(rot, angles):.2g} > {options.periodic_tol:g}"
+            pn, qn = rot.candidate
+            ns = _torus_parent(model, p, rot, angles, (pn, qn))
+        elif rot.candidate is not None and len(angles) == 2:
             pn, qn = rot.candidate
             orb, winding, mu, why2 = locked_orbit(model, p, rot.averages, angles, (2 * pn, 2 * qn), ropts)
             if orb is not None:
@@ -494,7 +553,13 @@ def classify(model, params=None, starts=None, *, sections=(), options: ClassifyO
         raise ValueError(f"starts have {X.shape[1]} columns; expected {model.n_states} ({model.state_names})")
     found = []
     for i, x0 in enumerate(X):
-        a = classify_one(model, p, x0, sections=sections, options=options)
+        x, a = _transient(model, p, x0, options)
+        known = next((b for b in found if options.reuse and a is None and _on_orbit(model, p, x, b, options)), None)
+        if known is not None:
+            known.evidence["starts"].append(i)
+            continue
+        if a is None:
+            a = _settled(model, p, x, sections, options)
         for b in found:
             if _same(model, a, b):
                 b.evidence["starts"].append(i)
