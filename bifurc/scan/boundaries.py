@@ -37,7 +37,8 @@ __all__ = ["boundaries", "continue_two", "locate_on_edge", "distance_to_polyline
 MAX_TRACES = 3
 
 
-def continue_two(problem, sp, second: str, *, first_range, second_range, ds: float, ds_max: float):
+def continue_two(problem, sp, second: str, *, first_range, second_range, ds: float, ds_max: float,
+                 checkpoint=None):
     """Follow the special point ``sp`` of ``problem``'s branch in (its parameter, ``second``).
 
     The one place the two-parameter continuation is called.
@@ -52,14 +53,38 @@ def continue_two(problem, sp, second: str, *, first_range, second_range, ds: flo
     first_range, second_range : (float, float)
     ds, ds_max : float
         Steps along the curve (parameter units).
+    checkpoint : str or Path, optional
+        A file the curve's continuation state is written to after every
+        point, and resumed from when it exists: a run killed while tracing
+        goes on from its last point, with the same points as a run never
+        stopped (:mod:`bifurc.continuation.checkpoint`).
 
     Returns
     -------
     Branch
+
+    Raises
+    ------
+    KeyboardInterrupt
+        When the continuation was interrupted (the engine keeps the points
+        so far and says so; a boundary must not be taken from half a curve).
     """
-    from ..continuation import ContinuationOptions
+    from ..continuation import CheckpointOptions, ContinuationOptions
+    ck = None if checkpoint is None else CheckpointOptions(str(checkpoint), every=1, resume=True)
     opts = ContinuationOptions(direction=0, lam_min=float(second_range[0]), lam_max=float(second_range[1]),
-                               ds=ds, ds_max=ds_max, max_points=400, check_counts=False)
+                               ds=ds, ds_max=ds_max, max_points=400, check_counts=False, checkpoint=ck)
+    return _not_interrupted(_continue_two(problem, sp, second, opts, first_range, second_range))
+
+
+def _not_interrupted(branch):
+    """``branch``, unless the engine stopped it on a KeyboardInterrupt: then raise it again."""
+    from ..continuation import BranchStatus
+    if BranchStatus.INTERRUPTED in (getattr(branch, "status", None), getattr(branch, "status_backward", None)):
+        raise KeyboardInterrupt("the continuation was interrupted")
+    return branch
+
+
+def _continue_two(problem, sp, second, opts, first_range, second_range):
     try:
         from ..continuation.curves import continue_curve
     except ImportError:
@@ -134,7 +159,7 @@ def locate_on_edge(model, base, pname, lo, hi, ra, rb):
         prob = EquilibriumProblem(model, pname, p, np.asarray(att["state"], float))
         opts = ContinuationOptions(direction=0, lam_min=lo - 0.5 * span, lam_max=hi + 0.5 * span,
                                    ds=span / 20, ds_max=span / 4, max_points=200)
-        br = continuation(prob, options=opts)
+        br = _not_interrupted(continuation(prob, options=opts))
         sps = [s for s in br.special_points if s.kind in ("LP", "HB") and lo - 1e-12 <= s.lam <= hi + 1e-12]
         if sps:
             mid = 0.5 * (lo + hi)
@@ -151,8 +176,8 @@ def locate_on_edge(model, base, pname, lo, hi, ra, rb):
         if not orb.converged:
             why.append(f"the orbit at {side['params']} did not converge again ({orb.message})")
         else:
-            br = continue_cycle(pr, orb, pname, lam_range=(lo - 0.5 * span, hi + 0.5 * span),
-                                ds=span / 20, ds_max=span / 4, max_points=120)
+            br = _not_interrupted(continue_cycle(pr, orb, pname, lam_range=(lo - 0.5 * span, hi + 0.5 * span),
+                                                 ds=span / 20, ds_max=span / 4, max_points=120))
             sps = [s for s in br.special_points if s.kind in ("LPC", "PD", "NS")
                    and lo - 1e-12 <= s.lam <= hi + 1e-12]
             if sps:
@@ -193,7 +218,16 @@ def _bounds_an_attractor(cur, kind):
     return out
 
 
-def _trace(model, base, pdg, edge, recs):
+def _checkpoint_file(folder, pair, edge):
+    """The curve checkpoint of the trace from ``edge`` of the labels ``pair`` (a name safe on any disk)."""
+    import hashlib
+    if folder is None:
+        return None
+    tag = hashlib.sha1(repr((list(pair), [list(e) for e in edge])).encode()).hexdigest()[:16]
+    return folder / f"curve-{tag}.ckpt"
+
+
+def _trace(model, base, pdg, edge, recs, checkpoint=None):
     lat = pdg.lattice
     ka, kb = edge
     ra, rb = recs[ka], recs[kb]
@@ -209,7 +243,10 @@ def _trace(model, base, pdg, edge, recs):
     fw, sw = fr[1] - fr[0], sr[1] - sr[0]
     try:
         cur = continue_two(prob, sp, other, first_range=(fr[0] - 0.05 * fw, fr[1] + 0.05 * fw),
-                           second_range=(sr[0] - 0.05 * sw, sr[1] + 0.05 * sw), ds=0.01 * sw, ds_max=0.05 * sw)
+                           second_range=(sr[0] - 0.05 * sw, sr[1] + 0.05 * sw), ds=0.01 * sw, ds_max=0.05 * sw,
+                           checkpoint=checkpoint)
+    except KeyboardInterrupt:
+        raise
     except Exception as exc:  # a failed continuation leaves the boundary sampled, saying why
         return None, f"{sp.kind} at {pname} = {sp.lam:.10g} located, but its curve failed: {exc}"
     xs, ys = cur.param(pdg.x), cur.param(pdg.y)
@@ -244,9 +281,19 @@ def boundaries(model, base, pdg, *, trace: bool = True, store=None, max_traces: 
     trace : bool
         False: every boundary sampled.
     store : Store, optional
-        Boundaries already in it (a resumed run) are reused; new ones appended.
+        Checkpoints: every traced curve is appended to it as soon as it is
+        done, a pair of labels marked complete when all its curves are, and
+        the curve being traced checkpointed after each of its points (in the
+        store's ``curves/`` folder). A resumed run reuses the complete pairs
+        and the finished curves and goes on with the curve it was tracing from
+        its last point: the result is that of a run never stopped.
     max_traces : int
         Curves traced per pair of labels at most.
+
+    Raises
+    ------
+    KeyboardInterrupt
+        Passed on from a continuation (what finished is in ``store``).
     """
     lat = pdg.lattice
     labels = pdg.labels()
@@ -255,45 +302,67 @@ def boundaries(model, base, pdg, *, trace: bool = True, store=None, max_traces: 
     for ka, kb in disagreeing_edges(lat, labels):
         pair = tuple(sorted((labels[ka], labels[kb])))
         pairs.setdefault(pair, []).append((ka, kb))
-    saved = {}
+    saved, done = {}, set()
     for b in (store.boundaries() if store is not None else []):
-        saved.setdefault(tuple(b["between"]), []).append(b)
+        pair = tuple(b["between"])
+        if b.get("type") == _DONE:
+            done.add(pair)
+        else:
+            saved.setdefault(pair, []).append(b)
+    folder = None
+    if store is not None:
+        folder = store.path / "curves"
+        folder.mkdir(exist_ok=True)
     dx, dy = lat.spacing
     scale = np.array([dx, dy])
     out = []
     for pair in sorted(pairs):
-        if pair in saved and saved[pair][-1].get("complete"):
-            out.extend(saved[pair])
+        if pair in done:
+            out.extend(_public(b) for b in saved.get(pair, []))
             continue
         edges = pairs[pair]
         mids = np.array([0.5 * (np.array(lat.value(a)) + np.array(lat.value(b))) for a, b in edges])
         left = list(range(len(edges)))
-        found, why = [], []
+        # the curves this pair finished before an interruption, each with the edge it was traced from
+        found = [b for b in saved.get(pair, []) if b["type"] != "sampled"]
+        for rec in found:
+            d = distance_to_polyline(mids[left] / scale, np.asarray(rec["points"]).reshape(-1, 2) / scale)
+            left = [j for j, dj in zip(left, d) if dj > 1.5]
+        why = []
         while trace and left and len(found) < max_traces:
             i = left[len(left) // 2]
-            rec, reason = _trace(model, base, pdg, edges[i], recs)
+            rec, reason = _trace(model, base, pdg, edges[i], recs, _checkpoint_file(folder, pair, edges[i]))
             if rec is None:
                 why.append(reason)
                 break
-            found.append(rec)
             d = distance_to_polyline(mids[left] / scale, np.asarray(rec["points"]).reshape(-1, 2) / scale)
             still = [j for j, dj in zip(left, d) if dj > 1.5]
             if i in still:  # the curve misses the edge it was located on: do not loop on it
                 why.append(f"the traced {rec['type']} curve does not pass the edge it was located on")
-                found.pop()
                 break
-            left = still
-        group = []
-        for rec in found:
-            group.append({"between": list(pair), **rec})
-        if left:
-            group.append({"type": "sampled", "between": list(pair), "points": mids[left].tolist(),
-                          "message": ("sampled (midpoints of differing neighbours): "
-                                      + ("; ".join(why) if why else ("tracing off" if not trace else
-                                                                    f"{len(found)} curves traced, these edges left")))})
-        group[-1]["complete"] = True
-        for g in group:
+            rec = {"between": list(pair), **rec}
+            found.append(rec)
             if store is not None:
-                store.add_boundary(g)
-        out.extend(group)
+                store.add_boundary(rec)
+            left = still
+        group = list(found)
+        if left:
+            samp = {"type": "sampled", "between": list(pair), "points": mids[left].tolist(),
+                    "message": ("sampled (midpoints of differing neighbours): "
+                                + ("; ".join(why) if why else ("tracing off" if not trace else
+                                                              f"{len(found)} curves traced, these edges left")))}
+            group.append(samp)
+            if store is not None:
+                store.add_boundary(samp)
+        if store is not None:
+            store.add_boundary({"type": _DONE, "between": list(pair)})
+        out.extend(_public(b) for b in group)
     return out
+
+
+#: The record that marks a pair of labels' boundaries complete in the store.
+_DONE = "pair complete"
+
+
+def _public(b):
+    return {k: v for k, v in b.items() if k != "complete"}

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["Lattice", "lattice_for", "coarse_points", "refine", "disagreeing_edges"]
+__all__ = ["Lattice", "lattice_for", "coarse_points", "refine", "leaf_cells", "disagreeing_edges"]
 
 
 @dataclass(frozen=True)
@@ -127,6 +127,30 @@ def refine(lat: Lattice, labels: dict):
             continue
         stack.extend([(i, j, h), (i + h, j, h), (i, j + h, h), (i + h, j + h, h)])
     return sorted(need)
+
+
+def leaf_cells(lat: Lattice, labels: dict):
+    """The leaves of the quadtree the labels define: ``(i, j, s)`` cells of side ``s`` (lattice units).
+
+    A cell is a leaf when its corners agree, when it has spacing 1, or when
+    a corner or child point is missing (an interrupted run); the leaves tile
+    the lattice's square. The same walk as :func:`refine`.
+    """
+    out = []
+    stack = _cells(lat)
+    while stack:
+        i, j, s = stack.pop()
+        corners = [(i, j), (i + s, j), (i, j + s), (i + s, j + s)]
+        if any(c not in labels for c in corners) or s == 1 or len({labels[c] for c in corners}) == 1:
+            out.append((i, j, s))
+            continue
+        h = s // 2
+        kids = [(i + h, j), (i, j + h), (i + h, j + h), (i + s, j + h), (i + h, j + s)]
+        if any(k not in labels for k in kids):
+            out.append((i, j, s))
+            continue
+        stack.extend([(i, j, h), (i + h, j, h), (i, j + h, h), (i + h, j + h, h)])
+    return sorted(out)
 
 
 def disagreeing_edges(lat: Lattice, labels: dict):

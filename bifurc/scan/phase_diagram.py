@@ -275,8 +275,18 @@ def phase_diagram(model, params, x: str, x_range, y: str, y_range, *,
     pdg = PhaseDiagram(x, y, lat.x_range, lat.y_range, fixed, cells, [], lat, status, message, 0.0, computed)
     if status == "complete":
         from .boundaries import boundaries
-        pdg.boundaries = boundaries(model, base, pdg, trace=options.trace, store=store)
-        pdg.message = (f"{len(cells)} points ({computed} computed now) of a {lat.n + 1} x {lat.n + 1} lattice; "
-                       f"{len(pdg.boundaries)} boundaries")
+        try:
+            with _sigterm_as_interrupt():
+                pdg.boundaries = boundaries(model, base, pdg, trace=options.trace, store=store)
+        except KeyboardInterrupt as exc:
+            # every point is computed; the boundaries finished so far (and the curve being traced, up to
+            # its last point) are in the store
+            pdg.status = "interrupted"
+            pdg.message = (f"interrupted ({exc or 'Ctrl-C'}) while tracing the boundaries; "
+                           + (f"the points, the finished curves and the curve being traced are kept in {out}: "
+                              "resume with resume=True (--resume)" if out else "nothing was saved"))
+        else:
+            pdg.message = (f"{len(cells)} points ({computed} computed now) of a {lat.n + 1} x {lat.n + 1} "
+                           f"lattice; {len(pdg.boundaries)} boundaries")
     pdg.seconds = time.perf_counter() - t0
     return pdg
