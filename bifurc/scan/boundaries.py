@@ -52,7 +52,11 @@ def continue_two(problem, sp, second: str, *, first_range, second_range, ds: flo
     second : str
     first_range, second_range : (float, float)
     ds, ds_max : float
-        Steps along the curve (parameter units).
+        Steps along the curve (parameter units). The smallest step is
+        ``ds / 20``: a boundary needs no finer steps, and a curve whose
+        corrector fails there (a cycle curve near the tip of a tongue, where
+        the shooting residual stalls near 1e-10) ends instead of crawling
+        through hundreds of points of 1e-7.
     checkpoint : str or Path, optional
         A file the curve's continuation state is written to after every
         point, and resumed from when it exists: a run killed while tracing
@@ -72,7 +76,8 @@ def continue_two(problem, sp, second: str, *, first_range, second_range, ds: flo
     from ..continuation import CheckpointOptions, ContinuationOptions
     ck = None if checkpoint is None else CheckpointOptions(str(checkpoint), every=1, resume=True)
     opts = ContinuationOptions(direction=0, lam_min=float(second_range[0]), lam_max=float(second_range[1]),
-                               ds=ds, ds_max=ds_max, max_points=400, check_counts=False, checkpoint=ck)
+                               ds=ds, ds_min=0.05 * ds, ds_max=ds_max, max_points=400, check_counts=False,
+                               checkpoint=ck)
     return _not_interrupted(_continue_two(problem, sp, second, opts, first_range, second_range))
 
 
