@@ -2,24 +2,30 @@
 
 For each pair of labels that meet (neighbouring computed points that
 differ, :func:`bifurc.scan.grid.disagreeing_edges`), one such edge is taken
-and its bifurcation located by one-parameter continuation along it:
+and its bifurcation located by one-parameter continuation along it
+(:func:`locate_on_edge`), trying every attractor of either side:
 
-- an equilibrium on one side (the vesicle's TT): continue it in the edge's
-  parameter from that side; a fold (LP) or Hopf point (HB) between the two
-  points is the boundary's special point;
-- a periodic orbit on one side: continue it (:func:`bifurc.periodic.continue_cycle`);
-  a fold (LPC), flip (PD) or torus (NS) point between them is.
+- an equilibrium (the vesicle's TT): continued in the edge's parameter; a
+  fold (LP) or Hopf point (HB) between the two points is the boundary's
+  special point;
+- a periodic orbit (the capsule's TT orbit, a locked Sync orbit, a PD orbit):
+  continued (:func:`bifurc.periodic.continue_cycle`); a fold of cycles (LPC:
+  the edge of a locking tongue), a flip (PD), a torus point (NS: TT/SW), or an
+  end at a homoclinic loop (HOM) or a graze (GR) between them is.
 
-The special point is then followed in both parameters
-(:func:`continue_two`, the one call site of the two-parameter continuation:
-``bifurc.continuation.curves.continue_curve`` where it exists, else
-:func:`bifurc.continue_codim2` / :func:`bifurc.periodic.continue_cycle_curve`),
-and the curve's points inside the box are the boundary. Sampled edges further
-than 1.5 lattice cells from every traced curve of the pair start another
-trace (up to ``max_traces``); what is still unexplained — a boundary with no
-continuation formulation (the vesicle's SW/TB grazing of alpha = 0, the
-onset of intermittency) or where no special point lay on the edge — stays
-*sampled*: the midpoints of the differing edges, with the reason.
+The special point is then followed in both parameters (:func:`continue_two`,
+the one call site of the two-parameter continuations:
+``bifurc.continuation.curves.continue_curve`` for LP, HB, LPC, PD, NS;
+:data:`TRACERS` for the others: HOM by
+:func:`bifurc.periodic.homoclinic_curve.continue_homoclinic_curve`, GR once
+:func:`register_tracer` gives it one), checkpointed after every point when
+the run has a store, and the curve's points inside the box are the
+boundary. Sampled edges further than 1.5 lattice cells from every traced
+curve of the pair start another trace (up to ``max_traces``); what is still
+unexplained — a boundary with no continuation formulation (between tori,
+chaos, intermittent SW+TB), a located kind with no tracer (GR for now), or
+an edge with no special point on it — stays ``"type": "sampled"``: the
+midpoints of the differing edges, with the reason in its ``message``.
 
 Hopf curves keep only their Hopf part (the neutral-saddle part, real
 eigenvalues of opposite sign, is no boundary), and every curve only the
@@ -32,7 +38,8 @@ import numpy as np
 
 from .grid import disagreeing_edges
 
-__all__ = ["boundaries", "continue_two", "locate_on_edge", "distance_to_polyline"]
+__all__ = ["boundaries", "continue_two", "locate_on_edge", "distance_to_polyline", "register_tracer",
+           "TRACERS", "CYCLE_KINDS", "NoFormulation"]
 
 MAX_TRACES = 3
 
@@ -89,21 +96,49 @@ def _not_interrupted(branch):
     return branch
 
 
+def _homoclinic_curve(problem, sp, second, *, first_range, second_range, options):
+    from ..periodic.homoclinic_curve import continue_homoclinic_curve
+    return continue_homoclinic_curve(problem, sp, second, second_range=second_range, options=options)
+
+
+#: Two-parameter continuations of the special points that :func:`bifurc.continuation.curves.continue_curve`
+#: does not follow, by kind: ``fn(problem, sp, second, *, first_range, second_range, options) -> Branch``
+#: with ``branch.param(name)`` along the curve. ``GR`` (the grazing curve) is not here yet:
+#: :func:`register_tracer` adds it, and until then a located graze leaves its boundary sampled, saying so.
+TRACERS = {"HOM": _homoclinic_curve}
+
+
+def register_tracer(kind: str, fn) -> None:
+    """Let the boundaries whose located point is a ``kind`` (e.g. ``"GR"``) be traced by ``fn``.
+
+    ``fn(problem, sp, second, *, first_range, second_range, options)``
+    follows the special point ``sp`` of the one-parameter cycle problem
+    ``problem`` in ``(problem.param_name, second)`` and returns a Branch
+    (``branch.param(name)`` per point; ``status`` INTERRUPTED on Ctrl-C, as
+    the engine's continuation gives). ``options`` is the
+    :class:`~bifurc.continuation.ContinuationOptions` of every traced curve,
+    its checkpoint included: pass it on to the engine and the curve resumes
+    after a kill like the others.
+    """
+    if not (isinstance(kind, str) and kind and callable(fn)):
+        raise ValueError(f"register_tracer({kind!r}, {fn!r}): expected a special point kind and a callable")
+    TRACERS[kind] = fn
+
+
 def _continue_two(problem, sp, second, opts, first_range, second_range):
-    try:
-        from ..continuation.curves import continue_curve
-    except ImportError:
-        continue_curve = None
-    if continue_curve is not None:
-        return continue_curve(problem, sp, second, first_range=first_range, second_range=second_range,
-                              options=opts)
-    if sp.kind in ("LP", "HB"):
-        from ..continuation import continue_codim2
-        return continue_codim2(problem.model, sp, problem.param_name, second, options=opts,
-                               first_range=first_range)
-    from ..periodic import continue_cycle_curve
-    return continue_cycle_curve(problem, sp, second, first_range=first_range, second_range=second_range,
+    if sp.kind in TRACERS:
+        return TRACERS[sp.kind](problem, sp, second, first_range=first_range, second_range=second_range,
                                 options=opts)
+    if sp.kind not in _CRITICAL:
+        raise NoFormulation(f"{sp.kind} located at {problem.param_name} = {sp.lam:.10g}, but no two-parameter "
+                            f"continuation of {sp.kind} points is registered (bifurc.scan.boundaries."
+                            f"register_tracer({sp.kind!r}, fn))")
+    from ..continuation.curves import continue_curve
+    return continue_curve(problem, sp, second, first_range=first_range, second_range=second_range, options=opts)
+
+
+class NoFormulation(ValueError):
+    """A boundary point was located, but its kind has no two-parameter continuation (yet)."""
 
 
 def distance_to_polyline(pts, curve) -> np.ndarray:
@@ -128,25 +163,36 @@ def _attractors(rec):
     return rec["evidence"].get("attractors", [])
 
 
-def _equilibrium_side(recs):
+def _sides(recs, kinds):
+    """``(record, attractor)`` of every attractor of the given kinds on either side (first side first)."""
+    out = []
     for r in recs:
         for a in _attractors(r):
-            if a["kind"] == "equilibrium":
-                return r, a
-    return None, None
+            if a["kind"] in kinds and (a["kind"] == "equilibrium" or "period" in a["evidence"]):
+                out.append((r, a))
+    return out
 
 
-def _cycle_side(recs):
-    for r in recs:
-        for a in _attractors(r):
-            ev = a["evidence"]
-            if a["kind"] in ("periodic", "locked", "period-doubled") and "period" in ev:
-                return r, a
-    return None, None
+#: Special points of a one-parameter cycle branch that bound a region: LPC, PD, NS, and the ends HOM
+#: (a homoclinic loop, :mod:`bifurc.periodic.homoclinic`) and GR (grazing, :mod:`bifurc.periodic.grazing`).
+CYCLE_KINDS = ("LPC", "PD", "NS", "HOM", "GR")
+
+
+def _nearest_inside(sps, kinds, lo, hi):
+    sps = [s for s in sps if s.kind in kinds and lo - 1e-12 <= s.lam <= hi + 1e-12]
+    mid = 0.5 * (lo + hi)
+    return min(sps, key=lambda s: abs(s.lam - mid)) if sps else None
 
 
 def locate_on_edge(model, base, pname, lo, hi, ra, rb):
     """The bifurcation between the points of records ``ra``, ``rb`` (differing in ``pname``).
+
+    Every equilibrium, then every periodic orbit, of either side is
+    continued in ``pname`` along the edge (from its own side, half an edge
+    beyond the other); the first with a special point inside ``[lo, hi]``
+    gives it: LP or HB of an equilibrium; LPC (a locked orbit's saddle-node:
+    a tongue edge), PD, NS (the torus of a TT orbit), or an end at a
+    homoclinic loop (HOM) or a graze (GR) of a cycle.
 
     Returns
     -------
@@ -158,20 +204,17 @@ def locate_on_edge(model, base, pname, lo, hi, ra, rb):
     from ..continuation.equilibria import EquilibriumProblem
     span = hi - lo
     why = []
-    side, att = _equilibrium_side((ra, rb))
-    if side is not None:
+    for side, att in _sides((ra, rb), ("equilibrium",)):
         p = {**base, **side["params"]}
         prob = EquilibriumProblem(model, pname, p, np.asarray(att["state"], float))
         opts = ContinuationOptions(direction=0, lam_min=lo - 0.5 * span, lam_max=hi + 0.5 * span,
                                    ds=span / 20, ds_max=span / 4, max_points=200)
         br = _not_interrupted(continuation(prob, options=opts))
-        sps = [s for s in br.special_points if s.kind in ("LP", "HB") and lo - 1e-12 <= s.lam <= hi + 1e-12]
-        if sps:
-            mid = 0.5 * (lo + hi)
-            return prob, min(sps, key=lambda s: abs(s.lam - mid))
-        why.append(f"no LP or HB of the equilibrium with {pname} in [{lo:.6g}, {hi:.6g}]")
-    side, att = _cycle_side((ra, rb))
-    if side is not None:
+        sp = _nearest_inside(br.special_points, ("LP", "HB"), lo, hi)
+        if sp is not None:
+            return prob, sp
+        why.append(f"no LP or HB of the equilibrium at {side['params']} with {pname} in [{lo:.6g}, {hi:.6g}]")
+    for side, att in _sides((ra, rb), ("periodic", "locked", "period-doubled")):
         from ..periodic import CycleGuess, CycleProblem, solve_cycle
         from ..periodic.continuation import CycleContinuationProblem, continue_cycle
         ev = att["evidence"]
@@ -180,22 +223,21 @@ def locate_on_edge(model, base, pname, lo, hi, ra, rb):
         orb = solve_cycle(pr, CycleGuess(np.asarray(att["state"], float), float(ev["period"])))
         if not orb.converged:
             why.append(f"the orbit at {side['params']} did not converge again ({orb.message})")
-        else:
-            br = _not_interrupted(continue_cycle(pr, orb, pname, lam_range=(lo - 0.5 * span, hi + 0.5 * span),
-                                                 ds=span / 20, ds_max=span / 4, max_points=120))
-            sps = [s for s in br.special_points if s.kind in ("LPC", "PD", "NS")
-                   and lo - 1e-12 <= s.lam <= hi + 1e-12]
-            if sps:
-                mid = 0.5 * (lo + hi)
-                return CycleContinuationProblem(pr, pname, orb), min(sps, key=lambda s: abs(s.lam - mid))
-            why.append(f"no LPC, PD or NS of the {ev.get('winding')} orbit with {pname} in [{lo:.6g}, {hi:.6g}]")
+            continue
+        br = _not_interrupted(continue_cycle(pr, orb, pname, lam_range=(lo - 0.5 * span, hi + 0.5 * span),
+                                             ds=span / 20, ds_max=span / 4, max_points=120))
+        sp = _nearest_inside(br.special_points, CYCLE_KINDS, lo, hi)
+        if sp is not None:
+            return CycleContinuationProblem(pr, pname, orb), sp
+        why.append(f"no {', '.join(CYCLE_KINDS)} of the {ev.get('winding')} orbit at {side['params']} with "
+                   f"{pname} in [{lo:.6g}, {hi:.6g}]")
     if not why:
         why.append("neither side is an equilibrium or a periodic orbit: no continuation formulation "
-                   "(a torus, chaos, or a grazing/homoclinic boundary)")
+                   "(a torus, chaos, intermittency)")
     return None, "; ".join(why)
 
 
-_CRITICAL = {"LP": 1, "HB": 2, "LPC": 1, "PD": 1, "NS": 2}
+_CRITICAL = {"LP": 1, "HB": 2, "LPC": 1, "PD": 1, "NS": 2}  # critical eigenvalues (multipliers) per kind
 
 
 def _bounds_an_attractor(cur, kind):
@@ -252,6 +294,8 @@ def _trace(model, base, pdg, edge, recs, checkpoint=None):
                            checkpoint=checkpoint)
     except KeyboardInterrupt:
         raise
+    except NoFormulation as exc:
+        return None, f"{exc}: sampled"
     except Exception as exc:  # a failed continuation leaves the boundary sampled, saying why
         return None, f"{sp.kind} at {pname} = {sp.lam:.10g} located, but its curve failed: {exc}"
     xs, ys = cur.param(pdg.x), cur.param(pdg.y)
