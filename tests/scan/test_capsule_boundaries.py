@@ -1,0 +1,59 @@
+"""The capsule's periodic-orbit boundaries are traced: TT/SW is the TT orbit's torus (NS) curve, the
+Sync SW 0:2:1 tongue's edge a fold of cycles (LPC).
+
+Truth: MODEL.md's values at k_e = 1, gamma = 1.2 (TT below eta_in = 5.7484; Sync SW 0:2:1 from
+6.094), and, at other points of each traced curve, an independent one-parameter cycle
+continuation in eta_in at that point's gamma, whose NS (LPC) must lie within 1e-6.
+"""
+import numpy as np
+import pytest
+
+import bifurc
+from bifurc.periodic import CycleGuess, CycleProblem, solve_cycle
+from bifurc.periodic.continuation import continue_cycle
+from bifurc.scan.boundaries import continue_two, locate_on_edge
+from bifurc.scan.modes import capsule_modes
+
+M = bifurc.load_model("capsule")
+BASE = M.param_dict(M.param_vector({"k_e": 1.0, "gamma": 1.2}))
+
+
+def _record(eta, gamma=1.2):
+    cl = capsule_modes(M, {**BASE, "eta_in": eta, "gamma": gamma})
+    return {"params": {"eta_in": eta, "gamma": gamma}, "label": cl.label,
+            "evidence": {"attractors": [a.to_dict() for a in cl.attractors]}}
+
+
+def _kind_along_eta(att, gamma, kind, lo, hi):
+    """The ``kind`` points of the orbit ``att`` continued in eta_in at ``gamma`` (independent run)."""
+    ev = att["evidence"]
+    p = {**BASE, "eta_in": att["eta"], "gamma": gamma}
+    pr = CycleProblem(M, p, ev["winding"])
+    orb = solve_cycle(pr, CycleGuess(np.asarray(att["state"], float), float(ev["period"])))
+    assert orb.converged
+    br = continue_cycle(pr, orb, "eta_in", lam_range=(lo, hi), ds=0.005, ds_max=0.02, max_points=200)
+    return [s.lam for s in br.special_points if s.kind == kind]
+
+
+@pytest.mark.parametrize("a, b, labels, kind, paper", [
+    (5.7, 5.8, ("TT", "SW"), "NS", 5.7484),
+    (6.0, 6.1, ("SW", "Sync SW 0:2:1"), "LPC", 6.094),
+])
+def test_capsule_boundary_is_its_cycle_bifurcation_curve(a, b, labels, kind, paper):
+    ra, rb = _record(a), _record(b)
+    assert (ra["label"], rb["label"]) == labels
+    prob, sp = locate_on_edge(M, BASE, "eta_in", a, b, ra, rb)
+    assert prob is not None, sp
+    assert sp.kind == kind and abs(sp.lam - paper) < 6e-4  # MODEL.md's values, to their digits
+    # gamma within 1.18-1.22, where eta_in = 6.1 stays inside the 0:2:1 tongue (its independent check's start)
+    cur = continue_two(prob, sp, "gamma", first_range=(5.4, 6.4), second_range=(1.18, 1.22), ds=0.004,
+                       ds_max=0.02)
+    eta, gam = cur.param("eta_in"), cur.param("gamma")
+    assert gam.min() < 1.185 and gam.max() > 1.215
+    # the orbit on the side that bifurcates, continued again at other gammas of the curve
+    side = ra if labels[0] in ("TT", "SW") and kind == "NS" else rb
+    att = dict(next(x for x in side["evidence"]["attractors"] if "period" in x["evidence"]), eta=side["params"]["eta_in"])
+    for k in (0, len(eta) - 1):
+        lo, hi = sorted((eta[k], att["eta"]))
+        lams = _kind_along_eta(att, gam[k], kind, lo - 0.01, hi + 0.01)
+        assert lams and min(abs(l - eta[k]) for l in lams) < 1e-6, (gam[k], eta[k], lams)
