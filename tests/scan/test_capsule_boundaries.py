@@ -57,3 +57,34 @@ def test_capsule_boundary_is_its_cycle_bifurcation_curve(a, b, labels, kind, pap
         lo, hi = sorted((eta[k], att["eta"]))
         lams = _kind_along_eta(att, gam[k], kind, lo - 0.01, hi + 0.01)
         assert lams and min(abs(l - eta[k]) for l in lams) < 1e-6, (gam[k], eta[k], lams)
+
+
+def test_capsule_period_doubling_boundary_is_its_pd_curve():
+    """k_e = 8, eta_in = 5: the TB orbit period-doubles near gamma = 0.24 (issue 12); the boundary
+    between 'TB with no TT' and 'PD TB with no TT' is that PD point's curve in (eta_in, gamma)."""
+    base = M.param_dict(M.param_vector({"k_e": 8.0, "eta_in": 5.0}))
+
+    def rec(g):
+        cl = capsule_modes(M, {**base, "gamma": g})
+        return {"params": {"eta_in": 5.0, "gamma": g}, "label": cl.label,
+                "evidence": {"attractors": [a.to_dict() for a in cl.attractors]}}
+
+    ra, rb = rec(0.23), rec(0.24)
+    assert (ra["label"], rb["label"]) == ("TB with no TT", "PD TB with no TT")
+    prob, sp = locate_on_edge(M, base, "gamma", 0.23, 0.24, ra, rb)
+    assert prob is not None, sp
+    assert sp.kind == "PD" and 0.23 < sp.lam < 0.24
+    cur = continue_two(prob, sp, "eta_in", first_range=(0.2, 0.3), second_range=(4.9, 5.1), ds=0.004, ds_max=0.02)
+    eta, gam = cur.param("eta_in"), cur.param("gamma")
+    assert eta.min() < 4.92 and eta.max() > 5.08
+    att = next(x for x in ra["evidence"]["attractors"] if "period" in x["evidence"])
+    for k in (0, len(eta) - 1):
+        # independent: the TB orbit at (eta_k, gamma = 0.23) continued in gamma
+        p = {**base, "eta_in": eta[k], "gamma": 0.23}
+        pr = CycleProblem(M, p, att["evidence"]["winding"])
+        orb = solve_cycle(pr, CycleGuess(np.asarray(att["state"], float), float(att["evidence"]["period"])))
+        assert orb.converged
+        br = continue_cycle(pr, orb, "gamma", lam_range=(0.225, gam[k] + 0.005), ds=0.002, ds_max=0.005,
+                            max_points=100)
+        lams = [s.lam for s in br.special_points if s.kind == "PD"]
+        assert lams and min(abs(l - gam[k]) for l in lams) < 1e-6, (eta[k], gam[k], lams)
