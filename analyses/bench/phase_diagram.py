@@ -4,8 +4,9 @@ The capsule's (eta_in, gamma) diagram over (3, 9) x (0.05, 2) at k_e = 1 and 10
 (the paper's Figs. 4 and 11), a quadtree of 5 x 5 coarse points refined to 9 x 9,
 sampling only (no tracing), serially, twice in the same run: with the
 classifier's defaults and with its shortcuts off (``ClassifyOptions(reuse=False,
-periodic_tol=1e300)``: every start classified from scratch, the doubled orbit
-sought wherever a ratio is named). Reported: points, CPU seconds and points per
+periodic_tol=1e300, lyapunov_spread=1)``: every start classified from scratch,
+the doubled orbit sought wherever a ratio is named, the Lyapunov frame
+renormalised every 0.5 time units). Reported: points, CPU seconds and points per
 CPU second of each, their ratio, and how many points got a different label
 (the shortcuts must change none).
 
@@ -26,7 +27,7 @@ from bifurc.scan.executors import SerialExecutor  # noqa: E402
 from bifurc.scan.phase_diagram import PhaseDiagramOptions, phase_diagram  # noqa: E402
 
 SECTION_NAME = "phase_diagram"
-BASELINE = ClassifyOptions(reuse=False, periodic_tol=1e300)
+BASELINE = ClassifyOptions(reuse=False, periodic_tol=1e300, lyapunov_spread=1.0)
 
 
 def _diagram(k_e, resolution, classify):

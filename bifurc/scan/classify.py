@@ -67,6 +67,9 @@ class ClassifyOptions:
         ``auto``: only when neither an equilibrium, an orbit nor a torus was shown.
     lyapunov_T, lyapunov_dt : float
         Window and renormalisation interval of the exponents.
+    lyapunov_spread : float
+        :attr:`~bifurc.scan.lyapunov.LyapunovOptions.spread`: intervals merged
+        where the tangent frame stretches slowly (1: none).
     chaos_floor : float
         Smallest largest-exponent called chaotic (per time unit): exponents of
         regular motion converge to 0 only like ``1/T`` (a capsule torus near
@@ -95,6 +98,7 @@ class ClassifyOptions:
     lyapunov: str = "auto"
     lyapunov_T: float = 400.0
     lyapunov_dt: float = 0.5
+    lyapunov_spread: float = 1e6
     chaos_floor: float = 0.02
     tol: float = 1e-13
     periodic_tol: float = 1e-3
@@ -227,6 +231,7 @@ def _cycle(model, p, x, options, winding=None):
 
 def _lyapunov(model, p, x, options):
     res = lyapunov_spectrum(model, p, x, LyapunovOptions(T=options.lyapunov_T, dt=options.lyapunov_dt,
+                                                         spread=options.lyapunov_spread,
                                                          tol=max(options.tol, 1e-12)))
     if not res.ok:
         return None, res.message

@@ -22,7 +22,10 @@ from ..backends import get_backend
 from ..errors import IntegrationError
 from ..model import load_model
 
-__all__ = ["LyapunovOptions", "LyapunovResult", "lyapunov_spectrum"]
+__all__ = ["LyapunovOptions", "LyapunovResult", "lyapunov_spectrum", "MAX_MERGE"]
+
+#: Most intervals ``dt`` integrated between two renormalisations (:attr:`LyapunovOptions.spread`).
+MAX_MERGE = 32
 
 
 @dataclass(frozen=True)
@@ -42,6 +45,17 @@ class LyapunovOptions:
         Number of exponents (the largest ``k``); None: all.
     tol : float
         Integrator tolerance.
+    spread : float
+        Largest stretching ratio ``max |R_ii| / min |R_ii|`` allowed over one
+        renormalisation: where the frame stretches slowly (the capsule's
+        exponents are ~0.01-0.1) up to :data:`MAX_MERGE` intervals ``dt`` are
+        integrated at once, as many as keep the ratio measured over the last
+        interval below ``spread``. The sums of ``log |R_ii|`` over the window
+        do not depend on where the frame is renormalised (the QR factors of a
+        product telescope), so this changes rounding only, not the exponents;
+        the integrations, QR factorisations and their overhead are fewer (the
+        Lorenz system, ratio ~2e3 per dt = 0.5, is never merged). 1 merges
+        nothing.
     """
 
     T: float = 200.0
@@ -49,6 +63,7 @@ class LyapunovOptions:
     dt: float = 0.5
     k: int | None = None
     tol: float = 1e-12
+    spread: float = 1e6
 
     def __post_init__(self):
         for name in ("T", "dt", "tol"):
@@ -59,6 +74,8 @@ class LyapunovOptions:
             raise ValueError(f"LyapunovOptions.transient = {self.transient!r}; expected a finite number >= 0")
         if self.dt > self.T / 4:
             raise ValueError(f"LyapunovOptions.dt = {self.dt!r}; expected at most T/4 = {self.T / 4:g}")
+        if not (isinstance(self.spread, (int, float)) and math.isfinite(self.spread) and self.spread >= 1):
+            raise ValueError(f"LyapunovOptions.spread = {self.spread!r}; expected a finite number >= 1")
         if self.k is not None and not (isinstance(self.k, int) and self.k >= 1):
             raise ValueError(f"LyapunovOptions.k = {self.k!r}; expected None or an integer >= 1")
 
@@ -133,16 +150,24 @@ def lyapunov_spectrum(model, params=None, x0=None, options: LyapunovOptions = Ly
         if options.transient > 0:
             x = be.flow(x, (0.0, options.transient), p, tol=options.tol)
             t = options.transient
-        for i in range(steps):
-            x, Phi = be.flow_jacobian(x, (t, t + dt), p, tol=options.tol)
-            t += dt
+        i, m, renorm = 0, 1, 0
+        while i < steps:
+            j = min(i + m, half if i < half else steps)  # the half window ends on a renormalisation
+            x, Phi = be.flow_jacobian(x, (t, t + (j - i) * dt), p, tol=options.tol)
+            t += (j - i) * dt
             Q, R = np.linalg.qr(Phi @ Q)
             d = np.abs(np.diag(R))
             if not np.all(np.isfinite(d)) or np.any(d == 0):
                 return LyapunovResult(np.zeros(0), np.zeros(0), x, "failed",
                                       f"the tangent frame degenerated at t = {t:.6g}")
-            sums += np.log(d)
-            if i + 1 == half:
+            ld = np.log(d)
+            sums += ld
+            renorm += 1
+            # log of the stretching ratio per interval dt, measured over this renormalisation
+            rate = (np.max(ld) - np.min(ld)) / (j - i) if k > 1 else abs(ld[0]) / (j - i)
+            m = int(min(MAX_MERGE, max(1, math.floor(math.log(options.spread) / max(rate, 1e-300)))))
+            i = j
+            if i == half:
                 sums_half = sums.copy()
     except IntegrationError as exc:
         return LyapunovResult(np.zeros(0), np.zeros(0), x, "failed", str(exc))
@@ -150,4 +175,5 @@ def lyapunov_spectrum(model, params=None, x0=None, options: LyapunovOptions = Ly
     first = sums_half / (half * dt)
     order = np.argsort(-full)
     return LyapunovResult(full[order], np.abs(full - first)[order], x, "ok",
-                          f"Benettin, {steps} QR renormalisations every {dt:.3g} over T = {options.T:g}")
+                          f"Benettin, {renorm} QR renormalisations (every {dt:.3g} or a multiple) over "
+                          f"T = {options.T:g}")

@@ -21,6 +21,23 @@ def test_lorenz_largest_exponent_is_the_published_one():
     assert r.exponents.sum() == pytest.approx(-(10 + 1 + 8 / 3), abs=1e-6)
 
 
+def test_merged_renormalisations_give_the_same_exponents():
+    # the sums of log|R_ii| telescope: renormalising less often (where the frame stretches slowly) changes
+    # rounding only; the reference renormalises every dt (spread = 1)
+    p = {"k_e": 1.0, "eta_in": 6.0, "gamma": 1.2}
+    x0 = [0.3, 0.3, 0.0]
+    ref = lyapunov_spectrum("capsule", p, x0, LyapunovOptions(T=100.0, transient=100.0, spread=1.0))
+    got = lyapunov_spectrum("capsule", p, x0, LyapunovOptions(T=100.0, transient=100.0))
+    assert ref.ok and got.ok
+    assert np.max(np.abs(got.exponents - ref.exponents)) < 1e-8
+    assert np.max(np.abs(got.errors - ref.errors)) < 1e-8
+    n_ref, n_got = (int(r.message.split(",")[1].split()[0]) for r in (ref, got))
+    assert n_ref == 200 and n_got < n_ref / 5
+    # Lorenz stretches by ~1e3 per dt = 0.5 (exponents 0.9 and -14.6): at most pairs of intervals merged
+    lz = lyapunov_spectrum("lorenz", None, [1.0, 1.0, 1.0], LyapunovOptions(T=20.0, transient=10.0))
+    assert int(lz.message.split(",")[1].split()[0]) >= 20
+
+
 def test_lorenz_is_chaotic():
     c = classify("lorenz", None, [[1.0, 1.0, 1.0]], options=ClassifyOptions(transient=50.0, T=200.0))
     assert c.label == "chaotic"
