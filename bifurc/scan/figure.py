@@ -50,16 +50,21 @@ def _crosses(p, c, a, b):
     return np.any((o1 * o2 < 0) & (o3 * o4 < 0), axis=1)
 
 
-def _extended(seg, cells: float = 1.0):
-    """The polyline ``seg`` (lattice units) with each end carried on straight by ``cells`` cells.
+def _extended(seg, n, cells: float = 1.5):
+    """The polyline ``seg`` (lattice units) with each end near the box's edge carried on by ``cells`` cells.
 
     A traced curve keeps only its points inside the box, so it stops short of
-    the box's edge; carried on, it still splits the cell it leaves through.
+    the box's edge (``[0, n]`` on both axes); carried on, it still splits the
+    cell it leaves through. Ends inside the box (a curve that stops at a
+    codimension-two point) are left as they are.
     """
+    def near_edge(q):
+        return min(q[0], q[1], n - q[0], n - q[1]) < cells
+
     a, b = seg[0] - seg[1], seg[-1] - seg[-2]
     na, nb = np.linalg.norm(a), np.linalg.norm(b)
-    head = [seg[0] + cells * a / na] if na > 0 else []
-    tail = [seg[-1] + cells * b / nb] if nb > 0 else []
+    head = [seg[0] + cells * a / na] if na > 0 and near_edge(seg[0]) else []
+    tail = [seg[-1] + cells * b / nb] if nb > 0 and near_edge(seg[-1]) else []
     return np.vstack(head + [seg] + tail)
 
 
@@ -99,7 +104,7 @@ def label_image(pd, pixels: int = 480):
         Q = np.column_stack([(P[:, 0] - x0) / (x1 - x0) * n, (P[:, 1] - y0) / (y1 - y0) * n])
         for seg in _segments(Q, np.ones(2)):
             if len(seg) >= 2:
-                segs.append(_extended(seg))
+                segs.append(_extended(seg, n))
     A = np.concatenate([s[:-1] for s in segs]) if segs else np.zeros((0, 2))
     B = np.concatenate([s[1:] for s in segs]) if segs else np.zeros((0, 2))
     keys = np.array(list(code), float) if code else np.zeros((0, 2))
