@@ -34,6 +34,8 @@ Bogdanov-Takens point a fold curve separates unstable states only.
 """
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from .grid import disagreeing_edges
@@ -85,7 +87,13 @@ def continue_two(problem, sp, second: str, *, first_range, second_range, ds: flo
     opts = ContinuationOptions(direction=0, lam_min=float(second_range[0]), lam_max=float(second_range[1]),
                                ds=ds, ds_min=0.05 * ds, ds_max=ds_max, max_points=400, check_counts=False,
                                checkpoint=ck)
-    return _not_interrupted(_continue_two(problem, sp, second, opts, first_range, second_range))
+    from ..continuation import CheckpointMismatch
+    try:
+        return _not_interrupted(_continue_two(problem, sp, second, opts, first_range, second_range))
+    except CheckpointMismatch:
+        # a checkpoint of another computation (e.g. written by another version): the curve starts afresh
+        os.remove(ck.path)
+        return _not_interrupted(_continue_two(problem, sp, second, opts, first_range, second_range))
 
 
 def _not_interrupted(branch):

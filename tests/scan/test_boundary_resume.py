@@ -67,3 +67,17 @@ def test_a_run_without_a_store_traces_the_same_curves(tmp_path):
     with_store = phase_diagram(*CASE, options=options(), executor=SerialExecutor(), out=tmp_path / "s")
     without = phase_diagram(*CASE, options=options(), executor=SerialExecutor())
     assert _curves(with_store) == _curves(without)
+
+
+def test_a_foreign_curve_checkpoint_is_replaced(tmp_path):
+    """A checkpoint that belongs to another computation is discarded and the curve traced afresh."""
+    ref = phase_diagram(*CASE, options=options(), executor=SerialExecutor(), out=tmp_path / "a")
+    folder = tmp_path / "a" / "curves"
+    cks = sorted(folder.glob("*.ckpt"))
+    assert cks
+    for f in cks:
+        f.write_bytes(b"not a checkpoint")
+    # drop the finished boundaries so that they are traced again over the spoiled checkpoints
+    (tmp_path / "a" / "boundaries.jsonl").unlink()
+    again = phase_diagram(*CASE, options=options(), executor=SerialExecutor(), out=tmp_path / "a", resume=True)
+    assert _curves(again) == _curves(ref)
