@@ -15,8 +15,9 @@ def register(sub):
                        description="Labels (the capsule's TT, TB, SW, Sync p:q, ...; else equilibrium, periodic, "
                                    "locked, quasi-periodic, period-doubled, chaotic) on an adaptive quadtree over "
                                    "(--x, --y), refined only where neighbours disagree; boundaries that are "
-                                   "bifurcation curves (LP, HB, LPC, PD, NS) continued in two parameters, the "
-                                   "others sampled. Finished points are kept in --out (resume with --resume). "
+                                   "bifurcation curves (LP, HB, LPC, PD, NS, HOM) continued in two parameters, the "
+                                   "others sampled (saying why). Finished points, finished curves and the curve "
+                                   "being traced are kept in --out (resume with --resume). "
                                    "Write a negative range as --x-range=-1:1.")
     add_model_args(p)
     p.add_argument("--x", required=True, help="parameter of the horizontal axis")

@@ -5,7 +5,9 @@
   :class:`ClassifyOptions`, :class:`Classification`, :class:`Attractor`
 - :mod:`.modes`: the capsule's names (TT, TB, SW, Sync p:q, ...): :func:`capsule_modes`
 - :mod:`.grid`: the adaptive quadtree; :mod:`.executors`: serial, process pool, dask;
-  :mod:`.store`: append-only results with resume; :mod:`.boundaries`: traced boundaries;
+  :mod:`.store`: append-only results with resume; :mod:`.boundaries`: traced boundaries
+  (:func:`register_tracer`: the hook for curves such as the grazing curve GR);
+  :mod:`.figure`: :func:`plot_phase_diagram`;
   :mod:`.phase_diagram`: :func:`phase_diagram`, the driver
 
 The modules are imported on first use of their names.
@@ -16,7 +18,8 @@ _LAZY = {"lyapunov_spectrum": "lyapunov", "LyapunovOptions": "lyapunov", "Lyapun
          "classify": "classify", "classify_one": "classify", "ClassifyOptions": "classify",
          "Classification": "classify", "Attractor": "classify",
          "capsule_modes": "modes", "mode_name": "modes",
-         "phase_diagram": "phase_diagram", "PhaseDiagramOptions": "phase_diagram", "PhaseDiagram": "phase_diagram"}
+         "phase_diagram": "phase_diagram", "PhaseDiagramOptions": "phase_diagram", "PhaseDiagram": "phase_diagram",
+         "register_tracer": "boundaries", "plot_phase_diagram": "figure"}
 
 __all__ = list(_LAZY)
 

@@ -90,8 +90,9 @@ class PhaseDiagram:
     cells : list of dict
         ``{"key": [i, j], "params": {x: ., y: .}, "label": str, "evidence": {...}}``, sorted by key.
     boundaries : list of dict
-        ``{"type": "LP"|"HB"|"LPC"|"PD"|"NS"|"sampled", "between": [a, b], "points": [[x, y], ...],
-        "message": str}``.
+        ``{"type": "LP"|"HB"|"LPC"|"PD"|"NS"|"HOM"|"GR"|"sampled", "between": [a, b],
+        "points": [[x, y], ...], "message": str}`` (traced ones also ``"located"``: the point
+        found on a cell edge; ``"sampled"`` ones say in ``message`` why they are not traced).
     lattice : Lattice
     status : str
         ``"complete"`` or ``"interrupted"``.
