@@ -81,3 +81,38 @@ def test_a_foreign_curve_checkpoint_is_replaced(tmp_path):
     (tmp_path / "a" / "boundaries.jsonl").unlink()
     again = phase_diagram(*CASE, options=options(), executor=SerialExecutor(), out=tmp_path / "a", resume=True)
     assert _curves(again) == _curves(ref)
+
+
+def test_sigkill_while_tracing_resumes_the_curve(tmp_path):
+    """The process is SIGKILLed while it traces a curve (after its checkpoint holds some points)."""
+    import os
+    import pickle
+    import signal
+    import subprocess
+    import time
+    worker = str(Path(__file__).parent / "scan_worker.py")
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(Path(__file__).parents[2])] + env.get("PYTHONPATH", "").split(os.pathsep))
+    out = tmp_path / "run"
+    proc = subprocess.Popen([sys.executable, worker, str(out), "slow-curves"], env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    t0 = time.time()
+    held = 0
+    while time.time() - t0 < 240 and held < 5:
+        for f in (out / "curves").glob("*.ckpt") if (out / "curves").exists() else ():
+            try:
+                with open(f, "rb") as fh:
+                    held = max(held, sum(len(w["points"]) for w in pickle.load(fh)["state"]["walks"]))
+            except Exception:  # being replaced at this moment
+                pass
+        if proc.poll() is not None:
+            pytest.fail(f"the run ended before it could be killed: {proc.communicate()[1][-2000:]}")
+        time.sleep(0.1)
+    proc.send_signal(signal.SIGKILL)
+    proc.communicate(timeout=60)
+    assert held >= 5
+    assert not (out / "boundaries.jsonl").exists() or "HB" not in (out / "boundaries.jsonl").read_text()
+    ref = phase_diagram(*CASE, options=options(), executor=SerialExecutor())
+    again = phase_diagram(*CASE, options=options(), executor=SerialExecutor(), out=out, resume=True)
+    assert again.status == "complete" and again.computed == 0
+    assert _curves(again) == _curves(ref)
