@@ -447,7 +447,7 @@ def _settled(model, p, x, sections, options):
             # the averages do not converge like a periodic orbit's: no orbit, doubled or not, is the attractor
             why = f"{why}; frequencies' relative error {_relative_error(rot, angles):.2g} > {options.periodic_tol:g}"
             pn, qn = rot.candidate
-            ns = _torus_parent(model, p, rot, angles, (pn, qn))
+            ns = (pn, qn)  # its orbit is sought only if the Lyapunov test needs it (below)
         elif rot.candidate is not None and len(angles) == 2:
             pn, qn = rot.candidate
             orb, winding, mu, why2 = locked_orbit(model, p, rot.averages, angles, (2 * pn, 2 * qn), ropts)
@@ -457,7 +457,7 @@ def _settled(model, p, x, sections, options):
                 ev["message"] = (f"the {pn}:{qn} orbit is unstable or absent; the doubled {2 * pn}:{2 * qn} "
                                  f"orbit converged ({why2})")
                 return Attractor("period-doubled", ev, np.asarray(orb.x0, float))
-            ns = _torus_parent(model, p, rot, angles, (pn, qn))
+            ns = (pn, qn)  # its orbit is sought only if the Lyapunov test needs it (below)
     if rot is None or rot.status in ("no rotation", "chaotic or undecided") or len(angles) == 1:
         if rot is not None:
             still = all(rot.senses.get(a, 0) == 0 for a in angles)
@@ -485,6 +485,10 @@ def _settled(model, p, x, sections, options):
                                + (f"; {why}" if why else ""))
         return Attractor("chaotic", evidence, lr.x_end)
     ex, er = lr.exponents, lr.errors
+    if ns is not None and ex[0] <= max(options.chaos_floor, 3 * er[0]):
+        # the p:q orbit nearby (Newton on a long orbit: seconds) is sought only now, where no positive
+        # exponent was found
+        ns = _torus_parent(model, p, rot, angles, ns)
     if ns is not None and ex[0] <= max(options.chaos_floor, 3 * er[0]):
         # the motion stays by a p:q orbit that has just lost stability through a complex pair (a torus
         # bifurcation), with no positive exponent: the small torus born there (which attracts too
