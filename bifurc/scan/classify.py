@@ -67,6 +67,9 @@ class ClassifyOptions:
         ``auto``: only when neither an equilibrium, an orbit nor a torus was shown.
     lyapunov_T, lyapunov_dt : float
         Window and renormalisation interval of the exponents.
+    lyapunov_spread : float
+        :attr:`~bifurc.scan.lyapunov.LyapunovOptions.spread`: intervals merged
+        where the tangent frame stretches slowly (1: none).
     chaos_floor : float
         Smallest largest-exponent called chaotic (per time unit): exponents of
         regular motion converge to 0 only like ``1/T`` (a capsule torus near
@@ -74,6 +77,17 @@ class ClassifyOptions:
         another start on the same torus).
     tol : float
         Integrator tolerance.
+    periodic_tol : float
+        Largest relative error bar of the turning angles' frequencies for
+        which an unstable ``p:q`` orbit's doubled ``2p:2q`` orbit is sought:
+        the averages over a periodic orbit (doubled or not) converge to ~1e-10
+        over the window, while intermittent or chaotic motion leaves error
+        bars of 1e-4 to 1e-2 (the capsule at k_e = 10), where the search
+        (Newton on a long multi-turn orbit) costs seconds and never converges.
+    reuse : bool
+        A start whose state after the transient lies on a periodic orbit
+        already found (it returns to itself after that orbit's period, with
+        its winding) joins that attractor without being classified again.
     """
 
     transient: float = 500.0
@@ -84,11 +98,15 @@ class ClassifyOptions:
     lyapunov: str = "auto"
     lyapunov_T: float = 400.0
     lyapunov_dt: float = 0.5
+    lyapunov_spread: float = 1e6
     chaos_floor: float = 0.02
     tol: float = 1e-13
+    periodic_tol: float = 1e-3
+    reuse: bool = True
 
     def __post_init__(self):
-        for name in ("transient", "T", "qp_tol", "eq_tol", "lyapunov_T", "lyapunov_dt", "chaos_floor", "tol"):
+        for name in ("transient", "T", "qp_tol", "eq_tol", "lyapunov_T", "lyapunov_dt", "chaos_floor", "tol",
+                     "periodic_tol"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise ValueError(f"ClassifyOptions.{name} = {v!r}; expected a finite number >= 0")
@@ -96,6 +114,8 @@ class ClassifyOptions:
             raise ValueError(f"ClassifyOptions.T = {self.T!r}; expected a positive number")
         if not (isinstance(self.max_q, int) and self.max_q >= 1):
             raise ValueError(f"ClassifyOptions.max_q = {self.max_q!r}; expected an integer >= 1")
+        if not isinstance(self.reuse, bool):
+            raise ValueError(f"ClassifyOptions.reuse = {self.reuse!r}; expected True or False")
         if self.lyapunov not in ("auto", "always", "never"):
             raise ValueError(f"ClassifyOptions.lyapunov = {self.lyapunov!r}; expected 'auto', 'always' or 'never'")
 
@@ -211,6 +231,7 @@ def _cycle(model, p, x, options, winding=None):
 
 def _lyapunov(model, p, x, options):
     res = lyapunov_spectrum(model, p, x, LyapunovOptions(T=options.lyapunov_T, dt=options.lyapunov_dt,
+                                                         spread=options.lyapunov_spread,
                                                          tol=max(options.tol, 1e-12)))
     if not res.ok:
         return None, res.message
@@ -327,16 +348,54 @@ def classify_one(model, params=None, x0=None, *, sections=(), options: ClassifyO
         swinging ``"theta=0,alpha<0.2"``).
     options : ClassifyOptions
     """
-    from ..rotation import AverageOptions, RotationOptions, rotation
-    from ..rotation.locking import locked_orbit
     model = load_model(model)
     p = model.param_vector(params)
-    x = np.array(model.x0 if x0 is None else x0, float)
-    be = get_backend(model)
+    x, failed = _transient(model, p, model.x0 if x0 is None else x0, options)
+    if failed is not None:
+        return failed
+    return _settled(model, p, x, sections, options)
+
+
+def _transient(model, p, x0, options):
+    """The state after the transient, and None; or the start and an undecided Attractor saying why."""
+    x = np.array(x0, float)
     try:
-        x = be.flow(x, (0.0, options.transient), p, tol=options.tol)
+        return get_backend(model).flow(x, (0.0, options.transient), p, tol=options.tol), None
     except IntegrationError as exc:
-        return Attractor("undecided", {"message": f"the transient failed: {exc}"}, x)
+        return x, Attractor("undecided", {"message": f"the transient failed: {exc}"}, x)
+
+
+def _on_orbit(model, p, x, att, options) -> bool:
+    """Whether ``x`` lies on the periodic attractor ``att``: back to itself after its period, with its winding.
+
+    A state after the transient that returns to itself after the period of
+    a stable orbit already found (to 1e-7 relative) is on that orbit or on
+    one of the same period and winding, which :func:`_same` merges anyway.
+    """
+    from ..angles import winding_shift
+    ev = att.evidence
+    if att.kind not in ("periodic", "locked", "period-doubled") or "period" not in ev:
+        return False
+    try:
+        y = get_backend(model).flow(np.asarray(x, float), (0.0, float(ev["period"])), p, tol=options.tol)
+    except IntegrationError:
+        return False
+    d = y - x - winding_shift(model, ev.get("winding") or None)
+    return bool(np.all(np.isfinite(d)) and np.max(np.abs(d)) < 1e-7 * (1.0 + np.max(np.abs(x))))
+
+
+def _relative_error(rot, angles) -> float:
+    """Largest error bar of the turning angles' frequencies relative to the frequency (inf if none turns)."""
+    f, e = rot.frequencies, rot.errors
+    rel = [e[a] / abs(f[a]) for a in angles
+           if rot.senses.get(a, 0) != 0 and a in e and abs(f.get(a, 0.0)) > 0 and math.isfinite(e[a])]
+    return max(rel) if rel else math.inf
+
+
+def _settled(model, p, x, sections, options):
+    """:func:`classify_one` after the transient: the attractor the state ``x`` is on."""
+    from ..rotation import AverageOptions, RotationOptions, rotation
+    from ..rotation.locking import locked_orbit
     eq = _equilibrium(model, p, x, options)
     if eq is not None:
         return eq
@@ -384,7 +443,12 @@ def classify_one(model, params=None, x0=None, *, sections=(), options: ClassifyO
         torus = _section_torus(model, p, rot, angles, sections, ropts, evidence)
         if torus is not None:
             return torus
-        if rot.candidate is not None and len(angles) == 2:
+        if rot.candidate is not None and len(angles) == 2 and _relative_error(rot, angles) > options.periodic_tol:
+            # the averages do not converge like a periodic orbit's: no orbit, doubled or not, is the attractor
+            why = f"{why}; frequencies' relative error {_relative_error(rot, angles):.2g} > {options.periodic_tol:g}"
+            pn, qn = rot.candidate
+            ns = (pn, qn)  # its orbit is sought only if the Lyapunov test needs it (below)
+        elif rot.candidate is not None and len(angles) == 2:
             pn, qn = rot.candidate
             orb, winding, mu, why2 = locked_orbit(model, p, rot.averages, angles, (2 * pn, 2 * qn), ropts)
             if orb is not None:
@@ -393,7 +457,7 @@ def classify_one(model, params=None, x0=None, *, sections=(), options: ClassifyO
                 ev["message"] = (f"the {pn}:{qn} orbit is unstable or absent; the doubled {2 * pn}:{2 * qn} "
                                  f"orbit converged ({why2})")
                 return Attractor("period-doubled", ev, np.asarray(orb.x0, float))
-            ns = _torus_parent(model, p, rot, angles, (pn, qn))
+            ns = (pn, qn)  # its orbit is sought only if the Lyapunov test needs it (below)
     if rot is None or rot.status in ("no rotation", "chaotic or undecided") or len(angles) == 1:
         if rot is not None:
             still = all(rot.senses.get(a, 0) == 0 for a in angles)
@@ -421,6 +485,10 @@ def classify_one(model, params=None, x0=None, *, sections=(), options: ClassifyO
                                + (f"; {why}" if why else ""))
         return Attractor("chaotic", evidence, lr.x_end)
     ex, er = lr.exponents, lr.errors
+    if ns is not None and ex[0] <= max(options.chaos_floor, 3 * er[0]):
+        # the p:q orbit nearby (Newton on a long orbit: seconds) is sought only now, where no positive
+        # exponent was found
+        ns = _torus_parent(model, p, rot, angles, ns)
     if ns is not None and ex[0] <= max(options.chaos_floor, 3 * er[0]):
         # the motion stays by a p:q orbit that has just lost stability through a complex pair (a torus
         # bifurcation), with no positive exponent: the small torus born there (which attracts too
@@ -494,7 +562,13 @@ def classify(model, params=None, starts=None, *, sections=(), options: ClassifyO
         raise ValueError(f"starts have {X.shape[1]} columns; expected {model.n_states} ({model.state_names})")
     found = []
     for i, x0 in enumerate(X):
-        a = classify_one(model, p, x0, sections=sections, options=options)
+        x, a = _transient(model, p, x0, options)
+        known = next((b for b in found if options.reuse and a is None and _on_orbit(model, p, x, b, options)), None)
+        if known is not None:
+            known.evidence["starts"].append(i)
+            continue
+        if a is None:
+            a = _settled(model, p, x, sections, options)
         for b in found:
             if _same(model, a, b):
                 b.evidence["starts"].append(i)
