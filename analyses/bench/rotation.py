@@ -2,10 +2,12 @@
 
 1. Error against time of both estimators of a frequency ratio
    - on a quasi-periodic capsule state (eta_in = 5, k_e = 1, gamma = 0.045, after a transient
-     of 5000): the limit is the weighted average over the longest window (its T vs T/2 error bar
-     says how good it is); plain averaging's error ~ c/T is fitted on the measured windows, and
-     the time it needs for 1e-6 is that T times its measured cost per unit time (extrapolated,
-     said so in the table);
+     of 5000): the limit is the weighted average over 4x the longest window; the weighted windows
+     every 250 time units from 2000 to 8000 (its error oscillates about 1e-10 up to T ~ 5300 there:
+     the first T after which every window is within 1e-10 is what counts); plain averaging's error
+     envelope c/T is taken over every window length of one trajectory in the timed windows' range
+     (the timed windows alone sample its peaks coarsely), and the time it needs for 1e-6 is c/1e-6
+     times its measured cost per unit time (extrapolated, said so in the table);
    - on the Kuramoto pair (omega1, omega2, K) = (1, 1.5, 0.1), a torus flow whose rotation
      number is known in closed form: ((w1 + w2)/2 - s)/((w1 + w2)/2 + s), s = sqrt(dw^2 - 4K^2)/2.
    Floor (issue 9): the weighted average within 1e-10 in at least 1000x less time than plain
@@ -57,13 +59,34 @@ def _timed(fn, repeat):
     return float(np.median(cs)), float(np.median(ws)), out
 
 
+def plain_envelope(model, params, x0, angles, ref, T_lo, T_hi, n=4000):
+    """``c = max_T |plain ratio over T - ref| * T`` over ``n`` window lengths in ``[T_lo, T_hi]``.
+
+    The plain error oscillates in ``T`` under an envelope ``c/T`` (the angles' oscillation over the
+    window's ends); a few timed windows sample it coarsely and put ``c`` low (the T needed for 1e-6
+    too short, plain averaging too fast). Every window length from one trajectory (the plain estimate
+    over ``T`` is the lifts' change over ``T``) finds the envelope's peaks.
+    """
+    from bifurc.backends import get_backend
+    a, b = (model.state_index(v) for v in angles)
+    Ts = np.linspace(T_lo, T_hi, n)
+    tr = get_backend(model).trajectory(np.asarray(x0, float), (0.0, T_hi), model.param_vector(params),
+                                       t_eval=np.concatenate([[0.0], Ts]), tol=1e-15)
+    X = np.asarray(tr.x)
+    da = (X[1:, a] - X[0, a]) / model.angles[angles[0]]
+    db = (X[1:, b] - X[0, b]) / model.angles[angles[1]]
+    err = np.abs(np.abs(da) / np.abs(db) - ref)
+    return float(np.max(err * Ts)), Ts, err
+
+
 def estimators(name, model, params, x0, angles, truth, Ts_w, Ts_p, repeat):
     """Rows (estimator, T, cpu seconds, wall seconds, error) and the summary row of one case.
 
     Weighted: the smallest window whose error and every longer window's are <= 1e-10. Plain: its
-    error oscillates under an envelope c/T (c = the largest error * T seen over the windows); the T it
-    needs for 1e-6 is c/1e-6, its cost that T times its measured CPU cost per unit time (extrapolated
-    unless a measured window already reached 1e-6 with all longer ones).
+    error oscillates under an envelope c/T, c from every window length in the timed windows' range
+    (:func:`plain_envelope`); the T it needs for 1e-6 is c/1e-6, its cost that T times its measured
+    CPU cost per unit time (extrapolated unless a measured window already reached 1e-6 with all
+    longer ones).
     """
     rows = []
     a, b = angles
@@ -86,7 +109,9 @@ def estimators(name, model, params, x0, angles, truth, Ts_w, Ts_p, repeat):
         return None
     w = first_below([r for r in rows if r["estimator"] == "weighted"], 1e-10)
     p = [r for r in rows if r["estimator"] == "plain"]
-    c = float(max(r["error"] * r["T"] for r in p))
+    c_timed = float(max(r["error"] * r["T"] for r in p))
+    c_dense, _, _ = plain_envelope(model, params, x0, angles, ref, min(Ts_p), max(Ts_p))
+    c = max(c_timed, c_dense)
     rate = float(np.median([r["seconds"] / r["T"] for r in p]))
     T6 = c / 1e-6
     m6 = first_below(p, 1e-6)
@@ -94,7 +119,8 @@ def estimators(name, model, params, x0, angles, truth, Ts_w, Ts_p, repeat):
     t_w = w["seconds"] if w else float("nan")
     summary = {"case": name, "weighted_T_for_1e-10": w["T"] if w else None, "weighted_cpu_s_for_1e-10": t_w,
                "weighted_wall_s_for_1e-10": w["wall_seconds"] if w else float("nan"),
-               "plain_envelope_c": c, "plain_T_for_1e-6": m6["T"] if m6 else T6,
+               "plain_envelope_c": c, "plain_envelope_c_timed_windows": c_timed,
+               "plain_T_for_1e-6": m6["T"] if m6 else T6,
                "plain_cpu_s_for_1e-6": t_plain, "plain_1e-6_measured": bool(m6),
                "ratio": t_plain / t_w if w else float("nan"), "floor": 1000.0, "reference": ref,
                "reference_is_closed_form": truth is not None}
@@ -170,7 +196,7 @@ def measure(quick: bool = False, out_dir=None):
     repeat = 1 if quick else 3
     table = []
     rows_c, sum_c = estimators("capsule gamma = 0.045 (quasi-periodic)", model, CAPSULE, x_cap, ("theta", "phi"),
-                               None, [2000.0, 3000.0, 4000.0, 4500.0, 5000.0, 6000.0, 8000.0],
+                               None, list(np.arange(2000.0, 8001.0, 250.0)),
                                list(np.linspace(4000.0, 32000.0, 8 if quick else 15)), repeat)
     w1, w2, K = KURAMOTO["omega1"], KURAMOTO["omega2"], KURAMOTO["K"]
     s = np.sqrt((w2 - w1) ** 2 - 4 * K ** 2) / 2

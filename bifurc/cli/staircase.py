@@ -103,6 +103,8 @@ def run(args):
         print(f"  {pl.p}:{pl.q}  [{pl.lo:.10g}, {pl.hi:.10g}]  edges: {pl.lo_end} / {pl.hi_end}")
     for g in st.gaps:
         print(f"  gap ({g['lo']:.8g}, {g['hi']:.8g}): {', '.join(g['statuses']) or 'no sample'}")
+        for note in g.get("intermittent", []):
+            print(f"      {note['value']:.8g}: {note['evidence']}")
     for c in st.coexistence:
         print(f"  coexisting at {args.vary} = {c['value']:.8g}: ratios {c['ratios']}")
     return 0

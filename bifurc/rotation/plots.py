@@ -44,34 +44,81 @@ def plot_staircase(st, path):
 
 
 def plot_tongues(tm, path):
-    """The tongue map: each tongue's two fold curves in ``(x, y)``, the region between them shaded."""
+    """The tongue map: each tongue's two fold curves in ``(x, y)``, the region between them shaded.
+
+    A tongue whose edge lies on a bound of the plane (the staircase's first or last plateau)
+    is shaded to that bound. The curve traced past a cut (a cusp's other branch) is dashed; the
+    ends are marked by type (cusp, singular orbit, codimension-two point, tongue closing); the
+    staircase's line ``x = at`` is dotted.
+    """
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(6.5, 5))
+    fig, ax = plt.subplots(figsize=(7, 5.5))
+    (x0, x1), (y0, y1) = tm.x_range, tm.y_range
+    marks = {"cusp": ("^", "cusp"), "singular orbit": ("x", "orbit through a singularity (winding changes)"),
+             "codimension-two point": ("D", "codimension-two point"), "tongue closes": ("*", "tongue closes"),
+             "tongue tip": ("*", "tongue closes")}
+    seen = set()
     for i, t in enumerate(tm.tongues):
         col = _COLORS[i % len(_COLORS)]
-        curves = [np.asarray(e.points, float) for e in t.edges if len(e.points) >= 2]
-        for c in curves:
-            ax.plot(c[:, 0], c[:, 1], "-", color="k", lw=0.8)
-        if len(curves) == 2:
-            a, b = (c[np.argsort(c[:, 0])] for c in curves)
-            xs = np.linspace(max(a[0, 0], b[0, 0]), min(a[-1, 0], b[-1, 0]), 200)
-            if len(xs) and xs[-1] > xs[0]:
-                ax.fill_between(xs, np.interp(xs, a[:, 0], a[:, 1]), np.interp(xs, b[:, 0], b[:, 1]),
-                                color=col, alpha=0.7, lw=0)
-        if curves:
-            c = np.vstack(curves)
-            j = int(np.argmin(np.abs(c[:, 0] - np.median(c[:, 0]))))
-            ax.annotate(f"{t.p}:{t.q}", c[j], fontsize=8, ha="center")
-    ax.set_xlim(*tm.x_range)
-    ax.set_ylim(*tm.y_range)
+        lo, hi = (np.asarray(e.points, float).reshape(-1, 2) for e in t.edges)
+        for e in t.edges:
+            c = np.asarray(e.points, float).reshape(-1, 2)
+            if len(c) >= 2:
+                ax.plot(c[:, 0], c[:, 1], "-", color="k", lw=0.9)
+            for b in e.beyond:
+                b = np.asarray(b, float)
+                ax.plot(b[:, 0], b[:, 1], "--", color="0.45", lw=0.6)
+        poly = _region(lo, hi, y0, y1)
+        if poly is not None:
+            ax.fill(poly[:, 0], poly[:, 1], color=col, alpha=0.75, lw=0)
+            lab = _label_at(lo, hi, t, tm, y0, y1)
+            if lab is not None:
+                ax.annotate(f"{t.p}:{t.q}", lab, fontsize=9, ha="center", va="center", weight="bold")
+        for e in t.ends:
+            m = marks.get(e.get("type")) if isinstance(e, dict) else None
+            if m is None or e.get("at") is None:
+                continue
+            ax.plot(*e["at"], m[0], color="C3", ms=6, mfc="none" if m[0] != "x" else "C3",
+                    label=m[1] if m[1] not in seen else None)
+            seen.add(m[1])
+    ax.axvline(tm.at, color="0.3", ls=":", lw=0.8, label=f"staircase at {tm.x} = {tm.at:g}")
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
     ax.set_xlabel(tm.x)
     ax.set_ylabel(tm.y)
-    ax.set_title("tongues: fold curves of the p:q orbits", fontsize=9)
+    ax.legend(fontsize=7, loc="upper left")
+    ax.set_title("tongues: fold curves of the p:q orbits (dashed: past a cusp)", fontsize=9)
     fig.tight_layout()
     from ..plot import keep_ticks_apart
     keep_ticks_apart(fig)
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def _region(lo, hi, y0, y1):
+    """The polygon between a tongue's lower and upper edge; a missing edge is the plane's bound."""
+    if len(lo) < 2 and len(hi) < 2:
+        return None
+    if len(lo) < 2:
+        lo = np.array([[hi[0, 0], y0], [hi[-1, 0], y0]])
+    if len(hi) < 2:
+        hi = np.array([[lo[0, 0], y1], [lo[-1, 0], y1]])
+    return np.vstack([lo, hi[::-1]])
+
+
+def _label_at(lo, hi, t, tm, y0, y1):
+    """Where the tongue's label goes: where it is widest along the staircase's x, inside the region."""
+    if len(lo) < 2:
+        return (float(np.mean(hi[:, 0])), y0 + 0.04 * (y1 - y0))
+    if len(hi) < 2:
+        return (float(np.mean(lo[:, 0])), y1 - 0.04 * (y1 - y0))
+    a, b = lo[np.argsort(lo[:, 0])], hi[np.argsort(hi[:, 0])]
+    xs = np.linspace(max(a[0, 0], b[0, 0]), min(a[-1, 0], b[-1, 0]), 200)
+    if not len(xs) or xs[-1] <= xs[0]:
+        return None
+    ya, yb = np.interp(xs, a[:, 0], a[:, 1]), np.interp(xs, b[:, 0], b[:, 1])
+    j = int(np.argmax(yb - ya))
+    return (float(xs[j]), float(0.5 * (ya[j] + yb[j])))

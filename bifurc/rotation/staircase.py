@@ -113,6 +113,7 @@ class Sample:
 
     value: float
     results: list
+    evidence: str = ""
 
     @property
     def main(self) -> RotationResult:
@@ -131,7 +132,7 @@ class Sample:
         m = self.main
         return {"value": self.value, "frequencies": dict(m.frequencies), "errors": dict(m.errors),
                 "ratio": None if m.ratio is None else list(m.ratio), "estimate": m.estimate, "error": m.error,
-                "rho": rho_of(m), "status": m.status,
+                "rho": rho_of(m), "status": m.status, "evidence": self.evidence,
                 "attractors": [{"ratio": None if r.ratio is None else list(r.ratio), "status": r.status,
                                 "estimate": r.estimate} for r in self.results]}
 
@@ -404,13 +405,42 @@ def staircase(model, params, name: str, value_range, *, angles=None, starts=None
         plateaus.append(_plateau(sm, ss, ratio, i, j, lo, hi))
     plateaus = _merge(sorted(plateaus, key=lambda p: p.lo))
     gaps = [{"lo": a.hi, "hi": b.lo, "between": [[a.p, a.q], [b.p, b.q]],
-             "statuses": sorted({s.main.status for s in sm.sorted() if a.hi < s.value < b.lo})}
+             "statuses": sorted({s.main.status for s in sm.sorted() if a.hi < s.value < b.lo}),
+             "intermittent": _intermittent(sm, a, b)}
             for a, b in zip(plateaus, plateaus[1:]) if b.lo > a.hi]
     coex = [{"value": s.value, "ratios": [None if r is None else list(r) for r in sorted(s.ratios, key=str)]}
             for s in sm.sorted() if len(s.ratios) > 1]
     return Staircase(name, (lo, hi), tuple(angles), sm.sorted(), plateaus, gaps, coex,
                      model.param_dict(sm.base), "ok", f"{len(sm.samples)} samples, {len(plateaus)} plateaus",
                      time.perf_counter() - t0)
+
+
+def _intermittent(sm, a, b, near: float = 0.25):
+    """Undecided samples of the gap between plateaus ``a`` and ``b`` that lie near a located fold edge.
+
+    Just past a saddle-node of cycles the motion is intermittent (type I, Pomeau-Manneville):
+    long laminar stretches near the ghost of the vanished ``p:q`` orbit, of mean length
+    ~ (distance to the fold)^(-1/2), interrupted by slips, so that averages over a window of
+    fixed length do not settle. Each such sample (within ``near`` of the gap's width from the
+    fold) gets that evidence; returns the notes.
+    """
+    notes = []
+    width = b.lo - a.hi
+    for s in sm.sorted():
+        if not (a.hi < s.value < b.lo) or s.main.status != "chaotic or undecided":
+            continue
+        cands = [(d, pl) for d, pl, end in ((s.value - a.hi, a, a.hi_end), (b.lo - s.value, b, b.lo_end))
+                 if end == "fold"]
+        if not cands:
+            continue
+        d, pl = min(cands, key=lambda c: c[0])
+        if d <= near * width:
+            s.evidence = (f"intermittent near the {pl.p}:{pl.q} fold at {sm.name} = "
+                          f"{pl.hi if pl is a else pl.lo:.8g} (distance {d:.2e}): laminar stretches near the "
+                          f"ghost of the {pl.p}:{pl.q} orbit keep the averages over T = "
+                          f"{sm.opt.rotation.average.T:g} from settling")
+            notes.append({"value": s.value, "evidence": s.evidence})
+    return notes
 
 
 def _merge(plateaus):

@@ -36,9 +36,11 @@ from fractions import Fraction
 import numpy as np
 
 from ..model import load_model
+from .edge_ends import cusps, end_doc, is_singular, orbit_singularity
 from .staircase import Plateau, StaircaseOptions, staircase
 
-__all__ = ["TongueOptions", "Tongue", "TongueMap", "tongues", "farey_tree", "map_fold_curve", "FoldCurve"]
+__all__ = ["TongueOptions", "Tongue", "TongueMap", "tongues", "farey_tree", "map_fold_curve", "FoldCurve",
+           "split_curve"]
 
 
 def farey_tree(max_q: int, lo=(0, 1), hi=(1, 0), max_p: int | None = None):
@@ -98,19 +100,24 @@ class TongueOptions:
         First step of an edge curve in ``x`` (as a fraction of the x-range).
     close_tol : float
         A tongue closes where its width falls below this fraction of its width at ``at``.
+    min_step : float
+        Smallest arclength step of an edge curve, as a fraction of the x-range: a curve whose
+        corrector fails there ends (and is classified, :mod:`bifurc.rotation.edge_ends`) instead of
+        spending its points in ever smaller steps.
     """
 
     staircase: StaircaseOptions = field(default_factory=StaircaseOptions)
     max_points: int = 60
     step: float = 0.02
     close_tol: float = 1e-3
+    min_step: float = 1e-4
 
     def __post_init__(self):
         if not isinstance(self.staircase, StaircaseOptions):
             raise ValueError(f"TongueOptions.staircase = {self.staircase!r}; expected a StaircaseOptions")
         if not (isinstance(self.max_points, (int, np.integer)) and self.max_points >= 2):
             raise ValueError(f"TongueOptions.max_points = {self.max_points!r}; expected an integer >= 2")
-        for name in ("step", "close_tol"):
+        for name in ("step", "close_tol", "min_step"):
             v = getattr(self, name)
             if not (np.isfinite(v) and 0 < v < 1):
                 raise ValueError(f"TongueOptions.{name} = {v!r}; expected a number in (0, 1)")
@@ -124,11 +131,23 @@ class TongueOptions:
 
 @dataclass
 class FoldCurve:
-    """One traced edge: points ``(x, y)`` in the order of ``x`` and how each end ended (plain data)."""
+    """One traced edge (plain data).
+
+    Attributes
+    ----------
+    points : ndarray, shape (k, 2)
+        ``(x, y)`` along the curve (arclength order, ``x`` increasing from first to last).
+    ends : list of dict
+        How each end ended (:func:`bifurc.rotation.edge_ends.end_doc`).
+    method : str
+    beyond : list of ndarray (m, 2)
+        The traced curve past a cut (a cusp's other branch, past a codimension-two point).
+    """
 
     points: np.ndarray
     ends: list
     method: str
+    beyond: list = field(default_factory=list)
 
 
 @dataclass
@@ -145,7 +164,8 @@ class Tongue:
     def to_dict(self) -> dict:
         return {"p": self.p, "q": self.q, "edges": [np.asarray(e.points).tolist() for e in self.edges],
                 "ends": list(self.ends), "depth": self.depth,
-                "methods": [e.method for e in self.edges]}
+                "methods": [e.method for e in self.edges],
+                "beyond": [[np.asarray(b).tolist() for b in e.beyond] for e in self.edges]}
 
 
 @dataclass
@@ -241,35 +261,139 @@ def _edge(model, pl: Plateau, side, x, x_range, y, y_range, at, options) -> Fold
     pt, sp = (pl.lo_point, pl.lo_sp) if side == "lo" else (pl.hi_point, pl.hi_sp)
     if pt is None or sp is None:
         end = pl.lo_end if side == "lo" else pl.hi_end
-        return FoldCurve(np.zeros((0, 2)), [f"no fold at {x} = {at:g}: the plateau edge is '{end}'"], "none")
+        return FoldCurve(np.zeros((0, 2)), [end_doc(side, "both", "bound" if end == "bound" else "no curve", None,
+                                                    f"no fold at {x} = {at:g}: the plateau edge is '{end}'")],
+                         "none")
     if model.kind == "map":
-        return map_fold_curve(model, pl.locked, sp, x, x_range, y, y_range, options)
-    return _cycle_fold_curve(model, pl.locked, sp, x, x_range, y, y_range, options)
+        return map_fold_curve(model, pl.locked, sp, side, x, x_range, y, y_range, options)
+    return _cycle_fold_curve(model, pl.locked, sp, side, x, x_range, y, y_range, options)
 
 
-def _cycle_fold_curve(model, res, sp, x, x_range, y, y_range, options) -> FoldCurve:
-    from ..periodic import CycleContinuationProblem, CycleProblem, continue_cycle_curve
+def _cycle_fold_curve(model, res, sp, side, x, x_range, y, y_range, options) -> FoldCurve:
+    from ..periodic import continue_cycle_curve
     if res.orbit is None or not hasattr(res.orbit, "mesh"):
-        return FoldCurve(np.zeros((0, 2)), ["the edge is a fold of equilibria: two-parameter continuation "
-                                            "of those is bifurc.continue_codim2, not traced here"], "none")
-    pr = CycleProblem(model, res.orbit.p, res.winding)
-    base = CycleContinuationProblem(pr, y, res.orbit)
+        return FoldCurve(np.zeros((0, 2)), [end_doc(side, "both", "no curve", None,
+                                                    "the edge is a fold of equilibria: its curve is traced "
+                                                    "by bifurc.continue_codim2, not here")], "none")
+    base = _base_at(model, res, sp, y)
     width = x_range[1] - x_range[0]
     cur = continue_cycle_curve(base, sp, x, first_range=y_range, second_range=x_range,
                                max_points=options.max_points, ds=options.step * width,
-                               ds_max=max(0.1 * width, options.step * width))
-    xs, ys = cur.param(x), cur.param(y)
-    order = np.argsort(xs, kind="stable")
-    ends = [f"{'backward' if i else 'forward'}: {msg}" for i, msg in
-            enumerate([cur.message, cur.message_backward]) if msg]
-    for c in cur.special_points:
-        if c.kind != "EP":
-            ends.append(f"codimension-two point {c.kind} at ({float(c.params[list(cur.param_names).index(x)]):.8g}, "
-                        f"{float(c.params[list(cur.param_names).index(y)]):.8g})")
-    return FoldCurve(np.column_stack([xs[order], ys[order]]), ends, "continue_cycle_curve (LPC)")
+                               ds_max=max(0.1 * width, options.step * width), ds_min=options.min_step * width)
+    return split_curve(model, cur, side, x, y, "continue_cycle_curve (LPC)", singular=True)
 
 
-def map_fold_curve(model, res, sp, x, x_range, y, y_range, options: TongueOptions) -> FoldCurve:
+def split_curve(model, br, side, x, y, method, singular=False) -> FoldCurve:
+    """The edge of a tongue from a traced fold curve ``br``: cut at its first cusp or codimension-two
+    point on each side of the start, each end classified (:mod:`bifurc.rotation.edge_ends`).
+
+    Parameters
+    ----------
+    model : Model
+    br : Branch
+        A two-way fold curve (``s`` its arclength, 0 at the start).
+    side : {"lo", "hi"}
+        Which edge of the tongue (in ``y`` at the start).
+    x, y : str
+    method : str
+    singular : bool
+        Check the orbit at an end where the corrector stalled for a singularity of its angles
+        (cycles).
+
+    Returns
+    -------
+    FoldCurve
+        Points in arclength order, oriented so that ``x`` increases from the first to the last;
+        ``beyond``: the pieces of the traced curve past the cuts (the other branch of a cusp).
+    """
+    order = np.argsort(br.s, kind="stable")
+    s = np.asarray(br.s, float)[order]
+    xy = np.column_stack([br.param(x)[order], br.param(y)[order]])
+    i0 = int(np.argmin(np.abs(s)))
+    names = list(br.param_names)
+    ix, iy = names.index(x), names.index(y)
+    cuts = [(i, P, "cusp", f"cusp of the fold curve at ({x}, {y}) = ({P[0]:.6g}, {P[1]:.6g}): both "
+                           f"parameters turn there; past it the {'LPC' if singular else 'LP'} curve is the "
+                           "other branch (the edge of a wedge where three orbits of the ratio coexist), "
+                           "and the locked orbit meets no fold")
+            for i, P in cusps(s, xy)]
+    for c in br.special_points:
+        if c.kind in ("EP",):
+            continue
+        P = np.array([c.params[ix], c.params[iy]], float)
+        j = int(np.argmin(np.hypot(*(xy - P).T)))
+        cuts.append((j if s[j] <= 0 else j - 1, P, "codimension-two point",
+                     f"codimension-two point {c.kind} at ({x}, {y}) = ({P[0]:.6g}, {P[1]:.6g})"))
+    fwd = sorted([c for c in cuts if c[0] >= i0], key=lambda c: c[0])
+    bwd = sorted([c for c in cuts if c[0] < i0], key=lambda c: -c[0])
+    ends, lo_i, hi_i = [], 0, len(s) - 1
+    head, tail = [], []
+    if fwd:
+        k, P, kind, msg = fwd[0]
+        hi_i = k
+        tail = [P]
+        ends.append(end_doc(side, "forward", kind, P, msg))
+    else:
+        ends.append(_engine_end(model, br, side, "forward", br.status, br.message, order[-1], x, y, singular))
+    if bwd:
+        k, P, kind, msg = bwd[0]
+        lo_i = k + 1
+        head = [P]
+        ends.append(end_doc(side, "backward", kind, P, msg))
+    else:
+        ends.append(_engine_end(model, br, side, "backward", br.status_backward, br.message_backward, order[0],
+                                x, y, singular))
+    pts = np.array(head + list(xy[lo_i:hi_i + 1]) + tail, float).reshape(-1, 2)
+    beyond = [b for b in (xy[:lo_i + 1] if head else xy[:0], xy[hi_i:] if tail else xy[:0]) if len(b) > 1]
+    if len(pts) > 1 and pts[0, 0] > pts[-1, 0]:
+        pts = pts[::-1]
+    return FoldCurve(pts, ends, method, beyond)
+
+
+def _engine_end(model, br, side, direction, status, message, idx, x, y, singular):
+    """Classify an end the continuation itself reported (bound, stall, budget)."""
+    from ..results import Status
+    at = (float(br.param(x)[idx]), float(br.param(y)[idx]))
+    message = message or (br.message if direction == "forward" else "")
+    if status is None:
+        return end_doc(side, direction, "no curve", at, "not continued this way")
+    if status in (Status.BOUNDARY,):
+        return end_doc(side, direction, "bound", at, message)
+    if status == Status.CLOSED:
+        return end_doc(side, direction, "bound", at, f"the curve closed on itself ({message})")
+    if singular and status in (Status.MIN_STEP, Status.MAX_POINTS):
+        sing = orbit_singularity(model, br.u[idx], br.params[idx])
+        if is_singular(sing):
+            ratio = max(sing["rate_ratio"].values(), default=0.0)
+            near = ", ".join(f"min |{k}| = {v:.2e} (max {sing['max_abs'][k]:.3g})" for k, v in sing["min_abs"].items())
+            return end_doc(side, direction, "singular orbit", at,
+                           f"{message}; the orbit nears a singularity of its angle coordinates ({near}; an "
+                           f"angle's rate peaks at {ratio:.3g} times its mean): there its winding type "
+                           "changes (the capsule: an orbit through alpha = 0 has theta and phi jump by half a "
+                           "turn), and the fold goes on as one of an orbit of another winding")
+    kind = "max_points" if status == Status.MAX_POINTS else "corrector failed"
+    return end_doc(side, direction, kind, at, message)
+
+
+def _base_at(model, res, sp, y):
+    """The one-parameter cycle problem (in ``y``) at the fold ``sp``, with the fold's own shooting mesh.
+
+    The staircase's continuation re-meshes the orbit as it grows unstable
+    (:mod:`bifurc.periodic.segments`), so the fold may have more segments than
+    the locked orbit it started from.
+    """
+    from ..periodic import CycleContinuationProblem, CycleProblem
+    from ..periodic.cycles import PeriodicOrbit
+    n = model.n_states
+    N = (len(sp.u) - 1) // n
+    X = np.asarray(sp.u[:-1], float).reshape(N, n)
+    pr = CycleProblem(model, np.asarray(sp.params, float), res.winding)
+    orb = PeriodicOrbit(X[0], float(sp.u[-1]), dict(pr.winding_map), model.param_dict(sp.params),
+                        np.asarray(sp.params, float), X, 0.0, 0, "converged", "", f"shooting ({N})")
+    return CycleContinuationProblem(pr, y, orb)
+
+
+def map_fold_curve(model, res, sp, side, x, x_range, y, y_range, options: TongueOptions) -> FoldCurve:
     """The fold curve (an edge of the tongue of ``res``'s period-q point) through ``sp``, in ``(x, y)``.
 
     The one adapter for maps: ``bifurc.continuation.curves.continue_curve`` when
@@ -284,12 +408,8 @@ def map_fold_curve(model, res, sp, x, x_range, y, y_range, options: TongueOption
         from ..maps import MapFixedPointProblem
         prob = MapFixedPointProblem(model, y, res.params, fp.x, period=int(fp.period), winding=fp.winding)
         br = curves.continue_curve(prob, sp, x, kind="LP", first_range=y_range, second_range=x_range)
-        xs, ys = br.param(x), br.param(y)
-        order = np.argsort(xs, kind="stable")
-        ends = [m for m in (br.message, getattr(br, "message_backward", "")) if m]
-        ends += [f"codimension-two point {c.kind}" for c in br.special_points if c.kind != "EP"]
-        return FoldCurve(np.column_stack([xs[order], ys[order]]), ends, "continuation.curves.continue_curve")
-    return _trace_map_fold(model, fp, sp, x, x_range, y, y_range, options)
+        return split_curve(model, br, side, x, y, "continuation.curves.continue_curve")
+    return _trace_map_fold(model, fp, sp, side, x, x_range, y, y_range, options)
 
 
 def _fold_residual(model, p_of, q, w, n):
@@ -331,7 +451,7 @@ def _newton_fd(G, z0, xv, tol=1e-13, max_iter=12):
     return z, bool(np.max(np.abs(G(z, xv))) < 1e3 * tol)
 
 
-def _trace_map_fold(model, fp, sp, x, x_range, y, y_range, options) -> FoldCurve:
+def _trace_map_fold(model, fp, sp, side, x, x_range, y, y_range, options) -> FoldCurve:
     """Natural-parameter continuation of the fold in ``x``, Newton on ``(u, y)`` at each ``x``."""
     n = model.n_states
     q = int(fp.period)
@@ -357,6 +477,7 @@ def _trace_map_fold(model, fp, sp, x, x_range, y, y_range, options) -> FoldCurve
         h = options.step * width
         h_min = 1e-8 * width
         end = None
+        kind = "max_points"
         for _ in range(options.max_points):
             xn = xs_[-1] + d * h
             if (d > 0 and xn > x_range[1]) or (d < 0 and xn < x_range[0]):
@@ -371,36 +492,62 @@ def _trace_map_fold(model, fp, sp, x, x_range, y, y_range, options) -> FoldCurve
                 zs.append(z)
                 pts[xn] = z[n]
                 if xn in x_range:
-                    end = f"bound {x} = {xn:g}"
+                    end, kind = f"bound {x} = {xn:g}", "bound"
                     break
                 h = min(1.5 * h, 0.1 * width)
                 continue
             if ok and not y_range[0] <= z[n] <= y_range[1]:
-                end = f"bound of {y} near {x} = {xn:.6g}"
+                end, kind = f"bound of {y} near {x} = {xn:.6g}", "bound"
                 break
             h *= 0.5
             if h < h_min:
+                kind = "corrector failed"
                 end = (f"corrector lost the fold near {x} = {xs_[-1]:.8g} (a codimension-two point, the tongue "
                        "closing, or a degenerate fold condition)")
                 break
-        ends.append(f"{'up' if d > 0 else 'down'}: {end or f'{options.max_points} points (max_points)'}")
+        ends.append(end_doc(side, "forward" if d > 0 else "backward", kind, (xs_[-1], zs[-1][n]),
+                            end or f"{options.max_points} points (max_points)"))
     xs = np.array(sorted(pts))
     return FoldCurve(np.column_stack([xs, [pts[v] for v in xs]]), ends,
                      "own natural-parameter fold continuation (f^q(u) = u + w, det(Df^q - I) = 0)")
 
 
 def _ends(edges, pl: Plateau, options: TongueOptions) -> list:
-    """Per-edge end reports, and whether the tongue closes (its edges meet)."""
-    out = [{"edge": side, "ends": e.ends} for side, e in zip(("lo", "hi"), edges)]
+    """Both edges' ends (:func:`bifurc.rotation.edge_ends.end_doc`), and where the tongue closes.
+
+    The tongue closes (an entry of type ``"tongue closes"``) where its two edges meet: both end
+    at one cusp (the tongue's two folds join there), or the width between them falls below
+    ``close_tol`` of its width where the staircase was taken. A codimension-two point that an
+    edge's test functions report at that meeting point is the tongue's tip (type ``"tongue tip"``),
+    not a cusp: the fold is degenerate there (a map that is a rotation has every point a fold).
+    """
+    out = [dict(e) for ed in edges for e in ed.ends]
     a, b = (np.asarray(e.points) for e in edges)
-    if len(a) >= 2 and len(b) >= 2:
-        lo_x, hi_x = max(a[0, 0], b[0, 0]), min(a[-1, 0], b[-1, 0])
-        if hi_x > lo_x:
+    w0 = abs(pl.hi - pl.lo)
+    meet = None
+    cl = [e for e in out if e["type"] == "cusp"]
+    for e in [e for e in cl if e["edge"] == "lo"]:
+        for f in [f for f in cl if f["edge"] == "hi"]:
+            d = math.hypot(e["at"][0] - f["at"][0], e["at"][1] - f["at"][1])
+            if d <= max(options.close_tol * w0, 1e-9):
+                meet = (e["at"], f"closes at a cusp where its two edges meet, ({e['at'][0]:.6g}, {e['at'][1]:.6g})")
+    if meet is None and len(a) >= 2 and len(b) >= 2:
+        lo_x, hi_x = max(a[:, 0].min(), b[:, 0].min()), min(a[:, 0].max(), b[:, 0].max())
+        if hi_x > lo_x and np.all(np.diff(a[:, 0]) > 0) and np.all(np.diff(b[:, 0]) > 0):
             xs = np.linspace(lo_x, hi_x, 400)
             wid = np.interp(xs, b[:, 0], b[:, 1]) - np.interp(xs, a[:, 0], a[:, 1])
-            w0 = pl.hi - pl.lo
             j = int(np.argmin(np.abs(wid)))
-            if abs(wid[j]) <= options.close_tol * abs(w0):
-                out.append({"tongue": f"closes: width {wid[j]:.2e} at {xs[j]:.6g} "
-                                      f"(from {w0:.3e} where the staircase was taken)"})
+            if abs(wid[j]) <= options.close_tol * w0:
+                y = float(np.interp(xs[j], a[:, 0], a[:, 1]))
+                meet = ((float(xs[j]), y), f"closes: width {wid[j]:.2e} at {xs[j]:.6g} "
+                                           f"(from {w0:.3e} where the staircase was taken)")
+    if meet is not None:
+        at, msg = meet
+        for e in out:
+            if e["type"] == "codimension-two point" and e["at"] is not None and math.hypot(
+                    e["at"][0] - at[0], e["at"][1] - at[1]) <= max(10 * options.close_tol * w0, 1e-6):
+                e["type"] = "tongue tip"
+                e["message"] += (": the tongue's tip, where its two edges meet and the fold is degenerate "
+                                 "(its test vanishes there identically), not a cusp")
+        out.append(end_doc("both", "both", "tongue closes", at, msg))
     return out
