@@ -34,6 +34,10 @@ END_TYPES = ("cusp", "codimension-two point", "bound", "singular orbit", "tongue
              "corrector failed", "max_points", "no curve")
 
 
+#: cos of the turn at a vertex beyond which one coordinate's reversal alone marks a cusp
+_REVERSAL = 0.9
+
+
 def _sign_changes(d):
     """Indices ``k`` (vertices) where the increments ``d[k-1]`` and ``d[k]`` have opposite signs."""
     return {k for k in range(1, len(d)) if d[k - 1] * d[k] < 0}
@@ -67,7 +71,11 @@ def cusps(s, xy):
         and its location: the parabolas ``x(s)``, ``y(s)`` through the three
         points about the vertex, evaluated at the mean of their extrema.
         A turn of ``x`` and one of ``y`` at neighbouring vertices (the cusp falls
-        between two points) count as one cusp.
+        between two points) count as one cusp; a cusp whose tangent lies along an
+        axis turns one coordinate only (the other stalls there without turning):
+        it counts where the secants into and out of the vertex point nearly
+        opposite ways (cos < -0.9), which a smooth turn at the engine's step
+        angles does not do.
     """
     s = np.asarray(s, float)
     xy = np.asarray(xy, float)
@@ -75,12 +83,20 @@ def cusps(s, xy):
         return []
     dx, dy = np.diff(xy[:, 0]), np.diff(xy[:, 1])
     tx, ty = _sign_changes(dx), _sign_changes(dy)
+    d = np.column_stack([dx, dy])
+    nd = np.linalg.norm(d, axis=1)
+
+    def reverses(k):  # the secants into and out of vertex k point (nearly) opposite ways
+        return nd[k - 1] > 0 and nd[k] > 0 and d[k - 1] @ d[k] < -_REVERSAL * nd[k - 1] * nd[k]
     out = []
-    for k in sorted(tx):
-        near = [j for j in (k, k - 1, k + 1) if j in ty]
-        if not near:
+    for k in sorted(tx | ty):
+        near = [j for j in (k, k - 1, k + 1) if j in (ty if k in tx else tx)]
+        if near:
+            j = near[0]
+        elif reverses(k):  # a cusp whose tangent is along an axis: the other coordinate only stalls
+            j = k
+        else:
             continue
-        j = near[0]
         if out and abs(out[-1][0] - k) <= 1:
             continue
         sx, sy = _vertex_extremum(s, xy[:, 0], k), _vertex_extremum(s, xy[:, 1], j)

@@ -104,6 +104,9 @@ class TongueOptions:
         Smallest arclength step of an edge curve, as a fraction of the x-range: a curve whose
         corrector fails there ends (and is classified, :mod:`bifurc.rotation.edge_ends`) instead of
         spending its points in ever smaller steps.
+    past_cusp : int
+        Points an edge curve goes on past a cusp (the stub of the cusp's other branch kept as the
+        edge's ``beyond``) before its walk stops.
     """
 
     staircase: StaircaseOptions = field(default_factory=StaircaseOptions)
@@ -111,10 +114,13 @@ class TongueOptions:
     step: float = 0.02
     close_tol: float = 1e-3
     min_step: float = 1e-4
+    past_cusp: int = 3
 
     def __post_init__(self):
         if not isinstance(self.staircase, StaircaseOptions):
             raise ValueError(f"TongueOptions.staircase = {self.staircase!r}; expected a StaircaseOptions")
+        if not (isinstance(self.past_cusp, (int, np.integer)) and self.past_cusp >= 1):
+            raise ValueError(f"TongueOptions.past_cusp = {self.past_cusp!r}; expected an integer >= 1")
         if not (isinstance(self.max_points, (int, np.integer)) and self.max_points >= 2):
             raise ValueError(f"TongueOptions.max_points = {self.max_points!r}; expected an integer >= 2")
         for name in ("step", "close_tol", "min_step"):
@@ -270,17 +276,42 @@ def _edge(model, pl: Plateau, side, x, x_range, y, y_range, at, options) -> Fold
 
 
 def _cycle_fold_curve(model, res, sp, side, x, x_range, y, y_range, options) -> FoldCurve:
-    from ..periodic import continue_cycle_curve
-    if res.orbit is None or not hasattr(res.orbit, "mesh"):
-        return FoldCurve(np.zeros((0, 2)), [end_doc(side, "both", "no curve", None,
-                                                    "the edge is a fold of equilibria: its curve is traced "
-                                                    "by bifurc.continue_codim2, not here")], "none")
-    base = _base_at(model, res, sp, y)
     width = x_range[1] - x_range[0]
-    cur = continue_cycle_curve(base, sp, x, first_range=y_range, second_range=x_range,
-                               max_points=options.max_points, ds=options.step * width,
-                               ds_max=max(0.1 * width, options.step * width), ds_min=options.min_step * width)
+    steps = {"max_points": options.max_points, "ds": options.step * width,
+             "ds_max": max(0.1 * width, options.step * width), "ds_min": options.min_step * width}
+    if res.orbit is None or not hasattr(res.orbit, "mesh"):
+        # a one-angle flow locks at an equilibrium: the edge is the LP curve of the equilibria
+        from ..continuation.codim2 import continue_codim2
+        from ..continuation.curves import default_options
+        br = continue_codim2(model, sp, y, x, options=default_options(x_range, steps), first_range=y_range)
+        return split_curve(model, br, side, x, y, "continue_codim2 (LP of the equilibrium)")
+    base = _base_at(model, res, sp, y)
+    cur = _walk_to_cusps(base, sp, x, y_range, x_range, steps, options.past_cusp)
     return split_curve(model, cur, side, x, y, "continue_cycle_curve (LPC)", singular=True)
+
+
+def _walk_to_cusps(base, sp, x, y_range, x_range, steps, past: int):
+    """The LPC curve of ``sp`` both ways (as :func:`bifurc.periodic.continue_cycle_curve`), each walk
+    stopped ``past`` points after it passes a cusp: beyond a cusp the curve is no longer the tongue's
+    edge (:mod:`bifurc.rotation.edge_ends`), and those points would cost integrations for nothing."""
+    from ..continuation.curves import default_options
+    from ..continuation.engine import PALC, result, start, step
+    from ..periodic.cycle_curves import CycleCurveProblem
+    from ..results import Status
+    prob = CycleCurveProblem(base, sp, x, sp.kind, first_range=y_range)
+    state = start(prob, PALC(), default_options(x_range, steps))
+    while not state.done:
+        step(prob, state)
+        w = state.current
+        if w.ended or len(w.points) < past + 3:
+            continue
+        xy = np.array([[pt.lam, pt.u[-1]] for pt in w.points])  # (x = lam, y = the first parameter)
+        found = cusps(np.arange(len(xy), dtype=float), xy)
+        if found and len(xy) - 1 - found[0][0] >= past:
+            w.end(Status.USER_STOP, f"stopped {past} points past a cusp of the fold curve")
+    br = result(prob, state)
+    br.kind = prob.kind
+    return br
 
 
 def split_curve(model, br, side, x, y, method, singular=False) -> FoldCurve:

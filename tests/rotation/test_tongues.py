@@ -113,3 +113,32 @@ def test_map_adapter_uses_continuation_curves_when_present(monkeypatch):
     assert calls[0][4] == (0.0, 0.3) and calls[0][5] == (0.0, 1.0)
     assert t.edges[1].method == "continuation.curves.continue_curve"
     assert np.asarray(t.edges[1].points)[:, 0] == pytest.approx(np.linspace(0.5, 0.9, 5))
+
+
+def test_adler_tongue_edges_are_the_lp_curves_nu_equals_pm_k():
+    """A one-angle flow locks at an equilibrium: its tongue's edges are the LP curves of the
+    equilibria, nu = -K and nu = +K for psi' = nu - K sin psi (closed form)."""
+    so = _so(200, 50, 1, samples=7, max_samples=16)
+    tm = tongues("adler", {"K": 1.0}, "K", (0.2, 2.0), "nu", (-3.0, 3.0),
+                 options=TongueOptions(staircase=so, max_points=30))
+    (t,) = tm.tongues
+    assert (t.p, t.q) == (0, 1)
+    lo, hi = (np.asarray(e.points) for e in t.edges)
+    assert len(lo) > 5 and len(hi) > 5
+    assert lo[:, 1] == pytest.approx(-lo[:, 0], abs=1e-9)
+    assert hi[:, 1] == pytest.approx(hi[:, 0], abs=1e-9)
+    assert lo[0, 0] == pytest.approx(0.2) and lo[-1, 0] == pytest.approx(2.0)
+    assert {e["type"] for e in t.ends if e["edge"] in ("lo", "hi")} == {"bound"}
+    assert "continue_codim2" in t.edges[0].method
+
+
+def test_circle_map_cp_at_the_tip_is_the_tongue_tip():
+    """The 1/3 tongue's edges meet at K = 0, Omega = 1/3 (the map is a rotation there and every
+    point is a fold): a CP reported there is the tongue's tip, not a cusp."""
+    tm = tongues("circle_map", {"K": 0.8}, "K", (0.0, 1.0), "Omega", (-0.2, 0.6),
+                 options=TongueOptions(staircase=_so(600, 100, 3, samples=8, max_samples=40)))
+    for t in tm.tongues:
+        types = [e["type"] for e in t.ends]
+        assert "cusp" not in types and "codimension-two point" not in types
+        (c,) = [e for e in t.ends if e["type"] == "tongue closes"]
+        assert c["at"][0] == pytest.approx(0.0, abs=1e-6) and c["at"][1] == pytest.approx(t.p / t.q, abs=1e-6)
