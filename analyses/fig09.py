@@ -1,36 +1,122 @@
-"""Fig. 9 (partial): eta_in = 5, the TB-TT transition against gamma at k_e = 5 and 10.
+"""Fig. 9: the tongue map in (k_e, gamma) at eta_in = 5, next to the paper's statements.
 
-Paper: at eta_in = 5 the transition from TB with no TT (1:0) to TT (0:1) is direct for k_e > 9
-(no intermediate synchronized or unsynchronized TB-with-TT region); at k_e <~ 5 the 1:2, 1:1, 2:1
-regions lie between. Computed: the staircase in gamma (bifurc.rotation.staircase, plateau edges
-located as folds) at each k_e; the full (k_e, gamma) diagram is not computed here.
+Paper: at eta_in = 5, "TB with no TT" (1:0) below, TT (0:1) above, the 1:2, 1:1 and 2:1 regions
+between (shown at k_e = 5 among others); the transition from 1:0 to 0:1 is direct for k_e > 9.
+
+Computed (bifurc.rotation.tongues, the map of analyses/bench/rotation.py): the staircase over gamma
+at k_e = 1 (ratios up to 2, every plateau edge a located LPC), each edge traced as the LPC curve of
+its p:q orbit in (k_e, gamma) to an identified end (a cusp of the fold curve, the orbit reaching
+alpha = 0 where its winding changes, a bound). The tongues at k_e = 5 are read off the traced edges
+(the crossings of k_e = 5), not sampled. A staircase at k_e = 10 gives the direct transition, with
+the least |alpha| of the orbits on both sides of it.
 """
-from _paper import QUICK, Figure
+import importlib.util
+import time
 
+import numpy as np
+from _paper import HERE, QUICK, Figure
+
+from bifurc import load_model
 from bifurc.rotation import AverageOptions, RotationOptions
-from bifurc.rotation.plots import plot_staircase
+from bifurc.rotation.edge_ends import orbit_singularity
+from bifurc.rotation.plots import plot_tongues
 from bifurc.rotation.staircase import StaircaseOptions, staircase
 
 
+def _bench():
+    spec = importlib.util.spec_from_file_location("bench_rotation", HERE / "bench" / "rotation.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def crossings(points, x0):
+    """The y values where the polyline ``points`` (k, 2) crosses x = x0 (linear between points)."""
+    P = np.asarray(points, float).reshape(-1, 2)
+    out = []
+    for a, b in zip(P[:-1], P[1:]):
+        if (a[0] - x0) * (b[0] - x0) <= 0 and a[0] != b[0]:
+            out.append(float(a[1] + (b[1] - a[1]) * (x0 - a[0]) / (b[0] - a[0])))
+    return out
+
+
+def _min_alpha(model, res):
+    if res.orbit is None or not hasattr(res.orbit, "mesh"):
+        return float("nan")
+    u = np.concatenate([np.asarray(res.orbit.x0, float), [res.orbit.period]])
+    return orbit_singularity(model, u, res.orbit.p).get("min_abs", {}).get("alpha", float("nan"))
+
+
 def main():
-    fig = Figure("fig09", "eta_in = 5: TB-TT transition at k_e = 5 and 10")
-    o = StaircaseOptions(rotation=RotationOptions(average=AverageOptions(T=1000, transient=500), max_q=4),
-                         samples=8, max_samples=12 if QUICK else 20, bisections=2)
-    for k_e, rng in ((10.0, (0.2, 0.6)),) if QUICK else ((5.0, (0.05, 0.5)), (10.0, (0.2, 0.6))):
-        st = staircase("capsule", {"k_e": k_e, "eta_in": 5.0}, "gamma", rng, angles=("theta", "phi"),
-                       starts=[[0.3, 0.3, 0.0]], options=o)
-        plot_staircase(st, fig.path(f"_ke{k_e:g}.png"))
-        pl = {(p.p, p.q): p for p in st.plateaus}
-        mid = sorted(k for k in pl if k not in ((1, 0), (0, 1)))
-        fig.rec(f"k_e = {k_e:g}: ratios between 1:0 and 0:1", "none (direct) for k_e > 9" if k_e > 9 else
-                "1:2, 1:1, 2:1 (Fig. 9)", ", ".join(f"{a}:{b}" for a, b in mid) or "none (direct)",
-                f"staircase over gamma in {rng}, max_q = 4")
-        if (1, 0) in pl and (0, 1) in pl:
-            fig.rec(f"k_e = {k_e:g}: 1:0 upper / 0:1 lower edge in gamma", "(Fig. 9, read from the plot)",
-                    f"{pl[(1, 0)].hi:.5f} / {pl[(0, 1)].lo:.5f}", f"fold edges ({pl[(1, 0)].hi_end} / {pl[(0, 1)].lo_end})")
-        gaps = [f"({g['lo']:.4f}, {g['hi']:.4f}): {', '.join(g['statuses'])}" for g in st.gaps]
-        if gaps:
-            fig.rec(f"k_e = {k_e:g}: gaps (no plateau)", "-", "; ".join(gaps), "staircase gaps")
+    fig = Figure("fig09", "eta_in = 5: the tongue map in (k_e, gamma)")
+    model = load_model("capsule")
+    c0 = time.process_time()
+    tm = _bench().tongue_map(model)
+    cpu_map = time.process_time() - c0
+    by = {(t.p, t.q): t for t in tm.tongues}
+    st = tm.staircase
+    fig.rec("k_e = 1: plateaus (p:q [lo, hi] in gamma)", "1:0 below ~0.02, 1:2 at 0.05, 0:1 above 0.068",
+            ", ".join(f"{p.p}:{p.q} [{p.lo:.5f}, {p.hi:.5f}]" for p in st.plateaus),
+            "staircase at k_e = 1, edges located as LPCs")
+    # the tongues at k_e = 5, read off the traced edges
+    cells = []
+    for t in tm.tongues:
+        lo = crossings(t.edges[0].points, 5.0) if len(t.edges[0].points) else [tm.y_range[0]]
+        hi = crossings(t.edges[1].points, 5.0) if len(t.edges[1].points) else [tm.y_range[1]]
+        if lo and hi:
+            cells.append((min(lo), max(hi), t))
+    cells.sort(key=lambda c: c[0])
+    w21 = [b - a for a, b, t in cells if (t.p, t.q) == (2, 1)]
+    fig.rec("k_e = 5: regions between 1:0 and 0:1", "1:2, 1:1, 2:1 (Fig. 9)",
+            ", ".join(f"{t.p}:{t.q} [{a:.4f}, {b:.4f}]" for a, b, t in cells if (t.p, t.q) not in ((1, 0), (0, 1))),
+            "crossings of k_e = 5 by the traced LPC edges",
+            "last round's staircase at k_e = 5 (T = 1000, <= 20 samples) missed the 2:1 tongue"
+            + (f", {w21[0]:.4f} wide there" if w21 else ""))
+    mids = [t for t in tm.tongues if (t.p, t.q) not in ((1, 0), (0, 1))]
+    ends = [(t, e) for t in mids for e in t.ends if e["type"] in ("cusp", "singular orbit") and e["at"]]
+    kmax = max((e["at"][0] for _, e in ends), default=float("nan"))
+    fig.rec("largest k_e of the 2:1, 1:1, 1:2 tongues", "they give way to a direct 1:0 -> 0:1 transition for k_e > 9",
+            kmax, "ends of the traced edges",
+            "; ".join(f"{t.p}:{t.q} {e['edge']}: {e['type']} at ({e['at'][0]:.4f}, {e['at'][1]:.4f})" for t, e in ends)
+            + ". Past k_e ~ 6.5 no q <= 2 tongue has a fold edge; between 6.5 and 9 the map has no fold "
+              "curves of q <= 2 (higher-q tongues or unlocked TB with TT are not traced)")
+    for key, side in (((1, 0), 1), ((0, 1), 0)):
+        if key in by:
+            e = by[key].edges[side]
+            P = np.asarray(e.points)
+            if len(P):
+                j = int(np.argmax(P[:, 0]))
+                fig.rec(f"{key[0]}:{key[1]} {'upper' if side else 'lower'} edge: its largest k_e", "(Fig. 9)",
+                        f"({P[j, 0]:.4f}, {P[j, 1]:.4f})", "traced LPC edge",
+                        "; ".join(f"{d['direction']}: {d['type']}" for d in e.ends))
+    # the direct transition at k_e = 10
+    o = StaircaseOptions(rotation=RotationOptions(average=AverageOptions(T=1000, transient=1000), max_q=2),
+                         samples=5, max_samples=8 if QUICK else 12, bisections=3)
+    c1 = time.process_time()
+    s10 = staircase(model, {"k_e": 10.0, "eta_in": 5.0}, "gamma", (0.29, 0.34), angles=("theta", "phi"),
+                    starts=[[0.3, 0.3, 0.0]], options=o)
+    cpu_10 = time.process_time() - c1
+    pl = {(p.p, p.q): p for p in s10.plateaus}
+    marks = []
+    if (1, 0) in pl and (0, 1) in pl:
+        a, b = pl[(1, 0)], pl[(0, 1)]
+        mids10 = [p for p in s10.plateaus if (p.p, p.q) not in ((1, 0), (0, 1))]
+        below = min((s for s in s10.samples if s.main.locked and s.main.ratio == (1, 0)), key=lambda s: -s.value)
+        above = min((s for s in s10.samples if s.main.locked and s.main.ratio == (0, 1)), key=lambda s: s.value)
+        ma, mb = _min_alpha(model, below.main), _min_alpha(model, above.main)
+        fig.rec("k_e = 10: 1:0 -> 0:1 transition", "direct (k_e > 9)",
+                f"{'direct' if not mids10 and a.hi >= b.lo - 1e-3 else 'not direct'} at gamma = "
+                f"{0.5 * (a.hi + b.lo):.5f} (bracket [{below.value:.5f}, {above.value:.5f}])",
+                f"staircase at k_e = 10 ({a.hi_end} / {b.lo_end})",
+                f"least |alpha| on the 1:0 orbit at {below.value:.5f}: {ma:.2e}, on the 0:1 orbit at "
+                f"{above.value:.5f}: {mb:.2e}: no fold; the orbit passes alpha = 0 there and turns 1:0 -> 0:1")
+        marks.append({"at": (10.0, 0.5 * (a.hi + b.lo)), "label": "direct 1:0 -> 0:1 at k_e = 10 (staircase)",
+                      "marker": "s"})
+    marks.append({"at": (9.8, 0.24), "label": "", "marker": "none",
+                  "text": "no fold edges with q <= 2 past k_e ~ 6.5:\n1:0 turns 0:1 where its orbit passes alpha = 0"})
+    plot_tongues(tm, fig.path(".png"), marks=marks)
+    fig.rec("time", "-", f"tongue map {tm.seconds:.1f} s wall / {cpu_map:.1f} s CPU, k_e = 10 staircase "
+            f"{s10.seconds:.1f} s wall / {cpu_10:.1f} s CPU", "time.perf_counter, time.process_time")
     return fig.done()
 
 

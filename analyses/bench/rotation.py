@@ -16,7 +16,9 @@
    every edge a located fold (LPC): wall and CPU time (the machine is shared), and the edges alone
    (fold location from converged orbits). Floor: 20 s on 2 cores.
 3. The tongue map of the paper's Fig. 9 (k_e, gamma) at eta_in = 5 (skipped with --quick):
-   total time and points per second per edge curve.
+   total time (wall and CPU; the staircase's and the edges' parts), and points per second per
+   edge curve: each curve's computed points over its own CPU time (the points past a cusp that
+   the walk computes before it stops count too), and all curves' points over their summed time.
 
 Usage: ``python analyses/bench/rotation.py [--quick] [--out DIR]``; ``run(quick)`` returns the report
 section of ``bifurc bench`` (``measure(quick)`` the table, a list of dicts, and the estimator rows).
@@ -154,20 +156,40 @@ def staircase_case(model, quick):
                 "edges_of_2:1_1:1_1:2_from_orbits_cpu_s": e_cpu, "auto07p_reference_s": 2.2}
 
 
-def tongue_case(model):
+#: the tongue map of Fig. 9: the plane, the staircase's options, the edges' options
+TONGUE_PLANE = {"x": "k_e", "x_range": (0.0, 10.0), "y": "gamma", "y_range": (0.01, 0.4), "at": 1.0}
+
+
+def tongue_map(model):
+    """The tongue map of Fig. 9 (analyses/fig09.py draws the same): a staircase over gamma at
+    k_e = 1 (ratios up to 2), each plateau's edges traced in (k_e, gamma)."""
     from bifurc.rotation.tongues import TongueOptions, tongues
     so = StaircaseOptions(rotation=RotationOptions(average=AverageOptions(T=4000.0, transient=5000.0), max_q=2),
                           max_samples=40)
+    P = TONGUE_PLANE
+    return tongues(model, {"eta_in": 5.0, "k_e": P["at"]}, P["x"], P["x_range"], P["y"], P["y_range"],
+                   options=TongueOptions(staircase=so, max_points=60, step=0.01))
+
+
+def tongue_case(model):
     w0, c0 = time.perf_counter(), time.process_time()
-    tm = tongues(model, {"eta_in": 5.0, "k_e": 1.0}, "k_e", (0.0, 10.0), "gamma", (0.005, 0.2),
-                 options=TongueOptions(staircase=so, max_points=40, step=0.01))
+    tm = tongue_map(model)
     wall, cpu = time.perf_counter() - w0, time.process_time() - c0
-    pts = sum(len(e.points) for t in tm.tongues for e in t.edges)
-    curves = sum(1 for t in tm.tongues for e in t.edges if len(e.points))
-    return tm, {"case": "tongue map (k_e, gamma) at eta_in = 5 (Fig. 9)", "tongues": [f"{t.p}:{t.q}" for t in tm.tongues],
-                "edge_curves": curves, "points": pts, "wall_s": wall, "cpu_s": cpu,
-                "points_per_s_per_curve": pts / max(wall, 1e-9) / max(curves, 1),
-                "ends": {f"{t.p}:{t.q}": t.ends for t in tm.tongues}}
+    curves = [(t, side, e) for t in tm.tongues for side, e in zip(("lo", "hi"), t.edges) if len(e.points)]
+    per = {f"{t.p}:{t.q} {side}": {"points": e.computed, "cpu_s": round(e.cpu_seconds, 2),
+                                    "points_per_cpu_s": round(e.computed / max(e.cpu_seconds, 1e-9), 2),
+                                    "ends": [f"{d['direction']}: {d['type']}" for d in e.ends]}
+           for t, side, e in curves}
+    pts = sum(e.computed for _, _, e in curves)
+    e_cpu = sum(e.cpu_seconds for _, _, e in curves)
+    e_wall = sum(e.seconds for _, _, e in curves)
+    return tm, {"case": "tongue map (k_e, gamma) at eta_in = 5 (Fig. 9), k_e in [0, 10], gamma in [0.01, 0.4]",
+                "tongues": [f"{t.p}:{t.q}" for t in tm.tongues], "edge_curves": len(curves), "points": pts,
+                "wall_s": wall, "cpu_s": cpu, "staircase_cpu_s": cpu - e_cpu, "edges_cpu_s": e_cpu,
+                "edges_wall_s": e_wall, "points_per_cpu_s_per_curve": pts / max(e_cpu, 1e-9),
+                "points_per_wall_s_per_curve": pts / max(e_wall, 1e-9), "curves": per,
+                "ends": {f"{t.p}:{t.q}": [f"{d['edge']} {d['direction']}: {d['type']} at {d['at']}"
+                                          for d in t.ends] for t in tm.tongues}}
 
 
 def run(quick: bool = False, out_dir=None):

@@ -82,5 +82,6 @@ def run(args):
     for t in tm.tongues:
         print(f"  {t.p}:{t.q}  edges of {', '.join(str(len(e.points)) for e in t.edges)} points")
         for e in t.ends:
-            print(f"      {e}")
+            at = "" if e["at"] is None else f" at ({e['at'][0]:.6g}, {e['at'][1]:.6g})"
+            print(f"      {e['edge']} {e['direction']}: {e['type']}{at}: {e['message']}")
     return 0

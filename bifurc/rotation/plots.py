@@ -43,20 +43,22 @@ def plot_staircase(st, path):
     return path
 
 
-def plot_tongues(tm, path):
+def plot_tongues(tm, path, marks=()):
     """The tongue map: each tongue's two fold curves in ``(x, y)``, the region between them shaded.
 
     A tongue whose edge lies on a bound of the plane (the staircase's first or last plateau)
     is shaded to that bound. The curve traced past a cut (a cusp's other branch) is dashed; the
     ends are marked by type (cusp, singular orbit, codimension-two point, tongue closing); the
-    staircase's line ``x = at`` is dotted.
+    staircase's line ``x = at`` is dotted. ``marks``: further points to draw, each a dict
+    ``{"at": (x, y), "label": str}`` (optional ``"marker"``, ``"none"`` for a text only, and
+    ``"text"`` written next to it).
     """
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 5.5))
     (x0, x1), (y0, y1) = tm.x_range, tm.y_range
-    marks = {"cusp": ("^", "cusp"), "singular orbit": ("x", "orbit through a singularity (winding changes)"),
+    kinds = {"cusp": ("^", "cusp"), "singular orbit": ("x", "orbit through a singularity (winding changes)"),
              "codimension-two point": ("D", "codimension-two point"), "tongue closes": ("*", "tongue closes"),
              "tongue tip": ("*", "tongue closes")}
     seen = set()
@@ -72,23 +74,34 @@ def plot_tongues(tm, path):
                 ax.plot(b[:, 0], b[:, 1], "--", color="0.45", lw=0.6)
         poly = _region(lo, hi, y0, y1)
         if poly is not None:
-            ax.fill(poly[:, 0], poly[:, 1], color=col, alpha=0.75, lw=0)
+            mono = len(lo) >= 2 and len(hi) >= 2 and np.all(np.diff(lo[:, 0]) > 0) and np.all(np.diff(hi[:, 0]) > 0)
+            if mono:  # shade only where both edges are known (not across the gap an edge leaves)
+                xs = np.linspace(max(lo[0, 0], hi[0, 0]), min(lo[-1, 0], hi[-1, 0]), 300)
+                ax.fill_between(xs, np.interp(xs, lo[:, 0], lo[:, 1]), np.interp(xs, hi[:, 0], hi[:, 1]),
+                                color=col, alpha=0.75, lw=0)
+            else:
+                ax.fill(poly[:, 0], poly[:, 1], color=col, alpha=0.75, lw=0)
             lab = _label_at(lo, hi, t, tm, y0, y1)
             if lab is not None:
                 ax.annotate(f"{t.p}:{t.q}", lab, fontsize=9, ha="center", va="center", weight="bold")
         for e in t.ends:
-            m = marks.get(e.get("type")) if isinstance(e, dict) else None
+            m = kinds.get(e.get("type")) if isinstance(e, dict) else None
             if m is None or e.get("at") is None:
                 continue
             ax.plot(*e["at"], m[0], color="C3", ms=6, mfc="none" if m[0] != "x" else "C3",
                     label=m[1] if m[1] not in seen else None)
             seen.add(m[1])
     ax.axvline(tm.at, color="0.3", ls=":", lw=0.8, label=f"staircase at {tm.x} = {tm.at:g}")
+    for mk in marks:
+        if mk.get("marker", "o") != "none":
+            ax.plot(*mk["at"], mk.get("marker", "o"), color="C0", ms=6, label=mk["label"])
+        if mk.get("text"):
+            ax.annotate(mk["text"], mk["at"], textcoords="offset points", xytext=(-6, 6), ha="right", fontsize=7)
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.set_xlabel(tm.x)
     ax.set_ylabel(tm.y)
-    ax.legend(fontsize=7, loc="upper left")
+    ax.legend(fontsize=7, loc="upper right")
     ax.set_title("tongues: fold curves of the p:q orbits (dashed: past a cusp)", fontsize=9)
     fig.tight_layout()
     from ..plot import keep_ticks_apart
@@ -120,5 +133,5 @@ def _label_at(lo, hi, t, tm, y0, y1):
     if not len(xs) or xs[-1] <= xs[0]:
         return None
     ya, yb = np.interp(xs, a[:, 0], a[:, 1]), np.interp(xs, b[:, 0], b[:, 1])
-    j = int(np.argmax(yb - ya))
+    j = int(np.argmax((yb - ya)[:170]))  # widest, short of the edges' ends (their end marks)
     return (float(xs[j]), float(0.5 * (ya[j] + yb[j])))

@@ -31,7 +31,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from fractions import Fraction
 
 import numpy as np
 
@@ -148,12 +147,19 @@ class FoldCurve:
     method : str
     beyond : list of ndarray (m, 2)
         The traced curve past a cut (a cusp's other branch, past a codimension-two point).
+    seconds, cpu_seconds : float
+        Wall and CPU time of the tracing.
+    computed : int
+        Points the continuation computed (``points`` and ``beyond`` together).
     """
 
     points: np.ndarray
     ends: list
     method: str
     beyond: list = field(default_factory=list)
+    seconds: float = 0.0
+    cpu_seconds: float = 0.0
+    computed: int = 0
 
 
 @dataclass
@@ -171,6 +177,8 @@ class Tongue:
         return {"p": self.p, "q": self.q, "edges": [np.asarray(e.points).tolist() for e in self.edges],
                 "ends": list(self.ends), "depth": self.depth,
                 "methods": [e.method for e in self.edges],
+                "timing": [{"points": int(e.computed or len(e.points)), "seconds": e.seconds,
+                            "cpu_seconds": e.cpu_seconds} for e in self.edges],
                 "beyond": [[np.asarray(b).tolist() for b in e.beyond] for e in self.edges]}
 
 
@@ -244,7 +252,7 @@ def tongues(model, params, x: str, x_range, y: str, y_range, *, at=None, angles=
     for pl in st.plateaus:
         node = (pl.p, pl.q)
         depth = tree.nodes[node]["depth"] if node in tree else 99
-        edges = [_edge(model, pl, side, x, x_range, y, y_range, at, options) for side in ("lo", "hi")]
+        edges = [_timed_edge(model, pl, side, x, x_range, y, y_range, at, options) for side in ("lo", "hi")]
         out.append(Tongue(pl.p, pl.q, edges, _ends(edges, pl, options), depth, pl))
     out.sort(key=lambda t: (t.depth, t.p / t.q if t.q else math.inf))
     return TongueMap(x, y, x_range, y_range, at, out, tree, st, time.perf_counter() - t0)
@@ -261,6 +269,13 @@ def _tree_for(model, st, max_q):
     for n in range(lo, max(hi, lo + 1)):
         g = nx.compose(g, farey_tree(max_q, (n, 1), (n + 1, 1), max_p=None))
     return g
+
+
+def _timed_edge(*args) -> FoldCurve:
+    c0, w0 = time.process_time(), time.perf_counter()
+    e = _edge(*args)
+    e.seconds, e.cpu_seconds = time.perf_counter() - w0, time.process_time() - c0
+    return e
 
 
 def _edge(model, pl: Plateau, side, x, x_range, y, y_range, at, options) -> FoldCurve:
@@ -378,7 +393,7 @@ def split_curve(model, br, side, x, y, method, singular=False) -> FoldCurve:
     beyond = [b for b in (xy[:lo_i + 1] if head else xy[:0], xy[hi_i:] if tail else xy[:0]) if len(b) > 1]
     if len(pts) > 1 and pts[0, 0] > pts[-1, 0]:
         pts = pts[::-1]
-    return FoldCurve(pts, ends, method, beyond)
+    return FoldCurve(pts, ends, method, beyond, computed=len(s))
 
 
 def _engine_end(model, br, side, direction, status, message, idx, x, y, singular):
