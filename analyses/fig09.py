@@ -7,8 +7,9 @@ Computed (bifurc.rotation.tongues, the map of analyses/bench/rotation.py): the s
 at k_e = 1 (ratios up to 2, every plateau edge a located LPC), each edge traced as the LPC curve of
 its p:q orbit in (k_e, gamma) to an identified end (a cusp of the fold curve, the orbit reaching
 alpha = 0 where its winding changes, a bound). The tongues at k_e = 5 are read off the traced edges
-(the crossings of k_e = 5), not sampled. A staircase at k_e = 10 gives the direct transition, with
-the least |alpha| of the orbits on both sides of it.
+(the crossings of k_e = 5), not sampled. Staircases at k_e = 8 and 10 say what lies past the traced
+edges' ends (bars on the map): at 10 the direct transition, with the least |alpha| of the orbits on
+both sides of it.
 """
 import importlib.util
 import time
@@ -47,6 +48,23 @@ def _min_alpha(model, res):
     return orbit_singularity(model, u, res.orbit.p).get("min_abs", {}).get("alpha", float("nan"))
 
 
+def _edge_orbits(model, sk):
+    """For each plateau edge that is not a located fold, the least |alpha| on the locked orbit of the
+    plateau's sample nearest that edge (a tiny one: the orbit passes alpha = 0 there)."""
+    out = []
+    for p in sk.plateaus:
+        for side, end, edge in (("lower", p.lo_end, p.lo), ("upper", p.hi_end, p.hi)):
+            if end == "fold" or end == "bound":
+                continue
+            inside = [s for s in sk.samples if s.main.locked and s.main.ratio == (p.p, p.q) and p.lo <= s.value <= p.hi]
+            if not inside:
+                continue
+            s = min(inside, key=lambda s: abs(s.value - edge))
+            out.append(f"{p.p}:{p.q} {side} edge ({end}): least |alpha| {_min_alpha(model, s.main):.2e} on the "
+                       f"orbit at {s.value:.5f}")
+    return out
+
+
 def main():
     fig = Figure("fig09", "eta_in = 5: the tongue map in (k_e, gamma)")
     model = load_model("capsule")
@@ -78,8 +96,8 @@ def main():
     fig.rec("largest k_e of the 2:1, 1:1, 1:2 tongues", "they give way to a direct 1:0 -> 0:1 transition for k_e > 9",
             kmax, "ends of the traced edges",
             "; ".join(f"{t.p}:{t.q} {e['edge']}: {e['type']} at ({e['at'][0]:.4f}, {e['at'][1]:.4f})" for t, e in ends)
-            + ". Past k_e ~ 6.5 no q <= 2 tongue has a fold edge; between 6.5 and 9 the map has no fold "
-              "curves of q <= 2 (higher-q tongues or unlocked TB with TT are not traced)")
+            + ". The edges traced from k_e = 1 end by k_e ~ 6.5; the staircases at k_e = 8 and 10 below say what "
+              "lies past them")
     for key, side in (((1, 0), 1), ((0, 1), 0)):
         if key in by:
             e = by[key].edges[side]
@@ -89,34 +107,41 @@ def main():
                 fig.rec(f"{key[0]}:{key[1]} {'upper' if side else 'lower'} edge: its largest k_e", "(Fig. 9)",
                         f"({P[j, 0]:.4f}, {P[j, 1]:.4f})", "traced LPC edge",
                         "; ".join(f"{d['direction']}: {d['type']}" for d in e.ends))
-    # the direct transition at k_e = 10
+    # staircases past the traced edges' ends: k_e = 8 (the paper still has TB-with-TT regions) and
+    # k_e = 10 (direct transition)
     o = StaircaseOptions(rotation=RotationOptions(average=AverageOptions(T=1000, transient=1000), max_q=2),
-                         samples=5, max_samples=8 if QUICK else 12, bisections=3)
-    c1 = time.process_time()
-    s10 = staircase(model, {"k_e": 10.0, "eta_in": 5.0}, "gamma", (0.29, 0.34), angles=("theta", "phi"),
-                    starts=[[0.3, 0.3, 0.0]], options=o)
-    cpu_10 = time.process_time() - c1
-    pl = {(p.p, p.q): p for p in s10.plateaus}
-    marks = []
-    if (1, 0) in pl and (0, 1) in pl:
-        a, b = pl[(1, 0)], pl[(0, 1)]
-        mids10 = [p for p in s10.plateaus if (p.p, p.q) not in ((1, 0), (0, 1))]
-        below = min((s for s in s10.samples if s.main.locked and s.main.ratio == (1, 0)), key=lambda s: -s.value)
-        above = min((s for s in s10.samples if s.main.locked and s.main.ratio == (0, 1)), key=lambda s: s.value)
-        ma, mb = _min_alpha(model, below.main), _min_alpha(model, above.main)
-        fig.rec("k_e = 10: 1:0 -> 0:1 transition", "direct (k_e > 9)",
-                f"{'direct' if not mids10 and a.hi >= b.lo - 1e-3 else 'not direct'} at gamma = "
-                f"{0.5 * (a.hi + b.lo):.5f} (bracket [{below.value:.5f}, {above.value:.5f}])",
-                f"staircase at k_e = 10 ({a.hi_end} / {b.lo_end})",
-                f"least |alpha| on the 1:0 orbit at {below.value:.5f}: {ma:.2e}, on the 0:1 orbit at "
-                f"{above.value:.5f}: {mb:.2e}: no fold; the orbit passes alpha = 0 there and turns 1:0 -> 0:1")
-        marks.append({"at": (10.0, 0.5 * (a.hi + b.lo)), "label": "direct 1:0 -> 0:1 at k_e = 10 (staircase)",
-                      "marker": "s"})
-    marks.append({"at": (9.8, 0.24), "label": "", "marker": "none",
-                  "text": "no fold edges with q <= 2 past k_e ~ 6.5:\n1:0 turns 0:1 where its orbit passes alpha = 0"})
+                         samples=6, max_samples=10 if QUICK else 14, bisections=3)
+    marks, cpu_st = [], 0.0
+    colors = {(1, 0): "#b2182b", (2, 1): "#2166ac", (1, 1): "#1b7837", (1, 2): "#762a83", (0, 1): "#e08214"}
+    for k_e, rng in ((8.0, (0.15, 0.33)), (10.0, (0.29, 0.34))):
+        c1 = time.process_time()
+        sk = staircase(model, {"k_e": k_e, "eta_in": 5.0}, "gamma", rng, angles=("theta", "phi"),
+                       starts=[[0.3, 0.3, 0.0]], options=o)
+        cpu_st += time.process_time() - c1
+        pl = {(p.p, p.q): p for p in sk.plateaus}
+        mids_k = [p for p in sk.plateaus if (p.p, p.q) not in ((1, 0), (0, 1))]
+        for p in sk.plateaus:
+            marks.append({"at": (k_e, 0.5 * (p.lo + p.hi)), "span": (p.lo, p.hi), "color": colors.get((p.p, p.q), "k"),
+                          "label": ""})
+        fig.rec(f"k_e = {k_e:g}: plateaus over gamma in {rng}", "direct 1:0 -> 0:1 (k_e > 9)" if k_e > 9 else
+                "TB with TT regions between 1:0 and 0:1 (k_e < 9)",
+                ", ".join(f"{p.p}:{p.q} [{p.lo:.5f}, {p.hi:.5f}] ({p.lo_end} / {p.hi_end})" for p in sk.plateaus),
+                "staircase (T = 1000)", "; ".join(_edge_orbits(model, sk)))
+        if k_e > 9 and (1, 0) in pl and (0, 1) in pl and not mids_k:
+            below = max((s for s in sk.samples if s.main.locked and s.main.ratio == (1, 0)), key=lambda s: s.value)
+            above = min((s for s in sk.samples if s.main.locked and s.main.ratio == (0, 1)), key=lambda s: s.value)
+            ma, mb = _min_alpha(model, below.main), _min_alpha(model, above.main)
+            fig.rec("k_e = 10: 1:0 -> 0:1 transition", "direct (k_e > 9)",
+                    f"direct at gamma = {0.5 * (below.value + above.value):.5f} (bracket [{below.value:.5f}, "
+                    f"{above.value:.5f}])", "staircase at k_e = 10",
+                    f"least |alpha| on the 1:0 orbit at {below.value:.5f}: {ma:.2e}, on the 0:1 orbit at "
+                    f"{above.value:.5f}: {mb:.2e}: no fold; the orbit passes alpha = 0 and turns 1:0 -> 0:1")
+    marks.append({"at": (9.9, 0.36), "label": "", "marker": "none",
+                  "text": "bars at k_e = 8, 10: staircases; past the traced ends\nthe edges are orbits through "
+                          "alpha = 0 (not folds), not traced"})
     plot_tongues(tm, fig.path(".png"), marks=marks)
-    fig.rec("time", "-", f"tongue map {tm.seconds:.1f} s wall / {cpu_map:.1f} s CPU, k_e = 10 staircase "
-            f"{s10.seconds:.1f} s wall / {cpu_10:.1f} s CPU", "time.perf_counter, time.process_time")
+    fig.rec("time", "-", f"tongue map {tm.seconds:.1f} s wall / {cpu_map:.1f} s CPU, staircases at k_e = 8, 10 "
+            f"{cpu_st:.1f} s CPU", "time.perf_counter, time.process_time")
     return fig.done()
 
 

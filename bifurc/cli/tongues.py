@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..run import check_out, load_model
 from ..rotation.tongues import TongueOptions, tongues
-from .common import _clean, add_model_args, finite_float, parse_assignments, parse_range, positive_int, print_json
+from .common import _clean, add_model_args, parse_assignments, parse_floats, parse_range, positive_int, print_json
 from .rotation import add_rotation_args, parse_angles
 from .staircase import add_staircase_args, staircase_options, start_states
 
@@ -26,8 +26,9 @@ def register(sub):
     p.add_argument("--y", required=True, help="the second parameter (the staircase's)")
     p.add_argument("--y-range", dest="y_range", required=True, type=parse_range, metavar="C:D",
                    help="range of --y: the staircase at the --set value of --x is taken over it")
-    p.add_argument("--at", type=finite_float, default=None,
-                   help="value of --x where the staircase is taken (default: its --set or default value)")
+    p.add_argument("--at", type=lambda t: parse_floats(t, "--at"), default=None, metavar="X[,X...]",
+                   help="value(s) of --x where staircases are taken (default: its --set or default value); "
+                        "from a later one only the edges not traced yet")
     p.add_argument("--max-points", dest="max_points", type=positive_int, default=60,
                    help="points per direction of each edge curve (default 60)")
     add_rotation_args(p, sections=False)
@@ -49,11 +50,12 @@ def run(args):
                                              f"of {', '.join(model.param_names)}")
     # --max-q: default 8 as its help says (staircase_options checks it)
     params = model.param_dict(given)
-    at = params[args.x] if args.at is None else args.at
+    at = [params[args.x]] if args.at is None else [float(v) for v in args.at]
     lo, hi = args.x_range
-    if not lo <= at <= hi:
-        raise argparse.ArgumentTypeError(f"--x-range {lo:g}:{hi:g} does not contain the sample {args.x}={at:g} "
-                                         "where the staircase is taken (give --at or --set it inside)")
+    for v in at:
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"--x-range {lo:g}:{hi:g} does not contain the sample {args.x}={v:g} "
+                                             "where the staircase is taken (give --at or --set it inside)")
     if args.y in given and not args.y_range[0] <= given[args.y] <= args.y_range[1]:
         raise argparse.ArgumentTypeError(f"--y-range {args.y_range[0]:g}:{args.y_range[1]:g} does not contain "
                                          f"the sample {args.y}={given[args.y]:g} given with --set")
@@ -62,7 +64,7 @@ def run(args):
         raise ValueError(f"model {model.name!r} has no angle states; tongues need one")
     starts = start_states(model, args)
     opts = TongueOptions(staircase=staircase_options(args), max_points=args.max_points)
-    with tqdm(total=opts.staircase.max_samples, desc="staircase samples", file=sys.stderr, leave=False,
+    with tqdm(total=opts.staircase.max_samples * len(at), desc="staircase samples", file=sys.stderr, leave=False,
               disable=not args.progress) as bar:
         tm = tongues(model, params, args.x, args.x_range, args.y, args.y_range, at=at, angles=angles,
                      starts=starts, options=opts, progress=bar)
@@ -78,7 +80,7 @@ def run(args):
         print_json(doc)
         return 0
     print(f"model {model.name}: {len(tm.tongues)} tongues in ({args.x}, {args.y}), staircase at "
-          f"{args.x} = {at:g} ({tm.seconds:.1f} s)")
+          f"{args.x} = {', '.join(f'{v:g}' for v in at)} ({tm.seconds:.1f} s)")
     for t in tm.tongues:
         print(f"  {t.p}:{t.q}  edges of {', '.join(str(len(e.points)) for e in t.edges)} points")
         for e in t.ends:

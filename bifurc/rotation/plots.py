@@ -50,8 +50,9 @@ def plot_tongues(tm, path, marks=()):
     is shaded to that bound. The curve traced past a cut (a cusp's other branch) is dashed; the
     ends are marked by type (cusp, singular orbit, codimension-two point, tongue closing); the
     staircase's line ``x = at`` is dotted. ``marks``: further points to draw, each a dict
-    ``{"at": (x, y), "label": str}`` (optional ``"marker"``, ``"none"`` for a text only, and
-    ``"text"`` written next to it).
+    ``{"at": (x, y), "label": str}`` (optional ``"marker"``, ``"none"`` for a text only,
+    ``"span": (y_lo, y_hi)`` for a bar from y_lo to y_hi at x (and its ``"color"``), and ``"text"``
+    written next to it).
     """
     import matplotlib
     matplotlib.use("Agg")
@@ -91,9 +92,16 @@ def plot_tongues(tm, path, marks=()):
             ax.plot(*e["at"], m[0], color="C3", ms=6, mfc="none" if m[0] != "x" else "C3",
                     label=m[1] if m[1] not in seen else None)
             seen.add(m[1])
-    ax.axvline(tm.at, color="0.3", ls=":", lw=0.8, label=f"staircase at {tm.x} = {tm.at:g}")
+    seeds = tuple(getattr(tm, "seeds", ()) or (tm.at,))
+    for k, v in enumerate(seeds):
+        ax.axvline(v, color="0.3", ls=":", lw=0.8,
+                   label=None if k else f"staircase{'s' if len(seeds) > 1 else ''} at {tm.x} = "
+                                        f"{', '.join(f'{s:g}' for s in seeds)}")
     for mk in marks:
-        if mk.get("marker", "o") != "none":
+        if "span" in mk:  # an interval in y at one x (a plateau of another staircase)
+            ax.plot([mk["at"][0]] * 2, mk["span"], "-", color=mk.get("color", "C0"), lw=4, solid_capstyle="butt",
+                    label=mk["label"] or None)
+        elif mk.get("marker", "o") != "none":
             ax.plot(*mk["at"], mk.get("marker", "o"), color="C0", ms=6, label=mk["label"])
         if mk.get("text"):
             ax.annotate(mk["text"], mk["at"], textcoords="offset points", xytext=(-6, 6), ha="right", fontsize=7)

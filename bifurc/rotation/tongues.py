@@ -172,10 +172,11 @@ class Tongue:
     ends: list
     depth: int
     plateau: Plateau | None = field(default=None, repr=False)
+    at: float = float("nan")
 
     def to_dict(self) -> dict:
         return {"p": self.p, "q": self.q, "edges": [np.asarray(e.points).tolist() for e in self.edges],
-                "ends": list(self.ends), "depth": self.depth,
+                "ends": list(self.ends), "depth": self.depth, "at": self.at,
                 "methods": [e.method for e in self.edges],
                 "timing": [{"points": int(e.computed or len(e.points)), "seconds": e.seconds,
                             "cpu_seconds": e.cpu_seconds} for e in self.edges],
@@ -195,6 +196,8 @@ class TongueMap:
     tree: object
     staircase: object
     seconds: float = 0.0
+    seeds: tuple = ()
+    staircases: list = field(default_factory=list)
 
     def to_dict(self) -> dict:
         """The JSON document of ``bifurc tongues --json``."""
@@ -203,6 +206,9 @@ class TongueMap:
                 "tree": {"nodes": [[int(p), int(q), int(d["depth"])] for (p, q), d in self.tree.nodes(data=True)],
                          "edges": [[list(a), list(b)] for a, b in self.tree.edges()]},
                 "staircase": {"plateaus": [p.to_dict() for p in self.staircase.plateaus]},
+                "seeds": list(self.seeds or (self.at,)),
+                "staircases": [{"at": v, "plateaus": [p.to_dict() for p in st.plateaus]}
+                               for v, st in zip(self.seeds, self.staircases)],
                 "seconds": self.seconds}
 
 
@@ -218,9 +224,12 @@ def tongues(model, params, x: str, x_range, y: str, y_range, *, at=None, angles=
         The first parameter (the edge curves' continuation parameter) and the second
         (the staircase's).
     x_range, y_range : (float, float)
-    at : float, optional
-        The value of ``x`` where the staircase is taken (default: ``params[x]``);
-        it must lie in ``x_range``.
+    at : float or sequence of float, optional
+        The value(s) of ``x`` where staircases are taken (default: ``params[x]``);
+        each must lie in ``x_range``. From a later one only the edges not already
+        traced (whose fold lies on no curve of the same ratio) are traced: tongue
+        pieces that the first seed's edges do not reach (past a cusp or an orbit
+        through a singularity, where the edges of that ratio go on elsewhere).
     angles, starts
         As for :func:`~bifurc.rotation.staircase.staircase`.
     options : TongueOptions
@@ -239,23 +248,58 @@ def tongues(model, params, x: str, x_range, y: str, y_range, *, at=None, angles=
         raise ValueError(f"x and y are both {x!r}; expected two different parameters")
     x_range, y_range = tuple(map(float, x_range)), tuple(map(float, y_range))
     pd = model.param_dict(params)
-    at = float(pd[x] if at is None else at)
-    if not x_range[0] <= at <= x_range[1]:
-        raise ValueError(f"x-range {x_range[0]:g}:{x_range[1]:g} does not contain the sample {x} = {at:g} "
-                         "where the staircase is taken")
-    pd[x] = at
+    seeds = [float(pd[x])] if at is None else [float(v) for v in np.atleast_1d(np.asarray(at, float))]
+    for v in seeds:
+        if not x_range[0] <= v <= x_range[1]:
+            raise ValueError(f"x-range {x_range[0]:g}:{x_range[1]:g} does not contain the sample {x} = {v:g} "
+                             "where the staircase is taken")
     max_q = options.staircase.rotation.max_q
-    st = staircase(model, pd, y, y_range, angles=angles, starts=starts, options=options.staircase,
-                   progress=progress)
-    tree = _tree_for(model, st, max_q)
-    out = []
-    for pl in st.plateaus:
-        node = (pl.p, pl.q)
-        depth = tree.nodes[node]["depth"] if node in tree else 99
-        edges = [_timed_edge(model, pl, side, x, x_range, y, y_range, at, options) for side in ("lo", "hi")]
-        out.append(Tongue(pl.p, pl.q, edges, _ends(edges, pl, options), depth, pl))
-    out.sort(key=lambda t: (t.depth, t.p / t.q if t.q else math.inf))
-    return TongueMap(x, y, x_range, y_range, at, out, tree, st, time.perf_counter() - t0)
+    out, stairs, tree = [], [], None
+    for v in seeds:
+        pd[x] = v
+        st = staircase(model, pd, y, y_range, angles=angles, starts=starts, options=options.staircase,
+                       progress=progress)
+        stairs.append(st)
+        tree = _tree_for(model, st, max_q) if tree is None else tree
+        for pl in st.plateaus:
+            node = (pl.p, pl.q)
+            depth = tree.nodes[node]["depth"] if node in tree else 99
+            edges = []
+            for side in ("lo", "hi"):
+                near = _traced_near(out, pl, side, v, x_range, y_range)
+                edges.append(FoldCurve(np.zeros((0, 2)), [end_doc(side, "both", "no curve", None,
+                                                                  f"its fold lies on the edge traced from {x} = "
+                                                                  f"{near:g}")], "none") if near is not None
+                             else _timed_edge(model, pl, side, x, x_range, y, y_range, v, options))
+            if len(out) and all(e.method == "none" for e in edges) and v != seeds[0]:
+                continue  # both edges known from an earlier seed
+            out.append(Tongue(pl.p, pl.q, edges, _ends(edges, pl, options), depth, pl, v))
+    out.sort(key=lambda t: (t.depth, t.p / t.q if t.q else math.inf, t.at))
+    return TongueMap(x, y, x_range, y_range, seeds[0], out, tree, stairs[0], time.perf_counter() - t0,
+                     tuple(seeds), stairs)
+
+
+def _traced_near(tongues_so_far, pl, side, v, x_range, y_range, tol: float = 2e-3):
+    """The seed of an edge of ratio ``pl.p:pl.q`` already traced through this plateau's fold
+    (within ``tol`` of the plane's size), or None."""
+    value = pl.lo if side == "lo" else pl.hi
+    if (pl.lo_end if side == "lo" else pl.hi_end) != "fold":
+        return None
+    sc = np.array([x_range[1] - x_range[0], y_range[1] - y_range[0]])
+    P = np.array([v, value]) / sc
+    for t in tongues_so_far:
+        if (t.p, t.q) != (pl.p, pl.q):
+            continue
+        for e in t.edges:
+            Q = np.asarray(e.points, float).reshape(-1, 2) / sc
+            if len(Q) < 2:
+                continue
+            A, B = Q[:-1], Q[1:]
+            d = B - A
+            w = np.clip(np.einsum("ij,ij->i", P - A, d) / np.maximum(np.einsum("ij,ij->i", d, d), 1e-300), 0, 1)
+            if np.min(np.linalg.norm(A + w[:, None] * d - P, axis=1)) < tol:
+                return t.at
+    return None
 
 
 def _tree_for(model, st, max_q):

@@ -142,3 +142,17 @@ def test_circle_map_cp_at_the_tip_is_the_tongue_tip():
         assert "cusp" not in types and "codimension-two point" not in types
         (c,) = [e for e in t.ends if e["type"] == "tongue closes"]
         assert c["at"][0] == pytest.approx(0.0, abs=1e-6) and c["at"][1] == pytest.approx(t.p / t.q, abs=1e-6)
+
+
+def test_a_second_seed_traces_only_edges_not_traced_yet():
+    """The circle map's tongues are traced whole from K = 0.8: a staircase at K = 0.5 finds the same
+    plateaus, whose folds lie on those curves (|Omega| = K/(2 pi) for 0/1), so it adds no tongue."""
+    opts = TongueOptions(staircase=_so(400, 100, 2, samples=6, max_samples=20))
+    one = tongues("circle_map", {"K": 0.8}, "K", (0.0, 1.0), "Omega", (-0.2, 0.3), options=opts)
+    two = tongues("circle_map", {"K": 0.8}, "K", (0.0, 1.0), "Omega", (-0.2, 0.3), at=[0.8, 0.5], options=opts)
+    assert two.seeds == (0.8, 0.5) and len(two.staircases) == 2
+    assert [(t.p, t.q) for t in two.tongues] == [(t.p, t.q) for t in one.tongues]
+    assert all(t.at == 0.8 for t in two.tongues)
+    assert {(p.p, p.q) for p in two.staircases[1].plateaus} >= {(0, 1)}
+    with pytest.raises(ValueError, match="does not contain the sample K = 1.5"):
+        tongues("circle_map", {"K": 0.8}, "K", (0.0, 1.0), "Omega", (-0.2, 0.3), at=[0.8, 1.5], options=opts)
