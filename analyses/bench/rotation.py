@@ -157,7 +157,7 @@ def staircase_case(model, quick):
 
 
 #: the tongue map of Fig. 9: the plane, the staircase's options, the edges' options
-TONGUE_PLANE = {"x": "k_e", "x_range": (0.0, 10.0), "y": "gamma", "y_range": (0.01, 0.4), "at": 1.0}
+TONGUE_PLANE = {"x": "k_e", "x_range": (0.0, 10.0), "y": "gamma", "y_range": (0.015, 0.4), "at": 1.0}
 
 
 def tongue_map(model):
@@ -168,7 +168,7 @@ def tongue_map(model):
                           max_samples=40)
     P = TONGUE_PLANE
     return tongues(model, {"eta_in": 5.0, "k_e": P["at"]}, P["x"], P["x_range"], P["y"], P["y_range"],
-                   options=TongueOptions(staircase=so, max_points=60, step=0.01))
+                   options=TongueOptions(staircase=so, max_points=60, step=0.01, min_step=3e-4))
 
 
 def tongue_case(model):
@@ -183,7 +183,7 @@ def tongue_case(model):
     pts = sum(e.computed for _, _, e in curves)
     e_cpu = sum(e.cpu_seconds for _, _, e in curves)
     e_wall = sum(e.seconds for _, _, e in curves)
-    return tm, {"case": "tongue map (k_e, gamma) at eta_in = 5 (Fig. 9), k_e in [0, 10], gamma in [0.01, 0.4]",
+    return tm, {"case": "tongue map (k_e, gamma) at eta_in = 5 (Fig. 9), k_e in [0, 10], gamma in [0.015, 0.4]",
                 "tongues": [f"{t.p}:{t.q}" for t in tm.tongues], "edge_curves": len(curves), "points": pts,
                 "wall_s": wall, "cpu_s": cpu, "staircase_cpu_s": cpu - e_cpu, "edges_cpu_s": e_cpu,
                 "edges_wall_s": e_wall, "points_per_cpu_s_per_curve": pts / max(e_cpu, 1e-9),

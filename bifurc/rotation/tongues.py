@@ -402,8 +402,8 @@ def split_curve(model, br, side, x, y, method, singular=False) -> FoldCurve:
     i0 = int(np.argmin(np.abs(s)))
     names = list(br.param_names)
     ix, iy = names.index(x), names.index(y)
-    cuts = [(i, P, "cusp", f"cusp of the fold curve at ({x}, {y}) = ({P[0]:.6g}, {P[1]:.6g}): both "
-                           f"parameters turn there; past it the {'LPC' if singular else 'LP'} curve is the "
+    cuts = [(i, P, "cusp", f"cusp of the fold curve at ({x}, {y}) = ({P[0]:.6g}, {P[1]:.6g}): its "
+                           f"direction in the plane reverses there; past it the {'LPC' if singular else 'LP'} curve is the "
                            "other branch (the edge of a wedge where three orbits of the ratio coexist), "
                            "and the locked orbit meets no fold")
             for i, P in cusps(s, xy)]
@@ -412,7 +412,7 @@ def split_curve(model, br, side, x, y, method, singular=False) -> FoldCurve:
             continue
         P = np.array([c.params[ix], c.params[iy]], float)
         j = int(np.argmin(np.hypot(*(xy - P).T)))
-        cuts.append((j if s[j] <= 0 else j - 1, P, "codimension-two point",
+        cuts.append((j if s[j] <= 0 else max(j - 1, 0), P, "codimension-two point",
                      f"codimension-two point {c.kind} at ({x}, {y}) = ({P[0]:.6g}, {P[1]:.6g})"))
     fwd = sorted([c for c in cuts if c[0] >= i0], key=lambda c: c[0])
     bwd = sorted([c for c in cuts if c[0] < i0], key=lambda c: -c[0])
