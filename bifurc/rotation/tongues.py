@@ -273,13 +273,18 @@ def tongues(model, params, x: str, x_range, y: str, y_range, *, at=None, angles=
                              else _timed_edge(model, pl, side, x, x_range, y, y_range, v, options))
             if len(out) and all(e.method == "none" for e in edges) and v != seeds[0]:
                 continue  # both edges known from an earlier seed
-            out.append(Tongue(pl.p, pl.q, edges, _ends(edges, pl, options), depth, pl, v))
+            scale = (x_range[1] - x_range[0], y_range[1] - y_range[0])
+            out.append(Tongue(pl.p, pl.q, edges, _ends(edges, pl, options, scale), depth, pl, v))
     out.sort(key=lambda t: (t.depth, t.p / t.q if t.q else math.inf, t.at))
     return TongueMap(x, y, x_range, y_range, seeds[0], out, tree, stairs[0], time.perf_counter() - t0,
                      tuple(seeds), stairs)
 
 
-def _traced_near(tongues_so_far, pl, side, v, x_range, y_range, tol: float = 2e-3):
+#: two ends closer than this (as a fraction of the plane's size) are one point
+MEET = 2e-3
+
+
+def _traced_near(tongues_so_far, pl, side, v, x_range, y_range, tol: float = MEET):
     """The seed of an edge of ratio ``pl.p:pl.q`` already traced through this plateau's fold
     (within ``tol`` of the plane's size), or None."""
     value = pl.lo if side == "lo" else pl.hi
@@ -602,11 +607,12 @@ def _trace_map_fold(model, fp, sp, side, x, x_range, y, y_range, options) -> Fol
                      "own natural-parameter fold continuation (f^q(u) = u + w, det(Df^q - I) = 0)")
 
 
-def _ends(edges, pl: Plateau, options: TongueOptions) -> list:
+def _ends(edges, pl: Plateau, options: TongueOptions, scale=(1.0, 1.0)) -> list:
     """Both edges' ends (:func:`bifurc.rotation.edge_ends.end_doc`), and where the tongue closes.
 
     The tongue closes (an entry of type ``"tongue closes"``) where its two edges meet: both end
-    at one cusp (the tongue's two folds join there), or the width between them falls below
+    at one cusp (within ``MEET`` of the plane's size ``scale``, the cusps being located to about
+    the square of the step: the tongue's two folds join there), or the width between them falls below
     ``close_tol`` of its width where the staircase was taken. A codimension-two point that an
     edge's test functions report at that meeting point is the tongue's tip (type ``"tongue tip"``),
     not a cusp: the fold is degenerate there (a map that is a rotation has every point a fold).
@@ -618,8 +624,8 @@ def _ends(edges, pl: Plateau, options: TongueOptions) -> list:
     cl = [e for e in out if e["type"] == "cusp"]
     for e in [e for e in cl if e["edge"] == "lo"]:
         for f in [f for f in cl if f["edge"] == "hi"]:
-            d = math.hypot(e["at"][0] - f["at"][0], e["at"][1] - f["at"][1])
-            if d <= max(options.close_tol * w0, 1e-9):
+            d = math.hypot((e["at"][0] - f["at"][0]) / scale[0], (e["at"][1] - f["at"][1]) / scale[1])
+            if d <= MEET:
                 meet = (e["at"], f"closes at a cusp where its two edges meet, ({e['at'][0]:.6g}, {e['at'][1]:.6g})")
     if meet is None and len(a) >= 2 and len(b) >= 2:
         lo_x, hi_x = max(a[:, 0].min(), b[:, 0].min()), min(a[:, 0].max(), b[:, 0].max())
