@@ -21,10 +21,16 @@ Steps (:func:`tongues`):
      residuals, a central-difference Jacobian, secant predictor and step
      halving.
 
-Each edge says where it ends: at a bound of the plane, at a codimension-two
-point located on the curve, where the corrector lost it, or where the
-tongue closes (its two edges meet: the width falls below ``close_tol`` of
-the width at ``at``).
+Each edge is kept in its arclength order and ends at an identified end
+(:mod:`bifurc.rotation.edge_ends`, a dict with a ``type``): a cusp of the fold
+curve (the walk stops a few points past it; the stub is the edge's
+``beyond``), a codimension-two point, a bound of the plane, an orbit at a
+singularity of its angles (the capsule's alpha = 0, where the winding
+changes), or the corrector's failure; a tongue closes where its two edges
+meet (at one cusp, or where the width falls below ``close_tol`` of the
+width at ``at``). Several seeds ``at`` give staircases at several ``x``;
+from a later one only the edges not yet traced (tongue pieces that the
+first seed's edges do not reach).
 """
 from __future__ import annotations
 
