@@ -7,9 +7,8 @@ Computed (bifurc.rotation.tongues, the map of analyses/bench/rotation.py): the s
 at k_e = 1 (ratios up to 2, every plateau edge a located LPC), each edge traced as the LPC curve of
 its p:q orbit in (k_e, gamma) to an identified end (a cusp of the fold curve, the orbit reaching
 alpha = 0 where its winding changes, a bound). The tongues at k_e = 5 are read off the traced edges
-(the crossings of k_e = 5), not sampled. Staircases at k_e = 8 and 10 say what lies past the traced
-edges' ends (bars on the map): at 10 the direct transition, with the least |alpha| of the orbits on
-both sides of it.
+(the crossings of k_e = 5), not sampled. A staircase at k_e = 10 (a bar on the map) gives the
+direct transition, with the least |alpha| of the orbits on both sides of it.
 """
 import importlib.util
 import time
@@ -96,8 +95,8 @@ def main():
     fig.rec("largest k_e of the 2:1, 1:1, 1:2 tongues", "they give way to a direct 1:0 -> 0:1 transition for k_e > 9",
             kmax, "ends of the traced edges",
             "; ".join(f"{t.p}:{t.q} {e['edge']}: {e['type']} at ({e['at'][0]:.4f}, {e['at'][1]:.4f})" for t, e in ends)
-            + ". The edges traced from k_e = 1 end by k_e ~ 6.5; the staircases at k_e = 8 and 10 below say what "
-              "lies past them")
+            + ". The edges traced from k_e = 1 end by k_e ~ 6.5 (past them: regions bounded by orbits through "
+              "alpha = 0, and fold pieces that a second seed finds, bifurc tongues --at 1,6.8)")
     for key, side in (((1, 0), 1), ((0, 1), 0)):
         if key in by:
             e = by[key].edges[side]
@@ -107,13 +106,13 @@ def main():
                 fig.rec(f"{key[0]}:{key[1]} {'upper' if side else 'lower'} edge: its largest k_e", "(Fig. 9)",
                         f"({P[j, 0]:.4f}, {P[j, 1]:.4f})", "traced LPC edge",
                         "; ".join(f"{d['direction']}: {d['type']}" for d in e.ends))
-    # staircases past the traced edges' ends: k_e = 8 (the paper still has TB-with-TT regions) and
-    # k_e = 10 (direct transition)
+    # a staircase past the traced edges' ends: k_e = 10 (direct transition). (One at k_e = 8, where
+    # the 1:1 region lies between edges that are no folds, costs ~40 s more: over this figure's budget.)
     o = StaircaseOptions(rotation=RotationOptions(average=AverageOptions(T=1000, transient=1000), max_q=2),
                          samples=6, max_samples=10 if QUICK else 14, bisections=3)
     marks, cpu_st = [], 0.0
     colors = {(1, 0): "#b2182b", (2, 1): "#2166ac", (1, 1): "#1b7837", (1, 2): "#762a83", (0, 1): "#e08214"}
-    for k_e, rng in ((8.0, (0.15, 0.33)), (10.0, (0.29, 0.34))):
+    for k_e, rng in ((10.0, (0.29, 0.34)),):
         c1 = time.process_time()
         sk = staircase(model, {"k_e": k_e, "eta_in": 5.0}, "gamma", rng, angles=("theta", "phi"),
                        starts=[[0.3, 0.3, 0.0]], options=o)
@@ -137,10 +136,10 @@ def main():
                     f"least |alpha| on the 1:0 orbit at {below.value:.5f}: {ma:.2e}, on the 0:1 orbit at "
                     f"{above.value:.5f}: {mb:.2e}: no fold; the orbit passes alpha = 0 and turns 1:0 -> 0:1")
     marks.append({"at": (9.9, 0.36), "label": "", "marker": "none",
-                  "text": "bars at k_e = 8, 10: staircases; past the traced ends\nthe edges are orbits through "
+                  "text": "bar at k_e = 10: a staircase; past the traced ends\nthe edges are orbits through "
                           "alpha = 0 (not folds), not traced"})
     plot_tongues(tm, fig.path(".png"), marks=marks)
-    fig.rec("time", "-", f"tongue map {tm.seconds:.1f} s wall / {cpu_map:.1f} s CPU, staircases at k_e = 8, 10 "
+    fig.rec("time", "-", f"tongue map {tm.seconds:.1f} s wall / {cpu_map:.1f} s CPU, staircase at k_e = 10 "
             f"{cpu_st:.1f} s CPU", "time.perf_counter, time.process_time")
     return fig.done()
 
