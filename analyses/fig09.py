@@ -111,7 +111,8 @@ def main():
     o = StaircaseOptions(rotation=RotationOptions(average=AverageOptions(T=1000, transient=1000), max_q=2),
                          samples=6, max_samples=10 if QUICK else 14, bisections=3)
     marks, cpu_st = [], 0.0
-    colors = {(1, 0): "#b2182b", (2, 1): "#2166ac", (1, 1): "#1b7837", (1, 2): "#762a83", (0, 1): "#e08214"}
+    from bifurc.rotation.plots import _COLORS  # the bars in their tongues' colours
+    colors = {(t.p, t.q): _COLORS[i % len(_COLORS)] for i, t in enumerate(tm.tongues)}
     for k_e, rng in ((10.0, (0.29, 0.34)),):
         c1 = time.process_time()
         sk = staircase(model, {"k_e": k_e, "eta_in": 5.0}, "gamma", rng, angles=("theta", "phi"),
@@ -121,7 +122,7 @@ def main():
         mids_k = [p for p in sk.plateaus if (p.p, p.q) not in ((1, 0), (0, 1))]
         for p in sk.plateaus:
             marks.append({"at": (k_e, 0.5 * (p.lo + p.hi)), "span": (p.lo, p.hi), "color": colors.get((p.p, p.q), "k"),
-                          "label": ""})
+                          "label": "", "text": f"{p.p}:{p.q}"})
         fig.rec(f"k_e = {k_e:g}: plateaus over gamma in {rng}", "direct 1:0 -> 0:1 (k_e > 9)" if k_e > 9 else
                 "TB with TT regions between 1:0 and 0:1 (k_e < 9)",
                 ", ".join(f"{p.p}:{p.q} [{p.lo:.5f}, {p.hi:.5f}] ({p.lo_end} / {p.hi_end})" for p in sk.plateaus),
@@ -135,7 +136,7 @@ def main():
                     f"{above.value:.5f}])", "staircase at k_e = 10",
                     f"least |alpha| on the 1:0 orbit at {below.value:.5f}: {ma:.2e}, on the 0:1 orbit at "
                     f"{above.value:.5f}: {mb:.2e}: no fold; the orbit passes alpha = 0 and turns 1:0 -> 0:1")
-    marks.append({"at": (9.9, 0.36), "label": "", "marker": "none",
+    marks.append({"at": (9.6, 0.23), "label": "", "marker": "none",
                   "text": "bar at k_e = 10: a staircase; past the traced ends\nthe edges are orbits through "
                           "alpha = 0 (not folds), not traced"})
     plot_tongues(tm, fig.path(".png"), marks=marks)
