@@ -112,6 +112,13 @@ class TongueOptions:
     past_cusp : int
         Points an edge curve goes on past a cusp (the stub of the cusp's other branch kept as the
         edge's ``beyond``) before its walk stops.
+    gradient : {"auto", "exact", "fd"}
+        The LPC curves' gradient of the defining function
+        (:class:`bifurc.periodic.CycleCurveProblem`; "auto": forward differences with one
+        shooting segment). Measured on the capsule's 2:1 upper edge below k_e = 1: with forward
+        differences the steps stay at 1/8 of the first (the corrector fails at longer ones) and
+        25 points reach k_e = 0.45; exact second-order variations: 10 points to gamma = 0.005,
+        the same CPU time.
     """
 
     staircase: StaircaseOptions = field(default_factory=StaircaseOptions)
@@ -120,10 +127,13 @@ class TongueOptions:
     close_tol: float = 1e-3
     min_step: float = 1e-4
     past_cusp: int = 3
+    gradient: str = "auto"
 
     def __post_init__(self):
         if not isinstance(self.staircase, StaircaseOptions):
             raise ValueError(f"TongueOptions.staircase = {self.staircase!r}; expected a StaircaseOptions")
+        if self.gradient not in ("auto", "exact", "fd"):
+            raise ValueError(f"TongueOptions.gradient = {self.gradient!r}; expected 'auto', 'exact' or 'fd'")
         if not (isinstance(self.past_cusp, (int, np.integer)) and self.past_cusp >= 1):
             raise ValueError(f"TongueOptions.past_cusp = {self.past_cusp!r}; expected an integer >= 1")
         if not (isinstance(self.max_points, (int, np.integer)) and self.max_points >= 2):
@@ -356,11 +366,11 @@ def _cycle_fold_curve(model, res, sp, side, x, x_range, y, y_range, options) -> 
         br = continue_codim2(model, sp, y, x, options=default_options(x_range, steps), first_range=y_range)
         return split_curve(model, br, side, x, y, "continue_codim2 (LP of the equilibrium)")
     base = _base_at(model, res, sp, y)
-    cur = _walk_to_cusps(base, sp, x, y_range, x_range, steps, options.past_cusp)
+    cur = _walk_to_cusps(base, sp, x, y_range, x_range, steps, options.past_cusp, options.gradient)
     return split_curve(model, cur, side, x, y, "continue_cycle_curve (LPC)", singular=True)
 
 
-def _walk_to_cusps(base, sp, x, y_range, x_range, steps, past: int):
+def _walk_to_cusps(base, sp, x, y_range, x_range, steps, past: int, gradient: str = "auto"):
     """The LPC curve of ``sp`` both ways (as :func:`bifurc.periodic.continue_cycle_curve`), each walk
     stopped ``past`` points after it passes a cusp: beyond a cusp the curve is no longer the tongue's
     edge (:mod:`bifurc.rotation.edge_ends`), and those points would cost integrations for nothing."""
@@ -368,7 +378,7 @@ def _walk_to_cusps(base, sp, x, y_range, x_range, steps, past: int):
     from ..continuation.engine import PALC, result, start, step
     from ..periodic.cycle_curves import CycleCurveProblem
     from ..results import Status
-    prob = CycleCurveProblem(base, sp, x, sp.kind, first_range=y_range)
+    prob = CycleCurveProblem(base, sp, x, sp.kind, first_range=y_range, gradient=gradient)
     state = start(prob, PALC(), default_options(x_range, steps))
     while not state.done:
         step(prob, state)

@@ -63,6 +63,8 @@ def test_coupled_phases_one_one_tongue_closed_form():
     assert lo[:, 1] == pytest.approx(1.0 - 2 * lo[:, 0], abs=1e-8)
     assert hi[:, 1] == pytest.approx(1.0 + 2 * hi[:, 0], abs=1e-8)
     assert "continue_cycle_curve" in t.edges[0].method
+    with pytest.raises(ValueError, match="gradient"):
+        TongueOptions(gradient="second")
 
 
 def test_cli_tongues_json_png_and_bad_input(tmp_path, capsys):
