@@ -91,6 +91,7 @@ def cusps(s, xy):
     out = []
     for k in sorted(tx | ty):
         near = [j for j in (k, k - 1, k + 1) if j in (ty if k in tx else tx)]
+        one = not near
         if near:
             j = near[0]
         elif reverses(k):  # a cusp whose tangent is along an axis: the other coordinate only stalls
@@ -99,8 +100,12 @@ def cusps(s, xy):
             continue
         if out and abs(out[-1][0] - k) <= 1:
             continue
-        sx, sy = _vertex_extremum(s, xy[:, 0], k), _vertex_extremum(s, xy[:, 1], j)
-        sc = 0.5 * (sx + sy)
+        c = 0 if k in tx else 1  # the coordinate that turns at k
+        if one:  # only that one has an extremum there: the stalling one's parabola says nothing
+            sc = _vertex_extremum(s, xy[:, c], k)
+        else:
+            sc = 0.5 * (_vertex_extremum(s, xy[:, c], k) + _vertex_extremum(s, xy[:, 1 - c], j))
+        sc = float(np.clip(sc, s[max(min(k, j) - 1, 0)], s[min(max(k, j) + 1, len(s) - 1)]))
         m = min(max(k, j), len(s) - 2)
         P = []
         for col in (0, 1):
