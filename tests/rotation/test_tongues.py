@@ -63,6 +63,8 @@ def test_coupled_phases_one_one_tongue_closed_form():
     assert lo[:, 1] == pytest.approx(1.0 - 2 * lo[:, 0], abs=1e-8)
     assert hi[:, 1] == pytest.approx(1.0 + 2 * hi[:, 0], abs=1e-8)
     assert "continue_cycle_curve" in t.edges[0].method
+    with pytest.raises(ValueError, match="gradient"):
+        TongueOptions(gradient="second")
 
 
 def test_cli_tongues_json_png_and_bad_input(tmp_path, capsys):
@@ -113,3 +115,46 @@ def test_map_adapter_uses_continuation_curves_when_present(monkeypatch):
     assert calls[0][4] == (0.0, 0.3) and calls[0][5] == (0.0, 1.0)
     assert t.edges[1].method == "continuation.curves.continue_curve"
     assert np.asarray(t.edges[1].points)[:, 0] == pytest.approx(np.linspace(0.5, 0.9, 5))
+
+
+def test_adler_tongue_edges_are_the_lp_curves_nu_equals_pm_k():
+    """A one-angle flow locks at an equilibrium: its tongue's edges are the LP curves of the
+    equilibria, nu = -K and nu = +K for psi' = nu - K sin psi (closed form)."""
+    so = _so(200, 50, 1, samples=7, max_samples=16)
+    tm = tongues("adler", {"K": 1.0}, "K", (0.2, 2.0), "nu", (-3.0, 3.0),
+                 options=TongueOptions(staircase=so, max_points=30))
+    (t,) = tm.tongues
+    assert (t.p, t.q) == (0, 1)
+    lo, hi = (np.asarray(e.points) for e in t.edges)
+    assert len(lo) > 5 and len(hi) > 5
+    assert lo[:, 1] == pytest.approx(-lo[:, 0], abs=1e-9)
+    assert hi[:, 1] == pytest.approx(hi[:, 0], abs=1e-9)
+    assert lo[0, 0] == pytest.approx(0.2) and lo[-1, 0] == pytest.approx(2.0)
+    assert {e["type"] for e in t.ends if e["edge"] in ("lo", "hi")} == {"bound"}
+    assert "continue_codim2" in t.edges[0].method
+
+
+def test_circle_map_cp_at_the_tip_is_the_tongue_tip():
+    """The 1/3 tongue's edges meet at K = 0, Omega = 1/3 (the map is a rotation there and every
+    point is a fold): a CP reported there is the tongue's tip, not a cusp."""
+    tm = tongues("circle_map", {"K": 0.8}, "K", (0.0, 1.0), "Omega", (-0.2, 0.6),
+                 options=TongueOptions(staircase=_so(600, 100, 3, samples=8, max_samples=40)))
+    for t in tm.tongues:
+        types = [e["type"] for e in t.ends]
+        assert "cusp" not in types and "codimension-two point" not in types
+        (c,) = [e for e in t.ends if e["type"] == "tongue closes"]
+        assert c["at"][0] == pytest.approx(0.0, abs=1e-6) and c["at"][1] == pytest.approx(t.p / t.q, abs=1e-6)
+
+
+def test_a_second_seed_traces_only_edges_not_traced_yet():
+    """The circle map's tongues are traced whole from K = 0.8: a staircase at K = 0.5 finds the same
+    plateaus, whose folds lie on those curves (|Omega| = K/(2 pi) for 0/1), so it adds no tongue."""
+    opts = TongueOptions(staircase=_so(400, 100, 2, samples=6, max_samples=20))
+    one = tongues("circle_map", {"K": 0.8}, "K", (0.0, 1.0), "Omega", (-0.2, 0.3), options=opts)
+    two = tongues("circle_map", {"K": 0.8}, "K", (0.0, 1.0), "Omega", (-0.2, 0.3), at=[0.8, 0.5], options=opts)
+    assert two.seeds == (0.8, 0.5) and len(two.staircases) == 2
+    assert [(t.p, t.q) for t in two.tongues] == [(t.p, t.q) for t in one.tongues]
+    assert all(t.at == 0.8 for t in two.tongues)
+    assert {(p.p, p.q) for p in two.staircases[1].plateaus} >= {(0, 1)}
+    with pytest.raises(ValueError, match="does not contain the sample K = 1.5"):
+        tongues("circle_map", {"K": 0.8}, "K", (0.0, 1.0), "Omega", (-0.2, 0.3), at=[0.8, 1.5], options=opts)
