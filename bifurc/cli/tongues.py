@@ -85,5 +85,5 @@ def run(args):
         print(f"  {t.p}:{t.q}  edges of {', '.join(str(len(e.points)) for e in t.edges)} points")
         for e in t.ends:
             at = "" if e["at"] is None else f" at ({e['at'][0]:.6g}, {e['at'][1]:.6g})"
-            print(f"      {e['edge']} {e['direction']}: {e['type']}{at}: {e['message']}")
+            print(f"      {e['edge']} edge, {e['direction']}: {e['type']}{at}: {e['message']}")
     return 0
