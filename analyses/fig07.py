@@ -9,35 +9,21 @@ bifurc.scan.capsule_modes with every change of label bisected (to 2e-4 in eta_in
 """
 import numpy as np
 
-from _paper import QUICK, Figure
+from _paper import QUICK, Figure, continue_attractor, special, sweep_labels
 
 import bifurc
-from bifurc.periodic import CycleGuess, CycleProblem, continue_cycle, solve_cycle
 from bifurc.scan.classify import ClassifyOptions
 from bifurc.scan.executors import ProcessExecutor
 from bifurc.scan.modes import capsule_modes
-from bifurc.scan.phase_diagram import evaluate_point
 
 P = {"k_e": 1.0, "gamma": 1.2}
 OPTS = ClassifyOptions(transient=500.0, T=1000.0)
 
 
-def _task(eta, i):
-    return {"key": (i, 0), "model": "capsule", "params": {**bifurc.load_model("capsule").defaults, **P, "eta_in": eta},
-            "axes": ("eta_in", "gamma"), "names": "capsule", "starts": None,
-            "options": {f: getattr(OPTS, f) for f in OPTS.__dataclass_fields__}}
-
-
 def _edges(fig, m, eta, rng, what):
     """Special points of the stable orbit at eta continued over rng."""
-    cl = capsule_modes(m, {**P, "eta_in": eta}, options=OPTS)
-    a = cl.attractors[0]
-    if "period" not in a.evidence:
-        return cl.label, []
-    pr = CycleProblem(m, {**P, "eta_in": eta}, a.evidence["winding"])
-    orb = solve_cycle(pr, CycleGuess(a.x, a.evidence["period"]))
-    br = continue_cycle(pr, orb, "eta_in", lam_range=rng, ds=0.005, ds_max=0.01, max_points=200)
-    return cl.label, [(s.kind, float(s.lam)) for s in br.special_points if s.kind != "EP"]
+    lab, _, br = continue_attractor(m, {**P, "eta_in": eta}, "eta_in", rng, options=OPTS, ds=0.005, ds_max=0.01)
+    return lab, [(k, v) for k, v, _ in special(br)]
 
 
 def main():
@@ -61,25 +47,8 @@ def main():
     # the sweep, every label change bisected
     etas = np.round(np.arange(5.65, 6.35 + 1e-9, 0.05 if QUICK else 0.025), 6)
     tol = 1e-3 if QUICK else 2e-4
-    res = {}
     with ProcessExecutor() as ex:
-        for t, r in ex.run(evaluate_point, [_task(e, i) for i, e in enumerate(etas)]):
-            res[float(t["params"]["eta_in"])] = r
-        changes = []
-        pairs = [(a, b) for a, b in zip(etas[:-1], etas[1:]) if res[float(a)]["label"] != res[float(b)]["label"]]
-        while pairs:
-            nxt = []
-            tasks = [_task(0.5 * (a + b), i) for i, (a, b) in enumerate(pairs)]
-            for t, r in ex.run(evaluate_point, tasks):
-                res[float(t["params"]["eta_in"])] = r
-            for a, b in pairs:
-                c = 0.5 * (a + b)
-                la, lb, lc = res[float(a)]["label"], res[float(b)]["label"], res[float(c)]["label"]
-                for lo, hi, l1, l2 in ((a, c, la, lc), (c, b, lc, lb)):
-                    if l1 != l2:
-                        (nxt if hi - lo > tol else changes).append((lo, hi) if hi - lo > tol else (lo, hi, l1, l2))
-            pairs = nxt
-    changes.sort()
+        res, changes = sweep_labels(ex, P, "eta_in", etas, tol, OPTS)
     for lo, hi, l1, l2 in changes:
         fig.rec(f"label change {l1} -> {l2}", "(see caption)", 0.5 * (lo + hi),
                 f"capsule_modes sweep, bisected to {hi - lo:.1e}")
