@@ -9,7 +9,7 @@ bifurc.scan.capsule_modes with every change of label bisected (to 2e-4 in eta_in
 """
 import numpy as np
 
-from _paper import QUICK, Figure, continue_attractor, special, sweep_labels
+from _paper import QUICK, Figure, continue_attractor, special, stable_interval, sweep_labels
 
 import bifurc
 from bifurc.scan.classify import ClassifyOptions
@@ -23,6 +23,11 @@ OPTS = ClassifyOptions(transient=500.0, T=1000.0)
 def _edges(fig, m, eta, rng, what):
     """Special points of the stable orbit at eta continued over rng."""
     lab, _, br = continue_attractor(m, {**P, "eta_in": eta}, "eta_in", rng, options=OPTS, ds=0.005, ds_max=0.01)
+    if br is not None and what == "1:1":
+        (lo, klo), (hi, khi) = stable_interval(br, eta)
+        fig.rec("1:1 region at the TB-SW boundary: width in eta_in (gamma = 1.2)", 0.04, hi - lo,
+                f"stable interval of the 1:1 orbit continued in eta_in: [{lo:.5f} ({klo}), {hi:.5f} ({khi})]",
+                "the paper does not say at which gamma its 0.04 is read")
     return lab, [(k, v) for k, v, _ in special(br)]
 
 

@@ -72,21 +72,23 @@ def main():
             fig.rec(f"gamma = {g:g}: 1:0 orbit's own end vs the 0:1 orbit's graze", "one transition (no coexistence)",
                     gr["TB with no TT"][0] - gr["TT"][0],
                     "difference of the two GR ends in eta_in (0: the two orbits meet at one grazing orbit)")
-        ex, labels = [], []
+        ex = []
         x0 = (0.3, 0.3, 0.0)
-        for e in etas:
+        # the sweep's points, with two beside the grazing point (the extremes jump there)
+        es = np.array(sorted(set(etas.tolist()) | {round(v + d, 6) for v in gr["TT"][:1] for d in (-0.01, 0.01)}))
+        for e in es:
             pe = {**p, "eta_in": float(e)}
             x0, v = extremes(m, pe, x0)
             ex.append(v)
         ex = np.array(ex)
         for k, (ax, name) in enumerate(zip(axs, ("alpha", "theta", "phi"))):
-            ax.plot(etas, ex[:, 2 * k], "k" + style, lw=1, label=f"gamma = {g:g}")
-            ax.plot(etas, ex[:, 2 * k + 1], "k" + style, lw=1)
+            ax.plot(es, ex[:, 2 * k], "k" + style, lw=1, label=f"gamma = {g:g}")
+            ax.plot(es, ex[:, 2 * k + 1], "k" + style, lw=1)
             ax.set_ylabel(f"{name} max / min")
             for e in gr["TT"]:
                 ax.axvline(e, color="r", ls=style, lw=0.6)
-        lo = etas[(ex[:, 2] > 0)]
-        hi = etas[(ex[:, 2] < 0) & (etas < (gr["TT"][0] if gr["TT"] else 99))]
+        lo = es[(ex[:, 2] > 0)]
+        hi = es[(ex[:, 2] < 0) & (es < (gr["TT"][0] if gr["TT"] else 99))]
         z = min_theta_zero(m, p, float(lo.max()), float(hi.min())) if len(lo) and len(hi) and lo.max() < hi.min() else None
         fig.rec(f"gamma = {g:g}: min theta crosses 0 (the dashed line)", "not a phase boundary",
                 z if z is not None else "not crossed in the sweep",

@@ -11,7 +11,8 @@ import time
 
 from _paper import OUT, QUICK
 
-FIGURES = ["fig02", "fig03", "fig05", "fig06e", "fig07", "fig09"]
+FIGURES = ["fig02", "fig03", "fig04", "fig05", "fig06a", "fig06e", "fig07", "fig09", "fig10", "fig11", "fig12",
+           "fig13"]
 
 
 def main(argv=None):
