@@ -180,7 +180,7 @@ def diagram(fig, params, x, x_range, y, y_range, *, resolution, coarse=5, option
     opts = PhaseDiagramOptions(resolution=resolution, coarse=coarse, classify=options, trace=trace)
     with ProcessExecutor() as ex:
         pd = phase_diagram("capsule", params, x, x_range, y, y_range, options=opts, executor=ex)
-    plot_phase_diagram(pd, fig.path(f"{suffix}.png"), title=f"{title}: {pd.message}", reference=reference)
+    plot_phase_diagram(pd, fig.path(f"{suffix}.png"), title=f"{title}\n{pd.message}", reference=reference)
     found = sorted({c["label"] for c in pd.cells})
     where = f"{x} in {list(x_range)}, {y} in {list(y_range)}"
     fig.rec(f"{title}: modes found ({where})", paper_labels or "(figure)", ", ".join(found),
