@@ -67,15 +67,22 @@ def _cpu():
 
 
 def main(argv=None):
-    argv = sys.argv[1:] if argv is None else argv
-    if "--readme-only" in argv:
+    import argparse
+    ap = argparse.ArgumentParser(prog="python analyses/paper.py",
+                                 description="Run the seed paper's figure scripts and collect paper vs computed values.")
+    ap.add_argument("figures", nargs="*", metavar="figNN", help=f"figures to run (default all: {' '.join(FIGURES)})")
+    ap.add_argument("--quick", action="store_true", help="coarser sweeps and diagrams (read by the scripts)")
+    ap.add_argument("--readme", action="store_true", help="after a full run, write the table into analyses/README.md")
+    ap.add_argument("--readme-only", action="store_true", help="rewrite the README's table from analyses/results.json")
+    args = ap.parse_args(sys.argv[1:] if argv is None else argv)
+    if args.readme_only:
         write_readme(json.loads(RESULTS.read_text()))
         return
-    names = [a for a in argv if not a.startswith("--")] or FIGURES
+    names = args.figures or FIGURES
     bad = [n for n in names if n not in FIGURES]
     if bad:
-        raise SystemExit(f"unknown figure(s) {bad}; expected some of {FIGURES}")
-    readme = "--readme" in argv
+        ap.error(f"unknown figure(s) {bad}; expected some of {FIGURES}")
+    readme = args.readme
     if readme and (QUICK or names != FIGURES):
         raise SystemExit("--readme needs the full run of every figure (no --quick, no figure names)")
     t0, c0 = time.perf_counter(), _cpu()

@@ -73,3 +73,15 @@ def test_table_cells_escape_pipes_and_refuses_a_readme_without_markers(paper, tm
     bad.write_text("no markers here\n")
     with pytest.raises(SystemExit, match="lacks the markers"):
         paper.write_readme({"seconds": {}, "total": 0.0, "rows": [row]}, bad)
+
+
+@pytest.mark.parametrize("argv", [["--bogus"], ["fig99"], ["--help"]])
+def test_driver_refuses_unknown_arguments_before_running(paper, argv, monkeypatch):
+    """``python analyses/paper.py --help`` (or a misspelt flag) used to be ignored and start the whole
+    ~10-minute run; now argparse answers (exit 0 for --help, 2 for bad input) before any figure runs."""
+    ran = []
+    monkeypatch.setattr(paper.importlib, "import_module", lambda n: ran.append(n))
+    with pytest.raises(SystemExit) as e:
+        paper.main(argv)
+    assert e.value.code == (0 if argv == ["--help"] else 2)
+    assert ran == []
