@@ -13,6 +13,11 @@ A run directory holds
 A process killed while writing leaves at most a truncated last line, which
 :meth:`Store.load` skips (and the point is computed again). Nothing is ever
 rewritten in place.
+
+Every file is strict JSON (RFC 8259 has no NaN or Infinity, and readers such
+as ``jq`` or JavaScript reject Python's ``NaN`` tokens): a non-finite float
+is written as the string ``"NaN"``, ``"Infinity"`` or ``"-Infinity"`` and read
+back as that float.
 """
 from __future__ import annotations
 
@@ -45,8 +50,49 @@ def _diff(saved, given, where=""):
     return out
 
 
+#: Non-finite floats as strings (strict JSON), and back.
+_NONFINITE = {"NaN": float("nan"), "Infinity": float("inf"), "-Infinity": float("-inf")}
+
+
+def _encode(obj):
+    """``obj`` with every non-finite float replaced by its string (dicts, lists, tuples walked)."""
+    if isinstance(obj, float):
+        if obj != obj:
+            return "NaN"
+        if obj in (float("inf"), float("-inf")):
+            return "Infinity" if obj > 0 else "-Infinity"
+        return obj
+    if isinstance(obj, dict):
+        return {k: _encode(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_encode(v) for v in obj]
+    return obj
+
+
+def _decode(obj):
+    """Inverse of :func:`_encode` on parsed JSON."""
+    if isinstance(obj, str):
+        return _NONFINITE.get(obj, obj)
+    if isinstance(obj, dict):
+        return {k: _decode(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_decode(v) for v in obj]
+    return obj
+
+
+def _dumps(obj, **kw) -> str:
+    """Strict JSON of ``obj`` (numpy scalars as floats, non-finite floats as strings)."""
+    plain = json.loads(json.dumps(obj, default=float))  # numpy scalars and the like -> Python floats
+    return json.dumps(_encode(plain), allow_nan=False, **kw)
+
+
+def _loads(text: str):
+    """Parse strict JSON (Python's NaN tokens of older files accepted as well) and decode."""
+    return _decode(json.loads(text))
+
+
 def _jsonable(obj):
-    return json.loads(json.dumps(obj, default=float))
+    return json.loads(_dumps(obj))
 
 
 class Store:
@@ -73,12 +119,13 @@ class Store:
             raise RunExists(f"{self.path} already holds a run (cells.jsonl); pass resume=True "
                                   "(--resume) to continue it, or choose another directory")
         if resume and run.exists():
-            diffs = _diff(json.loads(run.read_text()), self.spec)
+            # both sides encoded (an older run.json's NaN tokens too), so NaN == NaN compares equal
+            diffs = _diff(_encode(json.loads(run.read_text())), self.spec)
             if diffs:
                 raise RunMismatch(f"{self.path} holds a different run; differences: " + "; ".join(diffs))
         else:
             tmp = run.with_suffix(".tmp")
-            tmp.write_text(json.dumps(self.spec, indent=1, sort_keys=True))
+            tmp.write_text(json.dumps(self.spec, indent=1, sort_keys=True, allow_nan=False))
             os.replace(tmp, run)
 
     # -- reading -------------------------------------------------------------
@@ -90,7 +137,7 @@ class Store:
         with open(p) as fh:
             for line in fh:
                 try:
-                    out.append(json.loads(line))
+                    out.append(_loads(line))
                 except json.JSONDecodeError:  # a line cut short by a kill: computed again
                     continue
         return out
@@ -104,7 +151,7 @@ class Store:
 
     # -- appending -----------------------------------------------------------
     def _append(self, name, record):
-        line = json.dumps(_jsonable(record), sort_keys=True) + "\n"
+        line = _dumps(record, sort_keys=True) + "\n"
         with open(self.path / name, "a") as fh:
             fh.write(line)
             fh.flush()
