@@ -26,6 +26,36 @@ def add_staircase_args(p: argparse.ArgumentParser):
                    help="progress bar of the samples on stderr (default on; --no-progress: off, as in continue)")
 
 
+class LazyBar:
+    """A tqdm bar on stderr created at its first ``update``, not before.
+
+    The staircase and tongue runs validate their input before the first
+    sample: a bad input exits with its error alone, with no empty bar drawn
+    above it. Use as a context manager; the ``tqdm`` keywords are passed on.
+    """
+
+    def __init__(self, total, desc, disable=False):
+        self.kw = dict(total=total, desc=desc, file=sys.stderr, leave=False, disable=disable)
+        self.bar = None
+
+    def update(self, n=1):
+        if self.bar is None:
+            from tqdm import tqdm
+            self.bar = tqdm(**self.kw)
+        self.bar.update(n)
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+
 def start_states(model, args) -> list:
     """The initial states of every sample: --x0 (or the model's), then each --start."""
     out = [model.x0 if args.x0 is None else parse_floats(args.x0, "--x0")]
@@ -63,7 +93,6 @@ def register(sub):
 
 
 def run(args):
-    from tqdm import tqdm
     model = load_model(args.model)
     if args.out:
         check_out(args.out)  # before computing: an existing file or an unwritable place is bad input
@@ -81,8 +110,7 @@ def run(args):
         raise ValueError(f"model {model.name!r} has no angle states; a staircase needs one")
     starts = start_states(model, args)
     opts = staircase_options(args)
-    with tqdm(total=opts.max_samples, desc="staircase samples", file=sys.stderr, leave=False,
-              disable=not args.progress) as bar:
+    with LazyBar(opts.max_samples, "staircase samples", disable=not args.progress) as bar:
         st = staircase(model, params, args.vary, (lo, hi), angles=angles, starts=starts, options=opts,
                        progress=bar)
     doc = st.to_dict()

@@ -10,7 +10,7 @@ from ..run import check_out, load_model
 from ..rotation.tongues import TongueOptions, tongues
 from .common import _clean, add_model_args, parse_assignments, parse_floats, parse_range, positive_int, print_json
 from .rotation import add_rotation_args, parse_angles
-from .staircase import add_staircase_args, staircase_options, start_states
+from .staircase import LazyBar, add_staircase_args, staircase_options, start_states
 
 
 def register(sub):
@@ -39,7 +39,6 @@ def register(sub):
 
 
 def run(args):
-    from tqdm import tqdm
     model = load_model(args.model)
     if args.out:
         check_out(args.out)  # before computing: an existing file or an unwritable place is bad input
@@ -64,8 +63,7 @@ def run(args):
         raise ValueError(f"model {model.name!r} has no angle states; tongues need one")
     starts = start_states(model, args)
     opts = TongueOptions(staircase=staircase_options(args), max_points=args.max_points)
-    with tqdm(total=opts.staircase.max_samples * len(at), desc="staircase samples", file=sys.stderr, leave=False,
-              disable=not args.progress) as bar:
+    with LazyBar(opts.staircase.max_samples * len(at), "staircase samples", disable=not args.progress) as bar:
         tm = tongues(model, params, args.x, args.x_range, args.y, args.y_range, at=at, angles=angles,
                      starts=starts, options=opts, progress=bar)
     doc = tm.to_dict()
