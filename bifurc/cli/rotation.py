@@ -18,7 +18,8 @@ def add_rotation_args(p: argparse.ArgumentParser, sections: bool = True):
     if sections:
         p.add_argument("--section", action="append", default=[], metavar="SECTION",
                        help='also the frequency of an oscillation: counted crossings of a section, e.g. '
-                            '"theta = 0, alpha < 0.2" (grammar of return-map); repeatable')
+                            '"theta = 0, alpha < 0.2" (grammar of return-map); repeatable. With one angle '
+                            '(a flow), the first section is the second frequency of the ratio angle:section')
     p.add_argument("--T", dest="T", type=positive_float, default=4000.0,
                    help="averaging window (time, or iterations for maps; default 4000)")
     p.add_argument("--transient", type=nonnegative_float, default=1000.0,
@@ -42,6 +43,13 @@ def parse_angles(model, text):
     if not 1 <= len(names) <= 2:
         raise argparse.ArgumentTypeError(f"--angles {text!r}: expected one or two angle names")
     return names
+
+
+def against_section(model, angles, sections):
+    """The section whose crossings are the second frequency: the first --section when one angle of a flow is
+    compared (a flow's single frequency has units; against a section it has a ratio), else None."""
+    n = len(angles) if angles is not None else min(2, len(model.angles))
+    return sections[0] if sections and n == 1 and model.kind != "map" else None
 
 
 def rotation_options(args, default_max_q=50) -> RotationOptions:
@@ -72,7 +80,8 @@ def run(args):
     if args.section and model.kind == "map":
         raise ValueError("--section is for flows; a map's oscillations are its iterates")
     x0 = None if args.x0 is None else state_vector(model, parse_floats(args.x0, "--x0"), "--x0")
-    res = rotation(model, params, x0, angles=angles, sections=tuple(args.section), options=rotation_options(args))
+    res = rotation(model, params, x0, angles=angles, sections=tuple(args.section),
+                   against=against_section(model, angles, args.section), options=rotation_options(args))
     doc = res.to_dict(model)
     doc["model"] = model.name
     if args.json:
@@ -87,5 +96,6 @@ def run(args):
     print(f"estimate = {res.estimate:.15g}  +- {res.error:.2e}")
     print(f"{res.status}: {res.message}")
     if res.ratio is not None:
-        print(f"ratio {res.ratio[0]}:{res.ratio[1]}  winding {res.winding}  senses {res.senses}")
+        per = "" if res.crossings is None else f"  crossings of {res.angles[1]!r} {res.crossings}"
+        print(f"ratio {res.ratio[0]}:{res.ratio[1]}  winding {res.winding}{per}  senses {res.senses}")
     return 0 if res.status != "failed" else 1

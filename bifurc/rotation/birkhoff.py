@@ -57,7 +57,7 @@ from ..errors import IntegrationError
 from ..model import load_model
 
 __all__ = ["AverageOptions", "Frequencies", "frequencies", "weight", "weight_integral",
-           "weighted_average", "mean_frequencies", "ESTIMATORS"]
+           "weighted_average", "mean_frequencies", "section_name", "crossing_times", "ESTIMATORS"]
 
 ESTIMATORS = ("weighted", "plain")
 
@@ -370,15 +370,8 @@ def _flow_frequencies(model, p, x, angles, sections, opt):
 
 def _section_frequency(model, be, section, x, t0, T, p, opt):
     """(name, frequency, error, note) of the counted crossings of ``section`` in [t0, t0 + T]."""
-    from ..maps.sections import SectionFunctions, parse_section
-    sec = parse_section(section, model) if isinstance(section, str) else section
-    fns = SectionFunctions(model, sec)
-    tr = be.trajectory(x, (t0, t0 + T), p, t_eval=np.array([t0, t0 + T]), events=(sec.event(),),
-                       tol=opt.tol, max_steps=opt.max_steps)
-    rec = tr.events[0]
-    keep = fns.accept(rec.x, p) if len(rec.t) else np.zeros(0, bool)
-    tc = np.asarray(rec.t)[keep]
-    name = sec.text or str(section)
+    name = section_name(model, section)
+    tc = crossing_times(model, be, section, x, t0, T, p, opt.tol, opt.max_steps)
     if len(tc) < 5:
         return name, 0.0 if len(tc) <= 1 else float("nan"), float("nan"), (
             f"{len(tc)} counted crossings in the window: no oscillation (frequency 0)" if len(tc) <= 1
@@ -390,6 +383,25 @@ def _section_frequency(model, be, section, x, t0, T, p, opt):
     else:
         full, half = len(dt) / (tc[-1] - tc[0]), h / (tc[h] - tc[0])
     return name, float(full), float(abs(full - half)), ""
+
+
+def section_name(model, section) -> str:
+    """The key under which :func:`frequencies` reports ``section`` (its text)."""
+    from ..maps.sections import parse_section
+    sec = parse_section(section, model) if isinstance(section, str) else section
+    return sec.text or str(section)
+
+
+def crossing_times(model, be, section, x, t0, T, p, tol=1e-15, max_steps=10**8) -> np.ndarray:
+    """Times of the counted crossings of ``section`` (str or Section) from ``x`` at ``t0`` over ``[t0, t0 + T]``."""
+    from ..maps.sections import SectionFunctions, parse_section
+    sec = parse_section(section, model) if isinstance(section, str) else section
+    fns = SectionFunctions(model, sec)
+    tr = be.trajectory(np.asarray(x, float), (t0, t0 + T), p, t_eval=np.array([t0, t0 + T]), events=(sec.event(),),
+                       tol=tol, max_steps=max_steps)
+    rec = tr.events[0]
+    keep = fns.accept(rec.x, p) if len(rec.t) else np.zeros(0, bool)
+    return np.asarray(rec.t)[keep]
 
 
 def mean_frequencies(model, traj, transient: float = 0.0) -> dict:

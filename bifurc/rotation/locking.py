@@ -8,9 +8,18 @@ the *absolute* turns of ``a`` and of ``b`` per period of the locked orbit
 tumbling with no tank-treading ``1:0``; the paper's ``1:2`` is theta 1 turn,
 phi 2 turns); the senses of rotation (signs of the frequencies) are reported
 separately. The estimate is ``r = |f_a| / |f_b|`` (infinite for ``1:0``).
-One angle (a circle map, the Adler equation): the rotation number, turns per
-iteration for maps, ``p/q``; for a flow with one angle locking means an
-equilibrium (ratio ``0:1``, frequency 0).
+One angle (a circle map, the Adler equation): for maps the rotation number,
+turns per iteration, ``p/q``. A flow's frequency has units (turns per unit
+time), so one angle alone has no ratio: locking means an equilibrium (ratio
+``0:1``, frequency 0), and a rotating angle is a *periodic rotation* when the
+orbit with one turn in period ``1/|f|`` converges and is not unstable (for
+the Adler equation outside its tongue, frequency ``sqrt(nu^2 - K^2)/(2 pi)``);
+no ratio is claimed and nothing is called quasi-periodic. A rotation number
+of a one-angle flow is relative to a second frequency of the motion: with
+``against`` a section (the forcing's ``th`` against the response's crossings
+of ``x = 0, up``), ``p:q`` counts ``p`` turns of the angle per ``q`` counted
+crossings of the section in one period of the locked orbit, and ``r =
+|f_a| / f_section``.
 
 Naming (:func:`simplest_fraction`): the fraction with the smallest
 denominator inside the error bar of ``r`` (``sigma`` error estimates, and a
@@ -23,7 +32,9 @@ run with no multiplier outside the unit circle: flows with two angles, the
 cycle with winding ``(s_a p, s_b q)`` by :func:`bifurc.periodic.solve_cycle`
 (period ``p/|f_a|`` or ``q/|f_b|``); maps, the period-``q`` point with
 winding ``p`` by :func:`bifurc.maps.map_fixed_point`; one-angle flows, the
-equilibrium by Newton. No candidate and a relative error bar below
+equilibrium by Newton; one angle against a section, the cycle with winding
+``s_a p`` in the angle and ``q`` counted crossings of the section per period.
+No candidate and a relative error bar below
 ``qp_tol``: *quasi-periodic* (the irrational estimate with its error). A
 candidate whose orbit converges but is neutral (every nontrivial multiplier on
 the unit circle, a torus filled with periodic orbits): *resonant*. Else
@@ -38,12 +49,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..model import load_model
-from .birkhoff import AverageOptions, Frequencies, frequencies
+from .birkhoff import AverageOptions, Frequencies, crossing_times, frequencies, section_name
 
 __all__ = ["RotationOptions", "RotationResult", "rotation", "simplest_fraction", "name_ratio",
            "locked_orbit", "STATUSES"]
 
-STATUSES = ("locked", "resonant", "quasi-periodic", "chaotic or undecided", "no rotation", "failed")
+STATUSES = ("locked", "resonant", "quasi-periodic", "periodic rotation", "chaotic or undecided", "no rotation",
+            "failed")
 
 
 def simplest_fraction(lo: float, hi: float, max_q: int | None = None, max_p: int | None = None):
@@ -157,7 +169,8 @@ class RotationResult:
     Attributes
     ----------
     angles : tuple of str
-        The angles compared (first : second).
+        What is compared (first : second): one or two angle states, or an
+        angle and a section's text (``against``).
     frequencies, errors : dict
         From :func:`~bifurc.rotation.birkhoff.frequencies` (turns per unit time or iteration).
     ratio : (int, int) or None
@@ -173,7 +186,9 @@ class RotationResult:
     senses : dict of str to int
         Sign of each angle's frequency (+1, -1, or 0 within the error bar).
     winding : dict or None
-        Turns of each angle per period of the locked orbit (signed).
+        Turns of each angle per period of the locked orbit (signed; angle states only).
+    crossings : int or None
+        Counted crossings of the ``against`` section per period of the locked orbit.
     orbit : object or None
         The converged locked orbit (:class:`~bifurc.periodic.PeriodicOrbit`,
         :class:`~bifurc.maps.MapFixedPoint`, or a dict for an equilibrium).
@@ -199,6 +214,7 @@ class RotationResult:
     multipliers: np.ndarray | None
     averages: Frequencies
     params: dict
+    crossings: int | None = None
 
     def orbit_dict(self, model=None) -> dict | None:
         """The locked orbit as JSON-ready data (None when not locked)."""
@@ -222,11 +238,12 @@ class RotationResult:
                 "orbit": self.orbit_dict(model), "status": self.status, "message": self.message,
                 "angles": list(self.angles), "senses": dict(self.senses),
                 "winding": None if self.winding is None else dict(self.winding),
+                "crossings": self.crossings,
                 "estimator": self.averages.estimator, "T": self.averages.T,
                 "transient": self.averages.transient, "params": dict(self.params)}
 
 
-def rotation(model, params=None, x0=None, *, angles=None, sections=(),
+def rotation(model, params=None, x0=None, *, angles=None, sections=(), against=None,
              options: RotationOptions = RotationOptions()) -> RotationResult:
     """Frequencies of the motion from ``x0``, the named ratio, and the locked orbit if there is one.
 
@@ -239,6 +256,10 @@ def rotation(model, params=None, x0=None, *, angles=None, sections=(),
         One or two angle states (default: the model's first two, or its only one).
     sections : sequence of str, optional
         Oscillations also reported (flows; see :func:`~bifurc.rotation.birkhoff.frequencies`).
+    against : str, optional
+        A section (flows, one angle): its crossing frequency is the second
+        frequency of the ratio ``|f_angle| : f_section`` (added to ``sections``
+        if not there).
     options : RotationOptions
 
     Returns
@@ -254,6 +275,15 @@ def rotation(model, params=None, x0=None, *, angles=None, sections=(),
                          f"{sorted(model.angles)}")
     if not model.angles:
         raise ValueError(f"model {model.name!r} has no angle states; rotation numbers need one")
+    sections = tuple(sections)
+    second = None
+    if against is not None:
+        if model.kind == "map" or len(angles) != 1:
+            raise ValueError(f"against = {against!r}: a section is the second frequency of one angle of a flow; "
+                             f"got {len(angles)} angle(s) of a {model.kind}")
+        second = section_name(model, against)
+        if second not in [section_name(model, sc) for sc in sections]:
+            sections += (against,)
     p = model.param_vector(params)
     pd = model.param_dict(p)
     av = frequencies(model, p, x0, angles=angles, sections=sections, options=options.average)
@@ -263,6 +293,13 @@ def rotation(model, params=None, x0=None, *, angles=None, sections=(),
     f, e = av.frequencies, av.errors
     sig = options.sigma
     senses = {a: (0 if abs(f[a]) <= sig * e[a] + 1e-14 else int(np.sign(f[a]))) for a in angles}
+    if second is not None:
+        angles = angles + (second,)
+        if not (np.isfinite(f[second]) and np.isfinite(e[second])):
+            note = av.extra.get(second, "its frequency is not finite")
+            return RotationResult(angles, f, e, None, None, math.nan, math.nan, False, "chaotic or undecided",
+                                  f"section {second!r}: {note}", senses, None, None, None, av, pd)
+        senses[second] = 1 if f[second] > sig * e[second] else 0
     if len(angles) == 2:
         cand, r, er = name_ratio(f[angles[0]], e[angles[0]], f[angles[1]], e[angles[1]],
                                  max_q=options.max_q, sigma=sig)
@@ -280,12 +317,14 @@ def rotation(model, params=None, x0=None, *, angles=None, sections=(),
         if orbit is not None:
             return RotationResult(angles, f, e, cand, cand, r, er, True, "locked",
                                   f"{cand[0]}:{cand[1]} orbit converged ({why})", senses, winding, orbit,
-                                  mult, av, pd)
+                                  mult, av, pd, cand[1] if second is not None else None)
         # a neutral p:q orbit: a resonant torus (rational ratio, nothing locks it); else undecided
         status = "resonant" if mult is not None and _neutral(mult, options.stable_tol) else "chaotic or undecided"
         return RotationResult(angles, f, e, None, cand, r, er, False, status,
                               f"the ratio is {cand[0]}:{cand[1]} within its error bar, but {why}", senses,
                               None, None, None, av, pd)
+    if len(angles) == 1 and model.kind != "map":
+        return _one_frequency(model, p, av, angles[0], senses, r, er, rel, options, pd)
     if rel <= options.qp_tol:
         return RotationResult(angles, f, e, None, None, r, er, False, "quasi-periodic",
                               f"no ratio with q <= {options.max_q} within the error bar "
@@ -295,8 +334,39 @@ def rotation(model, params=None, x0=None, *, angles=None, sections=(),
                           senses, None, None, None, av, pd)
 
 
+def _one_frequency(model, p, av, a, senses, r, er, rel, options, pd) -> RotationResult:
+    """One rotating angle of a flow and no second frequency: a periodic rotation when its orbit converges.
+
+    The frequency has units, so no ratio is named; the motion is a periodic
+    rotation when the orbit with one turn of ``a`` in ``1/|f_a|`` converges
+    and is not unstable (on a circle, ``n = 1``, this is every orbit of a flow
+    with no equilibrium). Else it is undecided: a second frequency (a section)
+    would tell quasi-periodic from locked.
+    """
+    f, e = av.frequencies, av.errors
+    args = ((a,), f, e, None, None, r, er, False)
+    if rel > options.qp_tol:
+        return RotationResult(*args, "chaotic or undecided",
+                              f"the averages do not settle: relative error bar {rel:.1e} > {options.qp_tol:g}",
+                              senses, None, None, None, av, pd)
+    orbit, winding, mult, why = _cycle(model, p, np.asarray(av.x_end, float), {a: senses[a] or 1},
+                                       1.0 / abs(f[a]), options.stable_tol, f"one-turn orbit of {a}")
+    if orbit is None:
+        return RotationResult(*args, "chaotic or undecided",
+                              f"{a} turns {f[a]:.10g} times per unit time, but {why}; one frequency alone "
+                              "cannot tell a quasi-periodic motion from a locked one: give a section for a "
+                              "second frequency", senses, None, None, None, av, pd)
+    return RotationResult(*args, "periodic rotation",
+                          f"{a} rotates periodically, {f[a]:.12g} turns per unit time ({why}); one angle of a "
+                          "flow has no second frequency, so no ratio", senses, winding, orbit, mult, av, pd)
+
+
 def locked_orbit(model, p, av: Frequencies, angles, ratio, options: RotationOptions):
     """Converge the ``p:q`` orbit from the end of the averaging run.
+
+    ``angles`` may be an angle and a section's text (the ratio against a
+    section's crossings): the orbit then winds ``p`` times in the angle and
+    must cross the section ``q`` times per period.
 
     Returns
     -------
@@ -329,28 +399,58 @@ def locked_orbit(model, p, av: Frequencies, angles, ratio, options: RotationOpti
     if len(angles) == 1:
         return _equilibrium(model, p, x, angles[0], tol) if pn == 0 else (
             None, None, None, "a one-angle flow locks only at an equilibrium (frequency 0)")
-    from ..periodic import CycleGuess, CycleProblem, solve_cycle
     a, b = angles
-    sa, sb = int(np.sign(f[a])) or 1, int(np.sign(f[b])) or 1
-    winding = {a: sa * pn, b: sb * qn}
+    section = b not in model.angles
+    sa = int(np.sign(f[a])) or 1
+    winding = {a: sa * pn}
+    if not section:
+        winding[b] = (int(np.sign(f[b])) or 1) * qn
     T = pn / abs(f[a]) if pn > 0 else qn / abs(f[b])
     for c in model.angles:  # any further angle: its turns per period from its frequency
         if c not in winding:
             winding[c] = int(round(f.get(c, 0.0) * T)) if c in f else 0
-    prob = CycleProblem(model, p, winding)
+    orb, _, mu, why = _cycle(model, p, x, winding, T, tol, f"{pn}:{qn} orbit")
+    if orb is None or not section:
+        return orb, (winding if orb is not None else None), mu, why
+    n = _crossings_per_period(model, orb, b, options)
+    if n != qn:
+        return None, None, None, (f"the orbit with winding {winding} converged but crosses {b!r} {n} times per "
+                                  f"period, not {qn}")
+    return orb, winding, mu, f"{why}, {qn} crossing(s) of {b!r} per period"
+
+
+def _cycle(model, p, x, winding, T, tol, what):
+    """Shoot for the cycle with ``winding`` and period about ``T`` from ``x``: (orbit, winding, mu, why)."""
+    from ..periodic import CycleGuess, CycleProblem, solve_cycle
     try:
-        orb = solve_cycle(prob, CycleGuess(x, T))
+        orb = solve_cycle(CycleProblem(model, p, winding), CycleGuess(x, T))
     except ValueError as exc:
-        return None, None, None, f"the {pn}:{qn} orbit could not be started ({exc})"
+        return None, None, None, f"the {what} could not be started ({exc})"
     if not orb.converged:
-        return None, None, None, f"the {pn}:{qn} orbit with winding {winding} did not converge ({orb.message})"
+        return None, None, None, f"the {what} with winding {winding} did not converge ({orb.message})"
     mu = np.asarray(orb.multipliers)
     if mu.size and np.max(np.abs(mu)) > 1 + tol:
-        return None, None, None, (f"the {pn}:{qn} orbit found is unstable (|mu| = {np.max(np.abs(mu)):.6g}): "
+        return None, None, None, (f"the {what} found is unstable (|mu| = {np.max(np.abs(mu)):.6g}): "
                                   "the motion is not on it")
     if _neutral(mu, tol):
-        return None, None, mu, _NEUTRAL.format(f"{pn}:{qn} orbit", _fmt(mu))
+        return None, None, mu, _NEUTRAL.format(what, _fmt(mu))
     return orb, winding, mu, f"period {orb.period:.10g}, multipliers {_fmt(mu)}"
+
+
+def _crossings_per_period(model, orb, section, options) -> int:
+    """Counted crossings of ``section`` in one period of ``orb``, over a window whose ends miss a crossing."""
+    from ..backends import get_backend
+    be = get_backend(model)
+    T = float(orb.period)
+    x0 = np.asarray(orb.x0, float)
+    tol, steps = options.average.tol, options.average.max_steps
+    # from x0 and from half a period on: one of the two windows has no crossing within 1e-6 T of its ends
+    for shift in (0.0, 0.5):
+        xs = x0 if shift == 0 else be.flow(x0, (0.0, shift * T), orb.p, tol=tol, max_steps=steps)
+        tc = crossing_times(model, be, section, xs, 0.0, T, orb.p, tol, steps)
+        if not len(tc) or (tc.min() > 1e-6 * T and tc.max() < T * (1 - 1e-6)):
+            return len(tc)
+    return len(tc)
 
 
 #: A p:q orbit whose multipliers all lie on the unit circle is one of a family of periodic orbits

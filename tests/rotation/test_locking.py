@@ -40,9 +40,12 @@ def test_adler_locked_is_the_stable_equilibrium():
     assert np.mod(r.orbit["state"][0], 2 * np.pi) == pytest.approx(np.arcsin(0.6), abs=1e-10)
     assert r.orbit["eigenvalues"][0][0] == pytest.approx(-0.8, abs=1e-10)
     u = rotation("adler", {"nu": 1.2, "K": 1.0}, options=FAST)
-    assert not u.locked and u.status == "quasi-periodic" and u.ratio is None
+    # outside the tongue a one-angle flow rotates periodically (one frequency, no second to be
+    # incommensurate with): not 'quasi-periodic'; the period is 2 pi / sqrt(nu^2 - K^2) (closed form)
+    assert not u.locked and u.status == "periodic rotation" and u.ratio is None
     assert u.estimate == pytest.approx(np.sqrt(1.2 ** 2 - 1) / (2 * np.pi), abs=1e-10)
     assert u.error < 1e-7
+    assert u.orbit.period == pytest.approx(2 * np.pi / np.sqrt(1.2 ** 2 - 1), rel=1e-10)
 
 
 def test_coupled_phases_one_one_orbit_and_multiplier():
@@ -89,7 +92,8 @@ def test_cli_json_and_bad_input(capsys):
     doc = json.loads(capsys.readouterr().out)
     assert set(doc) >= {"frequencies", "errors", "ratio", "estimate", "error", "locked", "orbit"}
     assert doc["frequencies"]["psi"] == pytest.approx(np.sqrt(1.25) / (2 * np.pi), abs=1e-10)
-    assert doc["ratio"] is None and doc["locked"] is False and doc["orbit"] is None
+    assert doc["ratio"] is None and doc["locked"] is False and doc["status"] == "periodic rotation"
+    assert doc["orbit"]["period"] == pytest.approx(2 * np.pi / np.sqrt(1.25), rel=1e-10)
     assert main(["rotation", "capsule", "--angles", "theta,chi"]) == 2
     assert "'chi'" in capsys.readouterr().err
     assert main(["rotation", "circle_map", "--max-q", "0"]) == 2
@@ -103,7 +107,16 @@ def test_adler_unlocked_at_a_simple_frequency_is_not_undecided():
     nu = np.sqrt(1.0 + np.pi ** 2)
     u = rotation("adler", {"nu": nu, "K": 1.0}, options=FAST)
     assert u.estimate == pytest.approx(0.5, abs=1e-10)
-    assert not u.locked and u.ratio is None and u.status == "quasi-periodic"
+    assert not u.locked and u.ratio is None and u.status == "periodic rotation"
+
+
+def test_cli_adler_outside_the_tongue_is_a_periodic_rotation(capsys):
+    """The tryout's `bifurc rotation adler --set nu=1.5,K=1` said 'quasi-periodic': one angle has one frequency,
+    sqrt(nu^2 - K^2)/(2 pi) = sqrt(1.25)/(2 pi) turns per unit time."""
+    assert main(["rotation", "adler", "--set", "nu=1.5,K=1", "--T", "400", "--transient", "20"]) == 0
+    out = capsys.readouterr().out
+    assert "quasi-periodic" not in out and "periodic rotation:" in out
+    assert f"{np.sqrt(1.25) / (2 * np.pi):.12g}" in out
 
 
 def test_resonant_torus_is_not_locked():
