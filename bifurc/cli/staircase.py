@@ -8,7 +8,7 @@ from pathlib import Path
 from ..run import check_out, load_model
 from ..rotation.staircase import StaircaseOptions, staircase
 from .common import add_model_args, parse_assignments, parse_floats, parse_range, positive_int, print_json
-from .rotation import add_rotation_args, parse_angles, rotation_options
+from .rotation import add_rotation_args, against_section, parse_angles, rotation_options
 
 
 def add_staircase_args(p: argparse.ArgumentParser):
@@ -85,7 +85,7 @@ def register(sub):
     add_model_args(p)
     p.add_argument("--vary", required=True, help="the parameter varied")
     p.add_argument("--range", required=True, type=parse_range, metavar="A:B", help="its range")
-    add_rotation_args(p, sections=False)
+    add_rotation_args(p)
     add_staircase_args(p)
     p.add_argument("--out", default=None, help="folder for staircase.png and staircase.json")
     p.add_argument("--json", action="store_true", help="print one JSON document")
@@ -108,11 +108,17 @@ def run(args):
     angles = parse_angles(model, args.angles)
     if not model.angles:
         raise ValueError(f"model {model.name!r} has no angle states; a staircase needs one")
+    if args.section and model.kind == "map":
+        raise ValueError("--section is for flows; a map's oscillations are its iterates")
+    against = against_section(model, angles, args.section)
+    if args.section and against is None:
+        raise argparse.ArgumentTypeError(f"--section {args.section[0]!r}: a section is the second frequency of "
+                                         "one angle; with two angles compared, give --angles with one")
     starts = start_states(model, args)
     opts = staircase_options(args)
     with LazyBar(opts.max_samples, "staircase samples", disable=not args.progress) as bar:
         st = staircase(model, params, args.vary, (lo, hi), angles=angles, starts=starts, options=opts,
-                       progress=bar)
+                       against=against, progress=bar)
     doc = st.to_dict()
     doc["model"] = model.name
     if args.out:

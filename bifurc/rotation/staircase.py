@@ -20,7 +20,11 @@ Steps (:func:`staircase`):
    tongue's loop of node and saddle orbits, closed at two LPCs); maps, the
    LP of the period-``q`` point (:class:`bifurc.maps.MapFixedPointProblem`);
    one-angle flows, the LP of the equilibrium
-   (:func:`bifurc.continuation.continue_equilibrium`). A plateau that runs
+   (:func:`bifurc.continuation.continue_equilibrium`). Where a cycle's
+   family has no fold on one side, the edge there is its torus bifurcation
+   (NS, ``*_end`` ``"torus (NS)"``): the strongly forced oscillator's 1:1
+   tongue ends so. One angle of a flow against a section (``against``) is
+   staircased like two angles. A plateau that runs
    past the range has that edge at the bound (``*_point`` None, ``*_end``
    ``"bound"``). A fold outside the bisection bracket is reported
    (``*_in_bracket`` False): the locked orbit then coexists with another
@@ -191,8 +195,8 @@ class Staircase:
 class _Sampler:
     """Computes and keeps the samples (sorted by value), with the budget."""
 
-    def __init__(self, model, params, name, angles, starts, options, progress):
-        self.model, self.name, self.angles = model, name, angles
+    def __init__(self, model, params, name, angles, starts, options, progress, against=None):
+        self.model, self.name, self.angles, self.against = model, name, angles, against
         self.base = model.param_vector(params)
         self.ip = model.param_index(name)
         self.starts = starts
@@ -223,7 +227,8 @@ class _Sampler:
                         starts.append(self.samples[k].main.averages.x_end)
         results = []
         for x0 in _distinct(self.model, starts):
-            results.append(rotation(self.model, p, x0, angles=self.angles, options=self.opt.rotation))
+            results.append(rotation(self.model, p, x0, angles=self.angles, against=self.against,
+                                    options=self.opt.rotation))
         s = Sample(v, results)
         self.samples[v] = s
         if self.progress is not None:
@@ -358,7 +363,7 @@ def _bisect(sm: _Sampler, inner, outer, ratio, steps):
     return inner, outer
 
 
-def staircase(model, params, name: str, value_range, *, angles=None, starts=None,
+def staircase(model, params, name: str, value_range, *, angles=None, starts=None, against=None,
               options: StaircaseOptions = StaircaseOptions(), progress=None) -> Staircase:
     """The staircase of the frequency ratio over ``name`` in ``value_range``; plateau edges as folds.
 
@@ -374,6 +379,10 @@ def staircase(model, params, name: str, value_range, *, angles=None, starts=None
         As for :func:`~bifurc.rotation.locking.rotation`.
     starts : sequence of array_like, optional
         Initial states tried at every sample (default: the model's).
+    against : str, optional
+        A section whose crossings are the second frequency of one angle of a
+        flow (:func:`~bifurc.rotation.locking.rotation`): the plateaus are
+        ``p`` turns of the angle per ``q`` crossings.
     options : StaircaseOptions
     progress : tqdm-like, optional
         Gets ``update(1)`` per sample.
@@ -393,7 +402,13 @@ def staircase(model, params, name: str, value_range, *, angles=None, starts=None
     if angles is None:
         angles = tuple(model.angles)[:2]
     starts = [model.x0] if starts is None else [np.asarray(x, float) for x in starts]
-    sm = _Sampler(model, params, name, tuple(angles), starts, options, progress)
+    sm = _Sampler(model, params, name, tuple(angles), starts, options, progress, against)
+    if against is not None:
+        from .birkhoff import section_name
+        if model.kind == "map" or len(angles) != 1:
+            raise ValueError(f"against = {against!r}: a section is the second frequency of one angle of a flow; "
+                             f"got angles {list(angles)} of a {model.kind}")
+        angles = tuple(angles) + (section_name(model, against),)
     for v in np.linspace(lo, hi, options.samples):
         sm.at(v)
     if options.farey:  # the tree's tongues first, then the budget left for refinement
@@ -479,9 +494,15 @@ def _plateau(sm, ss, ratio, i, j, lo, hi) -> Plateau:
                    lo_pt["value"] if lo_pt else (lo if lo_out is None else 0.5 * sum(lo_br)),
                    hi_pt["value"] if hi_pt else (hi if hi_out is None else 0.5 * sum(hi_br)),
                    lo_pt, hi_pt,
-                   "fold" if lo_pt else ("bound" if lo_out is None else "bracket only (no fold located)"),
-                   "fold" if hi_pt else ("bound" if hi_out is None else "bracket only (no fold located)"),
+                   _end_name(lo_pt, lo_out), _end_name(hi_pt, hi_out),
                    lo_br, hi_br, dict(mid.winding or {}), j - i + 1, mid, lo_sp, hi_sp)
+
+
+def _end_name(pt, out) -> str:
+    """How a plateau's edge was found: ``"fold"`` (LP / LPC), ``"torus (NS)"``, ``"bound"`` or a bracket only."""
+    if pt is not None:
+        return "torus (NS)" if pt["kind"] == "NS" else "fold"
+    return "bound" if out is None else "bracket only (no fold located)"
 
 
 def locate_edges(model, res: RotationResult, name: str, value_range, cont: dict | None = None):
@@ -492,7 +513,9 @@ def locate_edges(model, res: RotationResult, name: str, value_range, cont: dict 
     (dict or None, dict or None, SpecialPoint or None, SpecialPoint or None)
         ``{"value", "kind", "state", "multipliers", "period", ...}`` of the nearest
         fold below and above (None where the continuation reached the bound first),
-        then the special points themselves (for two-parameter continuation).
+        then the special points themselves (for two-parameter continuation). For a
+        flow's cycle, a side with no fold gets its nearest torus bifurcation
+        (``kind`` ``"NS"``): there the locked orbit loses stability to a torus.
     """
     cont = dict(cont or {})
     v0 = float(res.params[name])
@@ -513,9 +536,24 @@ def locate_edges(model, res: RotationResult, name: str, value_range, cont: dict 
         # the walk closes, finding both edges; down only for the fold it did not reach.
         branch = continue_cycle(pr, res.orbit, name, lam_range=(lo, hi), direction=1, **kw)
         sps = list(branch.points_of(kinds_lp))
+        ns = list(branch.points_of("NS"))
         if not [sp for sp in sps if sp.lam < v0]:
-            sps += continue_cycle(pr, res.orbit, name, lam_range=(lo, hi), direction=-1, **kw).points_of(kinds_lp)
-        return _nearest(sps, v0, kinds_lp)
+            down = continue_cycle(pr, res.orbit, name, lam_range=(lo, hi), direction=-1, **kw)
+            sps += down.points_of(kinds_lp)
+            ns += down.points_of("NS")
+        b, a = _nearest(sps, v0, kinds_lp), None
+        # A side with no fold: the locked orbit may lose its stability in a torus bifurcation instead (a
+        # forced oscillator's strongly forced 1:1 tongue: the response's free oscillation comes back with
+        # a complex pair of multipliers crossing the unit circle). With no fold on that side, the nearest
+        # NS is the first change of stability met from the stable start: that edge.
+        lo_doc, hi_doc, lo_sp, hi_sp = b
+        if lo_sp is None or hi_sp is None:
+            nlo, nhi, nlo_sp, nhi_sp = _nearest(ns, v0, "NS")
+            if lo_sp is None:
+                lo_doc, lo_sp = nlo, nlo_sp
+            if hi_sp is None:
+                hi_doc, hi_sp = nhi, nhi_sp
+        return lo_doc, hi_doc, lo_sp, hi_sp
     return _nearest(branch.points_of(kinds_lp), v0, kinds_lp)
 
 
