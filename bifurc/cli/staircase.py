@@ -129,9 +129,11 @@ def run(args):
         import json
         from .common import _clean
         (out / "staircase.json").write_text(json.dumps(_clean(doc), indent=1))
+    # Ctrl-C: what finished is written and printed as usual, and the exit status is the shell's 130
+    rc = 130 if st.status == "interrupted" else 0
     if args.json:
         print_json(doc)
-        return 0
+        return rc
     print(f"model {model.name}: {st.message} over {args.vary} in [{lo:g}, {hi:g}] ({st.seconds:.1f} s)")
     for pl in st.plateaus:
         print(f"  {pl.p}:{pl.q}  [{pl.lo:.10g}, {pl.hi:.10g}]  edges: {pl.lo_end} / {pl.hi_end}")
@@ -141,4 +143,4 @@ def run(args):
             print(f"      {note['value']:.8g}: {note['evidence']}")
     for c in st.coexistence:
         print(f"  coexisting at {args.vary} = {c['value']:.8g}: ratios {c['ratios']}")
-    return 0
+    return rc

@@ -40,6 +40,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..model import load_model
+from ..results import Status
 from .locking import RotationOptions, RotationResult, rotation
 
 __all__ = ["StaircaseOptions", "Staircase", "Sample", "Plateau", "staircase", "rho_of", "locate_edges"]
@@ -390,6 +391,9 @@ def staircase(model, params, name: str, value_range, *, angles=None, starts=None
     Returns
     -------
     Staircase
+        ``status`` ``"ok"``, or ``"interrupted"`` after a KeyboardInterrupt
+        (Ctrl-C): then the samples finished so far and the plateaus whose
+        edges were located.
     """
     import time
     t0 = time.perf_counter()
@@ -409,15 +413,20 @@ def staircase(model, params, name: str, value_range, *, angles=None, starts=None
             raise ValueError(f"against = {against!r}: a section is the second frequency of one angle of a flow; "
                              f"got angles {list(angles)} of a {model.kind}")
         angles = tuple(angles) + (section_name(model, against),)
-    for v in np.linspace(lo, hi, options.samples):
-        sm.at(v)
-    if options.farey:  # the tree's tongues first, then the budget left for refinement
-        _farey(sm, options.rotation.max_q, lo, hi)
-    _refine(sm, lo, hi)
-    ss = sm.sorted()
-    plateaus = []
-    for ratio, i, j in _runs(ss):
-        plateaus.append(_plateau(sm, ss, ratio, i, j, lo, hi))
+    plateaus, interrupted = [], False
+    try:
+        for v in np.linspace(lo, hi, options.samples):
+            sm.at(v)
+        if options.farey:  # the tree's tongues first, then the budget left for refinement
+            _farey(sm, options.rotation.max_q, lo, hi)
+        _refine(sm, lo, hi)
+        ss = sm.sorted()
+        for ratio, i, j in _runs(ss):
+            plateaus.append(_plateau(sm, ss, ratio, i, j, lo, hi))
+    except KeyboardInterrupt:
+        # Ctrl-C: keep what finished (every sample computed, every plateau whose edges were located);
+        # the sample or plateau in progress is dropped
+        interrupted = True
     plateaus = _merge(sorted(plateaus, key=lambda p: p.lo))
     gaps = [{"lo": a.hi, "hi": b.lo, "between": [[a.p, a.q], [b.p, b.q]],
              "statuses": sorted({s.main.status for s in sm.sorted() if a.hi < s.value < b.lo}),
@@ -425,8 +434,12 @@ def staircase(model, params, name: str, value_range, *, angles=None, starts=None
             for a, b in zip(plateaus, plateaus[1:]) if b.lo > a.hi]
     coex = [{"value": s.value, "ratios": [None if r is None else list(r) for r in sorted(s.ratios, key=str)]}
             for s in sm.sorted() if len(s.ratios) > 1]
+    msg = f"{len(sm.samples)} samples, {len(plateaus)} plateaus"
+    if interrupted:
+        msg = (f"interrupted (KeyboardInterrupt) with {msg} finished: the samples so far, and only the plateaus "
+               "whose edges were located (gaps between them unchecked)")
     return Staircase(name, (lo, hi), tuple(angles), sm.sorted(), plateaus, gaps, coex,
-                     model.param_dict(sm.base), "ok", f"{len(sm.samples)} samples, {len(plateaus)} plateaus",
+                     model.param_dict(sm.base), Status.INTERRUPTED.value if interrupted else "ok", msg,
                      time.perf_counter() - t0)
 
 
