@@ -25,7 +25,8 @@ def plot_staircase(st, path):
     ax1.legend(fontsize=8)
     ax2.plot(v, [rho_of(s.main) for s in ss], ".-k", ms=3, lw=0.8)
     ax2.set_ylabel(f"|f_{st.angles[0]}| / (|f_{st.angles[0]}| + |f_{st.angles[-1]}|)" if len(st.angles) == 2
-                   else "rotation number")
+                   else "rotation number" if getattr(st, "kind", "map") == "map"
+                   else f"|f_{st.angles[0]}| (one angle of a flow: no ratio)")
     for i, p in enumerate(st.plateaus):
         for ax in (ax1, ax2):
             ax.axvspan(p.lo, p.hi, color=_COLORS[i % len(_COLORS)], alpha=0.6, lw=0)

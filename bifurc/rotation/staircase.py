@@ -171,7 +171,7 @@ class Plateau:
 
 @dataclass
 class Staircase:
-    """Result of :func:`staircase` (plain data)."""
+    """Result of :func:`staircase` (plain data). ``kind``: the model's, ``"flow"`` or ``"map"``."""
 
     parameter: str
     range: tuple
@@ -184,6 +184,7 @@ class Staircase:
     status: str = "ok"
     message: str = ""
     seconds: float = 0.0
+    kind: str = "flow"
 
     def to_dict(self) -> dict:
         """The JSON document of ``bifurc staircase --json``."""
@@ -440,7 +441,7 @@ def staircase(model, params, name: str, value_range, *, angles=None, starts=None
                "whose edges were located (gaps between them unchecked)")
     return Staircase(name, (lo, hi), tuple(angles), sm.sorted(), plateaus, gaps, coex,
                      model.param_dict(sm.base), Status.INTERRUPTED.value if interrupted else "ok", msg,
-                     time.perf_counter() - t0)
+                     time.perf_counter() - t0, model.kind)
 
 
 def _intermittent(sm, a, b, near: float = 0.25):
