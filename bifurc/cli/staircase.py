@@ -8,7 +8,7 @@ from pathlib import Path
 from ..run import check_out, load_model
 from ..rotation.staircase import StaircaseOptions, staircase
 from .common import add_model_args, parse_assignments, parse_floats, parse_range, positive_int, print_json
-from .rotation import add_rotation_args, parse_angles, rotation_options
+from .rotation import add_rotation_args, against_section, parse_angles, rotation_options
 
 
 def add_staircase_args(p: argparse.ArgumentParser):
@@ -24,6 +24,36 @@ def add_staircase_args(p: argparse.ArgumentParser):
                    help="start each sample only from --x0, not also from its neighbours' end states")
     p.add_argument("--progress", dest="progress", action=argparse.BooleanOptionalAction, default=True,
                    help="progress bar of the samples on stderr (default on; --no-progress: off, as in continue)")
+
+
+class LazyBar:
+    """A tqdm bar on stderr created at its first ``update``, not before.
+
+    The staircase and tongue runs validate their input before the first
+    sample: a bad input exits with its error alone, with no empty bar drawn
+    above it. Use as a context manager; the ``tqdm`` keywords are passed on.
+    """
+
+    def __init__(self, total, desc, disable=False):
+        self.kw = dict(total=total, desc=desc, file=sys.stderr, leave=False, disable=disable)
+        self.bar = None
+
+    def update(self, n=1):
+        if self.bar is None:
+            from tqdm import tqdm
+            self.bar = tqdm(**self.kw)
+        self.bar.update(n)
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
 
 
 def start_states(model, args) -> list:
@@ -55,7 +85,7 @@ def register(sub):
     add_model_args(p)
     p.add_argument("--vary", required=True, help="the parameter varied")
     p.add_argument("--range", required=True, type=parse_range, metavar="A:B", help="its range")
-    add_rotation_args(p, sections=False)
+    add_rotation_args(p)
     add_staircase_args(p)
     p.add_argument("--out", default=None, help="folder for staircase.png and staircase.json")
     p.add_argument("--json", action="store_true", help="print one JSON document")
@@ -63,7 +93,6 @@ def register(sub):
 
 
 def run(args):
-    from tqdm import tqdm
     model = load_model(args.model)
     if args.out:
         check_out(args.out)  # before computing: an existing file or an unwritable place is bad input
@@ -79,12 +108,17 @@ def run(args):
     angles = parse_angles(model, args.angles)
     if not model.angles:
         raise ValueError(f"model {model.name!r} has no angle states; a staircase needs one")
+    if args.section and model.kind == "map":
+        raise ValueError("--section is for flows; a map's oscillations are its iterates")
+    against = against_section(model, angles, args.section)
+    if args.section and against is None:
+        raise argparse.ArgumentTypeError(f"--section {args.section[0]!r}: a section is the second frequency of "
+                                         "one angle; with two angles compared, give --angles with one")
     starts = start_states(model, args)
     opts = staircase_options(args)
-    with tqdm(total=opts.max_samples, desc="staircase samples", file=sys.stderr, leave=False,
-              disable=not args.progress) as bar:
+    with LazyBar(opts.max_samples, "staircase samples", disable=not args.progress) as bar:
         st = staircase(model, params, args.vary, (lo, hi), angles=angles, starts=starts, options=opts,
-                       progress=bar)
+                       against=against, progress=bar)
     doc = st.to_dict()
     doc["model"] = model.name
     if args.out:
@@ -95,9 +129,11 @@ def run(args):
         import json
         from .common import _clean
         (out / "staircase.json").write_text(json.dumps(_clean(doc), indent=1))
+    # Ctrl-C: what finished is written and printed as usual, and the exit status is the shell's 130
+    rc = 130 if st.status == "interrupted" else 0
     if args.json:
         print_json(doc)
-        return 0
+        return rc
     print(f"model {model.name}: {st.message} over {args.vary} in [{lo:g}, {hi:g}] ({st.seconds:.1f} s)")
     for pl in st.plateaus:
         print(f"  {pl.p}:{pl.q}  [{pl.lo:.10g}, {pl.hi:.10g}]  edges: {pl.lo_end} / {pl.hi_end}")
@@ -107,4 +143,4 @@ def run(args):
             print(f"      {note['value']:.8g}: {note['evidence']}")
     for c in st.coexistence:
         print(f"  coexisting at {args.vary} = {c['value']:.8g}: ratios {c['ratios']}")
-    return 0
+    return rc
