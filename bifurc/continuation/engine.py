@@ -61,6 +61,7 @@ from ..newton import NewtonOptions, newton
 from .branch import Branch, BranchStatus, SpecialPoint
 from .checkpoint import CheckpointOptions, load_checkpoint, save_checkpoint
 from .problem import PointData, ZeroProblem
+from .range_end import point_on_range_end
 from .state import ContinuationState, Walk
 from .tests import bp_test, counts_explained, locate_zero, lp_test
 
@@ -508,6 +509,13 @@ class _Walker:
             bad = None if not res.converged else self.valid(z_new)
             if not res.converged or bad:
                 if h <= o.ds_min * (1 + 1e-12):
+                    end = point_on_range_end(self, zP, tP, h)  # a range ending on a model's bound
+                    if end is not None:
+                        self.drop_crowded_tail(walk)
+                        walk.points.append(end[1]), walk.s.append(s + end[0]), walk.recovered.append(failed)
+                        walk.specials.append(self.special("EP", end[1], n_rec, {"reason": "parameter bound"}))
+                        return walk.end(BranchStatus.BOUNDARY, f"{BranchStatus.BOUNDARY.message} "
+                                                               f"{p.param_name} = {end[1].lam:.10g}")
                     status = BranchStatus.DOMAIN if bad or res.status.name == "DOMAIN" else BranchStatus.MIN_STEP
                     self.drop_crowded_tail(walk)
                     return walk.end(status, f"{status.message} at {p.param_name} = {walk.points[-1].lam:.10g}: "

@@ -1,0 +1,45 @@
+"""Defects found by trying bifurc as a new user, third round (one test per defect, each failing before
+its fix). The models are written here, with their closed forms."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from bifurc.cli.main import main
+
+#: x' = mu - x^3 with mu <= 2: the branch x = mu^(1/3) has no special point; at the bound x = 2^(1/3).
+BOUNDED = """
+name = "bounded"
+kind = "flow"
+[states]
+x = -1.0
+[parameters]
+mu = {default = -1.0, max = 2}
+[equations]
+x = "mu - x**3"
+"""
+
+
+@pytest.fixture
+def bounded(tmp_path):
+    f = tmp_path / "bounded.toml"
+    f.write_text(BOUNDED)
+    return str(f)
+
+
+def test_range_ending_on_model_bound_ends_there(bounded, tmp_path, capsys):
+    """With ``mu = {max = 2}`` and ``--range -1:2`` the branch ended with status DOMAIN at mu = 1.999999991
+    ('parameter out of bounds'): the corrector stepped past the bound, shorter steps never reached it."""
+    out = tmp_path / "o"
+    assert main(["continue", bounded, "--vary", "mu", "--range", "-1:2", "--no-progress", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "out of bounds" not in text and "reached the parameter bound mu = 2" in text, text
+    from bifurc.io import load_diagram
+    br = load_diagram(str(out)).branches[0]
+    assert "BOUNDARY" in (br.status.name, br.status_backward.name)
+    lam = np.asarray(br.lam, float)
+    x = np.asarray(br.u, float)[:, 0]
+    assert lam.max() == 2.0
+    assert x[np.argmax(lam)] == pytest.approx(2 ** (1 / 3), rel=1e-9)
