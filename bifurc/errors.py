@@ -48,6 +48,10 @@ class ParameterError(BifurcError, ValueError):
     """A parameter name or value is invalid for the model."""
 
 
+class StartFailed(BifurcError, ValueError):
+    """A computation's start did not converge: a numerical failure (the CLI exits 1), not bad input."""
+
+
 class IntegrationError(BifurcError, RuntimeError):
     """A trajectory became non-finite or left the model's domain.
 

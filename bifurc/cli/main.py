@@ -10,7 +10,7 @@ import importlib
 import re
 import sys
 
-from ..errors import BifurcError
+from ..errors import BifurcError, StartFailed
 
 #: Subcommand modules, in help order. Each must define register(subparsers).
 SUBCOMMANDS = ["models", "integrate", "continue_", "cycle", "return_map"]
@@ -73,6 +73,9 @@ def main(argv=None) -> int:
     try:
         args = parser.parse_args(argv)
         return int(args.func(args) or 0)
+    except StartFailed as exc:  # a numerical failure, not bad input
+        print(f"bifurc: error: {exc}", file=sys.stderr)
+        return 1
     except (BifurcError, ValueError, argparse.ArgumentTypeError) as exc:
         print(f"bifurc: error: {exc}", file=sys.stderr)
         return 2

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..diagram import BifurcationDiagram
+from ..errors import StartFailed
 from .common import check_choices, model_of, params_of, state_vector
 from .curves import follow_point
 from .equilibria import continue_equilibria
@@ -108,7 +109,8 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
     Raises
     ------
     ValueError
-        A bad choice, no Hopf point to start at, or a starting cycle that did not converge.
+        A bad choice or no Hopf point to start at; a starting cycle that did not converge raises
+        its subclass :class:`~bifurc.errors.StartFailed`.
     """
     from ..periodic.continuation import CycleContinuationProblem, start_at_hopf
     from ..periodic.segments import continue_cycle_adaptive
@@ -138,7 +140,7 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
         found = find_cycle(model, params, start)
         problem, orbit, phase, direction = found.problem, found.orbit, None, 0
         if not orbit.converged:
-            raise ValueError(f"the starting cycle did not converge: {orbit.status}: {orbit.message}")
+            raise StartFailed(f"the starting cycle did not converge: {orbit.status}: {orbit.message}")
     prob = CycleContinuationProblem(problem, vary, orbit, phase)
     label = f"periodic orbit in {vary}"
     opts = steps.engine_options(lo, hi, cycle=True, direction=direction)

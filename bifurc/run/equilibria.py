@@ -4,6 +4,7 @@ from __future__ import annotations
 import time
 
 from ..diagram import BifurcationDiagram
+from ..errors import StartFailed
 from .common import check_choices, model_of, params_of, state_vector
 from .curves import follow_point
 from .progress import watch
@@ -71,8 +72,8 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     Raises
     ------
     ValueError
-        A choice that does not fit the model (named, with what was expected), or a start that
-        did not converge.
+        A choice that does not fit the model (named, with what was expected); a start that
+        did not converge raises its subclass :class:`~bifurc.errors.StartFailed`.
     """
     model = model_of(model)
     params = params_of(model, params)
@@ -92,7 +93,7 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     with watch(problem, progress, label):
         branch = continuation(problem, options=steps.engine_options(lo, hi, direction=0))
     if len(branch) == 0:
-        raise ValueError(f"{branch.message} (at {vary} = {params[vary]:g} from {', '.join(f'{v:g}' for v in x0)}); "
+        raise StartFailed(f"{branch.message} (at {vary} = {params[vary]:g} from {', '.join(f'{v:g}' for v in x0)}); "
                          "give a better --start, or --start-from-integration T for a stable equilibrium")
     one_pitchfork_row(branch)
     if is_map:  # what a restart from its points needs (run.continue_from: the doubled point at a PD)

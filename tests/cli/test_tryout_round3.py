@@ -43,3 +43,15 @@ def test_range_ending_on_model_bound_ends_there(bounded, tmp_path, capsys):
     x = np.asarray(br.u, float)[:, 0]
     assert lam.max() == 2.0
     assert x[np.argmax(lam)] == pytest.approx(2 ** (1 / 3), rel=1e-9)
+
+
+def test_start_that_does_not_converge_exits_1(tmp_path, capsys):
+    """The README lists 'a start that did not converge' under exit 1 (numerical failure), but a first
+    start that did not converge exited 2, as bad input. x' = mu + x^2 has no equilibrium for mu > 0."""
+    f = tmp_path / "none.toml"
+    f.write_text('name = "none"\nkind = "flow"\n[states]\nx = 0.0\n[parameters]\nmu = 1.0\n'
+                 '[equations]\nx = "mu + x**2"\n')
+    assert main(["continue", str(f), "--vary", "mu", "--range", "0.5:2", "--no-progress"]) == 1
+    assert "starting point" in capsys.readouterr().err
+    # bad input stays 2
+    assert main(["continue", str(f), "--vary", "nu", "--range", "0.5:2", "--no-progress"]) == 2
