@@ -83,7 +83,8 @@ def run(args):
         print_json(doc)
     else:
         _print_text(doc)
-    return 0 if doc["status"] == "success" else 1
+    # interrupted (Ctrl-C): the crossings so far are printed and written, exit 130 as the other subcommands
+    return 0 if doc["status"] == "success" else 130 if doc["status"] == "interrupted" else 1
 
 
 def _fp_doc(model, fp, u):

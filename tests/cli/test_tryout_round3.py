@@ -55,3 +55,23 @@ def test_start_that_does_not_converge_exits_1(tmp_path, capsys):
     assert "starting point" in capsys.readouterr().err
     # bad input stays 2
     assert main(["continue", str(f), "--vary", "nu", "--range", "0.5:2", "--no-progress"]) == 2
+
+
+def test_interrupted_return_map_exits_130(monkeypatch, capsys):
+    """Ctrl-C during ``bifurc return-map`` printed 'interrupted (interrupted by the user)' and the crossings
+    so far, but exited 1 (as a failure); the other subcommands exit 130 when interrupted."""
+    import bifurc.maps.crossings as crossings
+    real, calls = crossings._collect, []
+
+    def collect(*a, **k):
+        calls.append(1)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real(*a, **k)
+
+    monkeypatch.setattr(crossings, "_collect", collect)
+    rc = main(["return-map", "lorenz", "--section", "z=27", "--coord", "x", "--n", "100000", "--no-progress",
+               "--fixed-points", "0"])
+    out = capsys.readouterr().out
+    assert "interrupted" in out and len(calls) == 3, out
+    assert rc == 130
