@@ -77,7 +77,7 @@ def run(args):
     if args.json:
         print_json(doc)
         return 0
-    print(f"model {model.name}: {len(tm.tongues)} tongues in ({args.x}, {args.y}), staircase at "
+    print(f"model {model.name}: {len(tm.tongues)} tongue{'s' * (len(tm.tongues) != 1)} in ({args.x}, {args.y}), staircase at "
           f"{args.x} = {at:g} ({tm.seconds:.1f} s)")
     for t in tm.tongues:
         print(f"  {t.p}:{t.q}  edges of {', '.join(str(len(e.points)) for e in t.edges)} points")

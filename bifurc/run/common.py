@@ -5,7 +5,17 @@ import numpy as np
 
 from ..model import load_model
 
-__all__ = ["model_of", "params_of", "check_choices", "check_curve", "state_vector", "reduced_state"]
+__all__ = ["model_of", "params_of", "check_choices", "check_curve", "state_vector", "reduced_state", "a_an"]
+
+
+def a_an(word):
+    """``word`` with its indefinite article: 'an EP', 'an HB', 'an equilibrium', 'a BT', 'a periodic orbit'.
+
+    An all-capitals label is read letter by letter (the letters A E F H I L M N O R S X are said
+    with a vowel first); a word by its first letter."""
+    w = str(word)
+    vowel = w[:1] in "AEFHILMNORSX" if w.isupper() else w[:1].lower() in "aeiou"
+    return f"{'an' if vowel and w else 'a'} {w}"
 
 
 def reduced_state(model, x):

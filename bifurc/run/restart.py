@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 
-from .common import model_of
+from .common import a_an, model_of
 from .options import EQUILIBRIUM_CURVES, SecondParameter, Steps, check_range
 from .progress import watch
 from .result import ContinuationRun
@@ -70,7 +70,7 @@ def _curve_problem(model, old, sp, vary, params, label):
                               X, 0.0, 0, "converged", "", "")
         prob = CycleContinuationProblem(cp, vary, orbit)
         return prob, CYCLE_CURVES, prob.n - 1, True
-    raise ValueError(f"--second from label {label}: a {sp.kind} point on a {old.kind} branch has no curve to follow "
+    raise ValueError(f"--second from label {label}: {a_an(sp.kind)} point on {a_an(old.kind)} branch has no curve to follow "
                      "(equilibria: LP, HB; maps: LP, PD, NS; cycles: LPC, PD, NS, GR)")
 
 
@@ -82,7 +82,7 @@ def _homoclinic_from(model, old, sp, vary, lam_range, second, label, diagram, co
     from .cycles import add_orbit_profiles
     if sp.kind != "BT" or model.kind != "flow":
         raise ValueError(f"--curve HOM from label {label}: expected a BT point of a fold or Hopf curve of a flow's "
-                         f"equilibria, not a {sp.kind} point on a {old.kind} branch")
+                         f"equilibria, not {a_an(sp.kind)} point on {a_an(old.kind)} branch")
     params = dict(zip(old.param_names, np.asarray(sp.params, float).tolist()))
     state = np.asarray(sp.state, float)[:model.n_states]
     got = homoclinic_from_bt(model, params, state, vary, second.name, first_range=lam_range,
@@ -210,7 +210,7 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
         cols.append(None)
         winding = w2
     else:
-        raise ValueError(f"label {label} is a {sp.kind} point on a {old.kind} branch: restarts so far go from HB "
+        raise ValueError(f"label {label} is {a_an(sp.kind)} point on {a_an(old.kind)} branch: restarts so far go from HB "
                          "(the cycles) and BP (the other branch) of equilibria, and with --second from their LP "
                          "and HB points")
     return ContinuationRun(diagram, model, params, vary, lam_range, second, cols, winding, start_orbit,

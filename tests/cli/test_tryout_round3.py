@@ -75,3 +75,22 @@ def test_interrupted_return_map_exits_130(monkeypatch, capsys):
     out = capsys.readouterr().out
     assert "interrupted" in out and len(calls) == 3, out
     assert rc == 130
+
+
+def test_articles_and_plurals_in_messages(capsys, tmp_path):
+    """'label 1 is a EP point on a equilibrium branch' and 'model circle_map: 1 tongues in (K, Omega)'."""
+    out = tmp_path / "vdp"
+    assert main(["continue", "vanderpol", "--vary", "mu", "--range", "-1:1", "--no-progress", "--out", str(out)]) == 0
+    capsys.readouterr()
+    assert main(["continue", "vanderpol", "--from", str(out), "--label", "1", "--vary", "mu", "--range", "-1:1",
+                 "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "is an EP point on an equilibrium branch" in err, err
+    assert main(["tongues", "circle_map", "--set", "K=0.8", "--x", "K", "--x-range", "0.7:0.9", "--y", "Omega",
+                 "--y-range", "-0.1:0.1", "--max-q", "1", "--no-progress", "--T", "200", "--transient", "50",
+                 "--samples", "5", "--max-samples", "8", "--max-points", "5"]) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert ": 1 tongue in (K, Omega)" in first, first
+    from bifurc.run.common import a_an
+    assert [a_an(w) for w in ("HB", "LP", "BT", "GR", "NS", "PD", "equilibrium", "periodic orbit")] == \
+        ["an HB", "an LP", "a BT", "a GR", "an NS", "a PD", "an equilibrium", "a periodic orbit"]
