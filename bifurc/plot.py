@@ -192,16 +192,18 @@ def save_figure(ax, path, dpi=120):
     return path
 
 
-def style_legend(ax, hopf=False):
-    """The branch labels, then what solid and dashed mean (on Hopf curves: Hopf / neutral saddle)."""
+def style_legend(ax, hopf=False, key=True):
+    """The branch labels, then (``key``) what solid and dashed mean (on Hopf curves: Hopf / neutral
+    saddle); without ``key`` (curves with no stability, as a cycle-fold curve) the labels alone."""
     from matplotlib.lines import Line2D
     handles, labels = ax.get_legend_handles_labels()
     # a branch is keyed by its colour alone (its first run may be dashed; the keys below say what dashes mean)
     handles = [Line2D([], [], color=h.get_color(), lw=1.5, ls="-") if isinstance(h, Line2D) and h.get_linestyle()
                in ("-", "--") else h for h in handles]
     solid, dashed = ("Hopf", "neutral saddle") if hopf else ("stable", "unstable")
-    handles += [Line2D([], [], color="k", lw=1.2, ls="-"), Line2D([], [], color="k", lw=1.2, ls="--")]
-    labels += [f"solid: {solid}", f"dashed: {dashed}"]
+    if key:
+        handles += [Line2D([], [], color="k", lw=1.2, ls="-"), Line2D([], [], color="k", lw=1.2, ls="--")]
+        labels += [f"solid: {solid}", f"dashed: {dashed}"]
     ax.legend(handles, labels, fontsize=7, loc="best")
     return ax
 
@@ -303,7 +305,8 @@ def plot_continuation(run, branch_png, curve_png=None, plot_state=None):
         _, ax = plt.subplots(figsize=(6, 4))
         for j, (b, lab) in enumerate(curves):
             plot_branch(b, x=run.vary, y=run.second.name, ax=ax, label=lab, color=f"C{j % 10}")
-        style_legend(ax, hopf=any("hopf" in b.meta for b, _ in curves))
+        style_legend(ax, hopf=any("hopf" in b.meta for b, _ in curves),
+                     key=any("hopf" in b.meta or b.stable is not None for b, _ in curves))
         save_figure(ax, curve_png)
 
 

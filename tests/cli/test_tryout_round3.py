@@ -94,3 +94,29 @@ def test_articles_and_plurals_in_messages(capsys, tmp_path):
     from bifurc.run.common import a_an
     assert [a_an(w) for w in ("HB", "LP", "BT", "GR", "NS", "PD", "equilibrium", "periodic orbit")] == \
         ["an HB", "an LP", "a BT", "a GR", "an NS", "a PD", "an equilibrium", "a periodic orbit"]
+
+
+def test_cycle_fold_curve_png_has_no_stability_key(monkeypatch, tmp_path):
+    """curve.png of an LPC curve kept the key 'solid: stable / dashed: unstable' though the curve has no
+    stability (drawn solid throughout). The Bautin cycles' LPC curve is mu = -c^2/4."""
+    import tests.cli.test_tryout_round2 as r2
+
+    import bifurc.plot as plot
+    f = tmp_path / "bautin.toml"
+    f.write_text(r2.BAUTIN)
+    legends, real = {}, plot.save_figure
+
+    def save(ax, path, dpi=120):
+        legends[str(path).rsplit("/", 1)[-1]] = [t.get_text() for t in ax.get_legend().get_texts()]
+        if str(path).endswith("curve.png"):
+            x = np.concatenate([ln.get_xdata() for ln in ax.lines])
+            y = np.concatenate([ln.get_ydata() for ln in ax.lines])
+            assert np.abs(x + y ** 2 / 4).max() < 1e-6, np.abs(x + y ** 2 / 4).max()
+        return real(ax, path, dpi)
+
+    monkeypatch.setattr(plot, "save_figure", save)
+    assert main(["continue", str(f), "--cycle", "--from-hopf", "--start", "0,0,0", "--set", "mu=-0.1", "--vary",
+                 "mu", "--range", "-1:1", "--second", "c", "--range", "0.5:2", "--curve", "LPC", "--out",
+                 str(tmp_path / "o"), "--no-progress"]) == 0
+    assert legends["curve.png"] == ["LPC curve in (mu, c)"], legends
+    assert "solid: stable" in legends["branch.png"]
