@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..continuation import PALC, Branch, BranchStatus, ContinuationOptions, continuation
-from ..continuation.curves import HopfCurveProblem, _kappa
+from ..continuation.curves import HopfCurveProblem, _hopf_meta
 
 __all__ = ["HomoclinicFromBT", "homoclinic_from_bt"]
 
@@ -102,7 +102,8 @@ def homoclinic_from_bt(model, params, x_bt, first: str, second: str, *, distance
         lo, hi = max(lo, min(second_range)), min(hi, max(second_range))
     hopf = continuation(hp, method, ContinuationOptions(direction=0, ds=distance / 50, ds_max=distance / 10,
                                                         max_points=200, lam_min=lo, lam_max=hi))
-    kap = np.array([_kappa(ev)[0] for ev in hopf.eigenvalues])
+    _hopf_meta(hp, hopf)  # meta kappa, l1, hopf: branch.png / curve.png dash the neutral-saddle part
+    kap = hopf.meta["kappa"]
     cand = [i for i in (0, len(hopf) - 1) if kap[i] > 0]
     if not cand:
         raise ValueError(f"no Hopf side of the curve within {second} = {l0:g} +- {distance:g} of the BT point "

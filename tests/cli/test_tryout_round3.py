@@ -120,3 +120,44 @@ def test_cycle_fold_curve_png_has_no_stability_key(monkeypatch, tmp_path):
                  str(tmp_path / "o"), "--no-progress"]) == 0
     assert legends["curve.png"] == ["LPC curve in (mu, c)"], legends
     assert "solid: stable" in legends["branch.png"]
+
+
+#: The Bogdanov-Takens normal form: equilibria x^2 + b2 x + b1 = 0, y = 0; fold b1 = b2^2/4; BT at 0;
+#: Hopf on b1 = 0 (x = 0) for b2 < 0 (omega^2 = -b2), a neutral saddle for b2 > 0.
+BT = """
+name = "bt"
+kind = "flow"
+[states]
+x = 0.0
+y = 0.0
+[parameters]
+b1 = -0.1
+b2 = 0.0
+[equations]
+x = "y"
+y = "b1 + b2*x + x**2 - x*y"
+"""
+
+
+def test_hopf_curve_from_bt_dashes_its_neutral_saddle_part(tmp_path, capsys):
+    """``--curve HOM`` from a BT point adds the Hopf curve through the BT point, drawn solid on both sides
+    (no meta['hopf']): its b2 > 0 half is a neutral saddle (real eigenvalues +-sqrt(b2)), which the
+    Hopf curves of ``--second`` dash (and curve.png keyed 'solid: stable')."""
+    f = tmp_path / "bt.toml"
+    f.write_text(BT)
+    d1, d2 = tmp_path / "fold", tmp_path / "hom"
+    assert main(["continue", str(f), "--set", "b1=-0.1,b2=-0.2", "--start", "0.4,0", "--vary", "b1", "--range",
+                 "-0.5:0.5", "--second", "b2", "--range", "-0.5:0.5", "--curve", "LP", "--no-progress",
+                 "--out", str(d1)]) == 0
+    bt, = [ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("BT")]
+    label = bt.split("label ")[1].split()[0]
+    assert main(["continue", str(f), "--from", str(d1), "--label", label, "--vary", "b1", "--range", "-0.5:0.5",
+                 "--second", "b2", "--range", "-0.5:0.5", "--curve", "HOM", "--no-progress", "--out", str(d2)]) == 0
+    from bifurc.io import load_diagram
+    hopf, = [b for b in load_diagram(str(d2)).branches if b.kind == "Hopf curve"]
+    b2 = np.asarray(hopf.params, float)[:, 1]
+    assert b2.min() < -0.1 and b2.max() > 0.1
+    is_hopf = np.asarray(hopf.meta["hopf"], bool)
+    assert (is_hopf == (b2 < 0))[np.abs(b2) > 1e-9].all()
+    kap = np.asarray(hopf.meta["kappa"], float)
+    assert np.allclose(kap, -b2, atol=1e-8)
