@@ -151,10 +151,11 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
             branch = continue_through_graze(prob, branch, opts)
             if "winding" in branch.meta:
                 branch.meta["windings"] = branch.meta.pop("winding")
-    add_orbit_profiles(model, branch, prob.n - 1)
+    # the period is u's last column: through a graze the rows are on the most segments of either side
+    add_orbit_profiles(model, branch, branch.u.shape[1] - 1)
     branch.meta["winding"] = dict(problem.winding_map)  # for a restart from its points (run.continue_from)
     diagram.add_branch(branch, label)
-    cols.append(prob.n - 1)
+    cols.append(branch.u.shape[1] - 1)
     if second is not None:
         lo2, hi2 = second.range
         sp, curve = follow_point(prob, branch, second, lam_range,

@@ -161,3 +161,32 @@ def test_hopf_curve_from_bt_dashes_its_neutral_saddle_part(tmp_path, capsys):
     assert (is_hopf == (b2 < 0))[np.abs(b2) > 1e-9].all()
     kap = np.asarray(hopf.meta["kappa"], float)
     assert np.allclose(kap, -b2, atol=1e-8)
+
+
+def test_through_graze_profiles_and_periods_span_the_whole_orbit(tmp_path, capsys):
+    """``continue vesicle --cycle --through-graze``: past the graze the rows are on two shooting segments
+    (u = [X0, X1, T]) but the profiles behind branch.png's max/min alpha and the JSON's per-point period
+    read the period from column 2 (X1's alpha, ~0.29): each 'orbit' was integrated over ~0.3 time units,
+    and branch.png showed max alpha 0.05-0.29 with saw teeth where scipy's orbits reach 0.29-0.34."""
+    from scipy.integrate import solve_ivp
+
+    from bifurc.io import load_diagram
+    from bifurc.run.common import model_of
+    out = tmp_path / "v"
+    assert main(["continue", "vesicle", "--cycle", "--set", "eta_in=5.8,gamma=1", "--vary", "eta_in", "--range",
+                 "5.56:6.2", "--from-integration", "500", "--through-graze", "--no-progress", "--json",
+                 "--out", str(out)]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    b = load_diagram(str(out)).branches[0]
+    T = np.asarray(b.u, float)[:, -1]
+    assert T.min() > 15
+    periods = [pt["period"] for pt in doc["branches"][0]["points"]]
+    assert np.allclose(periods, T)
+    m = model_of("vesicle")
+    px = np.asarray(b.meta["profile_x"], float)
+    for i in (0, len(T) // 3, len(T) - 1):  # both windings
+        p = m.param_vector(dict(zip(b.param_names, np.asarray(b.params[i], float))))
+        sol = solve_ivp(lambda t, x: m.rhs(x, p), (0, T[i]), np.asarray(b.state[i], float), rtol=1e-10, atol=1e-12,
+                        t_eval=np.linspace(0, T[i], 2001))
+        assert abs(np.nanmax(px[i, :, 0]) - sol.y[0].max()) < 2e-3 * sol.y[0].max()
+        assert abs(np.nanmin(px[i, :, 0]) - sol.y[0].min()) < 2e-3
