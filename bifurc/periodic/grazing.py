@@ -309,6 +309,9 @@ def continue_through_graze(problem, branch, options, method=None, *, transient: 
         return branch
     prob2 = type(problem)(cyc, problem.param_name, orb, integrator=problem.sys.tol)
     back, pb = continue_cycle_adaptive(prob2, method, replace(options, direction=-int(s)))
+    if back.status is BranchStatus.INTERRUPTED:  # Ctrl-C: stop, as the engine does; the points before kept
+        branch.status, branch.message = back.status, f"{back.message} (beyond the graze; not continued through)"
+        return branch
     on, po = continue_cycle_adaptive(prob2, method, replace(options, direction=int(s)))
     N = max(problem.N, pb.N, po.N)
     for b, pq in ((branch, problem), (back, pb), (on, po)):

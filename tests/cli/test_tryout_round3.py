@@ -190,3 +190,33 @@ def test_through_graze_profiles_and_periods_span_the_whole_orbit(tmp_path, capsy
                         t_eval=np.linspace(0, T[i], 2001))
         assert abs(np.nanmax(px[i, :, 0]) - sol.y[0].max()) < 2e-3 * sol.y[0].max()
         assert abs(np.nanmin(px[i, :, 0]) - sol.y[0].min()) < 2e-3
+
+
+def test_interrupt_beyond_the_graze_exits_130(monkeypatch, capsys):
+    """Ctrl-C while ``--through-graze`` continued the orbits beyond the graze back towards it: that walk
+    ended 'interrupted', the walk onwards then ran to the end of the range regardless, and the run
+    printed 'reached the parameter bound eta_in = 6.2' and exited 0."""
+    import bifurc.continuation.engine as engine
+    import bifurc.periodic.segments as segments
+    real_adaptive, real_advance = segments.continue_cycle_adaptive, engine._Walker.advance
+    state = {"calls": 0, "steps": 0}
+
+    def adaptive(*a, **k):
+        state["calls"] += 1
+        return real_adaptive(*a, **k)
+
+    def advance(self, walk, counters):
+        if state["calls"] >= 2:  # the first walk beyond the graze
+            state["steps"] += 1
+            if state["steps"] == 5:
+                raise KeyboardInterrupt
+        return real_advance(self, walk, counters)
+
+    monkeypatch.setattr(segments, "continue_cycle_adaptive", adaptive)
+    monkeypatch.setattr(engine._Walker, "advance", advance)
+    rc = main(["continue", "vesicle", "--cycle", "--set", "eta_in=5.8,gamma=1", "--vary", "eta_in", "--range",
+               "5.56:6.2", "--from-integration", "500", "--through-graze", "--no-progress"])
+    out = capsys.readouterr().out
+    assert state["steps"] == 5 and state["calls"] == 2, state
+    assert "interrupted" in out and "6.2" not in out.split("ends:")[1].splitlines()[0], out
+    assert rc == 130
