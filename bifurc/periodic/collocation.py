@@ -63,6 +63,8 @@ class CollocationMesh:
 
     @classmethod
     def uniform(cls, N: int, m: int = 4) -> "CollocationMesh":
+        if isinstance(N, bool) or not isinstance(N, (int, np.integer)) or N < 1:
+            raise ValueError(f"N = {N!r}; expected a whole number of intervals >= 1")
         return cls(tuple(np.linspace(0.0, 1.0, int(N) + 1)), m)
 
     @property
@@ -284,6 +286,8 @@ def collocation_from_orbit(cycle, param: str, x0, T: float, N: int = 40, m: int 
     """A :class:`CollocationCycleProblem` whose start is the orbit through ``x0`` of period ``T`` (sampled
     by integration on a uniform mesh)."""
     from .shooting import ShootingSystem
+    if not (np.isfinite(T) and T > 0):
+        raise ValueError(f"T = {T!r}; expected a positive finite period")
     mesh = CollocationMesh.uniform(N, m)
     t = mesh.times()[:-1] * T
     sys = ShootingSystem(cycle, 1, integrator)  # the problem's integrator, resolved

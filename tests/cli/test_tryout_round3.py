@@ -220,3 +220,17 @@ def test_interrupt_beyond_the_graze_exits_130(monkeypatch, capsys):
     assert state["steps"] == 5 and state["calls"] == 2, state
     assert "interrupted" in out and "6.2" not in out.split("ends:")[1].splitlines()[0], out
     assert rc == 130
+
+
+def test_collocation_refuses_fractional_intervals_and_negative_periods():
+    """collocation_from_orbit(..., N=3.5) ran on 3 intervals (int() truncated it silently) and T = -1
+    (a negative period) was sampled and accepted as a start."""
+    from bifurc import load_model
+    from bifurc.periodic import CycleProblem
+    from bifurc.periodic.collocation import CollocationMesh, collocation_from_orbit
+    pr = CycleProblem(load_model("vanderpol"), {"mu": 1.0})
+    with pytest.raises(ValueError, match="N = 3.5"):
+        collocation_from_orbit(pr, "mu", [2.0, 0.0], 6.66, N=3.5)
+    with pytest.raises(ValueError, match="T = -1"):
+        collocation_from_orbit(pr, "mu", [2.0, 0.0], -1.0)
+    assert CollocationMesh.uniform(np.int64(5)).N == 5
