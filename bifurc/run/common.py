@@ -58,7 +58,8 @@ def check_curve(model, curve, cycle=False):
     else:
         curves, hint = EQUILIBRIUM_CURVES, "LP or HB for equilibria (LPC, PD, NS need --cycle)"
     if curve is not None and curve not in curves:
-        raise ValueError(f"--curve {curve!r}: expected {hint}")
+        extra = "; HOM starts from a BT point of a saved diagram: --from DIR --label N" if curve == "HOM" else ""
+        raise ValueError(f"--curve {curve!r}: expected {hint}{extra}")
     return curve
 
 

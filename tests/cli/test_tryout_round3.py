@@ -234,3 +234,13 @@ def test_collocation_refuses_fractional_intervals_and_negative_periods():
     with pytest.raises(ValueError, match="T = -1"):
         collocation_from_orbit(pr, "mu", [2.0, 0.0], -1.0)
     assert CollocationMesh.uniform(np.int64(5)).N == 5
+
+
+def test_curve_hom_without_from_says_where_it_starts(tmp_path, capsys):
+    """``--curve HOM`` on a fresh run answered "expected LP or HB for equilibria (LPC, PD, NS need --cycle)",
+    as though HOM did not exist; it starts from a BT point of a saved diagram (--from DIR --label N)."""
+    f = tmp_path / "bt.toml"
+    f.write_text(BT)
+    assert main(["continue", str(f), "--set", "b1=-0.1,b2=-0.2", "--start", "0.4,0", "--vary", "b1", "--range",
+                 "-0.5:0.5", "--second", "b2", "--range", "-0.5:0.5", "--curve", "HOM", "--no-progress"]) == 2
+    assert "--from DIR --label N" in capsys.readouterr().err
