@@ -99,6 +99,10 @@ def load_toml_model(path) -> Model:
     for req in ("states", "equations"):
         if req not in data:
             raise ParseError(f"missing [{req}] table", path=path)
+    for k in ("states", "equations", "parameters", "constants", "definitions", "angles", "outputs", "domain"):
+        if k in data and not isinstance(data[k], dict):  # e.g. states = ["x"]: a list, not a table
+            raise ParseError(f"{k} is a {type(data[k]).__name__}; expected a [{k}] table of name = value",
+                             path=path, line=_line_of(text, None, k), token=k)
 
     consts = {}
     for k, v in data.get("constants", {}).items():

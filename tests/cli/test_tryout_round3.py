@@ -244,3 +244,16 @@ def test_curve_hom_without_from_says_where_it_starts(tmp_path, capsys):
     assert main(["continue", str(f), "--set", "b1=-0.1,b2=-0.2", "--start", "0.4,0", "--vary", "b1", "--range",
                  "-0.5:0.5", "--second", "b2", "--range", "-0.5:0.5", "--curve", "HOM", "--no-progress"]) == 2
     assert "--from DIR --label N" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("bad", ['states = ["x"]', 'domain = "x > 0"'])
+def test_model_file_with_a_list_for_a_table_is_bad_input(tmp_path, capsys, bad):
+    """A model file with ``states = ["x"]`` (a list where a table belongs, as other tools write it) ended
+    in a traceback (AttributeError: 'list' object has no attribute 'items'), not a ParseError naming it."""
+    f = tmp_path / "m.toml"
+    states = bad if bad.startswith("states") else "[states]\nx = 1.0"
+    dom = bad if bad.startswith("domain") else ""
+    f.write_text(f'name = "m"\nkind = "flow"\n{dom}\n{states}\n[parameters]\nmu = 1.0\n[equations]\nx = "mu - x"\n')
+    assert main(["continue", str(f), "--vary", "mu", "--range", "0:2", "--no-progress"]) == 2
+    key = bad.split()[0]
+    assert f"{key} is a" in capsys.readouterr().err
