@@ -201,6 +201,8 @@ def style_legend(ax, hopf=False, key=True):
     handles = [Line2D([], [], color=h.get_color(), lw=1.5, ls="-") if isinstance(h, Line2D) and h.get_linestyle()
                in ("-", "--") else h for h in handles]
     solid, dashed = ("Hopf", "neutral saddle") if hopf else ("stable", "unstable")
+    if hopf == "mixed":  # Hopf curves beside curves whose dashes mean unstable (a fold curve through BT)
+        solid, dashed = "Hopf / stable", "neutral saddle / unstable"
     if key:
         handles += [Line2D([], [], color="k", lw=1.2, ls="-"), Line2D([], [], color="k", lw=1.2, ls="--")]
         labels += [f"solid: {solid}", f"dashed: {dashed}"]
@@ -305,8 +307,9 @@ def plot_continuation(run, branch_png, curve_png=None, plot_state=None):
         _, ax = plt.subplots(figsize=(6, 4))
         for j, (b, lab) in enumerate(curves):
             plot_branch(b, x=run.vary, y=run.second.name, ax=ax, label=lab, color=f"C{j % 10}")
-        style_legend(ax, hopf=any("hopf" in b.meta for b, _ in curves),
-                     key=any("hopf" in b.meta or b.stable is not None for b, _ in curves))
+        hopf = [b for b, _ in curves if "hopf" in b.meta]
+        other = [b for b, _ in curves if "hopf" not in b.meta and b.stable is not None]
+        style_legend(ax, hopf="mixed" if hopf and other else bool(hopf), key=bool(hopf or other))
         save_figure(ax, curve_png)
 
 

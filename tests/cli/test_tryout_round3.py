@@ -257,3 +257,29 @@ def test_model_file_with_a_list_for_a_table_is_bad_input(tmp_path, capsys, bad):
     assert main(["continue", str(f), "--vary", "mu", "--range", "0:2", "--no-progress"]) == 2
     key = bad.split()[0]
     assert f"{key} is a" in capsys.readouterr().err
+
+
+def test_curve_png_key_of_hopf_and_fold_curves_together(tmp_path, monkeypatch):
+    """curve.png of a BT point's Hopf and fold curves keyed 'dashed: neutral saddle', but the fold curve's
+    dashed half (b2 > 0, the other eigenvalue b2/2 > 0) is unstable, not a neutral saddle."""
+    import bifurc.plot as plot
+    f = tmp_path / "bt.toml"
+    f.write_text(BT)
+    legends, real = {}, plot.save_figure
+
+    def save(ax, path, dpi=120):
+        legends[str(path).rsplit("/", 1)[-1]] = [t.get_text() for t in ax.get_legend().get_texts()]
+        return real(ax, path, dpi)
+
+    monkeypatch.setattr(plot, "save_figure", save)
+    d1 = tmp_path / "fold"
+    assert main(["continue", str(f), "--set", "b1=-0.1,b2=-0.2", "--start", "0.4,0", "--vary", "b1", "--range",
+                 "-0.5:0.5", "--second", "b2", "--range", "-0.5:0.5", "--curve", "LP", "--no-progress",
+                 "--out", str(d1)]) == 0
+    assert legends["curve.png"][-2:] == ["solid: stable", "dashed: unstable"]
+    from bifurc.io import load_diagram
+    bt, = [sp for b in load_diagram(str(d1)).branches for sp in b.special_points if sp.kind == "BT"]
+    assert main(["continue", str(f), "--from", str(d1), "--label", str(bt.data["label"]), "--vary", "b1", "--range",
+                 "-0.5:0.5", "--second", "b2", "--range", "-0.5:0.5", "--curve", "HOM", "--no-progress",
+                 "--out", str(tmp_path / "hom")]) == 0
+    assert legends["curve.png"][-2:] == ["solid: Hopf / stable", "dashed: neutral saddle / unstable"], legends
