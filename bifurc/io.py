@@ -81,6 +81,8 @@ def from_jsonable(o):
             re, im = np.asarray(_nan(o["re"]), float), np.asarray(_nan(o["im"]), float)
             return re + 1j * im if re.ndim else complex(re, im)
         return {k: from_jsonable(v) for k, v in o.items()}
+    if isinstance(o, list) and o and all(isinstance(v, bool) for v in _flat(o)):
+        return np.asarray(o, bool)  # a mask (a Hopf curve's meta["hopf"]) stays one, not 0.0 / 1.0
     if isinstance(o, list) and o and all(isinstance(v, (int, float)) or v is None for v in _flat(o)):
         return np.asarray(_nan(o), float)
     if isinstance(o, list):

@@ -283,3 +283,20 @@ def test_curve_png_key_of_hopf_and_fold_curves_together(tmp_path, monkeypatch):
                  "-0.5:0.5", "--second", "b2", "--range", "-0.5:0.5", "--curve", "HOM", "--no-progress",
                  "--out", str(tmp_path / "hom")]) == 0
     assert legends["curve.png"][-2:] == ["solid: Hopf / stable", "dashed: neutral saddle / unstable"], legends
+
+
+def test_boolean_meta_reloads_as_a_mask(tmp_path):
+    """A Hopf curve's ``meta["hopf"]`` (True on the Hopf part) came back from bifurc.io as floats 1.0 / 0.0:
+    ``params[meta["hopf"]]`` raised IndexError ('arrays used as indices must be of integer (or boolean) type')."""
+    from bifurc.io import load_diagram
+    f = tmp_path / "bt.toml"
+    f.write_text(BT)
+    out = tmp_path / "hb"
+    assert main(["continue", str(f), "--set", "b1=-0.1,b2=-0.2", "--start", "-0.23,0", "--vary", "b1", "--range",
+                 "-0.5:0.5", "--second", "b2", "--range", "-0.5:0.5", "--curve", "HB", "--no-progress",
+                 "--out", str(out)]) == 0
+    hopf, = [b for b in load_diagram(str(out)).branches if b.kind == "Hopf curve"]
+    mask = hopf.meta["hopf"]
+    assert mask.dtype == bool
+    b2 = np.asarray(hopf.params, float)[:, 1]
+    assert (b2[mask] < 1e-9).all() and (b2[~mask] > -1e-9).all() and mask.any() and not mask.all()
