@@ -147,6 +147,9 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
         branch = _homoclinic_from(model, old, sp, vary, lam_range, second, label, diagram, cols)
     elif second is not None:
         from .curves import follow_point
+        if second.curve is not None and second.curve != sp.kind:  # the labelled point is what is followed
+            raise ValueError(f"--curve {second.curve}: label {label} is {a_an(sp.kind)} point; from --label the "
+                             f"curve followed is the point's own kind ({sp.kind}; leave --curve out)")
         problem, kinds, col, cycle = _curve_problem(model, old, sp, vary, params, label)
         one = copy.copy(old)
         one.special_points = [sp]

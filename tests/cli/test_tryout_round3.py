@@ -300,3 +300,21 @@ def test_boolean_meta_reloads_as_a_mask(tmp_path):
     assert mask.dtype == bool
     b2 = np.asarray(hopf.params, float)[:, 1]
     assert (b2[mask] < 1e-9).all() and (b2[~mask] > -1e-9).all() and mask.any() and not mask.all()
+
+
+def test_curve_kind_that_is_not_the_labelled_point_is_refused(tmp_path, capsys):
+    """``--from DIR --label N --second ... --curve X`` ignored ``--curve``: from an HB label with ``--curve LP``
+    it followed the Hopf point (and from the vesicle's GR label with ``--curve LPC``, the GR curve, for
+    108 s) without a word."""
+    f = tmp_path / "bt.toml"
+    f.write_text(BT)
+    d1 = tmp_path / "eq"
+    assert main(["continue", str(f), "--set", "b1=-0.1,b2=-0.2", "--start", "-0.23,0", "--vary", "b1", "--range",
+                 "-0.5:0.5", "--no-progress", "--out", str(d1)]) == 0
+    hb, = [ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("HB")]
+    label = hb.split("label ")[1].split()[0]
+    base = ["continue", str(f), "--from", str(d1), "--label", label, "--vary", "b1", "--range", "-0.5:0.5",
+            "--second", "b2", "--range", "-0.5:0.5", "--no-progress"]
+    assert main(base + ["--curve", "LP"]) == 2
+    assert "--curve LP: label" in capsys.readouterr().err
+    assert main(base + ["--curve", "HB"]) == 0 and main(base) == 0
