@@ -151,6 +151,9 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
             branch = continue_through_graze(prob, branch, opts)
             if "winding" in branch.meta:
                 branch.meta["windings"] = branch.meta.pop("winding")
+            if branch.u.shape[1] != prob.n:  # the rows were re-meshed to the most segments of either side
+                from ..periodic.segments import _problem_with
+                prob = _problem_with(prob, prob.u0, prob.lam0, (branch.u.shape[1] - 1) // model.n_states, None)
     # the period is u's last column: through a graze the rows are on the most segments of either side
     add_orbit_profiles(model, branch, branch.u.shape[1] - 1)
     branch.meta["winding"] = dict(problem.winding_map)  # for a restart from its points (run.continue_from)
