@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..diagram import BifurcationDiagram
+from ..errors import StartFailed
 from .common import check_choices, model_of, params_of, state_vector
 from .curves import follow_point
 from .equilibria import continue_equilibria
@@ -108,7 +109,8 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
     Raises
     ------
     ValueError
-        A bad choice, no Hopf point to start at, or a starting cycle that did not converge.
+        A bad choice or no Hopf point to start at; a starting cycle that did not converge raises
+        its subclass :class:`~bifurc.errors.StartFailed`.
     """
     from ..periodic.continuation import CycleContinuationProblem, start_at_hopf
     from ..periodic.segments import continue_cycle_adaptive
@@ -138,7 +140,7 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
         found = find_cycle(model, params, start)
         problem, orbit, phase, direction = found.problem, found.orbit, None, 0
         if not orbit.converged:
-            raise ValueError(f"the starting cycle did not converge: {orbit.status}: {orbit.message}")
+            raise StartFailed(f"the starting cycle did not converge: {orbit.status}: {orbit.message}")
     prob = CycleContinuationProblem(problem, vary, orbit, phase)
     label = f"periodic orbit in {vary}"
     opts = steps.engine_options(lo, hi, cycle=True, direction=direction)
@@ -149,10 +151,14 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
             branch = continue_through_graze(prob, branch, opts)
             if "winding" in branch.meta:
                 branch.meta["windings"] = branch.meta.pop("winding")
-    add_orbit_profiles(model, branch, prob.n - 1)
+            if branch.u.shape[1] != prob.n:  # the rows were re-meshed to the most segments of either side
+                from ..periodic.segments import _problem_with
+                prob = _problem_with(prob, prob.u0, prob.lam0, (branch.u.shape[1] - 1) // model.n_states, None)
+    # the period is u's last column: through a graze the rows are on the most segments of either side
+    add_orbit_profiles(model, branch, branch.u.shape[1] - 1)
     branch.meta["winding"] = dict(problem.winding_map)  # for a restart from its points (run.continue_from)
     diagram.add_branch(branch, label)
-    cols.append(prob.n - 1)
+    cols.append(branch.u.shape[1] - 1)
     if second is not None:
         lo2, hi2 = second.range
         sp, curve = follow_point(prob, branch, second, lam_range,
