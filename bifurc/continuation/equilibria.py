@@ -157,7 +157,13 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
                 l1 = float("nan")
             data = {"omega": omega, "l1": l1}
             if np.isfinite(l1):
-                data["criticality"] = "supercritical" if l1 < 0 else "subcritical"
+                # l1 at rounding level (a linear centre, e.g. van der Pol at mu = 0, gives ~1e-17) has
+                # no sign to read: the Hopf point is degenerate, and calling it super- or subcritical
+                # would be a guess
+                if abs(l1) <= 1e-12 * (1.0 + float(np.abs(point.Ju).max())):
+                    data["criticality"] = "degenerate (l1 = 0 to rounding)"
+                else:
+                    data["criticality"] = "supercritical" if l1 < 0 else "subcritical"
             return True, data
         if kind == "LP":
             try:

@@ -123,3 +123,15 @@ def test_vesicle_tank_treading_fold_tends_to_eta_c():
         assert len(lps) == 1
         errs.append(abs(lps[0].lam - eta_c))
     assert errs[1] < 1e-6 and errs[1] < errs[0] / 10
+
+
+def test_linear_centre_hopf_is_degenerate_not_supercritical():
+    """van der Pol at mu = 0 is a linear centre: l1 = -mu/8 vanishes with mu, so the l1 computed at the
+    located Hopf point is rounding (~1e-17) and its sign means nothing. It used to be printed
+    'supercritical'; the point is reported degenerate instead."""
+    m = bifurc.load_model("vanderpol")
+    br = continue_equilibrium(m, "mu", {"mu": -1.0}, np.zeros(2), lam_range=(-1.0, 1.0))
+    hb = [s for s in br.special_points if s.kind == "HB"]
+    assert len(hb) == 1 and abs(hb[0].lam) < 1e-10
+    assert abs(hb[0].data["l1"]) < 1e-12
+    assert hb[0].data["criticality"].startswith("degenerate")
