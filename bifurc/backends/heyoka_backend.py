@@ -128,9 +128,10 @@ class HeyokaBackend(Backend):
                     nt_events.append(hy.nt_event(g, _Recorder(k), direction=EVENT_DIRECTIONS[ev.direction]()))
             n_state = len(sys_.sys) if variational is not None else self.model.n_states
             return hy.taylor_adaptive(sys_, [0.0] * n_state, pars=[0.0] * self.model.n_params, tol=tol,
-                                      t_events=t_events, nt_events=nt_events,
-                                      compact_mode=variational is not None)
-        return cached_integrator(self.model, "hy", (float(tol), ev_key, variational, "v1"), build,
+                                      t_events=t_events, nt_events=nt_events, compact_mode=compact)
+        compact = _compact(self.model, variational)
+        return cached_integrator(self.model, "hy", (float(tol), ev_key, variational, "v1")
+                                 + (() if compact == (variational is not None) else ("full",)), build,
                                  self.timings)
 
     # -- running -----------------------------------------------------------------
@@ -273,8 +274,8 @@ class HeyokaBackend(Backend):
         n, m = self.model.n_states, self.model.n_params
         self._check_start(t0, x0, p)
         # One variational integrator, with the parameter sensitivities, serves both: loading a
-        # compiled variational integrator from the cache costs ~80 ms (16 LLVM modules in compact
-        # mode), about a hundred flows of the capsule's; the extra columns cost little per step.
+        # compiled variational integrator from the cache costs 30-70 ms (see _compact), about a
+        # hundred flows of the capsule's; the extra columns cost little per step.
         ta = self._integrator(tol, variational="params")
         self._reset(ta, x0, t0, p)
         k = n + m
@@ -397,6 +398,30 @@ class HeyokaBackend(Backend):
                     except IntegrationError as exc:
                         failures[i] = str(exc)
         return out, failures
+
+
+#: Largest first-order variational system (equations, states and sensitivities) compiled in full
+#: rather than compact mode (see :func:`_compact`).
+FULL_MODE_MAX_EQUATIONS = 64
+
+
+def _compact(model, variational) -> bool:
+    """Whether an integrator is compiled in heyoka's compact mode.
+
+    Plain integrators never are. A first-order variational system of at most
+    :data:`FULL_MODE_MAX_EQUATIONS` equations (the capsule's with its parameter
+    sensitivities: 3 + 3 * 9 = 30) is compiled in full: about twice the compile
+    time (0.44 s instead of 0.2 s, once into the disk cache), but loading it
+    from the cache costs half the CPU time (33 ms instead of 65 ms; the compact
+    code is 16 LLVM modules) and a step ~35% less. Larger and second-order
+    systems stay compact, whose full compile grows quickly with their size.
+    """
+    if variational is None:
+        return False
+    if variational not in ("params", "states"):
+        return True
+    n, m = model.n_states, model.n_params
+    return n * (1 + n + (m if variational == "params" else 0)) > FULL_MODE_MAX_EQUATIONS
 
 
 def _directions():
