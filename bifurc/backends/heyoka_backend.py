@@ -94,6 +94,7 @@ class HeyokaBackend(Backend):
         super().__init__(model)
         self.timings = {}
         self._slots = {}
+        self._plain = {}  # (tol, variational) -> the integrator without events of this backend
         self._step_rate = {}  # steps per unit time of each integrator's last recorded run
 
     # -- compilation -----------------------------------------------------------
@@ -111,6 +112,16 @@ class HeyokaBackend(Backend):
 
     def _integrator(self, tol, events=(), variational=None):
         """A compiled integrator for this event set; from memory, disk or LLVM."""
+        if not events:
+            # every flow asks for its integrator: the shared cache's key (the repr of the model's
+            # key, hashed) costs ~40 us a call, a tenth of a capsule segment's variational flow
+            ta = self._plain.get((tol, variational))
+            if ta is None:
+                ta = self._plain[(tol, variational)] = self._integrator_for(tol, events, variational)
+            return ta
+        return self._integrator_for(tol, events, variational)
+
+    def _integrator_for(self, tol, events, variational):
         ev_key = _event_key(events)
 
         def build():

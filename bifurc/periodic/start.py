@@ -125,8 +125,24 @@ def _returns(problem, x0, transient, window, samples_per_unit, return_tol, min_p
     xs = model.x0 if x0 is None else np.asarray(x0, float)
     xa = be.flow(xs, float(transient), problem.p, **tol) if transient > 0 else xs.copy()
     k = max(int(np.ceil(window * samples_per_unit)), 10)
-    t = np.linspace(0.0, window, k + 1)
-    tr = be.trajectory(xa, (0.0, window), problem.p, t_eval=t, **tol)
+    t_all = np.linspace(0.0, window, k + 1)
+    # A caller that wants the first few returns (``limit``) usually has them in the first part of
+    # the window (T3 of issue 14: 6 returns of a period ~12 in a window of 3000): that part of the
+    # same sample grid is searched first, and the whole window only where it holds too few.
+    m = len(t_all) if limit is None else min(len(t_all), max(k // 16, int(np.ceil(100.0 * samples_per_unit))) + 1)
+    while True:
+        out, msg = _returns_in(problem, model, be, tol, xa, t_all[:m], transient, window, return_tol, min_period,
+                               winding, limit, first)
+        if m == len(t_all) or len(out) >= limit:
+            return out, msg
+        m = len(t_all)
+        if first is not None:
+            first.clear()
+
+
+def _returns_in(problem, model, be, tol, xa, t, transient, window, return_tol, min_period, winding, limit, first):
+    """:func:`_returns` on the samples at the times ``t`` (a leading part of the window's grid)."""
+    tr = be.trajectory(xa, (0.0, float(t[-1])), problem.p, t_eval=t, **tol)
     X = tr.x
     t = tr.t[:len(X)]
     D = torus_difference(model, X, xa)
