@@ -94,3 +94,22 @@ def test_cycle_from_integration_near_the_torus_bifurcation():
     assert 0.98 < np.max(np.abs(orbit.multipliers)) < 1
     with pytest.raises(ValueError, match="no close return with winding"):
         cycle_from_integration(pr, transient=300, winding={"theta": 1, "phi": 0})
+
+
+@pytest.mark.parametrize("transient, window, limit", [(60.0, 2000.0, 3), (60.0, 2000.0, 400), (5.0, None, 2)])
+def test_first_returns_from_a_leading_part_of_the_window_are_those_of_the_whole(transient, window, limit):
+    # The first `limit` returns are looked for on a leading part of the sample grid first; they
+    # must be exactly the first `limit` returns of the whole window (the search without a limit),
+    # also where the leading part holds too few (limit 400: the whole window is searched again).
+    from bifurc.periodic.start import _returns
+    m = load_model("vanderpol")
+    pr = CycleProblem(m, {"mu": 1.0})
+    first = {}
+    some, _ = _returns(pr, None, transient, window, 20.0, 0.1, None, {}, limit=limit, first=first)
+    every, _ = _returns(pr, None, transient, window, 20.0, 0.1, None, {})
+    assert len(every) > 3 and len(some) == min(limit, len(every))
+    for a, b in zip(some, every):
+        assert a.period == b.period and a.winding == b.winding
+        np.testing.assert_array_equal(a.mesh, b.mesh)
+        np.testing.assert_array_equal(a.times, b.times)
+    assert first == every[0].winding
