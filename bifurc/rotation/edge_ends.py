@@ -31,7 +31,7 @@ import numpy as np
 __all__ = ["cusps", "orbit_singularity", "is_singular", "end_doc", "END_TYPES"]
 
 END_TYPES = ("cusp", "codimension-two point", "bound", "singular orbit", "tongue closes", "tongue tip",
-             "corrector failed", "max_points", "no curve")
+             "corrector failed", "max_points", "no curve", "meets fold edge")
 
 
 #: cos of the turn at a vertex beyond which one coordinate's reversal alone marks a cusp

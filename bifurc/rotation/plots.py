@@ -46,6 +46,10 @@ def plot_staircase(st, path):
 def plot_tongues(tm, path, marks=()):
     """The tongue map: each tongue's two fold curves in ``(x, y)``, the region between them shaded.
 
+    The map's ``GR`` edges (``tm.grazes``: where the locked orbit grazes its chart boundary and its
+    winding switches, no fold) are drawn in orange, each labelled ``GR a:b|c:d`` (the ratios before and
+    after the graze), an end where one meets a fold edge marked by a square.
+
     A tongue whose edge lies on a bound of the plane (the staircase's first or last plateau)
     is shaded to that bound. The curve traced past a cut (a cusp's other branch) is dashed; the
     ends are marked by type (cusp, singular orbit, codimension-two point, tongue closing); the
@@ -92,6 +96,21 @@ def plot_tongues(tm, path, marks=()):
             ax.plot(*e["at"], m[0], color="C3", ms=6, mfc="none" if m[0] != "x" else "C3",
                     label=m[1] if m[1] not in seen else None)
             seen.add(m[1])
+    for k, g in enumerate(getattr(tm, "grazes", ()) or ()):  # edges that are no folds: the orbit's graze
+        c = np.asarray(g["edge"].points, float).reshape(-1, 2)
+        if len(c) >= 2:
+            ax.plot(c[:, 0], c[:, 1], "-", color="C1", lw=1.6,
+                    label=None if k else "GR: the locked orbit grazes alpha = 0 (winding switches)")
+            s = g["seed"]
+            if s.get("before") and s.get("after"):
+                j = len(c) // 2
+                ax.annotate(f"GR {s['before'][0]}:{s['before'][1]}|{s['after'][0]}:{s['after'][1]}", c[j],
+                            textcoords="offset points", xytext=(4, -10), fontsize=6, color="C1")
+        for e in g["edge"].ends:
+            if e.get("type") == "meets fold edge" and e.get("at") is not None:
+                lab = "GR edge meets a fold edge"
+                ax.plot(*e["at"], "s", color="C1", ms=5, mfc="none", label=None if lab in seen else lab)
+                seen.add(lab)
     seeds = tuple(getattr(tm, "seeds", ()) or (tm.at,))
     for k, v in enumerate(seeds):
         ax.axvline(v, color="0.3", ls=":", lw=0.8,
@@ -110,7 +129,8 @@ def plot_tongues(tm, path, marks=()):
     ax.set_xlabel(tm.x)
     ax.set_ylabel(tm.y)
     ax.legend(fontsize=7, loc="upper right")
-    ax.set_title("tongues: fold curves of the p:q orbits (dashed: past a cusp)", fontsize=9)
+    ax.set_title("tongues: fold (LPC) curves of the p:q orbits (dashed: past a cusp)"
+                 + ("; GR: grazing curves" if getattr(tm, "grazes", None) else ""), fontsize=9)
     fig.tight_layout()
     from ..plot import keep_ticks_apart
     keep_ticks_apart(fig)

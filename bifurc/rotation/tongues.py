@@ -45,7 +45,7 @@ from .edge_ends import cusps, end_doc, is_singular, orbit_singularity
 from .staircase import Plateau, StaircaseOptions, staircase
 
 __all__ = ["TongueOptions", "Tongue", "TongueMap", "tongues", "farey_tree", "map_fold_curve", "FoldCurve",
-           "split_curve"]
+           "split_curve", "meet_fold_edges"]
 
 
 def farey_tree(max_q: int, lo=(0, 1), hi=(1, 0), max_p: int | None = None):
@@ -167,6 +167,10 @@ class FoldCurve:
         Wall and CPU time of the tracing.
     computed : int
         Points the continuation computed (``points`` and ``beyond`` together).
+    kind : str
+        What the edge is: ``"LPC"`` (a fold of the locked cycle), ``"LP"`` (of a map's periodic
+        point or an equilibrium), ``"GR"`` (the locked orbit's graze of its chart boundary,
+        :mod:`bifurc.rotation.graze_edges`).
     """
 
     points: np.ndarray
@@ -176,6 +180,12 @@ class FoldCurve:
     seconds: float = 0.0
     cpu_seconds: float = 0.0
     computed: int = 0
+    kind: str = "LPC"
+
+    def to_dict(self) -> dict:
+        return {"type": self.kind, "points": np.asarray(self.points).tolist(), "ends": list(self.ends),
+                "method": self.method, "points_computed": int(self.computed or len(self.points)),
+                "seconds": self.seconds, "cpu_seconds": self.cpu_seconds}
 
 
 @dataclass
@@ -193,7 +203,7 @@ class Tongue:
     def to_dict(self) -> dict:
         return {"p": self.p, "q": self.q, "edges": [np.asarray(e.points).tolist() for e in self.edges],
                 "ends": list(self.ends), "depth": self.depth, "at": self.at,
-                "methods": [e.method for e in self.edges],
+                "methods": [e.method for e in self.edges], "types": [e.kind for e in self.edges],
                 "timing": [{"points": int(e.computed or len(e.points)), "seconds": e.seconds,
                             "cpu_seconds": e.cpu_seconds} for e in self.edges],
                 "beyond": [[np.asarray(b).tolist() for b in e.beyond] for e in self.edges]}
@@ -214,6 +224,9 @@ class TongueMap:
     seconds: float = 0.0
     seeds: tuple = ()
     staircases: list = field(default_factory=list)
+    #: edges that are no folds: ``{"edge": FoldCurve (kind "GR"), "seed": graze found}`` per
+    #: :class:`~bifurc.rotation.graze_edges.GrazeSeed` (:func:`~bifurc.rotation.graze_edges.graze_edge`)
+    grazes: list = field(default_factory=list)
 
     def to_dict(self) -> dict:
         """The JSON document of ``bifurc tongues --json``."""
@@ -225,11 +238,14 @@ class TongueMap:
                 "seeds": list(self.seeds or (self.at,)),
                 "staircases": [{"at": v, "plateaus": [p.to_dict() for p in st.plateaus]}
                                for v, st in zip(self.seeds, self.staircases)],
+                "grazes": [{**g["edge"].to_dict(), "between": [list(g["seed"]["before"]), list(g["seed"]["after"])],
+                            "seed": {k: (list(v) if isinstance(v, tuple) else v) for k, v in g["seed"].items()}}
+                           for g in self.grazes],
                 "seconds": self.seconds}
 
 
 def tongues(model, params, x: str, x_range, y: str, y_range, *, at=None, angles=None, starts=None,
-            options: TongueOptions = TongueOptions(), progress=None) -> TongueMap:
+            options: TongueOptions = TongueOptions(), progress=None, grazes=(), graze_points: int = 40) -> TongueMap:
     """Tongues of ratios up to ``options.staircase.rotation.max_q`` in the plane ``(x, y)``.
 
     Parameters
@@ -250,6 +266,13 @@ def tongues(model, params, x: str, x_range, y: str, y_range, *, at=None, angles=
         As for :func:`~bifurc.rotation.staircase.staircase`.
     options : TongueOptions
     progress : tqdm-like, optional
+    grazes : sequence of GrazeSeed, optional
+        Edges that are no folds (:mod:`bifurc.rotation.graze_edges`): from each seed the locked
+        orbit is continued in ``y`` to where it grazes its chart boundary (its winding switches
+        there) and that graze followed in ``(x, y)``; the map's ``grazes``, each end also named by
+        the fold edge it meets (:func:`meet_fold_edges`).
+    graze_points : int
+        Points of each ``GR`` curve (both ways together).
 
     Returns
     -------
@@ -292,8 +315,49 @@ def tongues(model, params, x: str, x_range, y: str, y_range, *, at=None, angles=
             scale = (x_range[1] - x_range[0], y_range[1] - y_range[0])
             out.append(Tongue(pl.p, pl.q, edges, _ends(edges, pl, options, scale), depth, pl, v))
     out.sort(key=lambda t: (t.depth, t.p / t.q if t.q else math.inf, t.at))
+    gr = []
+    if grazes:
+        from .graze_edges import graze_edge
+        ang = tuple(angles) if angles is not None else tuple(stairs[0].angles)
+        for g in grazes:
+            try:
+                e, found = graze_edge(model, {**pd, x: g.x}, x, x_range, y, y_range, g, angles=ang,
+                                      max_points=graze_points)
+            except ValueError as exc:
+                e = FoldCurve(np.zeros((0, 2)), [end_doc("gr", "both", "no curve", None, str(exc))], "none", kind="GR")
+                found = {"at": [g.x, g.y], "before": None, "after": None}
+            meet_fold_edges(e, out, (x_range[1] - x_range[0], y_range[1] - y_range[0]))
+            gr.append({"edge": e, "seed": found})
     return TongueMap(x, y, x_range, y_range, seeds[0], out, tree, stairs[0], time.perf_counter() - t0,
-                     tuple(seeds), stairs)
+                     tuple(seeds), stairs, gr)
+
+
+def meet_fold_edges(edge: FoldCurve, tongue_list, scale, tol: float = 5 * 2e-3) -> None:
+    """Name, in each end of the ``GR`` edge ``edge`` that is not a bound, the nearest fold edge (and its
+    nearest end) of ``tongue_list`` and their distance in the plane scaled by ``scale``; an end within
+    ``tol`` of a fold edge's end gets type ``"meets fold edge"`` (in place)."""
+    sc = np.asarray(scale, float)
+    for d in edge.ends:
+        if d["at"] is None or d["type"] == "bound":
+            continue
+        P = np.asarray(d["at"], float) / sc
+        best = None
+        for t in tongue_list:
+            for side, f in zip(("lower", "upper"), t.edges):
+                Q = np.asarray(f.points, float).reshape(-1, 2)
+                if len(Q) == 0:
+                    continue
+                for end in (Q[0], Q[-1]):
+                    dist = float(np.hypot(*(end / sc - P)))
+                    if best is None or dist < best[0]:
+                        best = (dist, f"{t.p}:{t.q} {side}", end)
+        if best is None:
+            continue
+        dist, name, end = best
+        d["message"] += (f"; nearest fold-edge end: the {name} edge's at ({end[0]:.5g}, {end[1]:.5g}), "
+                         f"{dist:.2e} away (scaled)")
+        if dist <= tol:
+            d["type"] = "meets fold edge"
 
 
 #: two ends closer than this (as a fraction of the plane's size) are one point
@@ -458,7 +522,7 @@ def split_curve(model, br, side, x, y, method, singular=False) -> FoldCurve:
     beyond = [b for b in (xy[:lo_i + 1] if head else xy[:0], xy[hi_i:] if tail else xy[:0]) if len(b) > 1]
     if len(pts) > 1 and pts[0, 0] > pts[-1, 0]:
         pts = pts[::-1]
-    return FoldCurve(pts, ends, method, beyond, computed=len(s))
+    return FoldCurve(pts, ends, method, beyond, computed=len(s), kind="LPC" if singular else "LP")
 
 
 def _engine_end(model, br, side, direction, status, message, idx, x, y, singular):
@@ -620,7 +684,7 @@ def _trace_map_fold(model, fp, sp, side, x, x_range, y, y_range, options) -> Fol
                             end or f"{options.max_points} points (max_points)"))
     xs = np.array(sorted(pts))
     return FoldCurve(np.column_stack([xs, [pts[v] for v in xs]]), ends,
-                     "own natural-parameter fold continuation (f^q(u) = u + w, det(Df^q - I) = 0)")
+                     "own natural-parameter fold continuation (f^q(u) = u + w, det(Df^q - I) = 0)", kind="LP")
 
 
 def _ends(edges, pl: Plateau, options: TongueOptions, scale=(1.0, 1.0)) -> list:

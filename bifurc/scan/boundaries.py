@@ -17,13 +17,13 @@ The special point is then followed in both parameters (:func:`continue_two`,
 the one call site of the two-parameter continuations:
 ``bifurc.continuation.curves.continue_curve`` for LP, HB, LPC, PD, NS;
 :data:`TRACERS` for the others: HOM by
-:func:`bifurc.periodic.homoclinic_curve.continue_homoclinic_curve`, GR once
-:func:`register_tracer` gives it one), checkpointed after every point when
+:func:`bifurc.periodic.homoclinic_curve.continue_homoclinic_curve`, GR by
+:func:`bifurc.periodic.grazing_curve.continue_grazing_curve`; :func:`register_tracer` adds more), checkpointed after every point when
 the run has a store, and the curve's points inside the box are the
 boundary. Sampled edges further than 1.5 lattice cells from every traced
 curve of the pair start another trace (up to ``max_traces``); what is still
 unexplained — a boundary with no continuation formulation (between tori,
-chaos, intermittent SW+TB), a located kind with no tracer (GR for now), or
+chaos, intermittent SW+TB), a located kind with no tracer, or
 an edge with no special point on it — stays ``"type": "sampled"``: the
 midpoints of the differing edges, with the reason in its ``message``.
 
@@ -109,10 +109,25 @@ def _homoclinic_curve(problem, sp, second, *, first_range, second_range, options
     return continue_homoclinic_curve(problem, sp, second, second_range=second_range, options=options)
 
 
+def _grazing_curve(problem, sp, second, *, first_range, second_range, options):
+    # the curve's params hold the graze itself (each row carried to min |x_b| = 0), which is the boundary
+    from ..periodic.cycles import PeriodicOrbit
+    from ..periodic.grazing_curve import continue_grazing_curve
+    n = problem.n_states
+    N = (len(sp.u) - 1) // n
+    if N != problem.N:  # the branch re-meshed on its way to the graze (bifurc.periodic.segments): its mesh
+        X, p = np.asarray(sp.u[:-1], float).reshape(N, n), np.asarray(sp.params, float)
+        orb = PeriodicOrbit(X[0].copy(), float(sp.u[-1]), dict(problem.cycle.winding_map),
+                            problem.model.param_dict(p), p, X, 0.0, 0, "converged", "", f"shooting ({N})")
+        problem = type(problem)(problem.cycle.with_params(p), problem.param_name, orb, None, problem.sys.tol)
+    return continue_grazing_curve(problem, sp, second, first_range=first_range, second_range=second_range,
+                                  options=options)
+
+
 #: Two-parameter continuations of the special points that :func:`bifurc.continuation.curves.continue_curve`
 #: does not follow, by kind: ``fn(problem, sp, second, *, first_range, second_range, options) -> Branch``
-#: with ``branch.param(name)`` along the curve. ``GR`` (the grazing curve) is not here yet:
-#: :func:`register_tracer` adds it, and until then a located graze leaves its boundary sampled, saying so.
+#: with ``branch.param(name)`` along the curve. A kind with none (:func:`register_tracer` adds one) leaves
+#: its boundary sampled, saying so.
 TRACERS = {"HOM": _homoclinic_curve}
 
 
@@ -131,6 +146,11 @@ def register_tracer(kind: str, fn) -> None:
     if not (isinstance(kind, str) and kind and callable(fn)):
         raise ValueError(f"register_tracer({kind!r}, {fn!r}): expected a special point kind and a callable")
     TRACERS[kind] = fn
+
+
+#: GR (a graze of the chart boundary: the vesicle's SW/TB) by the grazing curve,
+#: :func:`bifurc.periodic.grazing_curve.continue_grazing_curve`
+register_tracer("GR", _grazing_curve)
 
 
 def _continue_two(problem, sp, second, opts, first_range, second_range):
