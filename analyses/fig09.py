@@ -8,7 +8,9 @@ at k_e = 1 (ratios up to 2, every plateau edge a located LPC), each edge traced 
 its p:q orbit in (k_e, gamma) to an identified end (a cusp of the fold curve, the orbit reaching
 alpha = 0 where its winding changes, a bound). The tongues at k_e = 5 are read off the traced edges
 (the crossings of k_e = 5), not sampled. A staircase at k_e = 10 (a bar on the map) gives the
-direct transition, with the least |alpha| of the orbits on both sides of it.
+direct transition, with the least |alpha| of the orbits on both sides of it; the boundary there is
+a GR edge (the 1:0 orbit grazes alpha = 0 and turns into the 0:1 orbit), traced from k_e = 10 to lower
+k_e as the orbit's grazing curve (coarse steps here, in full in the bench).
 """
 import importlib.util
 import time
@@ -28,6 +30,10 @@ def _bench():
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
+
+
+#: steps of the figure's GR curve (k_e from 10 down, ~0.7 s CPU per point)
+FIG_GRAZE_STEPS = {"max_points": 18, "ds": 0.4, "ds_max": 0.4}
 
 
 def crossings(points, x0):
@@ -68,7 +74,10 @@ def main():
     fig = Figure("fig09", "eta_in = 5: the tongue map in (k_e, gamma)")
     model = load_model("capsule")
     c0 = time.process_time()
-    tm = _bench().tongue_map(model)
+    bench = _bench()
+    # the GR edge of the 1:0 | 0:1 boundary only, in coarse steps (the bench traces it and the 1:1
+    # region's upper GR edge in full: ~4 s CPU per point of the latter, over this figure's budget)
+    tm = bench.tongue_map(model, grazes=bench.graze_seeds()[:1], graze_steps=FIG_GRAZE_STEPS)
     cpu_map = time.process_time() - c0
     by = {(t.p, t.q): t for t in tm.tongues}
     st = tm.staircase
@@ -106,6 +115,19 @@ def main():
                 fig.rec(f"{key[0]}:{key[1]} {'upper' if side else 'lower'} edge: its largest k_e", "(Fig. 9)",
                         f"({P[j, 0]:.4f}, {P[j, 1]:.4f})", "traced LPC edge",
                         "; ".join(f"{d['direction']}: {d['type']}" for d in e.ends))
+    for g in tm.grazes:
+        e, sd = g["edge"], g["seed"]
+        P = np.asarray(e.points)
+        fig.rec(f"GR edge {sd['before']} -> {sd['after']} (orbit through alpha = 0)",
+                "the direct 1:0 -> 0:1 transition (k_e > 9) and its continuation to lower k_e",
+                (f"k_e {P[0, 0]:.4f} .. {P[-1, 0]:.4f}, gamma {P[0, 1]:.5f} .. {P[-1, 1]:.5f} ({e.computed} points, "
+                 f"{e.cpu_seconds:.1f} s CPU)") if len(P) else "no curve",
+                "GR curve (bifurc.periodic.grazing_curve) from the 1:0 orbit's graze at k_e = 10, gamma = "
+                f"{sd['at'][1]:.6f}",
+                "; ".join(f"{d['direction']}: {d['type']} at ({d['at'][0]:.4f}, {d['at'][1]:.5f})" if d["at"] else
+                          f"{d['direction']}: {d['type']}" for d in e.ends)
+                + ". Coarse steps here; the bench (analyses/bench/rotation.py) traces it in full and the 1:1 "
+                  "region's upper GR edge")
     # a staircase past the traced edges' ends: k_e = 10 (direct transition). (One at k_e = 8, where
     # the 1:1 region lies between edges that are no folds, costs ~40 s more: over this figure's budget.)
     o = StaircaseOptions(rotation=RotationOptions(average=AverageOptions(T=1000, transient=1000), max_q=2),
@@ -136,9 +158,9 @@ def main():
                     f"{above.value:.5f}])", "staircase at k_e = 10",
                     f"least |alpha| on the 1:0 orbit at {below.value:.5f}: {ma:.2e}, on the 0:1 orbit at "
                     f"{above.value:.5f}: {mb:.2e}: no fold; the orbit passes alpha = 0 and turns 1:0 -> 0:1")
-    marks.append({"at": (9.6, 0.23), "label": "", "marker": "none",
-                  "text": "bar at k_e = 10: a staircase; past the traced ends\nthe edges are orbits through "
-                          "alpha = 0 (not folds), not traced"})
+    marks.append({"at": (9.6, 0.2), "label": "", "marker": "none",
+                  "text": "bar at k_e = 10: a staircase; past the fold edges' ends\nthe edges are orbits through "
+                          "alpha = 0 (GR, orange), not folds"})
     plot_tongues(tm, fig.path(".png"), marks=marks)
     fig.rec("time", "-", f"tongue map {tm.seconds:.1f} s wall / {cpu_map:.1f} s CPU, staircase at k_e = 10 "
             f"{cpu_st:.1f} s CPU", "time.perf_counter, time.process_time")

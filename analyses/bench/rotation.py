@@ -18,7 +18,9 @@
 3. The tongue map of the paper's Fig. 9 (k_e, gamma) at eta_in = 5 (skipped with --quick):
    total time (wall and CPU; the staircase's and the edges' parts), and points per second per
    edge curve: each curve's computed points over its own CPU time (the points past a cusp that
-   the walk computes before it stops count too), and all curves' points over their summed time.
+   the walk computes before it stops count too), and all curves' points over their summed time;
+   the GR edges (where the locked orbit grazes alpha = 0, past the fold edges' ends) from
+   :func:`graze_seeds`: points, CPU time, span in k_e and ends.
 
 Usage: ``python analyses/bench/rotation.py [--quick] [--out DIR]``; ``run(quick)`` returns the report
 section of ``bifurc bench`` (``measure(quick)`` the table, a list of dicts, and the estimator rows).
@@ -160,15 +162,30 @@ def staircase_case(model, quick):
 TONGUE_PLANE = {"x": "k_e", "x_range": (0.0, 10.0), "y": "gamma", "y_range": (0.015, 0.4), "at": 1.0}
 
 
-def tongue_map(model):
+def graze_seeds():
+    """Where the map's GR edges start (no folds: the locked orbit grazes alpha = 0 and its winding switches):
+    the 1:0 orbit at k_e = 10 continued up in gamma to its graze (the direct 1:0 | 0:1 boundary, 0.31480),
+    and the 1:1 orbit at k_e = 8 continued up to the 1:1 region's upper graze (gamma 0.28048)."""
+    from bifurc.rotation.graze_edges import GrazeSeed
+    return (GrazeSeed(10.0, 0.305, 1, (0.3, 0.3, 0.0)), GrazeSeed(8.0, 0.26, 1, (0.3, 0.3, 0.0)))
+
+
+#: GR curves' steps: the bench's full curves; analyses/fig09.py traces the first seed's only, coarser
+GRAZE_STEPS = {"max_points": 40, "ds": 0.2, "ds_max": 0.4}
+
+
+def tongue_map(model, grazes=None, graze_steps=None):
     """The tongue map of Fig. 9 (analyses/fig09.py draws the same): a staircase over gamma at
-    k_e = 1 (ratios up to 2), each plateau's edges traced in (k_e, gamma)."""
+    k_e = 1 (ratios up to 2), each plateau's edges traced in (k_e, gamma); and the GR edges of
+    ``grazes`` (default :func:`graze_seeds`, with :data:`GRAZE_STEPS`)."""
     from bifurc.rotation.tongues import TongueOptions, tongues
     so = StaircaseOptions(rotation=RotationOptions(average=AverageOptions(T=4000.0, transient=5000.0), max_q=2),
                           max_samples=40)
     P = TONGUE_PLANE
     return tongues(model, {"eta_in": 5.0, "k_e": P["at"]}, P["x"], P["x_range"], P["y"], P["y_range"],
-                   options=TongueOptions(staircase=so, max_points=60, step=0.01, min_step=3e-4))
+                   options=TongueOptions(staircase=so, max_points=60, step=0.01, min_step=3e-4),
+                   grazes=graze_seeds() if grazes is None else grazes,
+                   graze_steps=GRAZE_STEPS if graze_steps is None else graze_steps)
 
 
 def tongue_case(model):
@@ -183,13 +200,21 @@ def tongue_case(model):
     pts = sum(e.computed for _, _, e in curves)
     e_cpu = sum(e.cpu_seconds for _, _, e in curves)
     e_wall = sum(e.seconds for _, _, e in curves)
+    gr_cpu = sum(g["edge"].cpu_seconds for g in tm.grazes)
     return tm, {"case": "tongue map (k_e, gamma) at eta_in = 5 (Fig. 9), k_e in [0, 10], gamma in [0.015, 0.4]",
                 "tongues": [f"{t.p}:{t.q}" for t in tm.tongues], "edge_curves": len(curves), "points": pts,
-                "wall_s": wall, "cpu_s": cpu, "staircase_cpu_s": cpu - e_cpu, "edges_cpu_s": e_cpu,
+                "wall_s": wall, "cpu_s": cpu, "staircase_cpu_s": cpu - e_cpu - gr_cpu, "edges_cpu_s": e_cpu, "gr_edges_cpu_s": gr_cpu,
                 "edges_wall_s": e_wall, "points_per_cpu_s_per_curve": pts / max(e_cpu, 1e-9),
                 "points_per_wall_s_per_curve": pts / max(e_wall, 1e-9), "curves": per,
                 "ends": {f"{t.p}:{t.q}": [f"{d['edge']} {d['direction']}: {d['type']} at {d['at']}"
-                                          for d in t.ends] for t in tm.tongues}}
+                                          for d in t.ends] for t in tm.tongues},
+                "gr_edges": [{"between": [g["seed"]["before"], g["seed"]["after"]], "seed_graze": g["seed"]["at"],
+                              "points": g["edge"].computed, "cpu_s": round(g["edge"].cpu_seconds, 2),
+                              "points_per_cpu_s": round(g["edge"].computed / max(g["edge"].cpu_seconds, 1e-9), 3),
+                              "x_span": [float(g["edge"].points[0, 0]), float(g["edge"].points[-1, 0])]
+                              if len(g["edge"].points) else None,
+                              "ends": [f"{d['direction']}: {d['type']} at {d['at']} ({d['message'][-120:]})"
+                                       for d in g["edge"].ends]} for g in tm.grazes]}
 
 
 def run(quick: bool = False, out_dir=None):

@@ -245,7 +245,7 @@ class TongueMap:
 
 
 def tongues(model, params, x: str, x_range, y: str, y_range, *, at=None, angles=None, starts=None,
-            options: TongueOptions = TongueOptions(), progress=None, grazes=(), graze_points: int = 40) -> TongueMap:
+            options: TongueOptions = TongueOptions(), progress=None, grazes=(), graze_steps=None) -> TongueMap:
     """Tongues of ratios up to ``options.staircase.rotation.max_q`` in the plane ``(x, y)``.
 
     Parameters
@@ -271,8 +271,8 @@ def tongues(model, params, x: str, x_range, y: str, y_range, *, at=None, angles=
         orbit is continued in ``y`` to where it grazes its chart boundary (its winding switches
         there) and that graze followed in ``(x, y)``; the map's ``grazes``, each end also named by
         the fold edge it meets (:func:`meet_fold_edges`).
-    graze_points : int
-        Points of each ``GR`` curve (both ways together).
+    graze_steps : dict, optional
+        ``max_points``, ``ds``, ``ds_max`` of each ``GR`` curve (:func:`~bifurc.rotation.graze_edges.graze_edge`).
 
     Returns
     -------
@@ -322,7 +322,7 @@ def tongues(model, params, x: str, x_range, y: str, y_range, *, at=None, angles=
         for g in grazes:
             try:
                 e, found = graze_edge(model, {**pd, x: g.x}, x, x_range, y, y_range, g, angles=ang,
-                                      max_points=graze_points)
+                                      **(graze_steps or {}))
             except ValueError as exc:
                 e = FoldCurve(np.zeros((0, 2)), [end_doc("gr", "both", "no curve", None, str(exc))], "none", kind="GR")
                 found = {"at": [g.x, g.y], "before": None, "after": None}

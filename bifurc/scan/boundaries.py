@@ -120,8 +120,17 @@ def _grazing_curve(problem, sp, second, *, first_range, second_range, options):
         orb = PeriodicOrbit(X[0].copy(), float(sp.u[-1]), dict(problem.cycle.winding_map),
                             problem.model.param_dict(p), p, X, 0.0, 0, "converged", "", f"shooting ({N})")
         problem = type(problem)(problem.cycle.with_params(p), problem.param_name, orb, None, problem.sys.tol)
+    # longer steps than the other curves': the arclength is that of (orbit, parameters), and the orbit
+    # of a graze changes fast (the vesicle's SW/TB curve took 400 points of ~3e-4 in eta_in with the
+    # common steps)
+    from dataclasses import replace
+    options = replace(options, ds=GR_STEP * options.ds, ds_max=GR_STEP * options.ds_max, max_points=GR_POINTS)
     return continue_grazing_curve(problem, sp, second, first_range=first_range, second_range=second_range,
                                   options=options)
+
+
+#: step factor and points of a traced GR curve (:func:`_grazing_curve`)
+GR_STEP, GR_POINTS = 20.0, 80
 
 
 #: Two-parameter continuations of the special points that :func:`bifurc.continuation.curves.continue_curve`
