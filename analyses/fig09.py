@@ -158,7 +158,7 @@ def main():
                     f"{above.value:.5f}])", "staircase at k_e = 10",
                     f"least |alpha| on the 1:0 orbit at {below.value:.5f}: {ma:.2e}, on the 0:1 orbit at "
                     f"{above.value:.5f}: {mb:.2e}: no fold; the orbit passes alpha = 0 and turns 1:0 -> 0:1")
-    marks.append({"at": (9.6, 0.2), "label": "", "marker": "none",
+    marks.append({"at": (9.9, 0.1), "label": "", "marker": "none",
                   "text": "bar at k_e = 10: a staircase; past the fold edges' ends\nthe edges are orbits through "
                           "alpha = 0 (GR, orange), not folds"})
     plot_tongues(tm, fig.path(".png"), marks=marks)

@@ -6,6 +6,7 @@
   :func:`simplest_fraction`, :class:`RotationResult`
 - :mod:`.staircase`: :func:`staircase` (one parameter; plateau edges located as folds)
 - :mod:`.tongues`: :func:`tongues` (fold curves from the staircase's edges; the Farey tree)
+- :mod:`.graze_edges`: :func:`~.graze_edges.graze_edge` (tongue edges that are no folds: GR curves)
 
 The heavier modules are imported on first use of their names.
 """

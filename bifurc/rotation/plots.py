@@ -103,9 +103,11 @@ def plot_tongues(tm, path, marks=()):
                     label=None if k else "GR: the locked orbit grazes alpha = 0 (winding switches)")
             s = g["seed"]
             if s.get("before") and s.get("after"):
-                j = len(c) // 2
-                ax.annotate(f"GR {s['before'][0]}:{s['before'][1]}|{s['after'][0]}:{s['after'][1]}", c[j],
-                            textcoords="offset points", xytext=(4, -10), fontsize=6, color="C1")
+                xm = 0.5 * (c[:, 0].min() + c[:, 0].max())  # the label at the curve's middle in x
+                o = np.argsort(c[:, 0])
+                ax.annotate(f"GR {s['before'][0]}:{s['before'][1]}|{s['after'][0]}:{s['after'][1]}",
+                            (xm, float(np.interp(xm, c[o, 0], c[o, 1]))), textcoords="offset points",
+                            xytext=(2, -10), fontsize=6, color="C1")
         for e in g["edge"].ends:
             if e.get("type") == "meets fold edge" and e.get("at") is not None:
                 lab = "GR edge meets a fold edge"
