@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .edge_curve import FoldCurve
 from .edge_ends import end_doc
 
 __all__ = ["GrazeSeed", "graze_edge", "ratio_of"]
@@ -107,7 +108,6 @@ def graze_edge(model, params, x: str, x_range, y: str, y_range, seed: GrazeSeed,
     from ..periodic.continuation import CycleContinuationProblem
     from ..periodic.segments import continue_cycle_adaptive
     from ..periodic.grazing_curve import continue_grazing_curve
-    from .tongues import FoldCurve
     c0, w0 = time.process_time(), time.perf_counter()
     p = {**model.param_dict(params), x: float(seed.x), y: float(seed.y)}
     orb, _ = cycle_from_integration(CycleProblem(model, p), None if seed.x0 is None else list(seed.x0),
@@ -136,12 +136,12 @@ def graze_edge(model, params, x: str, x_range, y: str, y_range, seed: GrazeSeed,
              "cpu_seconds": time.process_time() - c0}
     cur = continue_grazing_curve(prob, sp, x, eps=eps, first_range=y_range,
                                  second_range=x_range, max_points=max_points, ds=ds, ds_max=ds_max)
-    e = _as_edge(cur, x, y, found, FoldCurve)
+    e = _as_edge(cur, x, y, found)
     e.seconds, e.cpu_seconds = time.perf_counter() - w0, time.process_time() - c0
     return e, found
 
 
-def _as_edge(cur, x, y, found, FoldCurve):
+def _as_edge(cur, x, y, found):
     """The grazing curve as an edge: the graze points in ``x`` order, each end classified."""
     from ..results import Status
     xs, ys = cur.param(x), np.asarray(cur.meta["graze_first"], float)
@@ -153,6 +153,11 @@ def _as_edge(cur, x, y, found, FoldCurve):
     keep[1:] = np.any(np.abs(np.diff(P, axis=0)) > 1e-12, axis=1)  # the engine repeats a point at a bound
     P = P[keep]
     name = f"{found['before'][0]}:{found['before'][1]} -> {found['after'][0]}:{found['after'][1]}"
+    lost = ""
+    if not ok.all():  # rows whose orbit could not be carried to the graze itself: left out of the edge
+        bad = xs[~ok]
+        lost = (f"; {int((~ok).sum())} of {len(ok)} rows (x in [{bad.min():.5g}, {bad.max():.5g}]) could not be "
+                "carried to min |alpha| = 0 and are left out")
     ends = []
     for direction, status, msg, row in (("forward", cur.status, cur.message, P[-1] if len(P) else None),
                                         ("backward", cur.status_backward, cur.message_backward,
@@ -161,7 +166,7 @@ def _as_edge(cur, x, y, found, FoldCurve):
         if status is None:
             kind, msg = "no curve", "not continued this way"
         ends.append(end_doc("gr", direction, kind, row, f"GR curve ({name}, the orbit through alpha = 0): "
-                                                          f"{msg or (status.name if status else '')}"))
+                                                          f"{msg or (status.name if status else '')}{lost}"))
     if len(P) > 1 and P[0, 0] > P[-1, 0]:
         P = P[::-1]  # x increasing, as the fold edges (the ends keep their arclength directions)
     return FoldCurve(P, ends, "continue_grazing_curve (GR)", computed=len(cur), kind="GR")

@@ -41,6 +41,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..model import load_model
+from .edge_curve import FoldCurve
 from .edge_ends import cusps, end_doc, is_singular, orbit_singularity
 from .staircase import Plateau, StaircaseOptions, staircase
 
@@ -148,44 +149,6 @@ class TongueOptions:
         """Build from a mapping; an unknown key is an error naming the valid ones."""
         from ..run.options import options_from
         return options_from(cls, d)
-
-
-@dataclass
-class FoldCurve:
-    """One traced edge (plain data).
-
-    Attributes
-    ----------
-    points : ndarray, shape (k, 2)
-        ``(x, y)`` along the curve (arclength order, ``x`` increasing from first to last).
-    ends : list of dict
-        How each end ended (:func:`bifurc.rotation.edge_ends.end_doc`).
-    method : str
-    beyond : list of ndarray (m, 2)
-        The traced curve past a cut (a cusp's other branch, past a codimension-two point).
-    seconds, cpu_seconds : float
-        Wall and CPU time of the tracing.
-    computed : int
-        Points the continuation computed (``points`` and ``beyond`` together).
-    kind : str
-        What the edge is: ``"LPC"`` (a fold of the locked cycle), ``"LP"`` (of a map's periodic
-        point or an equilibrium), ``"GR"`` (the locked orbit's graze of its chart boundary,
-        :mod:`bifurc.rotation.graze_edges`).
-    """
-
-    points: np.ndarray
-    ends: list
-    method: str
-    beyond: list = field(default_factory=list)
-    seconds: float = 0.0
-    cpu_seconds: float = 0.0
-    computed: int = 0
-    kind: str = "LPC"
-
-    def to_dict(self) -> dict:
-        return {"type": self.kind, "points": np.asarray(self.points).tolist(), "ends": list(self.ends),
-                "method": self.method, "points_computed": int(self.computed or len(self.points)),
-                "seconds": self.seconds, "cpu_seconds": self.cpu_seconds}
 
 
 @dataclass
