@@ -28,7 +28,7 @@ import numpy as np
 from ..continuation import PALC, Branch, BranchStatus, ContinuationOptions
 from ..continuation.checkpoint import load_checkpoint, save_checkpoint
 from ..continuation.engine import merge_branches, result, start_walk, step
-from ..errors import IntegrationError
+from ..errors import IntegrationError, StartFailed
 from .cycles import PeriodicOrbit
 
 __all__ = ["SegmentPolicy", "segments_for", "remesh", "continue_cycle_adaptive"]
@@ -276,6 +276,10 @@ def _join(pieces, target):
     off = 0
     last = pieces[-1][1]
     pieces = [pc for pc in pieces if len(pc[1])]  # a re-meshed start that failed adds no point
+    if not pieces:  # not one point in this direction: the start itself did not converge
+        raise StartFailed(f"the cycle continuation could not start: {last.message} (no point converged at "
+                          f"{target.param_name} = {target.lam0:g} with {target.N} segment(s); check the "
+                          "starting orbit, its period and its winding)")
     for i, (prob, br) in enumerate(pieces):
         a = 0 if i == 0 else 1  # the first point of a later piece is the last of the one before
         rows = range(a, len(br))

@@ -125,3 +125,17 @@ def test_adaptive_segments_checkpoint_resume_gives_the_same_points(btr, tmp_path
     np.testing.assert_array_equal(again.lam, whole.lam)
     np.testing.assert_array_equal(again.u, whole.u)
     assert [sp.kind for sp in again.special_points] == [sp.kind for sp in whole.special_points]
+
+
+def test_a_start_that_does_not_converge_says_so(btr):
+    """A starting orbit with a wrong period (no cycle there): the adaptive driver got no point in
+    either direction and crashed joining them ("need at least one array to concatenate"); it raises
+    StartFailed (a numerical failure: the CLI exits 1) with the start's own message."""
+    from bifurc.errors import StartFailed
+    pr, orb, ph, d = start_at_hopf(btr, {"b1": 0.0, "b2": -0.5}, "b1", np.zeros(2))
+    prob = CycleContinuationProblem(pr, "b1", orb, ph)
+    u = prob.u0.copy()
+    u[-1] *= 1.37
+    prob.u0 = u
+    with pytest.raises(StartFailed, match="could not start"):
+        continue_cycle_adaptive(prob, options=ContinuationOptions(direction=d, max_points=20))
