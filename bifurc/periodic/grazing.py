@@ -197,7 +197,12 @@ def grazing_end(problem, branch, end: int = 1, tail: int = 8):
     except IntegrationError:
         return None
     X, _ = problem.sys.unpack(np.asarray(branch.u[idx[-1]], float))
-    if not (np.all(np.diff(m) < 0) and m[-1] < 0.1 * m[0] and m[-1] > 0):
+    # a tenth of the tail's first value; or, where the walk stalled at the minimum step right at the
+    # graze (steps of 1e-7 that move min |x_b| by less than that), a minimum below 1e-5 of the
+    # orbit's extent in x_b: an orbit that close to the boundary grazes it (k_e = 100, gamma = 3:
+    # 5.2e-7 -> 1.9e-7 over the last 8 points, the extent ~0.4)
+    extent = float(np.max(np.abs(X[:, ib])))
+    if not (np.all(np.diff(m) < 0) and m[-1] > 0 and (m[-1] < 0.1 * m[0] or m[-1] < 1e-5 * extent)):
         return None
     s0 = np.sign(lam[-1] - lam[0])
     lam_star, k, C = _power_fit(lam, m)

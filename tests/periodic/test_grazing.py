@@ -89,3 +89,25 @@ def test_vesicle_family_continued_through_the_graze_with_the_new_winding():
     i = np.searchsorted(turns, np.floor(turns[-1]))
     T_int = (t[i] - t[0]) / np.floor(turns[-1])  # whole half-turns over the time they took
     assert T_int == pytest.approx(full.u[j, -1], rel=2e-3)
+
+
+def test_walk_stalled_at_the_graze_is_a_graze():
+    """k_e = 100, gamma = 3: the tank-treading orbit continued in eta_in from 3 stalls at the minimum
+    step at eta_in = 5.4116887 with min |alpha| = 1.9e-7 (it fell from 5.2e-7 over the last 8 points,
+    steps of 1e-7): the end used to be 'corrector failed' because the tail's minimum had not fallen
+    tenfold. The graze is independent truth from a second walk (from eta_in = 5.2, by run.continue_cycles)
+    that reaches min |alpha| = 3e-11 at eta_in* = 5.41169541."""
+    from bifurc import load_model
+    from bifurc.periodic import CycleGuess, CycleProblem, continue_cycle, solve_cycle
+    from bifurc.scan.classify import ClassifyOptions
+    from bifurc.scan.modes import capsule_modes
+    m = load_model("capsule")
+    params = {"k_e": 100.0, "gamma": 3.0, "eta_in": 3.0}
+    a = capsule_modes(m, params, options=ClassifyOptions(transient=200.0, T=300.0)).attractors[0]
+    pr = CycleProblem(m, params, a.evidence["winding"])
+    br = continue_cycle(pr, solve_cycle(pr, CycleGuess(a.x, a.evidence["period"])), "eta_in", lam_range=(1.0, 10.0),
+                        ds=0.02, ds_max=0.1, max_points=200)
+    assert br.status is BranchStatus.GRAZING, br.message
+    gr = [s for s in br.special_points if s.kind == "GR"][0]
+    assert abs(gr.data["lam_star"] - 5.41169541) < 1e-6
+    assert gr.data["winding_after"] == {"theta": -1, "phi": 0}
