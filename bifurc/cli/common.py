@@ -161,6 +161,13 @@ def format_state(model, x, reduced, winding=None, digits=15):
     return "  ".join(out)
 
 
+def check_param(model, flag: str, name: str) -> None:
+    """Bad input (exit 2) unless ``name``, given with ``flag``, is a parameter of ``model``."""
+    if name not in model.param_names:
+        raise argparse.ArgumentTypeError(f"{flag} {name!r}: not a parameter of {model.name!r}; expected one of "
+                                         f"{', '.join(model.param_names)}")
+
+
 def add_out_arg(p: argparse.ArgumentParser, what: str):
     """``--out DIR``: checked before computing; the files of the last run there are replaced as a set."""
     p.add_argument("--out", default=None, metavar="DIR",

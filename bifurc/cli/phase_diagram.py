@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 from ..run import load_model
-from .common import (_clean, add_model_args, parse_assignments, parse_floats, parse_range, positive_float,
+from .common import (_clean, add_model_args, check_param, parse_assignments, parse_floats, parse_range, positive_float,
                      positive_int, print_json)
 
 
@@ -54,9 +54,7 @@ def run(args):
     from ..scan.phase_diagram import PhaseDiagramOptions, phase_diagram
     model = load_model(args.model)
     for flag, name in (("--x", args.x), ("--y", args.y)):
-        if name not in model.param_names:
-            raise argparse.ArgumentTypeError(f"{flag} {name!r}: not a parameter of {model.name!r}; expected one of "
-                                             f"{', '.join(model.param_names)}")
+        check_param(model, flag, name)
     if args.coarse < 2 or args.coarse > args.resolution:
         raise argparse.ArgumentTypeError(f"--coarse {args.coarse}: expected 2 <= coarse <= --resolution "
                                          f"{args.resolution}")

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ..run import check_out, load_model
 from ..rotation.staircase import StaircaseOptions, staircase
-from .common import add_model_args, parse_assignments, parse_floats, parse_range, positive_int, print_json
+from .common import add_model_args, check_param, parse_assignments, parse_floats, parse_range, positive_int, print_json
 from .rotation import add_rotation_args, against_section, parse_angles, rotation_options
 
 
@@ -97,9 +97,7 @@ def run(args):
     if args.out:
         check_out(args.out)  # before computing: an existing file or an unwritable place is bad input
     given = parse_assignments(args.set)
-    if args.vary not in model.param_names:
-        raise argparse.ArgumentTypeError(f"--vary {args.vary!r}: not a parameter of {model.name!r}; expected one "
-                                         f"of {', '.join(model.param_names)}")
+    check_param(model, "--vary", args.vary)
     lo, hi = args.range
     if args.vary in given and not lo <= given[args.vary] <= hi:
         raise argparse.ArgumentTypeError(f"--range {lo:g}:{hi:g} does not contain the sample "

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..run import check_out, load_model
 from ..rotation.tongues import TongueOptions, tongues
-from .common import _clean, add_model_args, parse_assignments, parse_floats, parse_range, positive_int, print_json
+from .common import _clean, add_model_args, check_param, parse_assignments, parse_floats, parse_range, positive_int, print_json
 from .rotation import add_rotation_args, parse_angles
 from .staircase import LazyBar, add_staircase_args, staircase_options, start_states
 
@@ -44,9 +44,7 @@ def run(args):
         check_out(args.out)  # before computing: an existing file or an unwritable place is bad input
     given = parse_assignments(args.set)
     for flag, name in (("--x", args.x), ("--y", args.y)):
-        if name not in model.param_names:
-            raise argparse.ArgumentTypeError(f"{flag} {name!r}: not a parameter of {model.name!r}; expected one "
-                                             f"of {', '.join(model.param_names)}")
+        check_param(model, flag, name)
     # --max-q: default 8 as its help says (staircase_options checks it)
     params = model.param_dict(given)
     at = [params[args.x]] if args.at is None else [float(v) for v in args.at]
