@@ -2,10 +2,9 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
-from ..run import check_out, load_model
+from ..run import ProgressBar, check_out, load_model
 from ..rotation.staircase import StaircaseOptions, staircase
 from .common import add_model_args, check_param, parse_assignments, parse_floats, parse_range, positive_int, print_json
 from .rotation import add_rotation_args, against_section, parse_angles, rotation_options
@@ -24,36 +23,6 @@ def add_staircase_args(p: argparse.ArgumentParser):
                    help="start each sample only from --x0, not also from its neighbours' end states")
     p.add_argument("--progress", dest="progress", action=argparse.BooleanOptionalAction, default=True,
                    help="progress bar of the samples on stderr (default on; --no-progress: off, as in continue)")
-
-
-class LazyBar:
-    """A tqdm bar on stderr created at its first ``update``, not before.
-
-    The staircase and tongue runs validate their input before the first
-    sample: a bad input exits with its error alone, with no empty bar drawn
-    above it. Use as a context manager; the ``tqdm`` keywords are passed on.
-    """
-
-    def __init__(self, total, desc, disable=False):
-        self.kw = dict(total=total, desc=desc, file=sys.stderr, leave=False, disable=disable)
-        self.bar = None
-
-    def update(self, n=1):
-        if self.bar is None:
-            from tqdm import tqdm
-            self.bar = tqdm(**self.kw)
-        self.bar.update(n)
-
-    def close(self):
-        if self.bar is not None:
-            self.bar.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-        return False
 
 
 def start_states(model, args) -> list:
@@ -114,7 +83,7 @@ def run(args):
                                          "one angle; with two angles compared, give --angles with one")
     starts = start_states(model, args)
     opts = staircase_options(args)
-    with LazyBar(opts.max_samples, "staircase samples", disable=not args.progress) as bar:
+    with ProgressBar("staircase samples", unit="sample", total=opts.max_samples, enabled=args.progress) as bar:
         st = staircase(model, params, args.vary, (lo, hi), angles=angles, starts=starts, options=opts,
                        against=against, progress=bar)
     doc = st.to_dict()

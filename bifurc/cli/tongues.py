@@ -3,14 +3,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
-from ..run import check_out, load_model
+from ..run import ProgressBar, check_out, load_model
 from ..rotation.tongues import TongueOptions, tongues
 from .common import _clean, add_model_args, check_param, parse_assignments, parse_floats, parse_range, positive_int, print_json
 from .rotation import add_rotation_args, parse_angles
-from .staircase import LazyBar, add_staircase_args, staircase_options, start_states
+from .staircase import add_staircase_args, staircase_options, start_states
 
 
 def register(sub):
@@ -61,7 +60,8 @@ def run(args):
         raise ValueError(f"model {model.name!r} has no angle states; tongues need one")
     starts = start_states(model, args)
     opts = TongueOptions(staircase=staircase_options(args), max_points=args.max_points)
-    with LazyBar(opts.staircase.max_samples * len(at), "staircase samples", disable=not args.progress) as bar:
+    with ProgressBar("staircase samples", unit="sample", total=opts.staircase.max_samples * len(at),
+                     enabled=args.progress) as bar:
         tm = tongues(model, params, args.x, args.x_range, args.y, args.y_range, at=at, angles=angles,
                      starts=starts, options=opts, progress=bar)
     doc = tm.to_dict()

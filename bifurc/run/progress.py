@@ -40,8 +40,9 @@ class ProgressBar:
     bar counts points and shows the current branch and parameter value.
     """
 
-    def __init__(self, name: str, delay: float = 2.0, unit: str = "point", stream=None, enabled: bool = True):
-        self.name, self.delay, self.unit, self.enabled = name, float(delay), unit, bool(enabled)
+    def __init__(self, name: str, delay: float = 2.0, unit: str = "point", stream=None, enabled: bool = True,
+                 total: int | None = None):
+        self.name, self.delay, self.unit, self.enabled, self.total = name, float(delay), unit, bool(enabled), total
         self.stream = sys.stderr if stream is None else stream
         self.t0 = time.perf_counter()
         self.bar = None
@@ -56,7 +57,7 @@ class ProgressBar:
                 return
             from tqdm import tqdm
             self.bar = tqdm(desc=self.name, unit=self.unit, file=self.stream, delay=0, leave=False,
-                            dynamic_ncols=True, mininterval=0.5, initial=self._count - 1)
+                            dynamic_ncols=True, mininterval=0.5, initial=self._count - 1, total=self.total)
         self.bar.update(1)
         if label != self.bar.desc:
             self.bar.set_description_str(str(label), refresh=False)
@@ -67,6 +68,10 @@ class ProgressBar:
         """Count ``k`` more units (e.g. crossings of a return map)."""
         for _ in range(int(k)):
             self(self.name if label is None else label)
+
+    def update(self, n: int = 1):
+        """tqdm's ``update``: count ``n`` more units (the staircase's samples)."""
+        self.advance(n)
 
     def close(self):
         if self.bar is not None:
