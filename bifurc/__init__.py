@@ -25,7 +25,6 @@ imported on first use, so ``import bifurc`` stays fast):
 - errors: :class:`IntegrationError`, :class:`ModelError`, :class:`ParameterError`,
   :class:`ParseError`
 """
-import importlib
 
 from .errors import BifurcError, IntegrationError, ModelError, ParameterError, ParseError
 from .integrate import integrate
@@ -52,13 +51,6 @@ __all__ = ["Model", "Parameter", "DomainConstraint", "load_model", "available_mo
            "ModelError", "ParameterError", "ParseError", "__version__", *_LAZY]
 
 
-def __getattr__(name):
-    if name in _LAZY:
-        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+from ._lazy import lazy_attributes  # noqa: E402
 
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy_attributes(__name__, _LAZY)

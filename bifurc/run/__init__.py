@@ -10,7 +10,6 @@ arguments into the same choices (frozen, validated dataclasses of
 - :func:`find_cycle` (one periodic orbit), :func:`compute_return_map`, :func:`integrate_model`
 - :func:`save_continuation`, :func:`save_return_map`, :func:`save_cycle` (a run's files as one set)
 """
-import importlib
 
 # Names load their module on first use (PEP 562): a CLI run imports only the task it runs
 # (``run.cycles`` pulls in the periodic-orbit and rotation machinery, ~0.1 s, that a continuation of
@@ -33,13 +32,6 @@ __all__ = ["continue_equilibria", "continue_cycles", "continue_from", "find_cycl
            "ProgressBar"]
 
 
-def __getattr__(name):
-    if name in _LAZY:
-        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+from .._lazy import lazy_attributes  # noqa: E402
 
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy_attributes(__name__, _LAZY)
