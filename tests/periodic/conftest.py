@@ -51,6 +51,37 @@ y = "(x - a) + y*(1 - (x - a)**2 - y**2)"
 """
 
 
+# The Bogdanov-Takens normal form (Kuznetsov sec. 8.4) and the same field time-reversed (its cycles
+# unstable, for the adaptive-segment tests).
+BT = """
+name = "bt_normal_form_test"
+kind = "flow"
+[states]
+x = 0.0
+y = 0.0
+[parameters]
+b1 = 0.0
+b2 = -0.5
+[equations]
+x = "y"
+y = "b1 + b2*x + x**2 - x*y"
+"""
+
+BT_REVERSED = """
+name = "bt_reversed_test"
+kind = "flow"
+[states]
+x = 0.0
+y = 0.0
+[parameters]
+b1 = 0.0
+b2 = -0.5
+[equations]
+x = "-y"
+y = "-(b1 + b2*x + x**2 - x*y)"
+"""
+
+
 def _toml_model(tmp_path_factory, name, text):
     path = tmp_path_factory.mktemp("models") / f"{name}.toml"
     path.write_text(text)
@@ -65,3 +96,21 @@ def rossler(tmp_path_factory):
 @pytest.fixture(scope="session")
 def circle(tmp_path_factory):
     return _toml_model(tmp_path_factory, "drifting_circle_test", CIRCLE)
+
+
+@pytest.fixture(scope="session")
+def bt_toml(tmp_path_factory):
+    """The BT normal form's model file (for the CLI)."""
+    path = tmp_path_factory.mktemp("models") / "bt_normal_form_test.toml"
+    path.write_text(BT)
+    return path
+
+
+@pytest.fixture(scope="session")
+def bt(bt_toml):
+    return load_model(str(bt_toml))
+
+
+@pytest.fixture(scope="session")
+def btr(tmp_path_factory):
+    return _toml_model(tmp_path_factory, "bt_reversed_test", BT_REVERSED)

@@ -16,27 +16,6 @@ from bifurc.periodic import CycleGuess, CycleProblem, solve_cycle
 from bifurc.periodic.continuation import continue_cycle, start_at_hopf
 from bifurc.periodic.homoclinic import HomoclinicOptions, fit_period_law
 
-BT = """
-name = "bt_normal_form_test"
-kind = "flow"
-[states]
-x = 0.0
-y = 0.0
-[parameters]
-b1 = 0.0
-b2 = -0.5
-[equations]
-x = "y"
-y = "b1 + b2*x + x**2 - x*y"
-"""
-
-
-@pytest.fixture(scope="module")
-def bt(tmp_path_factory):
-    path = tmp_path_factory.mktemp("models") / "bt_normal_form_test.toml"
-    path.write_text(BT)
-    return load_model(str(path))
-
 
 def _saddle(b1, b2):
     """The saddle of the BT normal form and its eigenvalues (closed form)."""
@@ -161,9 +140,8 @@ def _run(argv, capsys):
     return json.loads(capsys.readouterr().out)
 
 
-def test_homoclinic_curve_from_the_bt_point_of_a_fold_curve(tmp_path, capsys):
-    model = tmp_path / "bt_normal_form_test.toml"
-    model.write_text(BT)
+def test_homoclinic_curve_from_the_bt_point_of_a_fold_curve(tmp_path, capsys, bt_toml):
+    model = bt_toml
     out = tmp_path / "run"
     d = _run(["continue", str(model), "--set", "b1=-0.3,b2=-0.5", "--start=-1.2,0", "--vary", "b1", "--range=-1:1",
               "--second", "b2", "--range=-1:0.5", "--curve", "LP", "--out", str(out)], capsys)

@@ -9,33 +9,11 @@ closed-form saddle eigenvalues, and each branch row re-solved as an orbit.
 import numpy as np
 import pytest
 
-from bifurc import load_model
 from bifurc.continuation import BranchStatus, ContinuationOptions
 from bifurc.periodic.continuation import CycleContinuationProblem, continue_cycle, start_at_hopf
 from bifurc.periodic.segments import SegmentPolicy, continue_cycle_adaptive, remesh, segments_for
 
 B1_STAR = -0.05655517074994553  # b2 = -0.5: W^u meets W^s (scipy DOP853 at rtol 1e-12, brentq)
-
-BT_REVERSED = """
-name = "bt_reversed_test"
-kind = "flow"
-[states]
-x = 0.0
-y = 0.0
-[parameters]
-b1 = 0.0
-b2 = -0.5
-[equations]
-x = "-y"
-y = "-(b1 + b2*x + x**2 - x*y)"
-"""
-
-
-@pytest.fixture(scope="module")
-def btr(tmp_path_factory):
-    path = tmp_path_factory.mktemp("models") / "bt_reversed_test.toml"
-    path.write_text(BT_REVERSED)
-    return load_model(str(path))
 
 
 def test_unstable_family_goes_on_to_its_homoclinic_end(btr):
