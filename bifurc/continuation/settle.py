@@ -13,6 +13,14 @@ Stiff systems would need many steps: past ``max_steps`` accepted and rejected st
 :func:`settle` returns None and the caller integrates with a library integrator instead (the
 default budget, 5000 steps, is ~0.05 s: what a chaotic or stiff run wastes before it hands over;
 the vesicle's 200 time units take ~500).
+
+With ``equilibrium=True`` (the continuation's guess) the integration stops as soon as the
+trajectory has provably settled on a stable equilibrium (:func:`settled_equilibrium`: Newton
+from the current state converges to ``x*``, the Lyapunov equation of ``x*``'s Jacobian has a
+positive definite solution, and the state lies well inside the region where that quadratic
+Lyapunov function decreases along the flow) and returns ``x*``: the flow from there converges
+to ``x*``, so the state at ``T`` is ``x*`` to the integration's accuracy, and the vesicle's
+200 time units end after ~8.
 """
 from __future__ import annotations
 
@@ -20,9 +28,10 @@ import math
 
 import numpy as np
 
+from .. import small_linalg
 from ..errors import IntegrationError
 
-__all__ = ["settle"]
+__all__ = ["settle", "settled_equilibrium"]
 
 # Dormand-Prince 5(4) (nodes 0, 1/5, 3/10, 4/5, 8/9, 1, 1: unused, the models' fields are
 # autonomous): stages a, 5th-order weights b (FSAL: b is the last row of a), and
@@ -37,7 +46,15 @@ _A = ((),
 _E = np.array((71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40))
 
 
-def settle(model, x0, T: float, p, *, rtol: float = 1e-10, atol: float = 1e-12, max_steps: int = 5000):
+#: Largest |f| (relative to 1 + |y|) at which :func:`settle` asks whether the flow has settled.
+_SETTLE_F = 1e-2
+#: Accepted steps before the first such check; the gap doubles after each check that fails, so a
+#: trajectory that never settles pays for ~log2(max_steps / 8) checks.
+_SETTLE_GAP = 8
+
+
+def settle(model, x0, T: float, p, *, rtol: float = 1e-10, atol: float = 1e-12, max_steps: int = 5000,
+           equilibrium: bool = False):
     """The state of ``model``'s flow at time ``T`` from ``x0`` (Dormand-Prince 5(4), adaptive step).
 
     Parameters
@@ -54,12 +71,15 @@ def settle(model, x0, T: float, p, *, rtol: float = 1e-10, atol: float = 1e-12, 
         Local error tolerances of the step control (relative, absolute).
     max_steps : int
         Budget of steps (accepted and rejected).
+    equilibrium : bool
+        Stop before ``T`` where the trajectory has provably settled on a stable equilibrium
+        (:func:`settled_equilibrium`) and return that equilibrium (to Newton's accuracy).
 
     Returns
     -------
     numpy.ndarray, shape (n,), or None
-        The state at ``T``; None when the budget ran out (a stiff system: use an implicit or
-        Taylor integrator).
+        The state at ``T`` (with ``equilibrium``: or the stable equilibrium it converges to);
+        None when the budget ran out (a stiff system: use an implicit or Taylor integrator).
 
     Raises
     ------
@@ -88,6 +108,8 @@ def settle(model, x0, T: float, p, *, rtol: float = 1e-10, atol: float = 1e-12, 
         (a71, _, a73, a74, a75, a76) = _A[1:]
     e1, _, e3, e4, e5, e6, e7 = _E.tolist()
     t, steps = 0.0, 0
+    J = model.numeric.raw("J") if equilibrium else None
+    next_check, gap = _SETTLE_GAP, _SETTLE_GAP
     # The stages in plain Python floats, unrolled: for a few states this is ~2x faster than
     # numpy's per-call overhead on arrays of two or three entries.
     while t < T:
@@ -121,6 +143,105 @@ def settle(model, x0, T: float, p, *, rtol: float = 1e-10, atol: float = 1e-12, 
             y = y_new
             k1 = k7  # first stage of the next step (FSAL)
             h *= min(5.0, 0.9 * err ** -0.2) if err > 0 else 5.0
+            if J is not None and steps >= next_check and \
+                    max(map(abs, k1)) <= _SETTLE_F * (1.0 + max(map(abs, y))):
+                x_eq = settled_equilibrium(model, y, pl, f=f, J=J)
+                if x_eq is not None:
+                    return x_eq
+                next_check, gap = steps + gap, 2 * gap
         else:
             h *= max(0.2, 0.9 * err ** -0.2)
     return np.array(y)
+
+
+def settled_equilibrium(model, y, p, *, f=None, J=None, newton_steps: int = 8, margin: float = 0.1):
+    """The stable equilibrium that the flow from ``y`` converges to, where that is certain; else None.
+
+    Newton's method from ``y`` on ``f(x, p) = 0`` (the model's generated ``f`` and ``J``) must
+    converge to ``x*`` (step below ``1e-12 (1 + |x*|)``, inside the model's domain), and
+    ``A = J(x*)`` must be stable, shown by the Lyapunov equation ``A^T P + P A = -I`` having a
+    symmetric positive definite solution ``P``. Along the flow ``V(e) = e^T P e`` (``e = x - x*``)
+    then changes at ``dV/dt = -|e|^2 + 2 e^T P r(e)``, with the remainder
+    ``|r(e)| <= L |e|^2 / 2`` where ``|J(x) - A| <= L |x - x*|``, so ``V`` decreases on the ball
+    ``|e| < 1 / (L lambda_max(P))``; the flow from ``y`` stays in ``{V <= V(y)}``, inside the ball
+    of radius ``R = |y - x*| sqrt(lambda_max / lambda_min)``. ``L`` is estimated from ``J`` at ``y``
+    and at distance ``R`` from ``x*`` towards ``y``; the certificate asks
+    ``L R lambda_max <= margin`` (0.1: ten times inside the ball, which covers an estimate of
+    ``L`` that is off by that much). Near a saddle, on a slow transient (a far ``x*``, a large
+    ``L R``) or at a weakly stable point (a large ``P``) it fails and the caller integrates on.
+
+    Parameters
+    ----------
+    model : Model
+        A flow.
+    y : sequence of float, shape (n,)
+        The current state.
+    p : sequence of float, shape (m,)
+        Parameter vector.
+    f, J : callable, optional
+        The model's generated ``f`` and ``J`` on lists (default: ``model.numeric.raw``).
+    newton_steps : int
+        Newton iterations allowed.
+    margin : float
+        The certificate's safety factor (see above; smaller is stricter).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,), or None
+
+    References
+    ----------
+    H. K. Khalil, *Nonlinear Systems*, 3rd ed., Prentice Hall 2002, sec. 4.3 (Lyapunov's indirect
+    method and the estimate of the region of attraction from the quadratic Lyapunov function).
+    """
+    f = model.numeric.raw("f") if f is None else f
+    J = model.numeric.raw("J") if J is None else J
+    pl = list(p)
+    n = len(y)
+    x = np.array(y, float)
+    with np.errstate(all="ignore"):
+        for _ in range(newton_steps):
+            F = np.asarray(f(x.tolist(), pl), float)
+            Jx = np.asarray(J(x.tolist(), pl), float).reshape(n, n)
+            if not (np.isfinite(F).all() and np.isfinite(Jx).all()):
+                return None
+            try:
+                dx = small_linalg.solve(Jx, F)
+            except np.linalg.LinAlgError:
+                return None
+            x = x - dx
+            if np.abs(dx).max() <= 1e-12 * (1.0 + np.abs(x).max()):
+                break
+        else:
+            return None
+        if not np.isfinite(x).all() or model.domain_violation(x, np.asarray(pl, float)):
+            return None
+        A = np.asarray(J(x.tolist(), pl), float).reshape(n, n)
+        if not np.isfinite(A).all():
+            return None
+        # vec(A^T P + P A) = K vec(P), row-major: K[(i, j), (k, l)] = A[k, i] d_jl + d_ik A[l, j]
+        eye = np.eye(n)
+        K = (A.T[:, None, :, None] * eye[None, :, None, :] + eye[:, None, :, None] * A.T[None, :, None, :])
+        try:
+            P = small_linalg.solve(K.reshape(n * n, n * n), -eye.reshape(-1)).reshape(n, n)
+        except np.linalg.LinAlgError:
+            return None
+        P = 0.5 * (P + P.T)
+        lam = np.linalg.eigvalsh(P)
+        if not (np.isfinite(lam).all() and lam[0] > 0):
+            return None  # not stable (a saddle, a centre, an unstable node)
+        e = np.asarray(y, float) - x
+        d = math.sqrt(float(e @ e))
+        if d == 0.0:
+            return x
+        R = d * math.sqrt(lam[-1] / lam[0])
+        L = 0.0
+        for z, dz in ((np.asarray(y, float), d), (x + (R / d) * e, R)):
+            D = np.asarray(J(z.tolist(), pl), float).reshape(n, n) - A
+            nD = math.sqrt(float(np.sum(D * D)))  # Frobenius >= spectral norm: the larger L
+            if not math.isfinite(nD):
+                return None
+            L = max(L, nD / dz)
+        if not L * R * lam[-1] <= margin:
+            return None
+    return x
