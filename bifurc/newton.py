@@ -101,6 +101,26 @@ class NewtonResult:
         return f"{self.status.message} after {self.iterations} iterations, residual {self.residual:.3e}"
 
 
+#: Arrays up to this size are checked and normed as Python floats: for the few entries of a
+#: continuation point of a small model numpy's per-call overhead (~1.5 us per isfinite().all()
+#: or abs().max()) is most of a Newton iteration; larger ones (shooting) stay in numpy.
+_SMALL = 64
+
+
+def _finite(v) -> bool:
+    """Every entry of the array ``v`` is finite (``np.isfinite(v).all()``)."""
+    if type(v) is np.ndarray and v.dtype.kind == "f" and v.size <= _SMALL:
+        return all(map(math.isfinite, v.ravel().tolist()))
+    return bool(np.isfinite(v).all())
+
+
+def _amax(v) -> float:
+    """``max |v_i|`` of a finite array (0 for an empty one): ``np.abs(v).max()``, the same number."""
+    if v.dtype.kind == "f" and v.size <= _SMALL:
+        return max(map(abs, v.ravel().tolist())) if v.size else 0.0
+    return float(abs(v).max()) if v.size else 0.0
+
+
 def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = NewtonOptions(),
            *, fun_jac: Callable | None = None, solve: Callable | None = None) -> NewtonResult:
     """Solve ``F(x) = 0`` by damped Newton.
@@ -139,10 +159,7 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
                 return small_linalg.solve(J, F)
             return np.linalg.lstsq(J, F, rcond=None)[0]
     hist = []
-    isfinite, sqrt = np.isfinite, math.sqrt
-
-    def amax(v):
-        return float(abs(v).max()) if v.size else 0.0
+    isfinite, sqrt, amax = _finite, math.sqrt, _amax
 
     def at_noise(r, dx, x):  # a residual at round-off that the full Newton step cannot improve
         return r <= options.noise and amax(dx) <= options.step_tol * (1 + amax(x))
@@ -154,7 +171,7 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
         return NewtonResult(x, NewtonStatus.DOMAIN, np.inf, 0, None, hist)
     F = np.asarray(F, float)
     for it in range(options.max_iter + 1):
-        if not (isfinite(F).all() and isfinite(J).all()):
+        if not (isfinite(F) and isfinite(J)):
             return NewtonResult(x, NewtonStatus.NOT_FINITE, np.inf, it, None, hist)
         r = amax(F)
         hist.append(r)
@@ -166,7 +183,7 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
             dx = solve(J, F)
         except np.linalg.LinAlgError:
             return NewtonResult(x, NewtonStatus.SINGULAR, r, it, J, hist)
-        if not isfinite(dx).all():
+        if not isfinite(dx):
             return NewtonResult(x, NewtonStatus.SINGULAR, r, it, J, hist)
         lam, n2 = 1.0, sqrt(float(F @ F))
         for _ in range(options.max_halvings + 1):
@@ -174,7 +191,7 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
             try:
                 F_new, J_new = fun_jac(x_new)
                 F_new = np.asarray(F_new, float)
-                ok = isfinite(F_new).all()
+                ok = isfinite(F_new)
             except IntegrationError:
                 ok = False
             if ok and not options.damping:

@@ -10,6 +10,8 @@ public function, which raises its usual :class:`numpy.linalg.LinAlgError`.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = ["solve", "eigvals", "det"]
@@ -32,7 +34,8 @@ def solve(A, b):
     if _SOLVE1 is not None and _plain(A, 2) and _plain(b, 1) and A.shape[0] == A.shape[1] == b.shape[0]:
         with np.errstate(all="ignore"):
             x = _SOLVE1(A, b, signature="dd->d")
-        if np.isfinite(x).all():
+        # a few entries: Python's isfinite on the floats, a fraction of np.isfinite(x).all()'s overhead
+        if all(map(math.isfinite, x.tolist())) if x.shape[0] <= 64 else np.isfinite(x).all():
             return x
     return np.linalg.solve(A, b)  # singular (raises LinAlgError), non-finite, or not a plain case
 

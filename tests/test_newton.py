@@ -40,3 +40,18 @@ def test_no_real_root_does_not_converge():
 def test_options_validated(kw, msg):
     with pytest.raises(ValueError, match=msg):
         NewtonOptions(**kw)
+
+
+def test_the_small_array_checks_are_numpys():
+    # newton's Python-float paths for small arrays give np.isfinite(v).all() and np.abs(v).max()
+    from bifurc.newton import _amax, _finite
+    rng = np.random.default_rng(3)
+    for shape in ((0,), (1,), (3,), (4, 4), (8, 8), (65,), (9, 9)):
+        v = rng.normal(size=shape) * 10.0 ** rng.integers(-300, 300, size=shape)
+        assert _finite(v) and _amax(v) == (np.abs(v).max() if v.size else 0.0)
+        if v.size:
+            for bad in (np.nan, np.inf, -np.inf):
+                w = v.copy()
+                w.flat[rng.integers(v.size)] = bad
+                assert not _finite(w)
+    assert not _finite(np.array([1.0, complex(np.inf, 0.0)])) and _finite(np.array([1 + 2j]))
