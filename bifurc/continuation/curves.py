@@ -107,8 +107,9 @@ class _Points:
         """f, J, f_(p1, p2), d2 (n, n, n), J_(p1, p2) (2, n, n) at one state."""
         n = self.ny
         xl = np.asarray(x, float).tolist()
+        Jp = np.asarray(self._Jp(xl, pl), float).reshape(n, -1)
         return (np.asarray(self._f(xl, pl), float), np.asarray(self._J(xl, pl), float).reshape(n, n),
-                np.asarray(self._Jp(xl, pl), float).reshape(n, -1)[:, [self.i1, self.i2]],
+                Jp.take((self.i1, self.i2), axis=1),  # the two columns (take: a third of fancy indexing's cost)
                 np.asarray(self._d2(xl, pl), float).reshape(n, n, n),
                 np.asarray(self._Jpp(xl, pl), float).reshape(2, n, n))
 
@@ -344,6 +345,8 @@ class CurveProblem(ZeroProblem):
 
     def defining_gradient(self, A, dA, v, w) -> np.ndarray:
         """``dg/dz = -w^T M_z v`` for ``z = (y, p1, p2)``, shape (n + 2,)."""
+        if self.where == "flow" and self.kind_name == "LP":  # M_z = A_z: no matrix to build per z
+            return np.array([-(w @ (D @ v)) for D in dA])
         return np.array([-(w @ (_defining_matrix_derivative(self.where, self.kind_name, A, D) @ v)) for D in dA])
 
     # -- the zero problem -------------------------------------------------------
@@ -352,11 +355,15 @@ class CurveProblem(ZeroProblem):
         F, Fy, Fp, A, dA = self.points.evaluate(u[: self.ns], self._p(u, lam))
         v, w, g = self.borders.solve(self._matrix(A))
         gz = self.defining_gradient(A, dA, v, w)
-        Ju = np.zeros((self.n, self.n))
-        Ju[: self.ns, : self.ns] = Fy
-        Ju[: self.ns, self.ns] = Fp[:, 0]
-        Ju[self.ns, :] = gz[: self.n]
-        return np.append(F, g), Ju, np.append(Fp[:, 1], gz[self.n])
+        ns, n = self.ns, self.n
+        Ju = np.empty((n, n))
+        Ju[:ns, :ns] = Fy
+        Ju[:ns, ns] = Fp[:, 0]
+        Ju[ns, :] = gz[:n]
+        G, Jl = np.empty(n), np.empty(n)  # filled, not np.append'ed (its ravel and concatenate per call)
+        G[:ns], G[ns] = F, g
+        Jl[:ns], Jl[ns] = Fp[:, 1], gz[n]
+        return G, Ju, Jl
 
     def update(self, point: PointData):
         # new borders: the current approximate null vectors (the point stays a solution to

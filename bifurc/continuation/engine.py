@@ -177,6 +177,13 @@ class ContinuationOptions:
     checkpoint : CheckpointOptions or None
         Write the engine's state to a file every N points and at the end, so
         that the run can be resumed (:mod:`bifurc.continuation.checkpoint`).
+    corrector_halvings : int or None
+        Line-search halvings of the corrector (None: ``newton.max_halvings``;
+        the start's solve at fixed ``lam`` always uses ``newton``). 0 is
+        AUTO's undamped corrector: a Newton step that does not reduce the
+        residual fails the correction at once and the step is retried at
+        half the length, where the damped corrector would first crawl
+        through up to ``max_halvings`` more residuals per iteration.
     """
 
     ds: float = 0.01
@@ -197,8 +204,13 @@ class ContinuationOptions:
     detect_loops: bool = True
     checkpoint: CheckpointOptions | None = None
     user_points: tuple = ()
+    corrector_halvings: int | None = None
 
     def __post_init__(self):
+        if not (self.corrector_halvings is None or (isinstance(self.corrector_halvings, int)
+                                                    and self.corrector_halvings >= 0)):
+            raise ValueError(f"ContinuationOptions.corrector_halvings = {self.corrector_halvings!r}; "
+                             "expected None or an integer >= 0")
         if not (isinstance(self.user_points, tuple) and all(isinstance(u, UserPoint) for u in self.user_points)):
             raise ValueError(f"ContinuationOptions.user_points = {self.user_points!r}; expected a tuple of UserPoint")
         for name in ("ds", "ds_min", "ds_max", "locate_tol", "max_angle"):
@@ -230,6 +242,20 @@ class ContinuationOptions:
 
 
 # ---------------------------------------------------------------------------
+_CORRECTOR: dict = {}
+
+
+def _corrector_options(o: ContinuationOptions) -> NewtonOptions:
+    """The corrector's NewtonOptions: ``o.newton`` with ``o.corrector_halvings`` (built once per pair)."""
+    k = o.corrector_halvings
+    if k is None or k == o.newton.max_halvings:
+        return o.newton
+    key = (o.newton, k)
+    if key not in _CORRECTOR:
+        _CORRECTOR[key] = replace(o.newton, max_halvings=k)
+    return _CORRECTOR[key]
+
+
 def _lam_of(pt) -> float:
     return pt.lam
 
@@ -281,7 +307,7 @@ class _Walker:
             J[n] = wt
             return G, J
 
-        res = newton(None, None, z_pred, self.o.newton, fun_jac=fun_jac)
+        res = newton(None, None, z_pred, _corrector_options(self.o), fun_jac=fun_jac)
         if not res.converged and res.status.name == "SINGULAR" and res.residual <= self.o.newton.tol:
             # the prediction already solves the system (exactly at a singular point)
             res = replace(res, status=type(res.status).CONVERGED)

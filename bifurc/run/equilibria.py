@@ -91,7 +91,7 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     lo, hi = lam_range
     label = f"{problem.kind} in {vary}"
     with watch(problem, progress, label):
-        branch = continuation(problem, options=steps.engine_options(lo, hi, direction=0))
+        branch = continuation(problem, options=steps.engine_options(lo, hi, direction=0, corrector_halvings=0))
     if len(branch) == 0:
         raise StartFailed(f"{branch.message} (at {vary} = {params[vary]:g} from {', '.join(f'{v:g}' for v in x0)}); "
                          "give a better --start, or --start-from-integration T for a stable equilibrium")
@@ -104,7 +104,8 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     if second is not None:
         lo2, hi2 = second.range
         sp, curve = follow_point(problem, branch, second, lam_range,
-                                 steps.engine_options(lo2, hi2, user=False, direction=0), curves)
+                                 steps.engine_options(lo2, hi2, user=False, direction=0, corrector_halvings=0),
+                                 curves)
         diagram.add_branch(curve, f"{_CURVE_NAMES.get(sp.kind, sp.kind)} curve in ({vary}, {second.name})")
         cols.append(None)
     turns = {}

@@ -336,3 +336,67 @@ def test_a_retraced_branch_is_not_a_closed_loop():
     assert b.status is BranchStatus.BOUNDARY  # went on past the mirror image of its start
     assert b.lam[-1] == pytest.approx(-2) and b.u[-1, 0] == pytest.approx(-np.sqrt(2), abs=1e-9)
     assert len(b.points_of("LP")) == 1
+
+
+def test_the_undamped_corrector_fails_a_non_descending_step_at_once():
+    from bifurc.continuation import correct
+    from bifurc.continuation.engine import _Walker
+    from bifurc.newton import NewtonOptions
+
+    calls = {"n": 0}
+
+    class Counted(Fold):
+        def residual_jacobian(self, u, lam):
+            calls["n"] += 1
+            return super().residual_jacobian(u, lam)
+
+    # u^2 + lam = 0 from (u, lam) = (0.01, 1) with the border fixing lam: no real solution; the
+    # Newton step overshoots (u -> -50) and the residual grows, which the undamped corrector refuses
+    p, t = Counted(), np.array([0.0, 1.0])
+    for halvings, most in ((0, 2), (None, 25)):
+        calls["n"] = 0
+        o = ContinuationOptions(corrector_halvings=halvings)
+        z, res = _Walker(p, PALC(), o).correct(np.array([0.01, 1.0]), t)
+        assert res.status.name == "NO_DESCENT" and calls["n"] <= most
+        if halvings == 0:
+            assert calls["n"] == 2  # the prediction and the one full step
+    # converging corrections are the damped corrector's, to the last bit (no line search ran)
+    for halvings in (0, None):
+        z, res = _Walker(Fold(), PALC(), ContinuationOptions(corrector_halvings=halvings)).correct(
+            np.array([1.1, -1.0]), np.array([0.0, 1.0]))
+        assert res.converged and abs(z[0] - 1.0) < 1e-14
+    assert correct(Fold(), [1.1, -1.0], [0.0, 1.0], NewtonOptions()).converged
+    with pytest.raises(ValueError, match="corrector_halvings"):
+        ContinuationOptions(corrector_halvings=-1)
+
+
+def test_the_undamped_corrector_gives_the_vesicles_branch_with_fewer_residuals():
+    import bifurc
+    from bifurc.continuation.equilibria import EquilibriumProblem
+
+    m = bifurc.load_model("vesicle")
+    params = {"gamma": 0.5, "eta_in": 1.0}
+    x0 = [0.3434623351133241, 0.4545593748076232]  # the start of T1 of issue 14 (the settled state)
+    runs = {}
+    for halvings in (None, 0):
+        prob = EquilibriumProblem(m, "eta_in", params, x0)
+        count = {"n": 0}
+        rj = prob.residual_jacobian
+
+        def counted(u, lam, rj=rj, count=count):
+            count["n"] += 1
+            return rj(u, lam)
+        prob.residual_jacobian = counted
+        o = ContinuationOptions(ds=0.035, ds_max=0.28, ds_min=1e-8, lam_min=1.0, lam_max=8.0, direction=0,
+                                corrector_halvings=halvings)
+        runs[halvings] = (continuation(prob, PALC(), o), count["n"])
+    (damped, n_damped), (undamped, n_undamped) = runs[None], runs[0]
+    # the same points (the damped corrector's converging solves never halved a step here) ...
+    assert len(damped) == len(undamped)
+    assert np.max(np.abs(damped.u - undamped.u)) < 1e-12 and np.max(np.abs(damped.lam - undamped.lam)) < 1e-12
+    assert [sp.kind for sp in damped.special_points] == [sp.kind for sp in undamped.special_points]
+    # ... on the branch (f = 0 at every point) ...
+    for u, lam in zip(undamped.u, undamped.lam):
+        assert np.max(np.abs(m.numeric.f(u, m.param_vector(dict(params, eta_in=lam))))) < 1e-9
+    # ... for fewer residuals: the failed corrections near the fold stop at their first step
+    assert n_undamped < 0.8 * n_damped
