@@ -1,4 +1,4 @@
-"""``numpy.linalg``'s solve, eigvals and det for the small real matrices of a continuation step.
+"""``numpy.linalg``'s solve, eigvals, eig and det for the small real matrices of a continuation step.
 
 A continuation point of a 2- or 3-state system solves several 3 x 3 systems and takes the
 eigenvalues of a 2 x 2 Jacobian; ``numpy.linalg``'s wrappers spend most of that time in their
@@ -14,30 +14,48 @@ import math
 
 import numpy as np
 
-__all__ = ["solve", "eigvals", "det"]
+__all__ = ["solve", "eigvals", "eig", "det"]
 
 try:  # private to numpy, stable since numpy 1.8: the public wrappers are the fallback
     from numpy.linalg import _umath_linalg as _U
-    _SOLVE1, _EIGVALS, _DET = _U.solve1, _U.eigvals, _U.det
+    _SOLVE1, _EIGVALS, _EIG, _DET = _U.solve1, _U.eigvals, _U.eig, _U.det
 except (ImportError, AttributeError):  # pragma: no cover - numpy without the gufuncs
-    _SOLVE1 = _EIGVALS = _DET = None
+    _SOLVE1 = _EIGVALS = _EIG = _DET = None
 
 _F8 = np.dtype(float)
+_C16 = np.dtype(complex)
 
 
 def _plain(a, ndim) -> bool:
     return type(a) is np.ndarray and a.dtype == _F8 and a.ndim == ndim
 
 
+def _plain_or_complex(a, ndim) -> bool:
+    return type(a) is np.ndarray and (a.dtype == _F8 or a.dtype == _C16) and a.ndim == ndim
+
+
 def solve(A, b):
-    """``numpy.linalg.solve(A, b)`` (same result); fast path for real ``A`` (n, n) and ``b`` (n,)."""
-    if _SOLVE1 is not None and _plain(A, 2) and _plain(b, 1) and A.shape[0] == A.shape[1] == b.shape[0]:
+    """``numpy.linalg.solve(A, b)`` (same result); fast path for ``A`` (n, n) and ``b`` (n,), real or complex."""
+    if _SOLVE1 is not None and _plain_or_complex(A, 2) and _plain_or_complex(b, 1) \
+            and A.shape[0] == A.shape[1] == b.shape[0]:
+        real = A.dtype == _F8 and b.dtype == _F8
         with np.errstate(all="ignore"):
-            x = _SOLVE1(A, b, signature="dd->d")
+            x = _SOLVE1(A, b, signature="dd->d" if real else "DD->D")
         # a few entries: Python's isfinite on the floats, a fraction of np.isfinite(x).all()'s overhead
-        if all(map(math.isfinite, x.tolist())) if x.shape[0] <= 64 else np.isfinite(x).all():
+        if (all(map(math.isfinite, x.tolist())) if real and x.shape[0] <= 64 else np.isfinite(x).all()):
             return x
     return np.linalg.solve(A, b)  # singular (raises LinAlgError), non-finite, or not a plain case
+
+
+def eig(A):
+    """``numpy.linalg.eig(A)`` as ``(w, v)`` (same result: real when every eigenvalue is); fast path for real (n, n)."""
+    if _EIG is not None and _plain(A, 2) and A.shape[0] == A.shape[1] and np.isfinite(A).all():
+        with np.errstate(all="ignore"):
+            w, v = _EIG(A, signature="d->DD")
+        if np.isfinite(w).all() and np.isfinite(v).all():
+            return (w.real, v.real) if not w.imag.any() else (w, v)
+    w, v = np.linalg.eig(A)
+    return w, v
 
 
 def eigvals(A):

@@ -27,3 +27,24 @@ def test_singular_and_other_cases_go_to_numpy():
     C = np.array([[1j, 0.0], [0.0, 2.0]])
     assert np.array_equal(S.solve(C, np.ones(2)), np.linalg.solve(C, np.ones(2)))
     assert np.array_equal(S.solve(np.eye(2), np.ones((2, 2))), np.eye(2) @ np.ones((2, 2)))
+
+
+def test_eig_and_complex_solves_are_numpys():
+    rng = np.random.default_rng(11)
+    for n in (1, 2, 3, 4, 6):
+        for k in range(40):
+            A = rng.standard_normal((n, n))
+            if k % 3 == 0:
+                A = A + A.T  # real eigenvalues: real arrays back, as numpy's
+            for M in (A, A.T):
+                w, v = S.eig(M)
+                w0, v0 = np.linalg.eig(M)
+                assert w.dtype == w0.dtype and np.array_equal(w, w0) and np.array_equal(v, v0)
+            b = rng.standard_normal(n) + 1j * rng.standard_normal(n)
+            for M, r in ((A, b), (A + 0j, b.real), (A + 1j * A.T, b), (2j * np.eye(n) - A, b)):
+                x, x0 = S.solve(M, r), np.linalg.solve(M, r)
+                assert x.dtype == x0.dtype and np.array_equal(x, x0)
+    with pytest.raises(np.linalg.LinAlgError):
+        S.eig(np.array([[np.inf, 0.0], [0.0, 1.0]]))
+    with pytest.raises(np.linalg.LinAlgError):
+        S.solve(np.zeros((2, 2), complex), np.ones(2, complex))

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import small_linalg
 from ..spectrum import critical_pair
 
 __all__ = ["hopf_eigenvectors", "eigenvectors", "second_lyapunov", "first_lyapunov", "fold_coefficient", "critical_pair", "null_vectors"]
@@ -49,11 +50,11 @@ def eigenvectors(A, value):
         ``A q = mu q``, ``A^T p = conj(mu) p``, ``conj(q) . q = 1``, ``conj(p) . q = 1``
         (Kuznetsov 2004's normalisation of the critical eigenvectors).
     """
-    ev, V = np.linalg.eig(A)
+    ev, V = small_linalg.eig(np.asarray(A))
     k = int(np.argmin(np.abs(ev - value)))
     q = V[:, k]
     q = q / np.linalg.norm(q)
-    evl, W = np.linalg.eig(np.asarray(A).T)
+    evl, W = small_linalg.eig(np.asarray(A).T)
     k = int(np.argmin(np.abs(evl - np.conj(value))))
     p = W[:, k]
     p = p / np.conj(np.vdot(p, q))  # makes vdot(p, q) = conj(p) . q = 1
@@ -70,8 +71,11 @@ def _hopf_setup(model, x, p, A, omega):
         i, _ = critical_pair(ev)
         omega = abs(ev[i].imag)
     q, pl = hopf_eigenvectors(A, omega)
-    B = lambda u, v: np.asarray(model.numeric.B(x, p, u, v), complex)
-    C = lambda u, v, w: np.asarray(model.numeric.C(x, p, u, v, w), complex)
+    # the generated forms on lists (what model.numeric.B and .C convert to on every call), x and p once
+    rawB, rawC, xl, plist = model.numeric.raw("B"), model.numeric.raw("C"), x.tolist(), p.tolist()
+    B = lambda u, v: np.asarray(rawB(xl, plist, np.asarray(u).tolist(), np.asarray(v).tolist()), complex)
+    C = lambda u, v, w: np.asarray(rawC(xl, plist, np.asarray(u).tolist(), np.asarray(v).tolist(),
+                                        np.asarray(w).tolist()), complex)
     return x, p, A, float(omega), q, pl, B, C
 
 
@@ -99,8 +103,8 @@ def first_lyapunov(model, x, p, A=None, omega=None):
     """
     x, p, A, omega, q, pl, B, C = _hopf_setup(model, x, p, A, omega)
     n, qb = A.shape[0], np.conj(q)
-    h11 = np.linalg.solve(A, B(q, qb))
-    h20 = np.linalg.solve(2j * omega * np.eye(n) - A, B(q, q))
+    h11 = small_linalg.solve(A, B(q, qb))
+    h20 = small_linalg.solve(2j * omega * np.eye(n) - A, B(q, q))
     c = np.vdot(pl, C(q, q, qb)) - 2 * np.vdot(pl, B(q, h11)) + np.vdot(pl, B(qb, h20))
     return float(np.real(c) / (2 * omega)), float(omega)
 
