@@ -58,7 +58,7 @@ import numpy as np
 
 from .. import small_linalg, spectrum
 from .branch import Branch
-from .defining import Borders, bialternate, compound2, compound2_derivative
+from .defining import Borders, bialternate, bialternate_form, compound2, compound2_derivative
 from .engine import PALC, ContinuationOptions, continuation
 from .normal_forms import eigenvectors, first_lyapunov, null_vectors, second_lyapunov
 from .problem import PointData, ZeroProblem, basic_violation
@@ -345,8 +345,12 @@ class CurveProblem(ZeroProblem):
 
     def defining_gradient(self, A, dA, v, w) -> np.ndarray:
         """``dg/dz = -w^T M_z v`` for ``z = (y, p1, p2)``, shape (n + 2,)."""
-        if self.where == "flow" and self.kind_name == "LP":  # M_z = A_z: no matrix to build per z
-            return np.array([-(w @ (D @ v)) for D in dA])
+        if self.where == "flow":
+            # linear in A_z (M = A, or 2 A (.) I): -sum_ij K_ij (A_z)_ij with K = w v^T or its
+            # bialternate form, one contraction for every z instead of a product per z
+            n = A.shape[0]
+            K = np.multiply.outer(w, v) if self.kind_name == "LP" else bialternate_form(w, v, n)
+            return -(dA.reshape(len(dA), n * n) @ K.reshape(n * n))
         return np.array([-(w @ (_defining_matrix_derivative(self.where, self.kind_name, A, D) @ v)) for D in dA])
 
     # -- the zero problem -------------------------------------------------------

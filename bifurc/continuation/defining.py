@@ -24,7 +24,7 @@ import numpy as np
 
 from .. import small_linalg
 
-__all__ = ["bialternate", "compound2", "compound2_derivative", "bordered_solve", "Borders"]
+__all__ = ["bialternate", "bialternate_form", "compound2", "compound2_derivative", "bordered_solve", "Borders"]
 
 
 def _pairs(n):
@@ -55,6 +55,45 @@ def bialternate(A):
             elif s == p:
                 G[a, b] = -A[q, r]
     return G
+
+
+def bialternate_form(w, v, n):
+    """The matrix ``K`` (n, n) with ``sum_ij K_ij D_ij = w^T (2 D (.) I) v`` for every ``D`` (n, n).
+
+    :func:`bialternate` is linear in its matrix, so the derivative of a Hopf curve's defining
+    function along ``z``, ``-w^T (2 A_z (.) I) v``, is ``-sum_ij K_ij (A_z)_ij``: one contraction
+    for all ``z`` in place of a bialternate product per ``z``. ``w, v`` have ``n (n - 1) / 2``
+    entries (real or complex).
+    """
+    i, j, sign, a, b = _bialternate_entries(n)
+    w, v = np.asarray(w), np.asarray(v)
+    K = np.zeros((n, n), dtype=np.result_type(w, v, float))
+    np.add.at(K, (i, j), sign * (w[a] * v[b]))
+    return K
+
+
+_ENTRIES: dict = {}
+
+
+def _bialternate_entries(n):
+    """Which entry ``A[i, j]`` (with its sign) each term of :func:`bialternate`'s ``G[a, b]`` is, per ``n``."""
+    if n not in _ENTRIES:
+        rows = []
+        for a, (p, q) in enumerate(_pairs(n)):
+            for b, (r, s) in enumerate(_pairs(n)):
+                if r == q:
+                    rows.append((p, s, -1.0, a, b))
+                elif r != p and s == q:
+                    rows.append((p, r, 1.0, a, b))
+                elif r == p and s == q:
+                    rows += [(p, p, 1.0, a, b), (q, q, 1.0, a, b)]
+                elif r == p and s != q:
+                    rows.append((q, s, 1.0, a, b))
+                elif s == p:
+                    rows.append((q, r, -1.0, a, b))
+        e = np.array(rows, float).reshape(-1, 5)
+        _ENTRIES[n] = (e[:, 0].astype(int), e[:, 1].astype(int), e[:, 2], e[:, 3].astype(int), e[:, 4].astype(int))
+    return _ENTRIES[n]
 
 
 def compound2(A):

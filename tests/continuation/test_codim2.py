@@ -155,3 +155,19 @@ def test_zero_hopf_on_fold_and_hopf_curves():
     assert np.allclose(hopf.param("b1"), hopf.param("b2") ** 2, atol=1e-9)
     zh = hopf.points_of("ZH")
     assert len(zh) == 1 and np.max(np.abs(zh[0].params)) < 1e-6
+
+
+def test_the_bialternate_form_contracts_to_the_bialternate_product():
+    # sum_ij K_ij D_ij = w^T (2 D (.) I) v for every D: checked against the product itself, and for
+    # n = 2 against its closed form 2 D (.) I = [[tr D]]
+    from bifurc.continuation.defining import bialternate, bialternate_form
+    rng = np.random.default_rng(5)
+    for n in (2, 3, 4, 5):
+        m = n * (n - 1) // 2
+        for _ in range(10):
+            D = rng.standard_normal((n, n))
+            w, v = rng.standard_normal(m), rng.standard_normal(m) + 1j * rng.standard_normal(m)
+            K = bialternate_form(w, v, n)
+            assert abs(np.sum(K * D) - w @ bialternate(D) @ v) < 1e-12 * (1 + abs(w @ bialternate(D) @ v))
+    D = rng.standard_normal((2, 2))
+    assert abs(np.sum(bialternate_form([2.0], [3.0], 2) * D) - 6.0 * np.trace(D)) < 1e-14
