@@ -170,10 +170,12 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
     except IntegrationError:
         return NewtonResult(x, NewtonStatus.DOMAIN, np.inf, 0, None, hist)
     F = np.asarray(F, float)
+    r = None  # ||F||_inf once F is known to be finite (an accepted step's residual carries over)
     for it in range(options.max_iter + 1):
-        if not (isfinite(F) and isfinite(J)):
+        if not ((r is not None or isfinite(F)) and isfinite(J)):
             return NewtonResult(x, NewtonStatus.NOT_FINITE, np.inf, it, None, hist)
-        r = amax(F)
+        if r is None:
+            r = amax(F)
         hist.append(r)
         if it == 0 and r <= options.tol:  # the start already solves the problem
             return NewtonResult(x, NewtonStatus.CONVERGED, r, 0, J, hist)
@@ -187,7 +189,7 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
             return NewtonResult(x, NewtonStatus.SINGULAR, r, it, J, hist)
         lam, n2 = 1.0, sqrt(float(F @ F))
         for _ in range(options.max_halvings + 1):
-            x_new = x - lam * dx
+            x_new = x - dx if lam == 1.0 else x - lam * dx
             try:
                 F_new, J_new = fun_jac(x_new)
                 F_new = np.asarray(F_new, float)
@@ -218,6 +220,7 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
         if r_new > 0.5 * r and at_noise(r_new, lam * dx, x):  # stalled at round-off
             hist.append(r_new)
             return NewtonResult(x, NewtonStatus.CONVERGED, r_new, it + 1, J, hist)
+        r = r_new
     r = amax(F)
     if r <= options.tol or (dx is not None and at_noise(r, dx, x)):
         return NewtonResult(x, NewtonStatus.CONVERGED, r, options.max_iter, J, hist)
