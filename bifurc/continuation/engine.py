@@ -51,6 +51,7 @@ E. Doedel et al., AUTO-07p manual.
 """
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass, field, replace
 
@@ -353,7 +354,7 @@ class _Walker:
 
     def too_sharp(self, P, Q):
         d = self.w * (Q.z - P.z)
-        nd = np.linalg.norm(d)
+        nd = math.sqrt(float(d @ d))  # np.linalg.norm(d): the same number
         if nd == 0:
             return False
         c = min((self.w * P.tangent) @ d, (self.w * Q.tangent) @ d) / nd
@@ -420,8 +421,9 @@ class _Walker:
     def find_specials(self, zP, tP, h, TP, TQ, index):
         """Locate every sign change between P and Q: list of (sigma, kind, point, data)."""
         found = []
-        for i, name in enumerate(self.test_names):
-            if not (np.sign(TP[i]) * np.sign(TQ[i]) < 0):  # signs: the product of two values may overflow
+        signs = zip(np.asarray(TP, float).tolist(), np.asarray(TQ, float).tolist())
+        for i, (name, (a, b)) in enumerate(zip(self.test_names, signs)):
+            if not (a > 0 > b or a < 0 < b):  # signs, not the product of two values (it may overflow)
                 continue
             g = (lambda pt, i=i: float(self.tests(pt)[i]))
             sig, pt, ok = self.locate(zP, tP, h, g, TP[i], TQ[i])

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import math
+
 import numpy as np
 
 from ..errors import ParameterError
@@ -55,7 +57,7 @@ class PointData:
     @property
     def z(self) -> np.ndarray:
         """``(u, lam)``, shape (n + 1,)."""
-        return np.append(self.u, self.lam)
+        return np.concatenate((self.u, (self.lam,)))  # np.append's numbers, without its ravel
 
 
 class ZeroProblem:
@@ -244,6 +246,13 @@ class ZeroProblem:
         return np.array([float(lam)])
 
 
+def _all_finite(u) -> bool:
+    """``np.all(np.isfinite(u))``; the few floats of a small problem's point checked in Python."""
+    if type(u) is np.ndarray and u.dtype.kind == "f" and u.size <= 64:
+        return all(map(math.isfinite, u.ravel().tolist()))
+    return bool(np.all(np.isfinite(u)))
+
+
 def basic_violation(u, lam, values=()):
     """What every problem's :meth:`~ZeroProblem.domain_violation` checks first.
 
@@ -261,7 +270,7 @@ def basic_violation(u, lam, values=()):
         ``"not finite"`` when ``u`` or ``lam`` is not finite, the parameter's
         message when a value is outside its bounds, else None.
     """
-    if not (np.all(np.isfinite(u)) and np.isfinite(lam)):
+    if not (_all_finite(u) and math.isfinite(float(lam))):
         return "not finite"
     for par, val in values:
         try:

@@ -533,10 +533,11 @@ class Model:
             if p.shape != (self.n_params,):
                 raise ParameterError(f"parameter vector has shape {p.shape}; expected ({self.n_params},) "
                                      f"for {', '.join(self.param_names)} (see Model.param_vector)")
-        if not np.isfinite(x).all():
+        xl = x.tolist()
+        if not (all(map(math.isfinite, xl)) if x.ndim == 1 else np.isfinite(x).all()):
             return "state is not finite"
         if self._domain_desc:
-            g = self.numeric.raw("domain")(x.tolist(), p.tolist())
+            g = self.numeric.raw("domain")(xl, p.tolist())
             for gi, d in zip(g, self._domain_desc):
                 if not gi > 0:
                     return f"left the domain {d}"
