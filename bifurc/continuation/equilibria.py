@@ -214,7 +214,7 @@ def guess_from_integration(model, params=None, T: float = 1000.0, x0=None, metho
     None (default) integrates a small system with the Dormand-Prince pair of
     :func:`~bifurc.continuation.settle.settle` (no integrator library to load: the guess
     only seeds Newton's method), and with ``"taylor"`` where that would take too many
-    steps (a stiff system) or the system is large; a trajectory that provably settles on a stable
+    steps (a stiff system) or the system is large; a trajectory certified to settle on a stable
     equilibrium before ``T`` returns that equilibrium
     (:func:`~bifurc.continuation.settle.settled_equilibrium`). Raises
     :class:`~bifurc.errors.IntegrationError` when the integration fails.
@@ -231,7 +231,7 @@ def guess_from_integration(model, params=None, T: float = 1000.0, x0=None, metho
         # tolerances: the start is the guess itself where its residual is below Newton's tol
         # (1e-11), so the guess is the branch's first point; at 1e-12 it lies within ~1e-11 of
         # the Taylor integration's (at 1e-10 the printed start moved by 1e-9)
-        # equilibrium=True: a trajectory that provably settles on a stable equilibrium before T
+        # equilibrium=True: a trajectory certified to settle on a stable equilibrium before T
         # ends there, on that equilibrium (to Newton's accuracy: what the state at T is too)
         x = settle(model, x0, float(T), model.param_vector(params), rtol=1e-12, atol=1e-14, equilibrium=True)
     if x is None:

@@ -15,12 +15,13 @@ default budget, 5000 steps, is ~0.05 s: what a chaotic or stiff run wastes befor
 the vesicle's 200 time units take ~500).
 
 With ``equilibrium=True`` (the continuation's guess) the integration stops as soon as the
-trajectory has provably settled on a stable equilibrium (:func:`settled_equilibrium`: Newton
-from the current state converges to ``x*``, the Lyapunov equation of ``x*``'s Jacobian has a
-positive definite solution, and the state lies well inside the region where that quadratic
-Lyapunov function decreases along the flow) and returns ``x*``: the flow from there converges
+trajectory has settled on a stable equilibrium by a Lyapunov certificate
+(:func:`settled_equilibrium`: Newton from the current state converges to ``x*``, the Lyapunov
+equation of ``x*``'s Jacobian has a positive definite solution, and the state lies ten times
+inside the region where that quadratic Lyapunov function decreases along the flow, by the
+Jacobian's variation measured there) and returns ``x*``: the flow from there converges
 to ``x*``, so the state at ``T`` is ``x*`` to the integration's accuracy, and the vesicle's
-200 time units end after ~8.
+200 time units end after ~2 (~1000 evaluations of f instead of ~3000-3750).
 """
 from __future__ import annotations
 
@@ -72,7 +73,7 @@ def settle(model, x0, T: float, p, *, rtol: float = 1e-10, atol: float = 1e-12, 
     max_steps : int
         Budget of steps (accepted and rejected).
     equilibrium : bool
-        Stop before ``T`` where the trajectory has provably settled on a stable equilibrium
+        Stop before ``T`` where the trajectory is certified to settle on a stable equilibrium
         (:func:`settled_equilibrium`) and return that equilibrium (to Newton's accuracy).
 
     Returns
