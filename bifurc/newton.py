@@ -13,6 +13,7 @@ from typing import Callable
 import numpy as np
 
 from . import small_linalg
+from .errors import IntegrationError
 from .results import Status
 
 __all__ = ["newton", "NewtonOptions", "NewtonResult", "NewtonStatus"]
@@ -145,8 +146,6 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
         example :class:`~bifurc.errors.IntegrationError`) end the solve with
         status ``DOMAIN`` or ``NOT_FINITE``.
     """
-    from .errors import IntegrationError
-
     # Small systems (a continuation point of a 2- or 3-state model) spend most of an iteration in
     # numpy's per-call overhead: the norms here are the ndarray methods and math.sqrt of a dot
     # product (the same numbers as np.max(np.abs(.)) and np.linalg.norm, a fraction of the cost).

@@ -90,6 +90,8 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     problem, x0 = equilibrium_problem(model, vary, params, start, period, winding)
     lo, hi = lam_range
     label = f"{problem.kind} in {vary}"
+    # corrector_halvings=0: AUTO's undamped corrector; a correction whose Newton step does not reduce
+    # the residual fails at once and the step is halved (a converging one takes full steps anyway)
     with watch(problem, progress, label):
         branch = continuation(problem, options=steps.engine_options(lo, hi, direction=0, corrector_halvings=0))
     if len(branch) == 0:
