@@ -329,7 +329,7 @@ class _Walker:
             t = _null_vector(np.column_stack([Ju, Jl]))
             if (self.w * t) @ t_prev < 0:
                 t = -t
-        return t / np.sqrt(np.sum((self.w * t) ** 2))
+        return t / np.sqrt(((self.w * t) ** 2).sum())
 
     def make_point(self, z, t_prev, res=None):
         n = self.p.n
@@ -370,7 +370,7 @@ class _Walker:
             # renormalised here (in the weighted norm), not recomputed: at a branch point the
             # bordered solve is singular and would lose the chosen direction
             t = np.asarray(pt.tangent, float)
-            pt.tangent = t / np.sqrt(np.sum((self.w * t) ** 2))
+            pt.tangent = t / np.sqrt(((self.w * t) ** 2).sum())
         return self.adaptive
 
     def closed(self, P, Q, start, h):
@@ -384,7 +384,7 @@ class _Walker:
         ends of the step: a step that passes the start and then a fold moves
         the other way at its end only.
         """
-        d = np.sqrt(np.sum((self.w * (Q.z - start.z)) ** 2))
+        d = np.sqrt(((self.w * (Q.z - start.z)) ** 2).sum())  # ndarray.sum: np.sum without its dispatch
         if d < 0.5 * h and (self.w * Q.tangent) @ (self.w * start.tangent) > 0.9:
             return True
         if not (self.own_loops and self.p.closes(P, Q, start, h)):
@@ -487,7 +487,7 @@ class _Walker:
         t = _null_vector(np.column_stack([Ju, Jl])) if t_start is None else np.asarray(t_start, float)
         if t_start is None and (t[-1] * direction < 0 or (t[-1] == 0 and direction < 0)):
             t = -t
-        t = t / np.sqrt(np.sum((self.w * t) ** 2))
+        t = t / np.sqrt(((self.w * t) ** 2).sum())
         P = PointData(z[:-1].copy(), float(z[-1]), F, Ju, Jl, t)
         P.eigenvalues = p.eigenvalues(P)
         self.adapt(P)
