@@ -51,6 +51,7 @@ E. Doedel et al., AUTO-07p manual.
 """
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass, field, replace
 
@@ -177,6 +178,13 @@ class ContinuationOptions:
     checkpoint : CheckpointOptions or None
         Write the engine's state to a file every N points and at the end, so
         that the run can be resumed (:mod:`bifurc.continuation.checkpoint`).
+    corrector_halvings : int or None
+        Line-search halvings of the corrector (None: ``newton.max_halvings``;
+        the start's solve at fixed ``lam`` always uses ``newton``). 0 is
+        AUTO's undamped corrector: a Newton step that does not reduce the
+        residual fails the correction at once and the step is retried at
+        half the length, where the damped corrector would first crawl
+        through up to ``max_halvings`` more residuals per iteration.
     """
 
     ds: float = 0.01
@@ -197,8 +205,13 @@ class ContinuationOptions:
     detect_loops: bool = True
     checkpoint: CheckpointOptions | None = None
     user_points: tuple = ()
+    corrector_halvings: int | None = None
 
     def __post_init__(self):
+        if not (self.corrector_halvings is None or (isinstance(self.corrector_halvings, int)
+                                                    and self.corrector_halvings >= 0)):
+            raise ValueError(f"ContinuationOptions.corrector_halvings = {self.corrector_halvings!r}; "
+                             "expected None or an integer >= 0")
         if not (isinstance(self.user_points, tuple) and all(isinstance(u, UserPoint) for u in self.user_points)):
             raise ValueError(f"ContinuationOptions.user_points = {self.user_points!r}; expected a tuple of UserPoint")
         for name in ("ds", "ds_min", "ds_max", "locate_tol", "max_angle"):
@@ -230,6 +243,20 @@ class ContinuationOptions:
 
 
 # ---------------------------------------------------------------------------
+_CORRECTOR: dict = {}
+
+
+def _corrector_options(o: ContinuationOptions) -> NewtonOptions:
+    """The corrector's NewtonOptions: ``o.newton`` with ``o.corrector_halvings`` (built once per pair)."""
+    k = o.corrector_halvings
+    if k is None or k == o.newton.max_halvings:
+        return o.newton
+    key = (o.newton, k)
+    if key not in _CORRECTOR:
+        _CORRECTOR[key] = replace(o.newton, max_halvings=k)
+    return _CORRECTOR[key]
+
+
 def _lam_of(pt) -> float:
     return pt.lam
 
@@ -281,7 +308,7 @@ class _Walker:
             J[n] = wt
             return G, J
 
-        res = newton(None, None, z_pred, self.o.newton, fun_jac=fun_jac)
+        res = newton(None, None, z_pred, _corrector_options(self.o), fun_jac=fun_jac)
         if not res.converged and res.status.name == "SINGULAR" and res.residual <= self.o.newton.tol:
             # the prediction already solves the system (exactly at a singular point)
             res = replace(res, status=type(res.status).CONVERGED)
@@ -302,7 +329,7 @@ class _Walker:
             t = _null_vector(np.column_stack([Ju, Jl]))
             if (self.w * t) @ t_prev < 0:
                 t = -t
-        return t / np.sqrt(np.sum((self.w * t) ** 2))
+        return t / np.sqrt(((self.w * t) ** 2).sum())
 
     def make_point(self, z, t_prev, res=None):
         n = self.p.n
@@ -327,7 +354,7 @@ class _Walker:
 
     def too_sharp(self, P, Q):
         d = self.w * (Q.z - P.z)
-        nd = np.linalg.norm(d)
+        nd = math.sqrt(float(d @ d))  # np.linalg.norm(d): the same number
         if nd == 0:
             return False
         c = min((self.w * P.tangent) @ d, (self.w * Q.tangent) @ d) / nd
@@ -343,7 +370,7 @@ class _Walker:
             # renormalised here (in the weighted norm), not recomputed: at a branch point the
             # bordered solve is singular and would lose the chosen direction
             t = np.asarray(pt.tangent, float)
-            pt.tangent = t / np.sqrt(np.sum((self.w * t) ** 2))
+            pt.tangent = t / np.sqrt(((self.w * t) ** 2).sum())
         return self.adaptive
 
     def closed(self, P, Q, start, h):
@@ -357,7 +384,7 @@ class _Walker:
         ends of the step: a step that passes the start and then a fold moves
         the other way at its end only.
         """
-        d = np.sqrt(np.sum((self.w * (Q.z - start.z)) ** 2))
+        d = np.sqrt(((self.w * (Q.z - start.z)) ** 2).sum())  # ndarray.sum: np.sum without its dispatch
         if d < 0.5 * h and (self.w * Q.tangent) @ (self.w * start.tangent) > 0.9:
             return True
         if not (self.own_loops and self.p.closes(P, Q, start, h)):
@@ -394,8 +421,9 @@ class _Walker:
     def find_specials(self, zP, tP, h, TP, TQ, index):
         """Locate every sign change between P and Q: list of (sigma, kind, point, data)."""
         found = []
-        for i, name in enumerate(self.test_names):
-            if not (np.sign(TP[i]) * np.sign(TQ[i]) < 0):  # signs: the product of two values may overflow
+        signs = zip(np.asarray(TP, float).tolist(), np.asarray(TQ, float).tolist())
+        for i, (name, (a, b)) in enumerate(zip(self.test_names, signs)):
+            if not (a > 0 > b or a < 0 < b):  # signs, not the product of two values (it may overflow)
                 continue
             g = (lambda pt, i=i: float(self.tests(pt)[i]))
             sig, pt, ok = self.locate(zP, tP, h, g, TP[i], TQ[i])
@@ -459,7 +487,7 @@ class _Walker:
         t = _null_vector(np.column_stack([Ju, Jl])) if t_start is None else np.asarray(t_start, float)
         if t_start is None and (t[-1] * direction < 0 or (t[-1] == 0 and direction < 0)):
             t = -t
-        t = t / np.sqrt(np.sum((self.w * t) ** 2))
+        t = t / np.sqrt(((self.w * t) ** 2).sum())
         P = PointData(z[:-1].copy(), float(z[-1]), F, Ju, Jl, t)
         P.eigenvalues = p.eigenvalues(P)
         self.adapt(P)
