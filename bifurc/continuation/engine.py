@@ -259,16 +259,24 @@ class _Walker:
         self.adaptive = type(problem).update is not ZeroProblem.update
         self.own_loops = type(problem).closes is not ZeroProblem.closes
         self.own_ends = type(problem).ends is not ZeroProblem.ends
+        self.start_hook = getattr(problem, "newton_start", None)  # see correct()
+        self.walk_now = self.step_end = None  # the walk stepped now, the end of its step (for start_hook)
 
     # -- points ------------------------------------------------------------
     def fj(self, z):
         F, Ju, Jl = self.p.residual_jacobian(z[:-1], z[-1])
         return np.asarray(F, float), np.asarray(Ju, float), np.asarray(Jl, float).reshape(-1)
 
-    def correct(self, z_pred, t):
-        """Newton on [F; w t . (z - z_pred)] = 0; returns (z, NewtonResult)."""
+    def correct(self, z_pred, t, z_start=None):
+        """Newton on [F; w t . (z - z_pred)] = 0 from ``z_start`` (default ``z_pred``); returns (z, NewtonResult).
+
+        Problems with a ``newton_start(points, s, sigma, w, end)`` hook (``end``: ``(Q, h)`` inside a step) (cycles,
+        whose evaluations integrate the orbit) give ``z_start``; their converged point also gets one more Newton step
+        with the last Jacobian (no evaluation), which a start near the solution leaves undone.
+        """
         wt = self.w * t
         n = self.p.n
+        last = []
 
         def fun_jac(z):  # [F; wt.(z - z_pred)] and its Jacobian, filled in place of stacking
             F, Ju, Jl = self.p.residual_jacobian(z[:-1], z[-1])
@@ -279,9 +287,18 @@ class _Walker:
             J[:n, :n] = Ju
             J[:n, n] = np.asarray(Jl, float).reshape(-1)
             J[n] = wt
+            last[:] = (z, G)
             return G, J
 
-        res = newton(None, None, z_pred, self.o.newton, fun_jac=fun_jac)
+        res = newton(None, None, z_pred if z_start is None else z_start, self.o.newton, fun_jac=fun_jac)
+        if self.start_hook is not None and res.converged and (res.iterations or z_start is not None) \
+                and last and last[0] is res.x:  # (a prediction that solves the problem is kept as it is)
+            try:
+                dz = small_linalg.solve(res.jacobian, last[1])
+            except np.linalg.LinAlgError:  # singular at the point (a branch point): as converged
+                dz = None
+            if dz is not None and np.isfinite(dz).all():
+                res = replace(res, x=res.x - dz)
         if not res.converged and res.status.name == "SINGULAR" and res.residual <= self.o.newton.tol:
             # the prediction already solves the system (exactly at a singular point)
             res = replace(res, status=type(res.status).CONVERGED)
@@ -367,10 +384,16 @@ class _Walker:
     # -- special points ----------------------------------------------------
     def point_on_step(self, zP, tP, sigma):
         """Corrected point at arclength ``sigma`` from zP along tP, or None."""
-        z, res = self.correct(zP + sigma * tP, tP)
+        z, res = self.correct(zP + sigma * tP, tP, self.start_of(sigma, self.step_end))
         if not res.converged or self.valid(z):
             return None
         return self.make_point(z, tP, res)
+
+    def start_of(self, sigma, end=None):
+        """Newton's start at arclength ``sigma`` from the walk's last point (``end``: inside the step to it)."""
+        if self.start_hook is None or self.walk_now is None or sigma == 0:
+            return None
+        return self.start_hook(self.walk_now.points, self.walk_now.s, sigma, self.w, end)
 
     def locate(self, zP, tP, h, g_of_point, gP, gQ):
         def g(sig):
@@ -514,9 +537,11 @@ class _Walker:
         n_rec = len(walk.points)
         s = walk.s[-1]
         failed = False
+        self.walk_now = walk
         while True:
             counters["corrections"] += 1
-            z_new, res = self.correct(zP + h * tP, tP)
+            self.step_end = None
+            z_new, res = self.correct(zP + h * tP, tP, self.start_of(h))
             bad = None if not res.converged else self.valid(z_new)
             if not res.converged or bad:
                 if h <= o.ds_min * (1 + 1e-12):
@@ -536,6 +561,7 @@ class _Walker:
                 h = max(h * o.shrink, o.ds_min)
                 continue
             Q = self.make_point(z_new, tP, res)
+            self.step_end = (Q, h)
             if h > o.ds_min * (1 + 1e-12) and self.too_sharp(P, Q):
                 counters["rejected"] += 1
                 h = max(h * 0.5, o.ds_min)

@@ -56,6 +56,7 @@ from ..results import Status
 from .cycles import CycleProblem, PeriodicOrbit
 from .floquet import multipliers as periodic_qr, orbit_factors
 from .last_eval import LastEvaluation
+from .predictor import extrapolated_start, interpolated_start
 from .phase import MovingSectionState, move_section, phase_functional
 from .shooting import ShootingSystem
 
@@ -226,6 +227,36 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
             return False
         self.phase = phase
         return True
+
+    def point_on_footing(self, point: PointData) -> np.ndarray:
+        """``(u, lam)`` of an accepted point's orbit pinned by the phase section in use now.
+
+        The point's mesh is moved along the flow by the time ``tau`` that takes
+        ``x_0`` onto the section, to first order (``x_k + tau f(x_k)``): the
+        section moved through a neighbouring point, so ``tau`` is of the order
+        of the step squared and the error of the order of its fourth power.
+        """
+        X, T = self.sys.unpack(np.asarray(point.u, float))
+        p = self._p(point.lam)
+        c, x_ref = self.phase
+        fs = [self.sys.f(x, p) for x in X]
+        cf = float(c @ fs[0])
+        z = point.z
+        if cf != 0 and np.isfinite(cf):
+            z[:self.N * self.n_states] += -float(c @ (X[0] - x_ref)) / cf * np.concatenate(fs)
+        return z
+
+    def newton_start(self, points, s, sigma, w, end=None):
+        """Where the engine's Newton starts (:mod:`bifurc.periodic.predictor`): on the cubic through the
+        walk's last three points (on the current section), or inside the step ``end = (Q, h)``, on
+        the Hermite cubic of its two ends; None (the tangent predictor) where neither applies."""
+        P = points[-1]
+        if end is not None:
+            Q, h = end
+            return interpolated_start(P.z, P.tangent, Q.z, Q.tangent, h, sigma, w)
+        k = min(len(points), 3)
+        zs = [self.point_on_footing(q) for q in points[-k:-1]] + [P.z]
+        return extrapolated_start(zs, s[-k:], P.tangent, sigma, w)
 
     def closes(self, previous: PointData, point: PointData, start: PointData, step: float) -> bool:
         """The step crosses the starting parameter the way the start left it, on the starting orbit.
