@@ -270,13 +270,11 @@ class _Walker:
     def correct(self, z_pred, t, z_start=None):
         """Newton on [F; w t . (z - z_pred)] = 0 from ``z_start`` (default ``z_pred``); returns (z, NewtonResult).
 
-        Problems with a ``newton_start(points, s, sigma, w, end)`` hook (``end``: ``(Q, h)`` inside a step) (cycles,
-        whose evaluations integrate the orbit) give ``z_start``; their converged point also gets one more Newton step
-        with the last Jacobian (no evaluation), which a start near the solution leaves undone.
+        ``z_start`` comes from the problem's ``newton_start(points, s, sigma, w, end)`` hook where it has one
+        (cycles, whose evaluations integrate the orbit; ``end``: ``(Q, h)`` inside the step to ``Q``).
         """
         wt = self.w * t
         n = self.p.n
-        last = []
 
         def fun_jac(z):  # [F; wt.(z - z_pred)] and its Jacobian, filled in place of stacking
             F, Ju, Jl = self.p.residual_jacobian(z[:-1], z[-1])
@@ -287,18 +285,9 @@ class _Walker:
             J[:n, :n] = Ju
             J[:n, n] = np.asarray(Jl, float).reshape(-1)
             J[n] = wt
-            last[:] = (z, G)
             return G, J
 
         res = newton(None, None, z_pred if z_start is None else z_start, self.o.newton, fun_jac=fun_jac)
-        if self.start_hook is not None and res.converged and (res.iterations or z_start is not None) \
-                and last and last[0] is res.x:  # (a prediction that solves the problem is kept as it is)
-            try:
-                dz = small_linalg.solve(res.jacobian, last[1])
-            except np.linalg.LinAlgError:  # singular at the point (a branch point): as converged
-                dz = None
-            if dz is not None and np.isfinite(dz).all():
-                res = replace(res, x=res.x - dz)
         if not res.converged and res.status.name == "SINGULAR" and res.residual <= self.o.newton.tol:
             # the prediction already solves the system (exactly at a singular point)
             res = replace(res, status=type(res.status).CONVERGED)

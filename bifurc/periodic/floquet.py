@@ -110,10 +110,17 @@ def _complex_pair(Z2, Rs, a0):
 
 
 def _periodic_qr(A, max_sweeps, tol):
-    """Eigenvalues of ``A[-1] @ ... @ A[0]`` by periodic QR (no deflation): (mults, sweeps, converged)."""
+    """Eigenvalues of ``A[-1] @ ... @ A[0]`` by periodic QR (no deflation): (mults, sweeps, converged).
+
+    One factor is nothing to multiply out: its eigenvalues (LAPACK's shifted QR) are what the
+    unshifted iteration converges to, as accurate and without its sweeps (up to ``max_sweeps``
+    where two multipliers have nearly the same modulus).
+    """
     n = A[0].shape[0]
     if n == 0:
         return np.zeros(0, complex), 0, True
+    if len(A) == 1:
+        return np.linalg.eigvals(A[0]).astype(complex), 0, True
     Q0 = np.eye(n)
     converged = False
     Rs, blocks, sweeps = [], [], 0
@@ -155,7 +162,7 @@ def multipliers(factors, flow_direction=None, *, flow_directions=None, max_sweep
     Parameters
     ----------
     factors : sequence of ndarray (n, n)
-        Segment transition matrices in time order (one matrix is allowed).
+        Segment transition matrices in time order (one matrix is allowed: its eigenvalues, no sweeps).
     flow_direction : ndarray (n,), optional
         ``f(x)`` at the start of the first segment; splits off the trivial
         multiplier. With several factors and no ``flow_directions``, the
@@ -203,7 +210,7 @@ def multipliers(factors, flow_direction=None, *, flow_directions=None, max_sweep
     else:
         mu, sweeps, conv = _periodic_qr(A, max_sweeps, tol)
         mu = mu[np.argsort(-np.abs(mu), kind="stable")]
-        return FloquetResult(mu, complex("nan"), sweeps, conv, f"periodic QR ({N} factors)")
+        return FloquetResult(mu, complex("nan"), sweeps, conv, _method(N))
     if any(not np.linalg.norm(v) > 0 for v in F):
         raise ValueError("a flow direction is zero (an equilibrium on the orbit?)")
     Qs = [_complete(v, n) for v in F]
@@ -212,7 +219,11 @@ def multipliers(factors, flow_direction=None, *, flow_directions=None, max_sweep
     trivial = complex(np.prod([Qs[k + 1][:, 0] @ A[k] @ Qs[k][:, 0] for k in range(N)]))
     mu, sweeps, conv = _periodic_qr(B, max_sweeps, tol)
     mu = mu[np.argsort(-np.abs(mu), kind="stable")]
-    return FloquetResult(mu, trivial, sweeps, conv, f"periodic QR ({N} factors)")
+    return FloquetResult(mu, trivial, sweeps, conv, _method(N))
+
+
+def _method(N):
+    return "eig (1 factor)" if N == 1 else f"periodic QR ({N} factors)"
 
 
 def multipliers_from_monodromy(M, flow_direction=None) -> FloquetResult:
