@@ -72,13 +72,13 @@ class FloquetResult:
 
 
 def _complete(v, n):
-    """Orthogonal matrix whose first column is ``v / |v|``."""
+    """Orthogonal matrix whose first column is ``v / |v|`` (a Householder reflection)."""
     v = np.asarray(v, float) / np.linalg.norm(v)
-    # Householder-free completion: QR of [v, I] keeps span(v) as column 0.
-    Q, _ = np.linalg.qr(np.column_stack([v, np.eye(n)]))
-    Q = Q[:, :n]
-    if Q[:, 0] @ v < 0:
-        Q[:, 0] = -Q[:, 0]
+    s = 1.0 if v[0] >= 0 else -1.0
+    u = v.copy()
+    u[0] += s  # |u| >= 1: no cancellation
+    Q = np.eye(n) - (2.0 / (u @ u)) * np.outer(u, u)  # Q e_0 = -s v
+    Q[:, 0] = v
     return Q
 
 
