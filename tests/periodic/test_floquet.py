@@ -97,3 +97,16 @@ def test_exact_deflation_at_every_segment_on_a_repelling_orbit():
     assert np.abs(exact.multipliers) == pytest.approx([1e12, 1e-9], rel=1e-8)
     with pytest.raises(ValueError, match="flow_directions"):
         multipliers(A, flow_directions=[S[0][:, 0]])
+
+
+def test_one_factor_by_its_eigenvalues_also_where_the_unshifted_iteration_stalls():
+    """Single shooting's one monodromy: multipliers 0.6 and -0.6 (equal modulus, real) beside the trivial
+    1, which the unshifted periodic iteration never separates; known to rounding, no sweeps."""
+    rng = np.random.default_rng(11)
+    D = _block_diag([1.0, 0.6, -0.6, 1e-9], [])
+    A, S0 = _chain(D, 1, rng)
+    res = multipliers(A, flow_directions=[S0[:, 0]])
+    assert res.sweeps == 0 and res.converged and res.method == "eig (1 factor)"
+    assert res.trivial == pytest.approx(1.0, abs=1e-12)
+    assert np.sort(res.multipliers.real) == pytest.approx([-0.6, 1e-9, 0.6], abs=1e-12)
+    assert np.all(res.multipliers.imag == 0)
