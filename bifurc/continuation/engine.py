@@ -390,7 +390,8 @@ class _Walker:
             if pt is None:
                 return None, None
             return g_of_point(pt), pt
-        sig, val, pt, ok = locate_zero(g, 0.0, h, gP, gQ, xtol=self.o.locate_tol)
+        find = getattr(self.p, "locate_zero", locate_zero)  # a problem's own root finder (cycles: fewer calls)
+        sig, val, pt, ok = find(g, 0.0, h, gP, gQ, xtol=self.o.locate_tol)
         return sig, pt, ok
 
     def special(self, kind, pt, index, extra=None):

@@ -56,6 +56,7 @@ from ..results import Status
 from .cycles import CycleProblem, PeriodicOrbit
 from .floquet import multipliers as periodic_qr, orbit_factors
 from .last_eval import LastEvaluation
+from .locate import locate_zero_secant
 from .predictor import extrapolated_start, interpolated_start
 from .phase import MovingSectionState, move_section, phase_functional
 from .shooting import ShootingSystem
@@ -96,6 +97,8 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
     engine_tests = ("BP",)
     test_names = ("LPC", "PD", "NS")
     crossings = {"LPC": 1, "PD": 1, "NS": 2, "BP": 1}
+    #: special points located in fewer corrected orbits than by regula falsi (:mod:`bifurc.periodic.locate`)
+    locate_zero = staticmethod(locate_zero_secant)
 
     def __init__(self, problem: CycleProblem, param: str, orbit: PeriodicOrbit, phase=None, integrator=None,
                  moving_phase: bool = True):
