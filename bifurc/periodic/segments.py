@@ -166,6 +166,12 @@ def _problem_with(prob, u, lam, segments, phase):
 def _remesh_to(prob, walk, policy, n_min):
     """The segment count the last point of ``walk`` asks for (None: keep ``prob.N``)."""
     fac = prob.factors(walk.points[-1])
+    # at every point, and mostly far from both thresholds: the Frobenius norms bound the 2-norms
+    # (|P|_F / sqrt(n) <= |P|_2 <= |P|_F) and settle both tests without an SVD where they can
+    fro = np.array([np.sqrt(np.sum(np.square(P))) for P in fac])
+    if fro.max() <= policy.max_growth and (prob.N == 1 or (fro.max() / np.sqrt(prob.n_states)) ** 4
+                                             >= policy.target_growth):
+        return None
     g = segment_growth(fac)
     if g.max() > policy.max_growth and prob.N < policy.max_segments:
         return max(segments_for(fac, policy), prob.N + 1)
