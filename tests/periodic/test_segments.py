@@ -117,3 +117,33 @@ def test_a_start_that_does_not_converge_says_so(btr):
     prob.u0 = u
     with pytest.raises(StartFailed, match="could not start"):
         continue_cycle_adaptive(prob, options=ContinuationOptions(direction=d, max_points=20))
+
+
+def test_remesh_decision_by_norm_bounds_is_the_exact_one():
+    """_remesh_to settles most points by Frobenius bounds on the 2-norms: its answer is the one from the
+    exact 2-norms (numpy's SVD) for segment matrices around both thresholds."""
+    from types import SimpleNamespace
+
+    from bifurc.periodic.segments import _remesh_to
+    pol = SegmentPolicy()
+    rng = np.random.default_rng(5)
+
+    def exact(fac, N, n_min):
+        g = max(np.linalg.norm(P, 2) for P in fac)
+        if g > pol.max_growth and N < pol.max_segments:
+            return max(segments_for(fac, pol), N + 1)
+        if N > 1 and g ** 4 < pol.target_growth:
+            k = max(segments_for(fac, pol), n_min)
+            return k if k < N // 2 else None
+        return None
+    seen = set()
+    for scale in (0.5, 1.5, 2.3, 2.5, 3.0, 50.0, 300.0, 900.0, 1100.0, 5e3):
+        for N in (1, 2, 6, 12):
+            for _ in range(5):
+                fac = [scale * rng.normal(size=(3, 3)) / 3 for _ in range(N)]
+                prob = SimpleNamespace(N=N, n_states=3, factors=lambda pt, fac=fac: fac)
+                walk = SimpleNamespace(points=[None])
+                got = _remesh_to(prob, walk, pol, 1)
+                assert got == exact(fac, N, 1)
+                seen.add(got is None)
+    assert seen == {True, False}  # both outcomes exercised
