@@ -28,11 +28,16 @@ imported on first use, so ``import bifurc`` stays fast):
 
 from .errors import BifurcError, IntegrationError, ModelError, ParameterError, ParseError
 from .integrate import integrate
-from .model import DomainConstraint, Model, Parameter, available_models, load_model
 
 __version__ = "0.1.0"
 
+# Everything else loads on first use; ``import bifurc`` itself imports no numpy, so that a program
+# (the CLI) can still choose its numerical libraries' set-up after it (see bifurc.cli.main).
+# ``integrate`` stays eager: it is also the name of a submodule, which importing would otherwise
+# bind in its place.
 _LAZY = {
+    "Model": "model", "Parameter": "model", "DomainConstraint": "model",
+    "load_model": "model", "available_models": "model",
     "Event": "backends", "Trajectory": "backends", "get_backend": "backends",
     "PALC": "continuation", "ContinuationOptions": "continuation",
     "continue_equilibrium": "continuation", "continue_codim2": "continuation", "continue_curve": "continuation",

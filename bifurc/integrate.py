@@ -5,13 +5,11 @@ the validation are :class:`bifurc.backends.options.IntegratorOptions`).
 """
 from __future__ import annotations
 
-import numpy as np
-
 from .errors import ModelError
-from .model import load_model
 
-# The backends (integrator wrappers, ~0.05 s to import) load on the first integration: ``import
-# bifurc`` binds ``integrate`` without them, and a run that integrates nothing never loads them.
+# numpy, the model package and the backends (~0.1 s together) load on the first integration:
+# ``import bifurc`` binds ``integrate`` without them (the CLI sets up its process before numpy
+# loads; see bifurc.cli.main), and a run that integrates nothing never loads the backends.
 
 __all__ = ["integrate", "resolve_method"]
 
@@ -73,9 +71,11 @@ def integrate(model, x0=None, t_span=100.0, params=None, method="taylor", tol=No
     ParameterError, ModelError, ValueError
         For bad parameters, states or options.
     """
+    import numpy as np
     from .backends import Event
     from .backends.base import time_span
     from .backends.options import IntegratorOptions, resolve_method
+    from .model import load_model
     model = load_model(model)
     if model.kind != "flow":
         raise ModelError(f"model {model.name!r} is a map; iterate it with bifurc.maps.iterate")

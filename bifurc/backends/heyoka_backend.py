@@ -38,26 +38,32 @@ HAVE_HEYOKA = importlib.util.find_spec("heyoka") is not None
 hy = None
 
 
-def _import_heyoka():
-    """heyoka, imported once; without its sympy bridge when sympy is not loaded yet.
+#: Modules hidden (made to raise ImportError) while heyoka loads, if not loaded already; heyoka
+#: skips what needs them when they cannot be imported:
+#: - sympy (~0.3 s): heyoka's ``to_sympy``/``from_sympy`` bridge, which bifurc does not use
+#:   (:mod:`bifurc.backends.heyoka_expr` translates expressions itself); a run whose integrators
+#:   and generated code are cached needs no sympy at all;
+#: - certifi (~8 ms, with ``importlib.resources``): the certificate file heyoka hands to its
+#:   downloader of Earth-orientation and space-weather data (``eop_data``/``sw_data``), which
+#:   bifurc never downloads.
+#: Both stay importable afterwards.
+HIDDEN_WHILE_IMPORTING = ("sympy", "certifi")
 
-    heyoka's extension module imports sympy (~0.3 s) for ``to_sympy``/``from_sympy``,
-    which bifurc does not use (:mod:`bifurc.backends.heyoka_expr` translates
-    expressions itself), and skips that bridge when sympy cannot be imported. A
-    run whose integrators and generated code are cached needs no sympy at all,
-    so sympy is hidden while heyoka loads; it stays importable afterwards.
-    """
+
+def _import_heyoka():
+    """heyoka, imported once, with :data:`HIDDEN_WHILE_IMPORTING` hidden where not loaded yet."""
     global hy
     if hy is None:
         import sys
-        hide = "sympy" not in sys.modules
-        if hide:
-            sys.modules["sympy"] = None  # makes `import sympy` raise ImportError inside heyoka
+        hidden = [m for m in HIDDEN_WHILE_IMPORTING if m not in sys.modules]
+        for m in hidden:
+            sys.modules[m] = None  # makes `import m` raise ImportError inside heyoka
         try:
             import heyoka
         finally:
-            if hide and sys.modules.get("sympy", 0) is None:
-                del sys.modules["sympy"]
+            for m in hidden:
+                if m in sys.modules and sys.modules[m] is None:
+                    del sys.modules[m]
         hy = heyoka
     return hy
 

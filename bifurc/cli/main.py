@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import re
 import sys
 
@@ -85,8 +86,30 @@ def join_negative_values(argv, valued):
     return out
 
 
+#: Environment the CLI's process sets before numpy loads, unless the user set it: OpenBLAS's thread
+#: pool (one thread per core, started when numpy loads) costs ~0.03 s of wall and ~0.06 s of CPU at
+#: every start on 2 cores and speeds up nothing here: the CLI's matrices are those of small ODE
+#: systems (tens of rows), far below the size where OpenBLAS starts to use threads.
+PROCESS_ENV = {"OPENBLAS_NUM_THREADS": "1"}
+
+
+def setup_process():
+    """Set :data:`PROCESS_ENV` (where unset) if numpy is not loaded yet; return whether it was set.
+
+    Only the CLI calls this: a library must not change the threading of the program that imports
+    it, but a command-line run is its own program. A numpy loaded already (the CLI called in a
+    Python session) keeps its settings.
+    """
+    if "numpy" in sys.modules:
+        return False
+    for k, v in PROCESS_ENV.items():
+        os.environ.setdefault(k, v)
+    return True
+
+
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    setup_process()
     parser = build_parser(_command_module(argv))
     argv = join_negative_values(argv, _valued_options(parser))
     try:
