@@ -1,0 +1,92 @@
+"""What a fresh CLI process sets up before its numerics load (issue 14: the cost of a fresh process).
+
+Truth: ``import bifurc`` must load no numpy and still give the same public objects as their
+submodules (identity); the CLI's process runs OpenBLAS single-threaded unless the user chose
+otherwise (read back from the environment and the process's threads, Linux); the printed values
+of a cycle continuation are the same, bit for bit, as those of the same run with OpenBLAS's own
+threading (the settings are about start-up cost, not about the answer); heyoka loads without
+importing certifi, which stays importable.
+"""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from bifurc.cli import main as cli_main
+
+ROOT = Path(__file__).resolve().parents[2]
+LINUX = sys.platform.startswith("linux")
+
+
+def _py(code, **env_extra):
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    env.pop("OPENBLAS_NUM_THREADS", None)
+    env.update(env_extra)
+    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr[-3000:]
+    return r.stdout
+
+
+def test_import_bifurc_loads_no_numpy_and_keeps_the_public_names():
+    out = _py("import sys, bifurc; print('numpy' in sys.modules); "
+              "from bifurc.model import Model, load_model, available_models, Parameter, DomainConstraint; "
+              "from bifurc.integrate import integrate; "
+              "print(bifurc.Model is Model, bifurc.load_model is load_model, bifurc.Parameter is Parameter, "
+              "bifurc.available_models is available_models, bifurc.DomainConstraint is DomainConstraint, "
+              "bifurc.integrate is integrate, callable(bifurc.integrate))").split()
+    assert out == ["False"] + ["True"] * 7
+
+
+@pytest.mark.skipif(not LINUX, reason="threads counted in /proc/self/task")
+def test_cli_process_runs_openblas_single_threaded_unless_the_user_chose():
+    code = ("import os, sys, io, contextlib\nfrom bifurc.cli.main import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n    rc = main(['models'])\nimport numpy\n"
+            "print(rc, os.environ.get('OPENBLAS_NUM_THREADS'), len(os.listdir('/proc/self/task')), "
+            "'numpy' in sys.modules)")
+    rc, value, threads, loaded = _py(code).split()
+    assert (rc, value, threads, loaded) == ("0", "1", "1", "True")
+    _, value, _, _ = _py(code, OPENBLAS_NUM_THREADS="2").split()
+    assert value == "2"  # the user's setting wins
+
+
+def test_setup_process_leaves_a_loaded_numpy_alone(monkeypatch):
+    import numpy  # noqa: F401  (loaded, as in any Python session that calls the CLI's main)
+    monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
+    assert cli_main.setup_process() is False
+    assert "OPENBLAS_NUM_THREADS" not in os.environ
+
+
+def _values(doc):
+    if isinstance(doc, dict):
+        return {k: _values(v) for k, v in doc.items() if k not in ("wall_s", "timings", "time_s", "cpu_s")}
+    if isinstance(doc, list):
+        return [_values(v) for v in doc]
+    return doc
+
+
+def test_cycle_continuation_prints_the_same_values_with_openblas_threads():
+    argv = ("continue capsule --cycle --set eta_in=5.5,gamma=1.2,k_e=1 --vary eta_in --range 5.5:5.6 "
+            "--from-integration 500 --json").split()
+    code = f"import sys; from bifurc.cli.main import main; sys.exit(main({argv!r}))"
+    single = json.loads(_py(code))
+    threaded = json.loads(_py(code, OPENBLAS_NUM_THREADS="4"))
+    assert len(single["branches"][0]["points"]) > 3
+    assert _values(single) == _values(threaded)
+
+
+def test_heyoka_loads_without_certifi_which_stays_importable():
+    pytest.importorskip("heyoka")
+    out = _py("import sys; sys.modules.pop('certifi', None); import numpy; "
+              "from bifurc.backends import heyoka_backend as hb; hy = hb._import_heyoka(); "
+              "print('certifi' in sys.modules, 'sympy' in sys.modules); "
+              "import importlib.util; print(importlib.util.find_spec('certifi') is not None); "
+              "x = hy.make_vars('x'); ta = hy.taylor_adaptive([(x, -x)], [1.0]); ta.propagate_until(1.0); "
+              "print(abs(ta.state[0] - 2.718281828459045 ** -1) < 1e-14)").split()
+    assert out[0:2] == ["False", "False"]
+    assert out[3] == "True"
+    if out[2] == "True":  # certifi installed: it can still be imported after heyoka loaded
+        assert _py("import sys; from bifurc.backends import heyoka_backend as hb; hb._import_heyoka(); "
+                   "import certifi; print(bool(certifi.where()))").strip() == "True"
