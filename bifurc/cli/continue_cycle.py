@@ -30,5 +30,6 @@ def run(args):
     with runs.ProgressBar(args.vary, enabled=args.progress) as bar:
         result = runs.continue_cycles(model, args.vary, (lo, hi), params=parse_assignments(args.set), start=start,
                                       second=second_of(args, second_range, model), steps=steps_of(args), progress=bar,
-                                      through_graze=args.through_graze)
+                                      through_graze=args.through_graze,
+                                      orbit_profiles=bool(args.out))  # drawn and saved only with --out
     return finish(result, args)

@@ -93,12 +93,16 @@ def find_cycle(model, params=None, start: CycleStart = CycleStart()) -> CycleRun
 
 
 def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleStart = CycleStart(),
-                    second=None, steps: Steps = Steps(), progress=None, through_graze: bool = False) -> ContinuationRun:
+                    second=None, steps: Steps = Steps(), progress=None, through_graze: bool = False,
+                    orbit_profiles: bool = True) -> ContinuationRun:
     """Continue periodic orbits in ``vary`` inside ``lam_range``, started from an integration, a guess or
     (``start.from_hopf``) the first Hopf point of the equilibrium branch; with ``second``, follow the
     branch's first LPC, PD, NS or GR point (``second.curve``) in two parameters. With ``through_graze``, a
     forward end that grazes the chart boundary (``GR``) goes on past it with the new winding, as one branch
     (:func:`~bifurc.periodic.grazing.continue_through_graze`; ``meta["windings"]`` one dict per row).
+    With ``orbit_profiles`` (default), the cycle branch gets each point's orbit over one period
+    (:func:`add_orbit_profiles`: one integration a point), which plots and saved diagrams draw; a run
+    that only prints its points (the CLI without ``--out``) leaves them out.
 
     Returns
     -------
@@ -155,7 +159,8 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
                 from ..periodic.segments import _problem_with
                 prob = _problem_with(prob, prob.u0, prob.lam0, (branch.u.shape[1] - 1) // model.n_states, None)
     # the period is u's last column: through a graze the rows are on the most segments of either side
-    add_orbit_profiles(model, branch, branch.u.shape[1] - 1)
+    if orbit_profiles:
+        add_orbit_profiles(model, branch, branch.u.shape[1] - 1)
     branch.meta["winding"] = dict(problem.winding_map)  # for a restart from its points (run.continue_from)
     diagram.add_branch(branch, label)
     cols.append(branch.u.shape[1] - 1)

@@ -13,6 +13,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from bifurc.cli import main as cli_main
@@ -90,3 +91,22 @@ def test_heyoka_loads_without_certifi_which_stays_importable():
     if out[2] == "True":  # certifi installed: it can still be imported after heyoka loaded
         assert _py("import sys; from bifurc.backends import heyoka_backend as hb; hb._import_heyoka(); "
                    "import certifi; print(bool(certifi.where()))").strip() == "True"
+
+
+def test_cycle_json_without_out_is_that_of_the_run_that_saves_the_orbit_profiles(tmp_path, capsys):
+    """Without --out the orbit profiles (drawn and saved only) are not computed: the printed document is
+    the same as that of the run with --out, whose saved branch holds a profile for every point."""
+    from bifurc.cli.main import main
+    from bifurc.io import load_diagram
+    argv = ["continue", "brusselator", "--cycle", "--set", "A=1,B=2.1", "--vary", "B", "--range", "2.1:2.3",
+            "--from-integration", "200", "--json"]
+    assert main(argv) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert main(argv + ["--out", str(tmp_path / "o")]) == 0
+    saved = json.loads(capsys.readouterr().out)
+    saved.pop("files")
+    assert len(plain["branches"][0]["points"]) > 3
+    assert _values(plain) == _values(saved)
+    cyc = load_diagram(tmp_path / "o").branches[0]
+    assert cyc.meta["profile_x"].shape == (len(cyc), len(cyc.meta["profile_phase"]), 2)
+    assert np.all(np.isfinite(cyc.meta["profile_x"]))
