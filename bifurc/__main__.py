@@ -1,4 +1,4 @@
-"""``python -m bifurc`` runs the command-line interface."""
-from .cli.main import main
+"""``python -m bifurc`` runs the command-line interface (:func:`bifurc.cli.main.run`)."""
+from .cli.main import run
 
-raise SystemExit(main())
+run()

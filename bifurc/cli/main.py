@@ -126,5 +126,39 @@ def main(argv=None) -> int:
         return 130
 
 
+def end_process(rc: int):
+    """End the process with exit status ``rc`` the way the interpreter would, less its teardown.
+
+    At exit CPython destroys every module and object (numpy's, heyoka's compiled integrators) and
+    runs a last garbage collection: 20-30 ms of a 0.3 s run, for memory the system takes back
+    anyway. Here the ``atexit`` handlers run (what libraries register to finish their work:
+    logging's flush, multiprocessing's workers, ``weakref.finalize`` and temporary folders,
+    coverage), stdout and stderr are flushed, and the process ends with :func:`os._exit`. Every
+    file the CLI writes is closed by then (written in ``with`` blocks). Where another Python
+    thread is still running, the ordinary exit (which waits for it) is taken instead. As in
+    CPython, a stdout that cannot be flushed (a closed pipe) ends the process with status 120.
+    """
+    import atexit
+    import threading
+    if threading.active_count() > 1:  # non-daemon threads are waited for by the ordinary exit only
+        sys.exit(rc)
+    atexit._run_exitfuncs()
+    status = rc
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            if stream is not None:
+                stream.flush()
+        except (OSError, ValueError):  # a closed pipe or file
+            status = 120 if stream is sys.stdout and rc == 0 else rc
+    os._exit(status)
+
+
+def run():
+    """The ``bifurc`` program (``python -m bifurc``, the console script): :func:`main` on
+    ``sys.argv``, then :func:`end_process` with its exit status. Python callers use :func:`main`,
+    which returns the status."""
+    end_process(main())
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    run()

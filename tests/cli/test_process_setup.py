@@ -31,6 +31,12 @@ def _py(code, **env_extra):
     return r.stdout
 
 
+def _bifurc(*argv, **env_extra):
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    env.update(env_extra)
+    return subprocess.run([sys.executable, "-m", "bifurc", *argv], env=env, capture_output=True, text=True, cwd=ROOT)
+
+
 def test_import_bifurc_loads_no_numpy_and_keeps_the_public_names():
     out = _py("import sys, bifurc; print('numpy' in sys.modules); "
               "from bifurc.model import Model, load_model, available_models, Parameter, DomainConstraint; "
@@ -69,11 +75,15 @@ def _values(doc):
 
 
 def test_cycle_continuation_prints_the_same_values_with_openblas_threads():
+    """``python -m bifurc`` (OpenBLAS on one thread, the process ended by end_process) prints the
+    values of the same run with OpenBLAS's own threads, ended by the interpreter."""
     argv = ("continue capsule --cycle --set eta_in=5.5,gamma=1.2,k_e=1 --vary eta_in --range 5.5:5.6 "
             "--from-integration 500 --json").split()
-    code = f"import sys; from bifurc.cli.main import main; sys.exit(main({argv!r}))"
-    single = json.loads(_py(code))
-    threaded = json.loads(_py(code, OPENBLAS_NUM_THREADS="4"))
+    r = _bifurc(*argv)
+    assert r.returncode == 0, r.stderr
+    single = json.loads(r.stdout)
+    threaded = json.loads(_py(f"import sys; from bifurc.cli.main import main; sys.exit(main({argv!r}))",
+                              OPENBLAS_NUM_THREADS="4"))
     assert len(single["branches"][0]["points"]) > 3
     assert _values(single) == _values(threaded)
 
@@ -110,3 +120,31 @@ def test_cycle_json_without_out_is_that_of_the_run_that_saves_the_orbit_profiles
     cyc = load_diagram(tmp_path / "o").branches[0]
     assert cyc.meta["profile_x"].shape == (len(cyc), len(cyc.meta["profile_phase"]), 2)
     assert np.all(np.isfinite(cyc.meta["profile_x"]))
+
+
+def test_python_m_bifurc_ends_with_main_s_status_and_its_whole_output(capsys):
+    """``python -m bifurc`` ends the process without the interpreter's teardown (cli.main.end_process):
+    its stdout is the whole of what main prints in process, its status main's."""
+    from bifurc.cli.main import main
+    assert main(["models"]) == 0
+    want = capsys.readouterr().out
+    r = _bifurc("models")
+    assert (r.returncode, r.stdout) == (0, want)
+    r = _bifurc("continue", "nosuchmodel", "--vary", "x", "--range", "0:1")
+    assert r.returncode == 2 and "unknown model 'nosuchmodel'" in r.stderr
+    r = _bifurc("--version")
+    assert r.returncode == 0 and r.stdout.startswith("bifurc ")
+
+
+def test_end_process_runs_atexit_handlers_and_waits_for_threads():
+    code = ("import atexit, sys, threading, time\n"
+            "atexit.register(lambda: print('atexit ran', flush=True))\n"
+            "if sys.argv[1] == 'thread':\n"
+            "    threading.Thread(target=lambda: (time.sleep(0.2), print('thread done', flush=True))).start()\n"
+            "from bifurc.cli.main import end_process\n"
+            "print('before', end='')\n"  # unflushed: end_process must flush it
+            "end_process(3)\n")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    for mode, want in (("plain", "beforeatexit ran\n"), ("thread", "beforethread done\natexit ran\n")):
+        r = subprocess.run([sys.executable, "-c", code, mode], env=env, capture_output=True, text=True, cwd=ROOT)
+        assert (r.returncode, r.stdout) == (3, want), r.stderr
