@@ -149,7 +149,7 @@ def end_process(rc: int):
             if stream is not None:
                 stream.flush()
         except (OSError, ValueError):  # a closed pipe or file
-            status = 120 if stream is sys.stdout and rc == 0 else rc
+            status = 120 if stream is sys.stdout else status
     os._exit(status)
 
 
