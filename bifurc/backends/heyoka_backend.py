@@ -50,20 +50,62 @@ hy = None
 HIDDEN_WHILE_IMPORTING = ("sympy", "certifi")
 
 
+#: heyoka's module of ensemble propagations (many integrations on thread or process pools), which
+#: bifurc does not use: importing it imports multiprocessing and concurrent.futures' process pool
+#: (~14 ms of heyoka's ~45 ms). While heyoka loads, a stand-in takes its place (see
+#: :func:`_ensemble_stand_in`); heyoka's ``ensemble_*`` functions still work.
+ENSEMBLE_MODULE = "heyoka._ensemble_impl"
+
+
+def _ensemble_stand_in():
+    """A stand-in for :data:`ENSEMBLE_MODULE`: every name asked of it is a function that imports the
+    real module on its first call (the stand-in is out of ``sys.modules`` by then) and calls its
+    namesake."""
+    import types
+    mod = types.ModuleType(ENSEMBLE_MODULE, "bifurc's stand-in; the real module loads on first use")
+
+    def __getattr__(name):
+        if name.startswith("__"):
+            raise AttributeError(name)
+
+        def forward(*args, **kwargs):
+            import importlib
+            return getattr(importlib.import_module(ENSEMBLE_MODULE), name)(*args, **kwargs)
+        forward.__name__ = forward.__qualname__ = name
+        setattr(mod, name, forward)
+        return forward
+    mod.__getattr__ = __getattr__
+    return mod
+
+
 def _import_heyoka():
-    """heyoka, imported once, with :data:`HIDDEN_WHILE_IMPORTING` hidden where not loaded yet."""
+    """heyoka, imported once, with :data:`HIDDEN_WHILE_IMPORTING` hidden where not loaded yet and
+    :data:`ENSEMBLE_MODULE` stood in for where its pools are not loaded either."""
     global hy
     if hy is None:
         import sys
         hidden = [m for m in HIDDEN_WHILE_IMPORTING if m not in sys.modules]
         for m in hidden:
             sys.modules[m] = None  # makes `import m` raise ImportError inside heyoka
+        stand_in = None
+        if ENSEMBLE_MODULE not in sys.modules and "concurrent.futures.process" not in sys.modules:
+            stand_in = sys.modules[ENSEMBLE_MODULE] = _ensemble_stand_in()
         try:
-            import heyoka
+            try:
+                import heyoka
+            except Exception:
+                if stand_in is None:
+                    raise
+                for m in [m for m in sys.modules if m == "heyoka" or m.startswith("heyoka.")]:
+                    del sys.modules[m]  # a heyoka the stand-in does not fit: import it as it is
+                stand_in = None
+                import heyoka
         finally:
             for m in hidden:
                 if m in sys.modules and sys.modules[m] is None:
                     del sys.modules[m]
+            if stand_in is not None and sys.modules.get(ENSEMBLE_MODULE) is stand_in:
+                del sys.modules[ENSEMBLE_MODULE]
         hy = heyoka
     return hy
 

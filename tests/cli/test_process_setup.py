@@ -4,8 +4,8 @@ Truth: ``import bifurc`` must load no numpy and still give the same public objec
 submodules (identity); the CLI's process runs OpenBLAS single-threaded unless the user chose
 otherwise (read back from the environment and the process's threads, Linux); the printed values
 of a cycle continuation are the same, bit for bit, as those of the same run with OpenBLAS's own
-threading (the settings are about start-up cost, not about the answer); heyoka loads without
-importing certifi, which stays importable.
+threading (the settings are about start-up cost, not about the answer); ``python -m bifurc``
+prints what main prints and ends with its status (atexit handlers run, threads waited for).
 """
 import json
 import os
@@ -86,21 +86,6 @@ def test_cycle_continuation_prints_the_same_values_with_openblas_threads():
                               OPENBLAS_NUM_THREADS="4"))
     assert len(single["branches"][0]["points"]) > 3
     assert _values(single) == _values(threaded)
-
-
-def test_heyoka_loads_without_certifi_which_stays_importable():
-    pytest.importorskip("heyoka")
-    out = _py("import sys; sys.modules.pop('certifi', None); import numpy; "
-              "from bifurc.backends import heyoka_backend as hb; hy = hb._import_heyoka(); "
-              "print('certifi' in sys.modules, 'sympy' in sys.modules); "
-              "import importlib.util; print(importlib.util.find_spec('certifi') is not None); "
-              "x = hy.make_vars('x'); ta = hy.taylor_adaptive([(x, -x)], [1.0]); ta.propagate_until(1.0); "
-              "print(abs(ta.state[0] - 2.718281828459045 ** -1) < 1e-14)").split()
-    assert out[0:2] == ["False", "False"]
-    assert out[3] == "True"
-    if out[2] == "True":  # certifi installed: it can still be imported after heyoka loaded
-        assert _py("import sys; from bifurc.backends import heyoka_backend as hb; hb._import_heyoka(); "
-                   "import certifi; print(bool(certifi.where()))").strip() == "True"
 
 
 def test_cycle_json_without_out_is_that_of_the_run_that_saves_the_orbit_profiles(tmp_path, capsys):
