@@ -50,62 +50,81 @@ hy = None
 HIDDEN_WHILE_IMPORTING = ("sympy", "certifi")
 
 
-#: heyoka's module of ensemble propagations (many integrations on thread or process pools), which
-#: bifurc does not use: importing it imports multiprocessing and concurrent.futures' process pool
-#: (~14 ms of heyoka's ~45 ms). While heyoka loads, a stand-in takes its place (see
-#: :func:`_ensemble_stand_in`); heyoka's ``ensemble_*`` functions still work.
-ENSEMBLE_MODULE = "heyoka._ensemble_impl"
+#: Modules heyoka imports when it loads but bifurc does not use, replaced by stand-ins while heyoka
+#: loads (see :func:`_stand_in`) where they are not loaded yet; what heyoka takes from them still
+#: works, and loads the real module on first use:
+#: - ``heyoka._ensemble_impl``, ensemble propagations (many integrations on thread or process
+#:   pools), which imports multiprocessing and concurrent.futures' process pool (~14 ms of
+#:   heyoka's ~45 ms); heyoka takes its functions by name when it loads, so each is a stand-in
+#:   function;
+#: - cloudpickle (~6 ms, with logging), heyoka's serialiser of Python objects held by an
+#:   integrator (event callbacks), which only pickling or unpickling such an integrator uses.
+STAND_INS = {"heyoka._ensemble_impl": "functions", "cloudpickle": "module"}
 
 
-def _ensemble_stand_in():
-    """A stand-in for :data:`ENSEMBLE_MODULE`: every name asked of it is a function that imports the
-    real module on its first call (the stand-in is out of ``sys.modules`` by then) and calls its
-    namesake."""
+def _stand_in(name: str, kind: str):
+    """A stand-in module for ``name`` (see :data:`STAND_INS`).
+
+    ``kind == "functions"``: every name asked of it is a function that calls its namesake in the
+    real module, imported on the first call. ``kind == "module"``: every name asked of it is the
+    real module's, imported on the first such request. Dunder names are not answered (the import
+    system asks for ``__spec__``). The stand-in leaves ``sys.modules`` before the real module loads.
+    """
+    import importlib
+    import sys
     import types
-    mod = types.ModuleType(ENSEMBLE_MODULE, "bifurc's stand-in; the real module loads on first use")
+    mod = types.ModuleType(name, "bifurc's stand-in; the real module loads on first use")
 
-    def __getattr__(name):
-        if name.startswith("__"):
-            raise AttributeError(name)
+    def real():
+        if sys.modules.get(name) is mod:
+            del sys.modules[name]
+        return importlib.import_module(name)
+
+    def __getattr__(attr):
+        if attr.startswith("__"):
+            raise AttributeError(attr)
+        if kind == "module":
+            return getattr(real(), attr)
 
         def forward(*args, **kwargs):
-            import importlib
-            return getattr(importlib.import_module(ENSEMBLE_MODULE), name)(*args, **kwargs)
-        forward.__name__ = forward.__qualname__ = name
-        setattr(mod, name, forward)
+            return getattr(real(), attr)(*args, **kwargs)
+        forward.__name__ = forward.__qualname__ = attr
+        setattr(mod, attr, forward)
         return forward
     mod.__getattr__ = __getattr__
     return mod
 
 
 def _import_heyoka():
-    """heyoka, imported once, with :data:`HIDDEN_WHILE_IMPORTING` hidden where not loaded yet and
-    :data:`ENSEMBLE_MODULE` stood in for where its pools are not loaded either."""
+    """heyoka, imported once, with :data:`HIDDEN_WHILE_IMPORTING` hidden and :data:`STAND_INS`
+    stood in for where not loaded yet (the plain import if that heyoka does not fit them)."""
     global hy
     if hy is None:
         import sys
         hidden = [m for m in HIDDEN_WHILE_IMPORTING if m not in sys.modules]
         for m in hidden:
             sys.modules[m] = None  # makes `import m` raise ImportError inside heyoka
-        stand_in = None
-        if ENSEMBLE_MODULE not in sys.modules and "concurrent.futures.process" not in sys.modules:
-            stand_in = sys.modules[ENSEMBLE_MODULE] = _ensemble_stand_in()
+        stand_ins = {}
+        if "concurrent.futures.process" not in sys.modules:  # else the ensemble module costs little
+            stand_ins = {m: _stand_in(m, kind) for m, kind in STAND_INS.items() if m not in sys.modules}
+        sys.modules.update(stand_ins)
         try:
             try:
                 import heyoka
             except Exception:
-                if stand_in is None:
+                if not stand_ins:
                     raise
-                for m in [m for m in sys.modules if m == "heyoka" or m.startswith("heyoka.")]:
-                    del sys.modules[m]  # a heyoka the stand-in does not fit: import it as it is
-                stand_in = None
+                for m in [m for m in sys.modules if m == "heyoka" or m.startswith("heyoka.") or m in stand_ins]:
+                    del sys.modules[m]
+                stand_ins = {}
                 import heyoka
         finally:
             for m in hidden:
                 if m in sys.modules and sys.modules[m] is None:
                     del sys.modules[m]
-            if stand_in is not None and sys.modules.get(ENSEMBLE_MODULE) is stand_in:
-                del sys.modules[ENSEMBLE_MODULE]
+            for m, mod in stand_ins.items():
+                if sys.modules.get(m) is mod:
+                    del sys.modules[m]
         hy = heyoka
     return hy
 

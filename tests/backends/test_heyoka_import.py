@@ -1,9 +1,10 @@
 """What importing heyoka costs bifurc's process (issue 14: the cost of a fresh process).
 
-Truth: in a fresh process heyoka loads without sympy, certifi, multiprocessing or
+Truth: in a fresh process heyoka loads without sympy, certifi, cloudpickle, multiprocessing or
 concurrent.futures' process pool (read back from ``sys.modules``), which all stay importable;
 heyoka's ensemble propagation (whose module a stand-in replaced while heyoka loaded) still gives
-the closed-form solution of x' = -a x.
+the closed-form solution of x' = -a x; an integrator with a Python event callback (which heyoka
+serialises with cloudpickle) pickles and unpickles to one that records the closed-form crossing.
 """
 import os
 import subprocess
@@ -24,7 +25,7 @@ def _py(code):
     return r.stdout.split()
 
 
-LOADED = ("sympy", "certifi", "multiprocessing", "concurrent.futures.process", "heyoka._ensemble_impl")
+LOADED = ("sympy", "certifi", "multiprocessing", "concurrent.futures.process", "heyoka._ensemble_impl", "cloudpickle")
 
 
 def test_heyoka_loads_without_what_bifurc_does_not_use():
@@ -35,9 +36,9 @@ def test_heyoka_loads_without_what_bifurc_does_not_use():
               "('sympy', 'certifi', 'multiprocessing')]); "
               "x = hy.make_vars('x'); ta = hy.taylor_adaptive([(x, -x)], [1.0]); ta.propagate_until(1.0); "
               "print(abs(ta.state[0] - 2.718281828459045 ** -1) < 1e-14)")
-    assert out[:5] == ["False"] * 5
+    assert out[:6] == ["False"] * 6
     assert out[-1] == "True"
-    if out[6] == "True":  # certifi installed: importable once heyoka has loaded
+    if out[7] == "True":  # certifi installed: importable once heyoka has loaded
         assert _py("from bifurc.backends import heyoka_backend as hb; hb._import_heyoka(); "
                    "import certifi; print(bool(certifi.where()))") == ["True"]
 
@@ -51,3 +52,16 @@ def test_heyoka_ensembles_still_work(name):
               "print(max(abs(r[0].state[0] - math.exp(-1.5 * (1.0 + i))) for i, r in enumerate(res)) < 1e-14, "
               "'multiprocessing' in sys.modules)")
     assert out == ["True", "True"]  # the real module (and its pools) loaded on the first call
+
+
+def test_an_integrator_with_a_python_callback_pickles_through_the_cloudpickle_stand_in():
+    out = _py("import sys, math, pickle; from bifurc.backends import heyoka_backend as hb; hy = hb._import_heyoka()\n"
+              "class Rec:\n    def __init__(self): self.t = []\n"
+              "    def __call__(self, ta, t, d): self.t.append(t)\n"
+              "x = hy.make_vars('x')\n"
+              "ta = hy.taylor_adaptive([(x, -x)], [1.0], nt_events=[hy.nt_event(x - 0.5, Rec())])\n"
+              "print('cloudpickle' in sys.modules)\n"
+              "tb = pickle.loads(pickle.dumps(ta)); tb.propagate_until(2.0)\n"
+              "print(abs(tb.nt_events[0].callback.t[0] - math.log(2.0)) < 1e-14, 'cloudpickle' in sys.modules, "
+              "hy.get_serialization_backend().dumps is sys.modules['cloudpickle'].dumps)")
+    assert out == ["False", "True", "True", "True"]
