@@ -58,7 +58,8 @@ HIDDEN_WHILE_IMPORTING = ("sympy", "certifi")
 #:   heyoka's ~45 ms); heyoka takes its functions by name when it loads, so each is a stand-in
 #:   function;
 #: - cloudpickle (~6 ms, with logging), heyoka's serialiser of Python objects held by an
-#:   integrator (event callbacks), which only pickling or unpickling such an integrator uses.
+#:   integrator (event callbacks), which only pickling or unpickling such an integrator uses
+#:   (``heyoka.get_serialization_backend()`` then returns the stand-in, which answers for it).
 STAND_INS = {"heyoka._ensemble_impl": "functions", "cloudpickle": "module"}
 
 
