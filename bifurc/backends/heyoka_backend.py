@@ -68,8 +68,9 @@ def _stand_in(name: str, kind: str):
 
     ``kind == "functions"``: every name asked of it is a function that calls its namesake in the
     real module, imported on the first call. ``kind == "module"``: every name asked of it is the
-    real module's, imported on the first such request. Dunder names are not answered (the import
-    system asks for ``__spec__``). The stand-in leaves ``sys.modules`` before the real module loads.
+    real module's, imported on the first such request (dunder names too, but ``__path__``, which
+    the import system asks of a module it imports names from: a function stand-in answers no
+    dunder name). The stand-in leaves ``sys.modules`` before the real module loads.
     """
     import importlib
     import sys
@@ -82,7 +83,7 @@ def _stand_in(name: str, kind: str):
         return importlib.import_module(name)
 
     def __getattr__(attr):
-        if attr.startswith("__"):
+        if attr.startswith("__") and (kind == "functions" or attr == "__path__"):
             raise AttributeError(attr)
         if kind == "module":
             return getattr(real(), attr)

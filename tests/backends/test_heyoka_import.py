@@ -63,5 +63,6 @@ def test_an_integrator_with_a_python_callback_pickles_through_the_cloudpickle_st
               "print('cloudpickle' in sys.modules)\n"
               "tb = pickle.loads(pickle.dumps(ta)); tb.propagate_until(2.0)\n"
               "print(abs(tb.nt_events[0].callback.t[0] - math.log(2.0)) < 1e-14, 'cloudpickle' in sys.modules, "
-              "hy.get_serialization_backend().dumps is sys.modules['cloudpickle'].dumps)")
-    assert out == ["False", "True", "True", "True"]
+              "hy.get_serialization_backend().dumps is sys.modules['cloudpickle'].dumps, "
+              "hy.get_serialization_backend().__version__ == sys.modules['cloudpickle'].__version__)")
+    assert out == ["False", "True", "True", "True", "True"]
