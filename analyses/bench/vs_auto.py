@@ -11,7 +11,9 @@ ones in issue 14, measured on a 2-core machine of this kind, idle, 5 alternating
 
 For each task: the process wall time of the CLI command (a subprocess, caches warm, rounds
 alternating over the tasks, median), its CPU time (``resource.getrusage`` of the children,
-user + system) and the run's own time (``wall_s`` in its JSON); a cold first run with an
+user + system) and the run's own time (``wall_s`` in its JSON); the own time of the same
+run repeated in one Python session (its model and integrators loaded by a first run, no results
+kept: what the analysis costs from a Python prompt); a cold first run with an
 empty ``BIFURC_CACHE``; and the wall and CPU time of
 ``python -c "import bifurc; bifurc.load_model('capsule')"``.
 
@@ -94,6 +96,37 @@ def run_timed(argv, cache, root=ROOT):
         raise RuntimeError(f"{' '.join(argv)} failed ({proc.returncode}):\n{proc.stderr[-3000:]}")
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     return wall, cpu, proc.stdout
+
+
+#: A Python session (one process): each task run once to load its model and integrators, then
+#: ``repeat`` times timed; prints JSON {task: [[own wall_s, CPU s of the run], ...]}. No results are
+#: kept between runs (bifurc caches compiled code and models only, as AUTO's executable has them).
+SESSION_CODE = """
+import contextlib, io, json, sys, time
+from bifurc.cli.main import main
+tasks, repeat = json.loads(sys.argv[1]), int(sys.argv[2])
+out = {}
+for name, argv in tasks.items():
+    rows = []
+    for k in range(repeat + 1):
+        buf = io.StringIO()
+        c0 = time.process_time()
+        with contextlib.redirect_stdout(buf):
+            rc = main(argv)
+        cpu = time.process_time() - c0
+        if rc not in (0, None):
+            raise SystemExit(f"{name} failed ({rc})")
+        if k:
+            rows.append([json.loads(buf.getvalue())["wall_s"], cpu])
+    out[name] = rows
+print(json.dumps(out))
+"""
+
+
+def session_times(repeat, cache, root=ROOT):
+    """Own ``wall_s`` and CPU of each task run ``repeat`` times in one Python session (after a first run)."""
+    argv = [sys.executable, "-c", SESSION_CODE, json.dumps({t: TASKS[t].split() for t in TASKS}), str(repeat)]
+    return json.loads(run_timed(argv, cache, root)[2])
 
 
 def task_argv(task):
@@ -234,6 +267,13 @@ def measure(quick: bool = False, rounds: int | None = None, out_dir: Path | None
             if baseline:
                 w, c, _ = run_timed(IMPORT_CMD, base_warm, baseline)
                 res["baseline"]["import"]["wall"].append(w), res["baseline"]["import"]["cpu"].append(c)
+        sess = session_times(max(3, rounds), warm)
+        for task, rows in sess.items():
+            res["tasks"][task]["session_own"] = [r[0] for r in rows]
+            res["tasks"][task]["session_cpu"] = [r[1] for r in rows]
+        if baseline:
+            for task, rows in session_times(max(3, rounds), base_warm, baseline).items():
+                res["baseline"]["tasks"][task]["session_own"] = [r[0] for r in rows]
         if base_warm:
             shutil.rmtree(base_warm, ignore_errors=True)
     finally:
@@ -246,7 +286,7 @@ def measure(quick: bool = False, rounds: int | None = None, out_dir: Path | None
         REFERENCE.write_text(json.dumps(values, indent=1) + "\n")
     ref = json.loads(REFERENCE.read_text()) if REFERENCE.exists() else None
     for task, r in res["tasks"].items():
-        for k in ("wall", "cpu", "own"):
+        for k in ("wall", "cpu", "own", "session_own", "session_cpu"):
             r[k + "_median"] = statistics.median(r[k])
         r["points"] = _points(docs[task])
         diffs = compare(values[task], ref[task]) if ref and task in ref else None
@@ -257,29 +297,34 @@ def measure(quick: bool = False, rounds: int | None = None, out_dir: Path | None
     lines = [f"# bifurc beside AUTO-07p (issue 14; {rounds} warm rounds, medians; wall times are upper "
              "bounds on a shared machine)", "",
              "| task | AUTO wall | AUTO own (points) | bifurc wall | bifurc CPU | bifurc own `wall_s` (points)"
-             " | cold wall / CPU | values |", "|---|---|---|---|---|---|---|---|"]
+             " | own in a Python session (CPU) | cold wall / CPU | values |", "|---|---|---|---|---|---|---|---|---|"]
     for task, r in res["tasks"].items():
         aw, ao, ap = AUTO[task]
         lines.append(f"| {task} | {aw:.2f} s | {ao:.3f} s ({ap}) | {r['wall_median']:.2f} s | "
                      f"{r['cpu_median']:.2f} s | {r['own_median']:.3f} s ({r['points']}) | "
+                     f"{r['session_own_median']:.3f} s ({r['session_cpu_median']:.3f} s) | "
                      f"{r['cold_wall']:.2f} / {r['cold_cpu']:.2f} s | {r['values']} |")
     lines += ["", f"`import bifurc; bifurc.load_model('capsule')`: wall {imp['wall_median']:.3f} s, "
-              f"CPU {imp['cpu_median']:.3f} s (floor 0.2 s wall, idle machine)"]
+              f"CPU {imp['cpu_median']:.3f} s (floor 0.2 s wall, idle machine)", "",
+              "Own in a Python session: the run's `wall_s` (and its CPU time) when the task runs again in one "
+              "process (`bifurc.cli.main.main(argv)`), its model and integrators loaded by a first run and no "
+              "results kept: the cost of the analysis itself, as AUTO's own time is that of an executable with "
+              "the model compiled in."]
     if baseline:
         b = res["baseline"]
         lines += ["", f"Baseline `{baseline}` in the same rounds (medians; ratio = baseline / this):", "",
-                  "| task | wall | CPU | own `wall_s` |", "|---|---|---|---|"]
+                    "| task | wall | CPU | own `wall_s` | own in a session |", "|---|---|---|---|---|"]
         for task, r in b["tasks"].items():
             me = res["tasks"][task]
             cells = []
-            for k in ("wall", "cpu", "own"):
+            for k in ("wall", "cpu", "own", "session_own"):
                 r[k + "_median"] = statistics.median(r[k])
                 cells.append(f"{r[k + '_median']:.3f} s (x{r[k + '_median'] / me[k + '_median']:.2f})")
             lines.append(f"| {task} | " + " | ".join(cells) + " |")
         bi = b["import"]
         bi["wall_median"], bi["cpu_median"] = statistics.median(bi["wall"]), statistics.median(bi["cpu"])
         lines.append(f"| import + load_model | {bi['wall_median']:.3f} s (x{bi['wall_median'] / imp['wall_median']:.2f})"
-                     f" | {bi['cpu_median']:.3f} s (x{bi['cpu_median'] / imp['cpu_median']:.2f}) | |")
+                     f" | {bi['cpu_median']:.3f} s (x{bi['cpu_median'] / imp['cpu_median']:.2f}) | | |")
     lines.append(f"bytecode cache: {'on (private PYTHONPYCACHEPREFIX)' if bytecode else 'as the environment has it'}")
     try:
         load = os.getloadavg()
