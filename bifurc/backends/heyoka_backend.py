@@ -474,7 +474,8 @@ def cached_integrator(model, prefix, key_parts, build, timings=None):
     """
     from ..model.codegen import cache_dir
     _import_heyoka()
-    key = hashlib.sha256(repr((model.key, hy.__version__, prefix, key_parts)).encode()).hexdigest()[:24]
+    from .heyoka_expr import TRANSLATION
+    key = hashlib.sha256(repr((model.key, hy.__version__, prefix, key_parts, TRANSLATION)).encode()).hexdigest()[:24]
     if key in _MEM:
         return _MEM[key]
     path = cache_dir() / f"{prefix}_{model.name}_{key}.pickle"

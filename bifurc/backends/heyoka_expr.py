@@ -13,11 +13,25 @@ import operator
 
 import sympy as sp
 
-__all__ = ["to_heyoka", "model_symbol_map"]
+__all__ = ["to_heyoka", "model_symbol_map", "TRANSLATION"]
+
+#: version of the translation, part of every cached integrator's key (2: integer powers >= 3
+#: as products of squares)
+TRANSLATION = 2
 
 _FUNCS = {sp.exp: "exp", sp.log: "log", sp.sin: "sin", sp.cos: "cos", sp.tan: "tan",
           sp.asin: "asin", sp.acos: "acos", sp.atan: "atan", sp.sinh: "sinh", sp.cosh: "cosh",
           sp.tanh: "tanh", sp.asinh: "asinh", sp.acosh: "acosh", sp.atanh: "atanh", sp.erf: "erf"}
+
+
+def _int_power(b, k):
+    """``b**k`` (``k >= 1``) by squaring: heyoka's Taylor recursion of ``pow(b, k)`` divides by
+    ``b`` and is NaN where ``b`` is exactly 0 (a cubic of a state that starts at 0); its
+    ``b**2`` is a square, exact there."""
+    if k == 1:
+        return b
+    half = _int_power(b, k // 2)
+    return half ** 2 * b if k % 2 else half ** 2
 
 
 def model_symbol_map(model, hy, state_vars=None):
@@ -94,6 +108,8 @@ def to_heyoka(expr, symmap, hy):
                 return hy.sqrt(conv(b))
             if x == -sp.S.Half:
                 return 1.0 / hy.sqrt(conv(b))
+            if x.is_Integer and 3 <= int(x) <= 64:
+                return _int_power(conv(b), int(x))  # heyoka's b**3.0: NaN where b = 0 exactly
             if x.is_Integer:
                 return conv(b) ** int(x)
             return conv(b) ** conv(x)
