@@ -57,8 +57,11 @@ from ..continuation.problem import PointData, ZeroProblem, basic_violation
 __all__ = ["CycleCurveProblem", "continue_cycle_curve", "codim2_tests", "CURVES"]
 
 CURVES = ("LPC", "PD", "NS")
-#: default steps of cycle curves (each point costs integrations)
-CYCLE_STEPS = {"ds": 0.005, "ds_max": 0.5, "max_points": 200}
+#: default steps of cycle curves (each point costs integrations). ds_max 0.5: the arclength
+#: includes the period, which grows by ~ds per step towards a homoclinic loop; at 0.05 the PD
+#: curve of AUTO's demo tor took 1985 points to its ends (max_points 200 never reached them),
+#: at 0.5 it takes ~270 (analyses/bench/auto_demos.py)
+CYCLE_STEPS = {"ds": 0.005, "ds_max": 0.5, "max_points": 500}
 
 
 class CycleCurveProblem(ZeroProblem):
@@ -384,8 +387,8 @@ def continue_cycle_curve(base: "CycleContinuationProblem", sp: SpecialPoint, sec
     first_range, second_range : (float, float), optional
         Bounds of the two parameters (the curve ends where it leaves them).
     method, options
-        Default options: both directions, ``ds = 0.005``, ``ds_max = 0.05``,
-        200 points; ``option_kw`` override them.
+        Default options (``CYCLE_STEPS``): both directions, ``ds = 0.005``, ``ds_max = 0.5``,
+        500 points; ``option_kw`` override them.
     gradient : {"auto", "directional", "exact", "fd"}
         How the gradient of the defining function is computed (see
         :class:`CycleCurveProblem`).

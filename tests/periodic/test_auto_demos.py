@@ -1,0 +1,77 @@
+"""AUTO-07p's demo ``tor`` (models/tor.toml) through bifurc, against independent truth.
+
+- the origin's Hopf point (where the cycles end) against Routh-Hurwitz on the linear part;
+- the located PD, NS and LPC points of the asymmetric cycles by scipy's DOP853: the return
+  ``|phi_T(x0) - x0|`` and the monodromy from the variational equations with the Jacobian by
+  central differences of the right-hand side, which must show
+  the multiplier -1, a pair with ``mu_1 mu_2 = 1`` on the unit circle, a second multiplier 1;
+- the PD and LPC curves in ``(rn, be)`` end at the bounds of the ranges (not at the point limit)
+  within a point budget, their end rows PD / LPC points by the same scipy check.
+"""
+import numpy as np
+import pytest
+
+import bifurc
+from bifurc import run
+from bifurc.continuation import ContinuationOptions
+from bifurc.periodic import CycleContinuationProblem
+from bifurc.periodic.cycle_curves import continue_cycle_curve
+from bifurc.periodic.segments import continue_cycle_adaptive
+
+from analyses.bench.auto_demos import hopf_routh_hurwitz, multiplier_error, scipy_monodromy
+
+
+@pytest.fixture(scope="module")
+def tor():
+    m = bifurc.load_model("tor")
+    found = run.find_cycle(m, {"rn": -0.6}, run.CycleStart(from_integration=1000, x0=[0.1, 0.1, 0.1]))
+    prob = CycleContinuationProblem(found.problem, "rn", found.orbit)
+    branch, prob = continue_cycle_adaptive(prob, options=ContinuationOptions(
+        lam_min=-0.7, lam_max=-0.4, direction=0, ds=0.005, ds_max=0.05, max_points=400))
+    return m, prob, branch
+
+
+def test_tor_cubic_starts_at_zero():
+    """heyoka's pow(b, 3.0) was NaN where b = 0 exactly: (y - x)**3 at x = y (the demo's start)."""
+    m = bifurc.load_model("tor")
+    from scipy.integrate import solve_ivp
+    p = {"rn": -0.6}
+    tr = bifurc.integrate(m, [0.1, 0.1, 0.1], 50.0, p)
+    ref = solve_ivp(lambda t, y: m.rhs(y, p), (0, 50), [0.1, 0.1, 0.1], method="DOP853", rtol=1e-13, atol=1e-14)
+    assert np.max(np.abs(tr.x[-1] - ref.y[:, -1])) < 1e-8
+    assert np.all(bifurc.integrate(m, [0.0, 0.0, 0.0], 10.0, p).x[-1] == 0.0)  # the origin stays
+
+
+def test_tor_branch_points(tor):
+    m, prob, branch = tor
+    kinds = [s.kind for s in branch.special_points]
+    for k in ("PD", "NS", "LPC"):
+        assert k in kinds
+    assert branch.status.name == "HOPF"  # the cycles shrink onto the origin's Hopf point
+    hb = branch.points_of("HB")[0]
+    assert abs(hb.lam - hopf_routh_hurwitz(m.param_dict(hb.params))) < 1e-7
+    for k, tol in (("PD", 1e-6), ("NS", 1e-6), ("LPC", 1e-3)):  # LPC: a double multiplier 1
+        sp = branch.points_of(k)[0]
+        ret, mu = scipy_monodromy(m, sp.u[:3], sp.u[3], sp.params)
+        assert ret < 1e-9
+        assert multiplier_error(k, mu) < tol, (k, mu)
+    ns = branch.points_of("NS")[0]
+    _, mu = scipy_monodromy(m, ns.u[:3], ns.u[3], ns.params)
+    pair = mu[np.argsort(np.abs(mu - 1.0))[1:]]
+    assert np.all(np.abs(pair.imag) > 0.1) and np.allclose(np.abs(pair), 1.0, atol=1e-6)  # a torus pair
+
+
+@pytest.mark.parametrize("kind, budget, ends", [("PD", 400, ("be", "rn")), ("LPC", 200, ("be", "be"))])
+def test_tor_curves_reach_their_ends(tor, kind, budget, ends):
+    m, prob, branch = tor
+    sp = branch.points_of(kind)[0]
+    cb = continue_cycle_curve(prob, sp, "be", first_range=(-0.9, -0.4), second_range=(0.0, 2.0))
+    assert len(cb) <= budget
+    assert cb.status.name == "BOUNDARY" and cb.status_backward.name == "BOUNDARY"
+    msgs = (cb.message_backward, cb.message)
+    for name, msg in zip(ends, msgs):
+        assert f"bound {name} =" in msg, msgs
+    for i in (0, -1):
+        ret, mu = scipy_monodromy(m, cb.u[i, :3], cb.u[i, 3], cb.params[i])
+        assert ret < 1e-8
+        assert multiplier_error(kind, mu) < (1e-6 if kind == "PD" else 1e-3), (kind, i, mu)
