@@ -54,7 +54,7 @@ from ..continuation.defining import Borders
 from ..continuation.engine import PALC, ContinuationOptions, continuation
 from ..continuation.problem import PointData, ZeroProblem, basic_violation
 
-__all__ = ["CycleCurveProblem", "continue_cycle_curve", "codim2_tests", "CURVES"]
+__all__ = ["CycleCurveProblem", "continue_cycle_curve", "fit_segments", "codim2_tests", "CURVES"]
 
 CURVES = ("LPC", "PD", "NS")
 #: default steps of cycle curves (each point costs integrations). ds_max 0.5: the arclength
@@ -371,6 +371,32 @@ def codim2_tests(kind, mu) -> dict:
     return multiplier_tests("LP" if kind == "LPC" else kind, mu)
 
 
+def fit_segments(base: "CycleContinuationProblem", sp: SpecialPoint, policy=None):
+    """``(base, sp)`` on the shooting segments ``sp``'s own orbit needs, where ``base`` has more.
+
+    A branch of :func:`~bifurc.periodic.segments.continue_cycle_adaptive` hands over the problem
+    of its last piece, with the segments of its farthest orbit (AUTO's demo tor: 2000 points
+    spiralling into a Shilnikov loop, many segments); its rows, special points included, are
+    re-meshed to them. A curve through a mildly unstable orbit on that mesh costs every segment at
+    every point, and its arclength (over all mesh points) takes more steps: the tor demo's NS curve
+    took 934 points at 130 ms each. The count is :func:`~bifurc.periodic.segments.segments_for` the
+    point's own segment matrices (never more than ``base.N``); the point is re-meshed by
+    integrating from the old mesh (the curve's first correction polishes it).
+    """
+    from .segments import SegmentPolicy, _problem_with, segments_for
+    if base.N == 1:
+        return base, sp
+    p = np.asarray(sp.params, float)
+    w = np.asarray(sp.u, float)
+    _, Phis, *_ = base.sys.segments_eval(w, p)
+    k = segments_for(Phis, policy or SegmentPolicy())
+    if k >= base.N:
+        return base, sp
+    new = _problem_with(base, w, float(sp.lam), k, None)
+    u = np.asarray(new.u0, float)
+    return new, SpecialPoint(sp.kind, u, sp.lam, u[:base.n_states].copy(), p.copy(), sp.index, dict(sp.data))
+
+
 def continue_cycle_curve(base: "CycleContinuationProblem", sp: SpecialPoint, second: str, *,
                          first_range=None, second_range=None, method: PALC = PALC(),
                          options: ContinuationOptions | None = None, gradient: str = "auto",
@@ -402,6 +428,7 @@ def continue_cycle_curve(base: "CycleContinuationProblem", sp: SpecialPoint, sec
     from ..continuation.curves import default_options
     if options is None:
         options = default_options(second_range, dict(CYCLE_STEPS, **option_kw))
+    base, sp = fit_segments(base, sp)
     prob = CycleCurveProblem(base, sp, second, sp.kind, first_range=first_range, gradient=gradient)
     branch = continuation(prob, method, options)
     branch.kind = prob.kind

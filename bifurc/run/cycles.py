@@ -165,7 +165,7 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
                                  steps.engine_options(lo2, hi2, cycle=True, user=False, direction=0, check_counts=False),
                                  CYCLE_CURVES, where="cycle branch")
         diagram.add_branch(curve, f"{sp.kind} curve in ({vary}, {second.name})")
-        cols.append(prob.n - 1)
+        cols.append(curve.u.shape[1] - 2)  # (x.., T, p1): the curve may have fewer segments than prob
     return ContinuationRun(diagram, model, params, vary, lam_range, second, cols, dict(problem.winding_map),
                            orbit, time.perf_counter() - t0)
 

@@ -159,7 +159,7 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
         _, branch = follow_point(problem, one, SecondParameter(second.name, second.range, sp.kind), lam_range,
                                  opts, kinds)
         diagram.add_branch(branch, f"{sp.kind} curve in ({vary}, {second.name}) from label {label}")
-        cols.append(col)
+        cols.append(None if col is None else branch.u.shape[1] - 2)  # cycles: (x.., T, p1), its own segments
     elif on_equilibria and sp.kind == "HB":
         from ..periodic.continuation import CycleContinuationProblem, finish_cycle_branch, start_at_hopf
         from .cycles import add_orbit_profiles

@@ -75,3 +75,19 @@ def test_tor_curves_reach_their_ends(tor, kind, budget, ends):
         ret, mu = scipy_monodromy(m, cb.u[i, :3], cb.u[i, 3], cb.params[i])
         assert ret < 1e-8
         assert multiplier_error(kind, mu) < (1e-6 if kind == "PD" else 1e-3), (kind, i, mu)
+
+
+def test_curve_from_a_finer_mesh_uses_the_segments_its_point_needs(tor):
+    """A PD point handed over on 4 shooting segments (as an adaptive branch does) is followed on the
+    segments its orbit needs (fewer), to the same end as from single shooting."""
+    from bifurc.periodic import MultipleShooting, continue_cycle, solve_cycle
+    from bifurc.periodic.segments import _problem_with
+    m, prob, branch = tor
+    sp = branch.points_of("PD")[0]
+    fine = _problem_with(prob, sp.u, sp.lam, 4, None)
+    sp4 = type(sp)(sp.kind, np.asarray(fine.u0, float), sp.lam, np.asarray(fine.u0[:3], float), sp.params, 0, {})
+    one = continue_cycle_curve(prob, sp, "be", first_range=(-0.9, -0.4), second_range=(0.0, 2.0), direction=-1)
+    four = continue_cycle_curve(fine, sp4, "be", first_range=(-0.9, -0.4), second_range=(0.0, 2.0), direction=-1)
+    assert four.u.shape[1] < 4 * 3 + 2  # (x_0 .. x_{k-1}, T, rn) with k < 4 (the policy's count: 2)
+    assert one.status.name == four.status.name == "BOUNDARY"
+    assert abs(one.u[-1, -1] - four.u[-1, -1]) < 1e-8 and abs(one.lam[-1] - four.lam[-1]) < 1e-8
