@@ -38,6 +38,8 @@ curves; LPPD and PDNS on PD curves. Their ``data``: ``period``,
 """
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from .. import spectrum
@@ -53,6 +55,7 @@ from ..continuation.curves import critical_multipliers, multiplier_tests, pair_e
 from ..continuation.defining import Borders
 from ..continuation.engine import PALC, ContinuationOptions, continuation
 from ..continuation.problem import PointData, ZeroProblem, basic_violation
+from ..newton import NewtonOptions
 
 __all__ = ["CycleCurveProblem", "continue_cycle_curve", "fit_segments", "codim2_tests", "CURVES"]
 
@@ -61,7 +64,12 @@ CURVES = ("LPC", "PD", "NS")
 #: includes the period, which grows by ~ds per step towards a homoclinic loop; at 0.05 the PD
 #: curve of AUTO's demo tor took 1985 points to its ends (max_points 200 never reached them),
 #: at 0.5 it takes ~270 (analyses/bench/auto_demos.py)
-CYCLE_STEPS = {"ds": 0.005, "ds_max": 0.5, "max_points": 500}
+#: Newton with one halving of a step that does not decrease the residual (the engine's default
+#: halves up to 8 times, each a full variational evaluation; a corrector that does not descend
+#: is cheaper retried from a shorter continuation step: tor demo NS curve 15.3 -> 9.7
+#: Jacobians per point, the same curve and ends)
+CYCLE_NEWTON = NewtonOptions(tol=1e-10, step_tol=1e-7, max_iter=10, max_halvings=1)
+CYCLE_STEPS = {"ds": 0.005, "ds_max": 0.5, "max_points": 500, "newton": CYCLE_NEWTON}
 
 
 class CycleCurveProblem(ZeroProblem):
@@ -414,7 +422,8 @@ def continue_cycle_curve(base: "CycleContinuationProblem", sp: SpecialPoint, sec
         Bounds of the two parameters (the curve ends where it leaves them).
     method, options
         Default options (``CYCLE_STEPS``): both directions, ``ds = 0.005``, ``ds_max = 0.5``,
-        500 points; ``option_kw`` override them.
+        500 points, ``CYCLE_NEWTON``; ``option_kw`` override them. Given ``options`` with the
+        engine's default Newton options get ``CYCLE_NEWTON``.
     gradient : {"auto", "directional", "exact", "fd"}
         How the gradient of the defining function is computed (see
         :class:`CycleCurveProblem`).
@@ -428,6 +437,8 @@ def continue_cycle_curve(base: "CycleContinuationProblem", sp: SpecialPoint, sec
     from ..continuation.curves import default_options
     if options is None:
         options = default_options(second_range, dict(CYCLE_STEPS, **option_kw))
+    elif options.newton == ContinuationOptions().newton:  # the engine's default: the curves' own
+        options = dataclasses.replace(options, newton=CYCLE_NEWTON)
     base, sp = fit_segments(base, sp)
     prob = CycleCurveProblem(base, sp, second, sp.kind, first_range=first_range, gradient=gradient)
     branch = continuation(prob, method, options)
