@@ -26,8 +26,9 @@ points; against issue 14's floor (20 ms per point of an LPC/PD/NS curve of a 3- 
 - MATCONT's manual values for the same system with its symmetry broken (``z' = y + 0.001``:
   LPC -0.5844928, NS -0.5957506, PD -0.6146817) are printed beside, for orientation only.
 
-``--baseline`` also runs the curves with the previous default steps (``ds_max = 0.05``), in the
-same run. Usage: ``python analyses/bench/auto_demos.py [--quick] [--baseline] [--out DIR]``;
+``--baseline`` also runs the curves with the previous default steps (``ds_max = 0.05``, the
+engine's Newton with 8 halvings, 2000 points as the run layer allows), in the same run (the
+one-segment NS test from periodic QR, the other change, is not switchable). Usage: ``python analyses/bench/auto_demos.py [--quick] [--baseline] [--out DIR]``;
 writes ``auto_demos.md`` and ``auto_demos.json`` to ``analyses/bench/out`` (or ``--out``).
 """
 from __future__ import annotations
@@ -179,8 +180,9 @@ def main(argv=None):
                         if k not in ("kind", "rn", "period")))
     rows = []
     repeats = 1 if a.quick else 3
-    configs = [("default", {})] + ([("ds_max 0.05 (before)", {"ds_max": 0.05, "max_points": 2000})]
-                                   if a.baseline else [])
+    from bifurc.continuation import ContinuationOptions
+    before = {"ds_max": 0.05, "max_points": 2000, "newton": ContinuationOptions().newton}
+    configs = [("default", {})] + ([("before: ds_max 0.05, engine Newton", before)] if a.baseline else [])
     for kind in ("PD", "NS", "LPC"):
         sp = branch.points_of(kind)[0]
         for label, steps in configs:

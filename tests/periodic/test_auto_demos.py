@@ -91,3 +91,27 @@ def test_curve_from_a_finer_mesh_uses_the_segments_its_point_needs(tor):
     assert four.u.shape[1] < 4 * 3 + 2  # (x_0 .. x_{k-1}, T, rn) with k < 4 (the policy's count: 2)
     assert one.status.name == four.status.name == "BOUNDARY"
     assert abs(one.u[-1, -1] - four.u[-1, -1]) < 1e-8 and abs(one.lam[-1] - four.lam[-1]) < 1e-8
+
+
+def test_tor_ns_curve_ends_and_work(tor, monkeypatch):
+    """The torus curve reaches rn = -0.9 both ways, past its two R1 points (where the pair turns real,
+    checked by scipy: both nontrivial multipliers near 1), within 120 points and 12 Jacobians a point."""
+    from bifurc.periodic.cycle_curves import CycleCurveProblem
+    m, prob, branch = tor
+    calls = [0]
+    orig = CycleCurveProblem._residual_jacobian
+
+    def counted(self, u, lam):
+        calls[0] += 1
+        return orig(self, u, lam)
+    monkeypatch.setattr(CycleCurveProblem, "_residual_jacobian", counted)
+    cb = continue_cycle_curve(prob, branch.points_of("NS")[0], "be", first_range=(-0.9, -0.4), second_range=(0.0, 2.0))
+    assert len(cb) <= 120 and calls[0] <= 12 * len(cb)
+    for msg in (cb.message, cb.message_backward):
+        assert "bound rn = -0.9" in msg
+    r1 = [s for s in cb.special_points if s.kind == "R1"]
+    assert len(r1) == 2
+    for s in r1:
+        _, mu = scipy_monodromy(m, s.u[:3], s.u[3], s.params)
+        rest = np.delete(mu, np.argmin(np.abs(mu - 1.0)))
+        assert np.all(np.abs(rest - 1.0) < 2e-2), mu
