@@ -1,4 +1,4 @@
-"""AUTO-07p's own demos run through bifurc: the cycle curves (LPC, PD, NS) of demo ``tor``.
+"""AUTO-07p's own demos run through bifurc: the cycle curves (LPC, PD, NS) of demo ``tor``, LPC of ``plp``.
 
 Demo ``tor`` (auto-07p/auto-07p ``demos/tor``: ``tor.f90``, ``tor.auto``, ``c.tor*``; the
 electronic oscillator of Freire, Rodriguez-Luis, Gamero and Ponce, Physica D 62, 1993), as
@@ -152,6 +152,38 @@ def curve_row(model, kind, cb, wall, cpu, label):
             "floor_ok": reached and 1e3 * cpu / len(cb) <= FLOOR_MS}
 
 
+def plp_demo():
+    """AUTO's demo plp (``models/plp.toml``, 2 states): the equilibria in rho from the demo's start,
+    the cycles from the first Hopf point, their first fold (LP1) followed in (rho, s0), s0 in [100, 120]
+    (AUTO's UZSTOP s0 = 109 on one side). Started here on the cycle problem of the branch (the run
+    layer's start stalls at the curve's cusp of cycles: see the report)."""
+    import bifurc
+    from bifurc import run
+    from bifurc.continuation import ContinuationOptions
+    from bifurc.periodic.continuation import CycleContinuationProblem, start_at_hopf
+    from bifurc.periodic.cycle_curves import continue_cycle_curve
+    from bifurc.periodic.segments import continue_cycle_adaptive
+    m = bifurc.load_model("plp")
+    eq = run.continue_equilibria(m, "rho", (0.5, 6.0), params={"rho": 2.021628},
+                                 start=run.EquilibriumStart([45.55974, 177.7987]))
+    hb = eq.branches[0].points_of("HB")[0]
+    problem, orbit, phase, direction = start_at_hopf(m, hb.params, "rho", hb.state)
+    prob = CycleContinuationProblem(problem, "rho", orbit, phase)
+    br, prob = continue_cycle_adaptive(prob, options=ContinuationOptions(
+        lam_min=0.5, lam_max=6.0, direction=direction, ds=0.01, ds_max=0.2, max_points=500))
+    sp = br.points_of("LPC")[0]
+    c = check(m, "LPC", sp.u, sp.params)
+    t0, c0 = time.perf_counter(), time.process_time()
+    cb = continue_cycle_curve(prob, sp, "s0", first_range=(0.5, 6.0), second_range=(100.0, 120.0))
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    ends = [(str(cb.status_backward), cb.message_backward), (str(cb.status), cb.message)]
+    return {"curve": "LPC (plp)", "steps": "default", "points": len(cb), "wall_s": wall, "cpu_s": cpu,
+            "ms_per_point_wall": 1e3 * wall / len(cb), "ms_per_point_cpu": 1e3 * cpu / len(cb), "ends": ends,
+            "reached_ends": all(st != "max_points" for st, _ in ends), "codim2": [],
+            "located_rho": float(sp.lam), "located_multiplier_error": c["multiplier_error"],
+            "floor_ok": all(st != "max_points" for st, _ in ends) and 1e3 * cpu / len(cb) <= FLOOR_MS}
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="the curves once (default: the fastest of 3)")
@@ -198,6 +230,11 @@ def main(argv=None):
                 f"codim-2 {[(k, round(x, 6), round(y, 6)) for k, x, y in r['codim2']]}; end rows' scipy "
                 f"multiplier errors {['%.1e' % e['scipy_multiplier_error'] for e in r['end_rows']]}; "
                 f"floor {'met' if r['floor_ok'] else 'NOT met'}")
+    plp = plp_demo()
+    rows.append(plp)
+    log(f"plp LPC curve in (rho, s0): {plp['points']} points, {plp['ms_per_point_wall']:.1f} ms/point wall, "
+        f"{plp['ms_per_point_cpu']:.1f} ms CPU; ends: {plp['ends'][0][1]} / {plp['ends'][1][1]}; LPC at rho = "
+        f"{plp['located_rho']:.8f} (scipy multiplier error {plp['located_multiplier_error']:.1e})")
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     doc = {"demo": "tor", "branch": {"points": len(branch), "wall_s": bw, "cpu_s": bc}, "located": located,
