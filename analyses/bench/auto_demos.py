@@ -184,6 +184,24 @@ def plp_demo():
             "floor_ok": all(st != "max_points" for st, _ in ends) and 1e3 * cpu / len(cb) <= FLOOR_MS}
 
 
+def plp_run_layer():
+    """The same curve as :func:`plp_demo` the way the CLI runs it (``run.continue_cycles`` from the Hopf
+    point, the run layer's steps): known to stall at the curve's cusp of cycles (rho ~ 5.679,
+    s0 ~ 106.746) until the point limit; reported as it is."""
+    from bifurc import run
+    t0, c0 = time.perf_counter(), time.process_time()
+    r = run.continue_cycles("plp", "rho", (0.5, 6.0), params={"rho": 2.021628},
+                            start=run.CycleStart(from_hopf=True, equilibrium=run.EquilibriumStart([45.55974, 177.7987])),
+                            second=run.SecondParameter("s0", (100.0, 120.0), "LPC"))
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    cb = r.branches[-1]
+    ends = [(str(cb.status_backward), cb.message_backward), (str(cb.status), cb.message)]
+    ok = all(st != "max_points" for st, _ in ends)
+    return {"curve": "LPC (plp, run layer)", "steps": "run layer", "points": len(cb), "wall_s": wall, "cpu_s": cpu,
+            "ms_per_point_wall": 1e3 * wall / len(cb), "ms_per_point_cpu": 1e3 * cpu / len(cb), "ends": ends,
+            "reached_ends": ok, "codim2": [], "floor_ok": ok and 1e3 * cpu / len(cb) <= FLOOR_MS}
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="the curves once (default: the fastest of 3)")
@@ -235,6 +253,10 @@ def main(argv=None):
     log(f"plp LPC curve in (rho, s0): {plp['points']} points, {plp['ms_per_point_wall']:.1f} ms/point wall, "
         f"{plp['ms_per_point_cpu']:.1f} ms CPU; ends: {plp['ends'][0][1]} / {plp['ends'][1][1]}; LPC at rho = "
         f"{plp['located_rho']:.8f} (scipy multiplier error {plp['located_multiplier_error']:.1e})")
+    rl = plp_run_layer()
+    rows.append(rl)
+    log(f"plp LPC curve via run.continue_cycles: {rl['points']} points, {rl['ms_per_point_cpu']:.1f} ms CPU/point "
+        f"(with its branch); ends: {rl['ends'][0][1]} / {rl['ends'][1][1]}")
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     doc = {"demo": "tor", "branch": {"points": len(branch), "wall_s": bw, "cpu_s": bc}, "located": located,
