@@ -155,8 +155,7 @@ def curve_row(model, kind, cb, wall, cpu, label):
 def plp_demo():
     """AUTO's demo plp (``models/plp.toml``, 2 states): the equilibria in rho from the demo's start,
     the cycles from the first Hopf point, their first fold (LP1) followed in (rho, s0), s0 in [100, 120]
-    (AUTO's UZSTOP s0 = 109 on one side). Started here on the cycle problem of the branch (the run
-    layer's start stalls at the curve's cusp of cycles: see the report)."""
+    (AUTO's UZSTOP s0 = 109 on one side), on the cycle problem of the branch."""
     import bifurc
     from bifurc import run
     from bifurc.continuation import ContinuationOptions
@@ -186,8 +185,9 @@ def plp_demo():
 
 def plp_run_layer():
     """The same curve as :func:`plp_demo` the way the CLI runs it (``run.continue_cycles`` from the Hopf
-    point, the run layer's steps): known to stall at the curve's cusp of cycles (rho ~ 5.679,
-    s0 ~ 106.746) until the point limit; reported as it is."""
+    point, the run layer's steps). It stalled at the curve's cusp of cycles (rho ~ 5.679, s0 ~ 106.746)
+    until the point limit, 2071 points, before the section stopped moving where the phase shift
+    dominates the tangent (``CycleCurveProblem._phase_shift_dominates``)."""
     from bifurc import run
     t0, c0 = time.perf_counter(), time.process_time()
     r = run.continue_cycles("plp", "rho", (0.5, 6.0), params={"rho": 2.021628},

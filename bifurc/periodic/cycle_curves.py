@@ -301,7 +301,7 @@ class CycleCurveProblem(ZeroProblem):
 
     def update(self, point: PointData):
         moved = False
-        if self.moving_phase:
+        if self.moving_phase and not self._phase_shift_dominates(point):
             phase = move_section(self.base.sys, point, self.params(point.u, point.lam), self.m - 1)
             if phase is not None:
                 self.phase, moved = phase, True
@@ -310,6 +310,28 @@ class CycleCurveProblem(ZeroProblem):
             Phis = self.base.sys.factors_from_jacobian(point.Ju[:self.m, :self.m])
             self.borders.adapt(self._matrix(Phis, point.Ju[:self.m, :self.m]))
         return moved
+
+    def _phase_shift_dominates(self, point: PointData) -> bool:
+        """Whether moving the section through ``point`` would turn its tangent by more than ~17 degrees.
+
+        :func:`~bifurc.periodic.phase.move_section` takes the phase shift along the orbit out of the
+        tangent. Where the curve's motion is mostly that shift (near a cusp of cycles, where ``x_0``
+        slides along the orbit faster than the orbit changes), the new tangent turns so far from the
+        old one that the engine rejects every step as too sharp, down to the minimum step (AUTO's demo
+        plp from the run layer: 1900 points at s = 58.8232). The section is then kept for this point.
+        """
+        b = self.base.sys
+        n = b.n
+        X, _ = b.unpack(np.asarray(point.u[:b.size], float))
+        p = self.params(point.u, point.lam)
+        fs = [np.asarray(b.f(x, p), float) for x in X]
+        nf = float(np.linalg.norm(fs[0]))
+        if not (np.isfinite(nf) and nf > 0):
+            return False
+        t = np.asarray(point.tangent, float)
+        shift_norm = float(np.sqrt(sum(float(f @ f) for f in fs)))
+        part = abs(float(fs[0] @ t[:n])) / nf ** 2 * shift_norm
+        return part > 0.3 * float(np.linalg.norm(t))
 
     def get_state(self) -> dict:
         state = {"phase": [np.array(self.phase[0], float), np.array(self.phase[1], float)]}
@@ -360,6 +382,10 @@ class CycleCurveProblem(ZeroProblem):
 
     def accept_special(self, kind, point: PointData):
         mu = np.asarray(point.eigenvalues, complex)
+        if kind in ("R1", "R2", "R3", "R4") and abs(codim2_tests(self.kind_name, mu)[kind]) > 1e-3:
+            # the trace t = mu_1 + mu_2 changed sign across a step without a zero on it (a step over the
+            # sharp turn of a torus curve at its R1 point: t - 2 = 2.3e-3 at the 'located' point)
+            return False, {"unconfirmed": True}
         if pair_event("map", self.kind_name, kind) and not pair_is_complex(
                 "map", np.delete(mu, critical_multipliers(self.kind_name, mu))):
             return False, {"neutral_saddle": True}
