@@ -115,3 +115,21 @@ def test_tor_ns_curve_ends_and_work(tor, monkeypatch):
         _, mu = scipy_monodromy(m, s.u[:3], s.u[3], s.params)
         rest = np.delete(mu, np.argmin(np.abs(mu - 1.0)))
         assert np.all(np.abs(rest - 1.0) < 2e-2), mu
+
+
+def test_plp_lpc_curve_through_its_cusp_from_the_run_layer():
+    """AUTO's demo plp the way the CLI runs it: the cycles from the first Hopf point, their first fold
+    (scipy: a second multiplier 1), its curve in (rho, s0) reaching s0 = 100 both ways (it stalled at its
+    cusp of cycles, rho ~ 5.679, to the 2000-point limit) within 400 points."""
+    r = run.continue_cycles("plp", "rho", (0.5, 6.0), params={"rho": 2.021628},
+                            start=run.CycleStart(from_hopf=True, equilibrium=run.EquilibriumStart([45.55974, 177.7987])),
+                            second=run.SecondParameter("s0", (100.0, 120.0), "LPC"))
+    m = bifurc.load_model("plp")
+    lpc = r.branches[1].points_of("LPC")[0]
+    ret, mu = scipy_monodromy(m, lpc.u[:2], lpc.u[2], lpc.params)
+    assert ret < 1e-8 and multiplier_error("LPC", mu) < 1e-3
+    cb = r.branches[-1]
+    assert len(cb) <= 400
+    for msg in (cb.message, cb.message_backward):
+        assert "bound s0 = 100" in msg
+    assert cb.u[:, -1].max() > 5.6  # through the cusp's side of the curve
