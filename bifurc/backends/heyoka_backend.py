@@ -451,6 +451,12 @@ def _event_key(events):
     return [(srepr(e.expr), e.direction, e.terminal) for e in events]
 
 
+#: version of heyoka_expr's translation, part of every cached integrator's key (2: integer powers
+#: >= 3 as products of squares). Here, not there: importing heyoka_expr imports sympy (0.39 s), which
+#: a cached integrator does not need.
+TRANSLATION = 2
+
+
 def cached_integrator(model, prefix, key_parts, build, timings=None):
     """A compiled heyoka integrator, from memory, from the disk cache, or from ``build()``.
 
@@ -474,7 +480,6 @@ def cached_integrator(model, prefix, key_parts, build, timings=None):
     """
     from ..model.codegen import cache_dir
     _import_heyoka()
-    from .heyoka_expr import TRANSLATION
     key = hashlib.sha256(repr((model.key, hy.__version__, prefix, key_parts, TRANSLATION)).encode()).hexdigest()[:24]
     if key in _MEM:
         return _MEM[key]

@@ -13,11 +13,7 @@ import operator
 
 import sympy as sp
 
-__all__ = ["to_heyoka", "model_symbol_map", "TRANSLATION"]
-
-#: version of the translation, part of every cached integrator's key (2: integer powers >= 3
-#: as products of squares)
-TRANSLATION = 2
+__all__ = ["to_heyoka", "model_symbol_map"]
 
 _FUNCS = {sp.exp: "exp", sp.log: "log", sp.sin: "sin", sp.cos: "cos", sp.tan: "tan",
           sp.asin: "asin", sp.acos: "acos", sp.atan: "atan", sp.sinh: "sinh", sp.cosh: "cosh",

@@ -22,3 +22,18 @@ def test_power_from_zero_and_closed_form(tmp_path, k):
     exact = (x0 ** (1 - k) + (k - 1) * t) ** (1.0 / (1 - k))
     x = bifurc.integrate(m, [x0], t, {"a": -1.0}).x[-1][0]
     assert abs(x - exact) < 1e-13
+
+
+def test_cached_integrator_key_needs_no_sympy(tmp_path):
+    """The translation's version in the cache key must not import the translation (it imports
+    sympy: 0.39 s of a cached run)."""
+    import os
+    import subprocess
+    import sys
+    code = ("import sys, bifurc; m = bifurc.load_model('lorenz'); bifurc.integrate(m, [1.0, 1.0, 1.0], 1.0); "
+            "print('sympy' in sys.modules)")
+    env = dict(os.environ, BIFURC_CACHE=str(tmp_path))
+    for expected in ("True", "False"):  # the first run builds (sympy), the second loads
+        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+        assert out.returncode == 0, out.stderr
+        assert out.stdout.strip().splitlines()[-1] == expected
