@@ -38,6 +38,8 @@ curves; LPPD and PDNS on PD curves. Their ``data``: ``period``,
 """
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from .. import spectrum
@@ -53,12 +55,21 @@ from ..continuation.curves import critical_multipliers, multiplier_tests, pair_e
 from ..continuation.defining import Borders
 from ..continuation.engine import PALC, ContinuationOptions, continuation
 from ..continuation.problem import PointData, ZeroProblem, basic_violation
+from ..newton import NewtonOptions
 
-__all__ = ["CycleCurveProblem", "continue_cycle_curve", "codim2_tests", "CURVES"]
+__all__ = ["CycleCurveProblem", "continue_cycle_curve", "fit_segments", "codim2_tests", "CURVES"]
 
 CURVES = ("LPC", "PD", "NS")
-#: default steps of cycle curves (each point costs integrations)
-CYCLE_STEPS = {"ds": 0.005, "ds_max": 0.05, "max_points": 200}
+#: default steps of cycle curves (each point costs integrations). ds_max 0.5: the arclength
+#: includes the period, which grows by ~ds per step towards a homoclinic loop; at 0.05 the PD
+#: curve of AUTO's demo tor took 1985 points to its ends (max_points 200 never reached them),
+#: at 0.5 it takes ~270 (analyses/bench/auto_demos.py)
+#: Newton with one halving of a step that does not decrease the residual (the engine's default
+#: halves up to 8 times, each a full variational evaluation; a corrector that does not descend
+#: is cheaper retried from a shorter continuation step: tor demo NS curve 15.3 -> 9.7
+#: Jacobians per point, the same curve and ends)
+CYCLE_NEWTON = NewtonOptions(tol=1e-10, step_tol=1e-7, max_iter=10, max_halvings=1)
+CYCLE_STEPS = {"ds": 0.005, "ds_max": 0.5, "max_points": 500, "newton": CYCLE_NEWTON}
 
 
 class CycleCurveProblem(ZeroProblem):
@@ -185,8 +196,19 @@ class CycleCurveProblem(ZeroProblem):
     def _g(self, e):
         if self.borders is not None:
             return self.borders.solve(self._matrix(e["Phis"], self._shoot_jac(e)))[2]
-        mu = periodic_qr(list(e["Phis"]), flow_directions=[self.base.sys.f(x, e["p"]) for x in e["X"]]).multipliers
-        return spectrum.ns_test(mu)
+        return spectrum.ns_test(self._nontrivial_multipliers(e))
+
+    def _nontrivial_multipliers(self, e):
+        """The nontrivial multipliers at an evaluation ``e`` (the trivial one split off by the flow
+        direction). One segment: the eigenvalues of ``P^T M P`` (``P`` an orthonormal complement of
+        ``f(x_0)``), which is what periodic QR converges to on one factor without its sweeps (2.6 ms
+        of an NS curve's 4 ms Jacobian on AUTO's tor demo); several: periodic QR."""
+        Phis = e["Phis"]
+        if len(Phis) == 1:
+            f = np.asarray(self.base.sys.f(e["X"][0], e["p"]), float)
+            P = np.linalg.qr(f.reshape(-1, 1), mode="complete")[0][:, 1:]
+            return np.linalg.eigvals(P.T @ np.asarray(Phis[0], float) @ P).astype(complex)
+        return periodic_qr(list(Phis), flow_directions=[self.base.sys.f(x, e["p"]) for x in e["X"]]).multipliers
 
     def defining_gradient(self, u, lam, g0, d=None, e=None):
         """Gradient of ``g`` in ``(u, lam)``: ``(dg/du (n,), dg/dlam)``.
@@ -279,7 +301,7 @@ class CycleCurveProblem(ZeroProblem):
 
     def update(self, point: PointData):
         moved = False
-        if self.moving_phase:
+        if self.moving_phase and not self._phase_shift_dominates(point):
             phase = move_section(self.base.sys, point, self.params(point.u, point.lam), self.m - 1)
             if phase is not None:
                 self.phase, moved = phase, True
@@ -288,6 +310,28 @@ class CycleCurveProblem(ZeroProblem):
             Phis = self.base.sys.factors_from_jacobian(point.Ju[:self.m, :self.m])
             self.borders.adapt(self._matrix(Phis, point.Ju[:self.m, :self.m]))
         return moved
+
+    def _phase_shift_dominates(self, point: PointData) -> bool:
+        """Whether moving the section through ``point`` would turn its tangent by more than ~17 degrees.
+
+        :func:`~bifurc.periodic.phase.move_section` takes the phase shift along the orbit out of the
+        tangent. Where the curve's motion is mostly that shift (near a cusp of cycles, where ``x_0``
+        slides along the orbit faster than the orbit changes), the new tangent turns so far from the
+        old one that the engine rejects every step as too sharp, down to the minimum step (AUTO's demo
+        plp from the run layer: 1900 points at s = 58.8232). The section is then kept for this point.
+        """
+        b = self.base.sys
+        n = b.n
+        X, _ = b.unpack(np.asarray(point.u[:b.size], float))
+        p = self.params(point.u, point.lam)
+        fs = [np.asarray(b.f(x, p), float) for x in X]
+        nf = float(np.linalg.norm(fs[0]))
+        if not (np.isfinite(nf) and nf > 0):
+            return False
+        t = np.asarray(point.tangent, float)
+        shift_norm = float(np.sqrt(sum(float(f @ f) for f in fs)))
+        part = abs(float(fs[0] @ t[:n])) / nf ** 2 * shift_norm
+        return part > 0.3 * float(np.linalg.norm(t))
 
     def get_state(self) -> dict:
         state = {"phase": [np.array(self.phase[0], float), np.array(self.phase[1], float)]}
@@ -338,6 +382,10 @@ class CycleCurveProblem(ZeroProblem):
 
     def accept_special(self, kind, point: PointData):
         mu = np.asarray(point.eigenvalues, complex)
+        if kind in ("R1", "R2", "R3", "R4") and abs(codim2_tests(self.kind_name, mu)[kind]) > 1e-3:
+            # the trace t = mu_1 + mu_2 changed sign across a step without a zero on it (a step over the
+            # sharp turn of a torus curve at its R1 point: t - 2 = 2.3e-3 at the 'located' point)
+            return False, {"unconfirmed": True}
         if pair_event("map", self.kind_name, kind) and not pair_is_complex(
                 "map", np.delete(mu, critical_multipliers(self.kind_name, mu))):
             return False, {"neutral_saddle": True}
@@ -357,6 +405,32 @@ def codim2_tests(kind, mu) -> dict:
     return multiplier_tests("LP" if kind == "LPC" else kind, mu)
 
 
+def fit_segments(base: "CycleContinuationProblem", sp: SpecialPoint, policy=None):
+    """``(base, sp)`` on the shooting segments ``sp``'s own orbit needs, where ``base`` has more.
+
+    A branch of :func:`~bifurc.periodic.segments.continue_cycle_adaptive` hands over the problem
+    of its last piece, with the segments of its farthest orbit (AUTO's demo tor: 2000 points
+    spiralling into a Shilnikov loop, many segments); its rows, special points included, are
+    re-meshed to them. A curve through a mildly unstable orbit on that mesh costs every segment at
+    every point, and its arclength (over all mesh points) takes more steps: the tor demo's NS curve
+    took 934 points at 130 ms each. The count is :func:`~bifurc.periodic.segments.segments_for` the
+    point's own segment matrices (never more than ``base.N``); the point is re-meshed by
+    integrating from the old mesh (the curve's first correction polishes it).
+    """
+    from .segments import SegmentPolicy, _problem_with, segments_for
+    if base.N == 1:
+        return base, sp
+    p = np.asarray(sp.params, float)
+    w = np.asarray(sp.u, float)
+    _, Phis, *_ = base.sys.segments_eval(w, p)
+    k = segments_for(Phis, policy or SegmentPolicy())
+    if k >= base.N:
+        return base, sp
+    new = _problem_with(base, w, float(sp.lam), k, None)
+    u = np.asarray(new.u0, float)
+    return new, SpecialPoint(sp.kind, u, sp.lam, u[:base.n_states].copy(), p.copy(), sp.index, dict(sp.data))
+
+
 def continue_cycle_curve(base: "CycleContinuationProblem", sp: SpecialPoint, second: str, *,
                          first_range=None, second_range=None, method: PALC = PALC(),
                          options: ContinuationOptions | None = None, gradient: str = "auto",
@@ -373,8 +447,9 @@ def continue_cycle_curve(base: "CycleContinuationProblem", sp: SpecialPoint, sec
     first_range, second_range : (float, float), optional
         Bounds of the two parameters (the curve ends where it leaves them).
     method, options
-        Default options: both directions, ``ds = 0.005``, ``ds_max = 0.05``,
-        200 points; ``option_kw`` override them.
+        Default options (``CYCLE_STEPS``): both directions, ``ds = 0.005``, ``ds_max = 0.5``,
+        500 points, ``CYCLE_NEWTON``; ``option_kw`` override them. Given ``options`` with the
+        engine's default Newton options get ``CYCLE_NEWTON``.
     gradient : {"auto", "directional", "exact", "fd"}
         How the gradient of the defining function is computed (see
         :class:`CycleCurveProblem`).
@@ -388,6 +463,9 @@ def continue_cycle_curve(base: "CycleContinuationProblem", sp: SpecialPoint, sec
     from ..continuation.curves import default_options
     if options is None:
         options = default_options(second_range, dict(CYCLE_STEPS, **option_kw))
+    elif options.newton == ContinuationOptions().newton:  # the engine's default: the curves' own
+        options = dataclasses.replace(options, newton=CYCLE_NEWTON)
+    base, sp = fit_segments(base, sp)
     prob = CycleCurveProblem(base, sp, second, sp.kind, first_range=first_range, gradient=gradient)
     branch = continuation(prob, method, options)
     branch.kind = prob.kind
