@@ -68,7 +68,10 @@ CURVES = ("LPC", "PD", "NS")
 #: halves up to 8 times, each a full variational evaluation; a corrector that does not descend
 #: is cheaper retried from a shorter continuation step: tor demo NS curve 15.3 -> 9.7
 #: Jacobians per point, the same curve and ends)
-CYCLE_NEWTON = NewtonOptions(tol=1e-10, step_tol=1e-7, max_iter=10, max_halvings=1)
+#: noise: the curve's scalar equation (g from the bordered monodromy system, M - I nearly singular)
+#: carries round-off of ~1e-10 on long orbits (the tor demo's LPC curve stalls at |F| = 2.7e-10 with
+#: steps of 1e-9); a stalled iterate below 1e-9 whose full step is under step_tol is converged.
+CYCLE_NEWTON = NewtonOptions(tol=1e-10, step_tol=1e-7, max_iter=10, max_halvings=1, noise=1e-9)
 CYCLE_STEPS = {"ds": 0.005, "ds_max": 0.5, "max_points": 500, "newton": CYCLE_NEWTON}
 
 
