@@ -100,18 +100,19 @@ class _Points:
         self.ny = model.n_states
         num = model.numeric
         self._f, self._J, self._Jp = num.raw("f"), num.raw("J"), num.raw("Jp")
-        self._d2 = num.raw("d2")
-        self._Jpp = model.numeric.mixed(i1, i2)  # generated once, then loaded from the disk cache
+        # f, J, two columns of Jp, d2 and the mixed derivatives in one generated function
+        # (one call, one array, subexpressions shared)
+        self._fused = num.fused((i1, i2))
+        n = self.ny
+        self._cuts = np.cumsum([n, n * n, 2 * n, n ** 3]).tolist()
 
     def _local(self, x, pl):
         """f, J, f_(p1, p2), d2 (n, n, n), J_(p1, p2) (2, n, n) at one state."""
         n = self.ny
-        xl = np.asarray(x, float).tolist()
-        Jp = np.asarray(self._Jp(xl, pl), float).reshape(n, -1)
-        return (np.asarray(self._f(xl, pl), float), np.asarray(self._J(xl, pl), float).reshape(n, n),
-                Jp.take((self.i1, self.i2), axis=1),  # the two columns (take: a third of fancy indexing's cost)
-                np.asarray(self._d2(xl, pl), float).reshape(n, n, n),
-                np.asarray(self._Jpp(xl, pl), float).reshape(2, n, n))
+        a = self._fused(np.asarray(x, float).tolist(), pl)
+        c1, c2, c3, c4 = self._cuts
+        return (a[:c1], a[c1:c2].reshape(n, n), a[c2:c3].reshape(n, 2), a[c3:c4].reshape(n, n, n),
+                a[c4:].reshape(2, n, n))
 
 
 class FlowPoints(_Points):

@@ -79,6 +79,7 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
         self.test_names = ("HB",) if self.n >= 2 else ()
         num = model.numeric
         self._f, self._J, self._Jp = num.raw("f"), num.raw("J"), num.raw("Jp")
+        self._fused = None  # f, J, Jp in one generated function (NumericModel.fused), fetched on first use
         self._pl = self.p0.tolist()
         self._param = model.parameters[self.index]
 
@@ -97,10 +98,13 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
                 np.asarray(self._Jp(xl, pl), float).reshape(self.n, -1)[:, self.index])
 
     def residual_jacobian(self, u, lam):
-        xl, pl = np.asarray(u, float).tolist(), self._p(lam)
-        return (np.asarray(self._f(xl, pl), float),
-                np.asarray(self._J(xl, pl), float).reshape(self.n, self.n),
-                np.asarray(self._Jp(xl, pl), float).reshape(self.n, -1)[:, self.index])
+        fused = self._fused
+        if fused is None:
+            fused = self._fused = self.model.numeric.fused()
+        n = self.n
+        a = fused(np.asarray(u, float).tolist(), self._p(lam))  # [f, J row by row, Jp row by row]
+        nn = n + n * n
+        return a[:n], a[n:nn].reshape(n, n), a[nn + self.index::len(self._pl)]
 
     def domain_violation(self, u, lam):
         why = basic_violation(u, lam, [(self._param, lam)])

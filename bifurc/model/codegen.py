@@ -293,6 +293,50 @@ class NumericModel:
             self._load(group, make_source)
         return self._mods[group].jac_param_derivs
 
+    def fused(self, columns=None):
+        """One generated function for a residual's needs: ``g(x_list, p_list) -> (k,)`` flat.
+
+        Without ``columns``: ``f`` (n), ``J`` (n, n) and ``Jp`` (n, m), each
+        flattened row by row and concatenated (``k = n + n n + n m``), what a
+        corrector step of equilibria needs. With ``columns = (i1, i2)`` (two
+        parameter indices): ``f``, ``J``, the columns ``i1, i2`` of ``Jp`` as
+        (n, 2), ``d2`` (n, n, n) and the mixed derivatives ``d(df/dx)/dp_k`` for
+        ``k = i1, i2`` as (2, n, n) (``k = n + n n + 2 n + n^3 + 2 n n``), what a
+        point of a two-parameter curve of equilibria needs. The same
+        expressions as the separate functions (``f``, ``J``, ``Jp``, ``d2``,
+        :meth:`mixed`), with common subexpressions shared between them: one
+        call and one array instead of several (the separate functions stay
+        for their other users). Cached on disk like the others.
+        """
+        n, m = self.model.n_states, self.model.n_params
+        if columns is None:
+            group = "fjp"
+        else:
+            i1, i2 = columns
+            for i in (i1, i2):
+                if not (isinstance(i, (int, np.integer)) and 0 <= i < m):
+                    raise ValueError(f"parameter index {i!r}; expected an integer in [0, {m})")
+            group = f"fused_{int(i1)}_{int(i2)}"
+        if group not in self._mods:
+            def make_source():
+                import sympy as sp
+                from .expr import without_dirac as _clean
+                mdl = self.model
+                J = mdl.symbolic_jacobian()
+                Jp = mdl.symbolic_param_jacobian()
+                exprs = list(sp.Matrix(mdl.equations)) + list(J)
+                if columns is None:
+                    exprs += list(Jp)
+                else:
+                    xs, ps = mdl.state_symbols, mdl.param_symbols
+                    exprs += [Jp[i, k] for i in range(n) for k in (i1, i2)]
+                    exprs += [_clean(sp.diff(J[i, j], xs[k])) for i in range(n) for j in range(n) for k in range(n)]
+                    exprs += [J[i, j].diff(ps[k]) for k in (i1, i2) for i in range(n) for j in range(n)]
+                return (_PRELUDE.format(name=mdl.name, key=mdl.key) + self._const_lines
+                        + _function_source("fused", [self._sub(e) for e in exprs], (len(exprs),), n, m))
+            self._load(group, make_source)
+        return self._mods[group].fused
+
     def raw(self, name):
         """The generated function ``name`` taking Python lists."""
         return getattr(self._module(self._GROUPS[name]), name)

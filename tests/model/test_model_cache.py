@@ -132,3 +132,48 @@ def test_cached_cli_run_imports_neither_sympy_nor_networkx_nor_matplotlib():
         r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, cwd=ROOT)
         assert r.returncode == 0, r.stderr
     assert r.stdout.split() == ["0", "False", "False", "False"], r.stdout
+
+
+def _central(fun, v, i, h):
+    vp, vm = v.copy(), v.copy()
+    vp[i] += h
+    vm[i] -= h
+    return (np.asarray(fun(vp)) - np.asarray(fun(vm))) / (2 * h)
+
+
+@pytest.mark.parametrize("name,i1,i2", [("vesicle", 0, 1), ("capsule", 2, 0)])
+def test_fused_functions_match_finite_differences(name, i1, i2):
+    """NumericModel.fused: f, J, Jp (and d2, the mixed derivatives) in one array, each part equal to
+    the separate generated function and to central differences of the function it differentiates."""
+    import bifurc
+    m = bifurc.load_model(name)
+    num = m.numeric
+    x = m.x0 + 0.01
+    p = m.param_vector({"eta_in": 4.0, "gamma": 0.7})
+    n, mp = m.n_states, m.n_params
+    a = np.asarray(num.fused()(x.tolist(), p.tolist()))
+    assert a.shape == (n + n * n + n * mp,)
+    f, J, Jp = a[:n], a[n:n + n * n].reshape(n, n), a[n + n * n:].reshape(n, mp)
+    assert np.allclose(f, num.f(x, p), rtol=1e-13, atol=1e-14)
+    for j in range(n):
+        h = 1e-6 * max(1.0, abs(x[j]))
+        assert np.allclose(J[:, j], _central(lambda v: num.f(v, p), x, j, h), rtol=1e-6, atol=1e-7)
+    for k in range(mp):
+        h = 1e-6 * max(1.0, abs(p[k]))
+        assert np.allclose(Jp[:, k], _central(lambda v: num.f(x, v), p, k, h), rtol=1e-6, atol=1e-7)
+    b = np.asarray(num.fused((i1, i2))(x.tolist(), p.tolist()))
+    cuts = np.cumsum([n, n * n, 2 * n, n ** 3])
+    assert b.shape == (cuts[-1] + 2 * n * n,)
+    f2, J2, Jp2, d2, Jpp = np.split(b, cuts)
+    assert np.allclose(f2, f, rtol=1e-13, atol=1e-14) and np.allclose(J2.reshape(n, n), J, rtol=1e-13, atol=1e-14)
+    assert np.allclose(Jp2.reshape(n, 2), Jp[:, [i1, i2]], rtol=1e-13, atol=1e-14)
+    d2 = d2.reshape(n, n, n)  # d2[i, j, k] = d J[i, j] / d x_k
+    for k in range(n):
+        h = 1e-6 * max(1.0, abs(x[k]))
+        assert np.allclose(d2[:, :, k], _central(lambda v: num.J(v, p), x, k, h), rtol=1e-6, atol=1e-7)
+    Jpp = Jpp.reshape(2, n, n)
+    for q, i in enumerate((i1, i2)):
+        h = 1e-6 * max(1.0, abs(p[i]))
+        assert np.allclose(Jpp[q], _central(lambda v: num.J(x, v), p, i, h), rtol=1e-6, atol=1e-7)
+    with pytest.raises(ValueError, match="parameter index"):
+        num.fused((0, mp))
