@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 from ..diagram import BifurcationDiagram
 from ..errors import StartFailed
@@ -14,6 +15,20 @@ from .result import ContinuationRun
 __all__ = ["continue_equilibria", "equilibrium_guess", "equilibrium_problem", "one_pitchfork_row"]
 
 _CURVE_NAMES = {"LP": "fold", "HB": "Hopf", "PD": "flip", "NS": "Neimark-Sacker"}
+
+#: Step growth after an easy correction on branches and curves of equilibria (the engine's default
+#: is 1.5): measured on issue 14's T1 / T1' (vesicle), with the first step at ``ds_max`` (below),
+#: 165 -> 141 points, the same special points (to 1e-10) and no step longer than before.
+GROW = 2.0
+
+
+def engine_options(steps: Steps, lo, hi, **kw):
+    """``steps.engine_options(lo, hi, **kw)`` with the step control of equilibria: steps grow by
+    :data:`GROW`, and the first step is ``ds_max`` unless ``steps.ds`` is given (the engine halves
+    a first step whose correction fails; a branch that needs short steps gets them as before)."""
+    kw.setdefault("grow", GROW)
+    o = steps.engine_options(lo, hi, **kw)
+    return o if steps.ds is not None else replace(o, ds=o.ds_max)
 
 
 def equilibrium_guess(model, params, start: EquilibriumStart):
@@ -93,7 +108,7 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     # corrector_halvings=0: AUTO's undamped corrector; a correction whose Newton step does not reduce
     # the residual fails at once and the step is halved (a converging one takes full steps anyway)
     with watch(problem, progress, label):
-        branch = continuation(problem, options=steps.engine_options(lo, hi, direction=0, corrector_halvings=0))
+        branch = continuation(problem, options=engine_options(steps, lo, hi, direction=0, corrector_halvings=0))
     if len(branch) == 0:
         raise StartFailed(f"{branch.message} (at {vary} = {params[vary]:g} from {', '.join(f'{v:g}' for v in x0)}); "
                          "give a better --start, or --start-from-integration T for a stable equilibrium")
@@ -106,7 +121,7 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     if second is not None:
         lo2, hi2 = second.range
         sp, curve = follow_point(problem, branch, second, lam_range,
-                                 steps.engine_options(lo2, hi2, user=False, direction=0, corrector_halvings=0),
+                                 engine_options(steps, lo2, hi2, user=False, direction=0, corrector_halvings=0),
                                  curves)
         diagram.add_branch(curve, f"{_CURVE_NAMES.get(sp.kind, sp.kind)} curve in ({vary}, {second.name})")
         cols.append(None)
