@@ -271,7 +271,9 @@ def homoclinic_end(problem, branch, end: int = 1, options: HomoclinicOptions = H
     # the tail is read where it still resolves, the period of the very end kept for the report
     lam_all = np.asarray(branch.lam[order], float)
     last = len(order) - 1
-    res_tol = 1e3 * np.finfo(float).eps * (1 + abs(lam_all[-1]))
+    # (resolves: above what the corrected orbits determine of the parameter there, ~1e-12: a re-mesh of
+    # the shooting segments alone moves it by 5e-12, which is no turn of the parameter)
+    res_tol = 1e5 * np.finfo(float).eps * (1 + abs(lam_all[-1]))
     while last >= k and abs(lam_all[last] - lam_all[last - 1]) <= res_tol:
         last -= 1
     idx = order[last - k + 1:last + 1]

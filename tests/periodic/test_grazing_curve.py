@@ -30,8 +30,13 @@ def _graze_end(m, gamma, eta_start):
 
 def _theta(m, eta, gamma, t_end=600.0):
     p = m.param_vector({"eta_in": eta, "gamma": gamma})
-    s = solve_ivp(lambda t, x: m.rhs(x, p), (0, t_end), [0.3, 0.3], rtol=1e-9, atol=1e-11, method="DOP853",
+    # the raw field: DOP853's trial stages of a step it then rejects may probe states outside the
+    # domain (|alpha| 0.398 on a trajectory that stays below 0.34), where m.rhs raises; the
+    # trajectory itself is checked to stay inside
+    f, pl = m.numeric.raw("f"), p.tolist()
+    s = solve_ivp(lambda t, x: f(x.tolist(), pl), (0, t_end), [0.3, 0.3], rtol=1e-9, atol=1e-11, method="DOP853",
                   t_eval=np.linspace(t_end / 2, t_end, 20001))
+    assert s.success and not any(m.domain_violation(x, p) for x in s.y.T)
     return s.y[1]
 
 

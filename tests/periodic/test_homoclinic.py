@@ -159,7 +159,10 @@ def test_homoclinic_curve_from_the_bt_point_of_a_fold_curve(tmp_path, capsys, bt
     ratio = b1 / b2 ** 2
     sel = b2 < -0.1
     o = np.argsort(b2[sel])
-    assert np.all(np.diff(ratio[sel][o]) < 0)  # b1 / b2^2 falls towards -6/25 as b2 -> 0
+    # the curve reaches its bound b2 = -0.6 from both sides: that point twice (the same b1, b2 to 1e-15), whose
+    # order is rounding's; b1 / b2^2 falls towards -6/25 as b2 -> 0 over distinct values of b2
+    distinct = np.diff(b2[sel][o]) > 1e-12
+    assert np.all(np.diff(ratio[sel][o])[distinct] < 0) and np.count_nonzero(~distinct) <= 1
     j = int(np.argmin(np.abs(b2 + 0.12)))
     assert abs(ratio[j] + 6 / 25) < 0.006
     j = int(np.argmin(np.abs(b2 + 0.4)))
