@@ -22,6 +22,27 @@ try:  # private to numpy, stable since numpy 1.8: the public wrappers are the fa
 except (ImportError, AttributeError):  # pragma: no cover - numpy without the gufuncs
     _SOLVE1 = _EIGVALS = _EIG = _DET = None
 
+try:  # numpy >= 2 keeps the error state in a context variable: set it directly (as np.errstate does)
+    from numpy._core._ufunc_config import _extobj_contextvar as _EXTOBJ, _make_extobj
+    _IGNORE = _make_extobj(all="ignore")
+except (ImportError, AttributeError, TypeError):  # pragma: no cover - older numpy: np.errstate
+    _EXTOBJ = None
+
+
+def _quietly(gufunc, *args, signature):
+    """``gufunc(*args, signature=...)`` under ``np.errstate(all="ignore")`` (a singular or
+    non-finite case returns NaN without a warning; the callers check): the context variable set
+    and reset directly, ~0.2 us instead of np.errstate's ~1.3 us per call."""
+    if _EXTOBJ is None:  # pragma: no cover
+        with np.errstate(all="ignore"):
+            return gufunc(*args, signature=signature)
+    token = _EXTOBJ.set(_IGNORE)
+    try:
+        return gufunc(*args, signature=signature)
+    finally:
+        _EXTOBJ.reset(token)
+
+
 _F8 = np.dtype(float)
 _C16 = np.dtype(complex)
 
@@ -39,8 +60,7 @@ def solve(A, b):
     if _SOLVE1 is not None and _plain_or_complex(A, 2) and _plain_or_complex(b, 1) \
             and A.shape[0] == A.shape[1] == b.shape[0]:
         real = A.dtype == _F8 and b.dtype == _F8
-        with np.errstate(all="ignore"):
-            x = _SOLVE1(A, b, signature="dd->d" if real else "DD->D")
+        x = _quietly(_SOLVE1, A, b, signature="dd->d" if real else "DD->D")
         # a few entries: Python's isfinite on the floats, a fraction of np.isfinite(x).all()'s overhead
         if (all(map(math.isfinite, x.tolist())) if real and x.shape[0] <= 64 else np.isfinite(x).all()):
             return x
@@ -50,8 +70,7 @@ def solve(A, b):
 def eig(A):
     """``numpy.linalg.eig(A)`` as ``(w, v)`` (same result: real when every eigenvalue is); fast path for real (n, n)."""
     if _EIG is not None and _plain(A, 2) and A.shape[0] == A.shape[1] and np.isfinite(A).all():
-        with np.errstate(all="ignore"):
-            w, v = _EIG(A, signature="d->DD")
+        w, v = _quietly(_EIG, A, signature="d->DD")
         if np.isfinite(w).all() and np.isfinite(v).all():
             return (w.real, v.real) if not w.imag.any() else (w, v)
     w, v = np.linalg.eig(A)
@@ -61,8 +80,7 @@ def eig(A):
 def eigvals(A):
     """``numpy.linalg.eigvals(A)`` (same result: real when every eigenvalue is); fast path for real (n, n)."""
     if _EIGVALS is not None and _plain(A, 2) and A.shape[0] == A.shape[1] and np.isfinite(A).all():
-        with np.errstate(all="ignore"):
-            w = _EIGVALS(A, signature="d->D")
+        w = _quietly(_EIGVALS, A, signature="d->D")
         if np.isfinite(w).all():
             return w.real.copy() if not w.imag.any() else w
     return np.linalg.eigvals(A)

@@ -48,3 +48,22 @@ def test_eig_and_complex_solves_are_numpys():
         S.eig(np.array([[np.inf, 0.0], [0.0, 1.0]]))
     with pytest.raises(np.linalg.LinAlgError):
         S.solve(np.zeros((2, 2), complex), np.ones(2, complex))
+
+
+def test_singular_cases_warn_nothing_and_leave_the_error_state_as_it_was():
+    """The fast paths silence LAPACK's NaN flags for their own call only (numpy's wrappers raise)."""
+    import warnings
+    before = np.geterr()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a RuntimeWarning from inside would fail here
+        with pytest.raises(np.linalg.LinAlgError):
+            S.solve(np.zeros((3, 3)), np.ones(3))
+        with pytest.raises(np.linalg.LinAlgError):
+            S.solve(np.zeros((2, 2)) + 0j, np.ones(2) + 0j)
+        assert np.array_equal(S.eigvals(np.diag([1.0, 2.0])), [1.0, 2.0])
+        assert np.geterr() == before
+        with pytest.raises(RuntimeWarning):  # the caller's state again: division by zero warns
+            np.array([1.0]) / 0.0
+    with np.errstate(divide="raise"):  # a caller's own state is restored after each call
+        S.solve(np.eye(2), np.ones(2))
+        assert np.geterr()["divide"] == "raise"
