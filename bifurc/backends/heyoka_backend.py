@@ -38,26 +38,95 @@ HAVE_HEYOKA = importlib.util.find_spec("heyoka") is not None
 hy = None
 
 
-def _import_heyoka():
-    """heyoka, imported once; without its sympy bridge when sympy is not loaded yet.
+#: Modules hidden (made to raise ImportError) while heyoka loads, if not loaded already; heyoka
+#: skips what needs them when they cannot be imported:
+#: - sympy (~0.3 s): heyoka's ``to_sympy``/``from_sympy`` bridge, which bifurc does not use
+#:   (:mod:`bifurc.backends.heyoka_expr` translates expressions itself); a run whose integrators
+#:   and generated code are cached needs no sympy at all;
+#: - certifi (~8 ms, with ``importlib.resources``): the certificate file heyoka hands to its
+#:   downloader of Earth-orientation and space-weather data (``eop_data``/``sw_data``), which
+#:   bifurc never downloads.
+#: Both stay importable afterwards.
+HIDDEN_WHILE_IMPORTING = ("sympy", "certifi")
 
-    heyoka's extension module imports sympy (~0.3 s) for ``to_sympy``/``from_sympy``,
-    which bifurc does not use (:mod:`bifurc.backends.heyoka_expr` translates
-    expressions itself), and skips that bridge when sympy cannot be imported. A
-    run whose integrators and generated code are cached needs no sympy at all,
-    so sympy is hidden while heyoka loads; it stays importable afterwards.
+
+#: Modules heyoka imports when it loads but bifurc does not use, replaced by stand-ins while heyoka
+#: loads (see :func:`_stand_in`) where they are not loaded yet; what heyoka takes from them still
+#: works, and loads the real module on first use:
+#: - ``heyoka._ensemble_impl``, ensemble propagations (many integrations on thread or process
+#:   pools), which imports multiprocessing and concurrent.futures' process pool (~14 ms of
+#:   heyoka's ~45 ms); heyoka takes its functions by name when it loads, so each is a stand-in
+#:   function;
+#: - cloudpickle (~6 ms, with logging), heyoka's serialiser of Python objects held by an
+#:   integrator (event callbacks), which only pickling or unpickling such an integrator uses
+#:   (``heyoka.get_serialization_backend()`` then returns the stand-in, which answers for it).
+STAND_INS = {"heyoka._ensemble_impl": "functions", "cloudpickle": "module"}
+
+
+def _stand_in(name: str, kind: str):
+    """A stand-in module for ``name`` (see :data:`STAND_INS`).
+
+    ``kind == "functions"``: every name asked of it is a function that calls its namesake in the
+    real module, imported on the first call. ``kind == "module"``: every name asked of it is the
+    real module's, imported on the first such request (dunder names too, but ``__path__``, which
+    the import system asks of a module it imports names from: a function stand-in answers no
+    dunder name). The stand-in leaves ``sys.modules`` before the real module loads.
     """
+    import importlib
+    import sys
+    import types
+    mod = types.ModuleType(name, "bifurc's stand-in; the real module loads on first use")
+
+    def real():
+        if sys.modules.get(name) is mod:
+            del sys.modules[name]
+        return importlib.import_module(name)
+
+    def __getattr__(attr):
+        if attr.startswith("__") and (kind == "functions" or attr == "__path__"):
+            raise AttributeError(attr)
+        if kind == "module":
+            return getattr(real(), attr)
+
+        def forward(*args, **kwargs):
+            return getattr(real(), attr)(*args, **kwargs)
+        forward.__name__ = forward.__qualname__ = attr
+        setattr(mod, attr, forward)
+        return forward
+    mod.__getattr__ = __getattr__
+    return mod
+
+
+def _import_heyoka():
+    """heyoka, imported once, with :data:`HIDDEN_WHILE_IMPORTING` hidden and :data:`STAND_INS`
+    stood in for where not loaded yet (the plain import if that heyoka does not fit them)."""
     global hy
     if hy is None:
         import sys
-        hide = "sympy" not in sys.modules
-        if hide:
-            sys.modules["sympy"] = None  # makes `import sympy` raise ImportError inside heyoka
+        hidden = [m for m in HIDDEN_WHILE_IMPORTING if m not in sys.modules]
+        for m in hidden:
+            sys.modules[m] = None  # makes `import m` raise ImportError inside heyoka
+        stand_ins = {}
+        if "concurrent.futures.process" not in sys.modules:  # else the ensemble module costs little
+            stand_ins = {m: _stand_in(m, kind) for m, kind in STAND_INS.items() if m not in sys.modules}
+        sys.modules.update(stand_ins)
         try:
-            import heyoka
+            try:
+                import heyoka
+            except Exception:
+                if not stand_ins:
+                    raise
+                for m in [m for m in sys.modules if m == "heyoka" or m.startswith("heyoka.") or m in stand_ins]:
+                    del sys.modules[m]
+                stand_ins = {}
+                import heyoka
         finally:
-            if hide and sys.modules.get("sympy", 0) is None:
-                del sys.modules["sympy"]
+            for m in hidden:
+                if m in sys.modules and sys.modules[m] is None:
+                    del sys.modules[m]
+            for m, mod in stand_ins.items():
+                if sys.modules.get(m) is mod:
+                    del sys.modules[m]
         hy = heyoka
     return hy
 

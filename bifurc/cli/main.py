@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import re
 import sys
 
@@ -85,8 +86,30 @@ def join_negative_values(argv, valued):
     return out
 
 
+#: Environment the CLI's process sets before numpy loads, unless the user set it: OpenBLAS's thread
+#: pool (one thread per core, started when numpy loads) costs ~0.03 s of wall and ~0.06 s of CPU at
+#: every start on 2 cores and speeds up nothing here: the CLI's matrices are those of small ODE
+#: systems (tens of rows), far below the size where OpenBLAS starts to use threads.
+PROCESS_ENV = {"OPENBLAS_NUM_THREADS": "1"}
+
+
+def setup_process():
+    """Set :data:`PROCESS_ENV` (where unset) if numpy is not loaded yet; return whether it was set.
+
+    Only the CLI calls this: a library must not change the threading of the program that imports
+    it, but a command-line run is its own program. A numpy loaded already (the CLI called in a
+    Python session) keeps its settings.
+    """
+    if "numpy" in sys.modules:
+        return False
+    for k, v in PROCESS_ENV.items():
+        os.environ.setdefault(k, v)
+    return True
+
+
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    setup_process()
     parser = build_parser(_command_module(argv))
     argv = join_negative_values(argv, _valued_options(parser))
     try:
@@ -103,5 +126,39 @@ def main(argv=None) -> int:
         return 130
 
 
+def end_process(rc: int):
+    """End the process with exit status ``rc`` the way the interpreter would, less its teardown.
+
+    At exit CPython destroys every module and object (numpy's, heyoka's compiled integrators) and
+    runs a last garbage collection: 20-30 ms of a 0.3 s run, for memory the system takes back
+    anyway. Here the ``atexit`` handlers run (what libraries register to finish their work:
+    logging's flush, multiprocessing's workers, ``weakref.finalize`` and temporary folders,
+    coverage), stdout and stderr are flushed, and the process ends with :func:`os._exit`. Every
+    file the CLI writes is closed by then (written in ``with`` blocks). Where another Python
+    thread is still running, the ordinary exit (which waits for it) is taken instead. As in
+    CPython, a stdout that cannot be flushed (a closed pipe) ends the process with status 120.
+    """
+    import atexit
+    import threading
+    if threading.active_count() > 1:  # non-daemon threads are waited for by the ordinary exit only
+        sys.exit(rc)
+    atexit._run_exitfuncs()
+    status = rc
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            if stream is not None:
+                stream.flush()
+        except (OSError, ValueError):  # a closed pipe or file
+            status = 120 if stream is sys.stdout else status
+    os._exit(status)
+
+
+def run():
+    """The ``bifurc`` program (``python -m bifurc``, the console script): :func:`main` on
+    ``sys.argv``, then :func:`end_process` with its exit status. Python callers use :func:`main`,
+    which returns the status."""
+    end_process(main())
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    run()

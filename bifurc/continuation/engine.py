@@ -286,14 +286,20 @@ class _Walker:
         self.adaptive = type(problem).update is not ZeroProblem.update
         self.own_loops = type(problem).closes is not ZeroProblem.closes
         self.own_ends = type(problem).ends is not ZeroProblem.ends
+        self.start_hook = getattr(problem, "newton_start", None)  # see correct()
+        self.walk_now = self.step_end = None  # the walk stepped now, the end of its step (for start_hook)
 
     # -- points ------------------------------------------------------------
     def fj(self, z):
         F, Ju, Jl = self.p.residual_jacobian(z[:-1], z[-1])
         return np.asarray(F, float), np.asarray(Ju, float), np.asarray(Jl, float).reshape(-1)
 
-    def correct(self, z_pred, t):
-        """Newton on [F; w t . (z - z_pred)] = 0; returns (z, NewtonResult)."""
+    def correct(self, z_pred, t, z_start=None):
+        """Newton on [F; w t . (z - z_pred)] = 0 from ``z_start`` (default ``z_pred``); returns (z, NewtonResult).
+
+        ``z_start`` comes from the problem's ``newton_start(points, s, sigma, w, end)`` hook where it has one
+        (cycles, whose evaluations integrate the orbit; ``end``: ``(Q, h)`` inside the step to ``Q``).
+        """
         wt = self.w * t
         n = self.p.n
 
@@ -308,7 +314,8 @@ class _Walker:
             J[n] = wt
             return G, J
 
-        res = newton(None, None, z_pred, _corrector_options(self.o), fun_jac=fun_jac)
+        res = newton(None, None, z_pred if z_start is None else z_start, _corrector_options(self.o),
+                     fun_jac=fun_jac)
         if not res.converged and res.status.name == "SINGULAR" and res.residual <= self.o.newton.tol:
             # the prediction already solves the system (exactly at a singular point)
             res = replace(res, status=type(res.status).CONVERGED)
@@ -394,10 +401,16 @@ class _Walker:
     # -- special points ----------------------------------------------------
     def point_on_step(self, zP, tP, sigma):
         """Corrected point at arclength ``sigma`` from zP along tP, or None."""
-        z, res = self.correct(zP + sigma * tP, tP)
+        z, res = self.correct(zP + sigma * tP, tP, self.start_of(sigma, self.step_end))
         if not res.converged or self.valid(z):
             return None
         return self.make_point(z, tP, res)
+
+    def start_of(self, sigma, end=None):
+        """Newton's start at arclength ``sigma`` from the walk's last point (``end``: inside the step to it)."""
+        if self.start_hook is None or self.walk_now is None or sigma == 0:
+            return None
+        return self.start_hook(self.walk_now.points, self.walk_now.s, sigma, self.w, end)
 
     def locate(self, zP, tP, h, g_of_point, gP, gQ):
         def g(sig):
@@ -405,7 +418,8 @@ class _Walker:
             if pt is None:
                 return None, None
             return g_of_point(pt), pt
-        sig, val, pt, ok = locate_zero(g, 0.0, h, gP, gQ, xtol=self.o.locate_tol)
+        find = getattr(self.p, "locate_zero", locate_zero)  # a problem's own root finder (cycles: fewer calls)
+        sig, val, pt, ok = find(g, 0.0, h, gP, gQ, xtol=self.o.locate_tol)
         return sig, pt, ok
 
     def special(self, kind, pt, index, extra=None):
@@ -542,9 +556,11 @@ class _Walker:
         n_rec = len(walk.points)
         s = walk.s[-1]
         failed = False
+        self.walk_now = walk
         while True:
             counters["corrections"] += 1
-            z_new, res = self.correct(zP + h * tP, tP)
+            self.step_end = None
+            z_new, res = self.correct(zP + h * tP, tP, self.start_of(h))
             bad = None if not res.converged else self.valid(z_new)
             if not res.converged or bad:
                 if h <= o.ds_min * (1 + 1e-12):
@@ -564,6 +580,7 @@ class _Walker:
                 h = max(h * o.shrink, o.ds_min)
                 continue
             Q = self.make_point(z_new, tP, res)
+            self.step_end = (Q, h)
             if h > o.ds_min * (1 + 1e-12) and self.too_sharp(P, Q):
                 counters["rejected"] += 1
                 h = max(h * 0.5, o.ds_min)
