@@ -131,6 +131,8 @@ class NumericModel:
     ``B(x, p, u, v)`` -> (n,) (second derivative applied to two vectors),
     ``C(x, p, u, v, w)`` -> (n,) (third derivative applied to three vectors),
     ``Jxp(x, p)`` -> (n, n, m) (mixed second derivative d^2 f_i / dx_j dp_a).
+    :meth:`fused` gives a residual's parts (f, J, Jp; a curve's d2 and mixed
+    derivatives too) from one generated function, on lists, as one flat array.
 
     The raw functions, which take Python sequences (lists), are available as
     ``raw_f`` etc. for hot loops: ``raw_f(x.tolist(), p_list)``.
