@@ -203,15 +203,10 @@ class CycleCurveProblem(ZeroProblem):
 
     def _nontrivial_multipliers(self, e):
         """The nontrivial multipliers at an evaluation ``e`` (the trivial one split off by the flow
-        direction). One segment: the eigenvalues of ``P^T M P`` (``P`` an orthonormal complement of
-        ``f(x_0)``), which is what periodic QR converges to on one factor without its sweeps (2.6 ms
-        of an NS curve's 4 ms Jacobian on AUTO's tor demo); several: periodic QR."""
-        Phis = e["Phis"]
-        if len(Phis) == 1:
-            f = np.asarray(self.base.sys.f(e["X"][0], e["p"]), float)
-            P = np.linalg.qr(f.reshape(-1, 1), mode="complete")[0][:, 1:]
-            return np.linalg.eigvals(P.T @ np.asarray(Phis[0], float) @ P).astype(complex)
-        return periodic_qr(list(Phis), flow_directions=[self.base.sys.f(x, e["p"]) for x in e["X"]]).multipliers
+        direction at every segment start): :func:`~bifurc.periodic.floquet.multipliers`, which on one
+        segment is the eigenvalues of ``P^T M P`` without periodic-QR sweeps (2.6 ms of an NS curve's
+        4 ms Jacobian on AUTO's tor demo before)."""
+        return periodic_qr(list(e["Phis"]), flow_directions=[self.base.sys.f(x, e["p"]) for x in e["X"]]).multipliers
 
     def defining_gradient(self, u, lam, g0, d=None, e=None):
         """Gradient of ``g`` in ``(u, lam)``: ``(dg/du (n,), dg/dlam)``.
