@@ -167,7 +167,8 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
     if second is not None:
         lo2, hi2 = second.range
         sp, curve = follow_point(prob, branch, second, lam_range,
-                                 steps.engine_options(lo2, hi2, cycle=True, user=False, direction=0, check_counts=False),
+                                 steps.engine_options(lo2, hi2, cycle=True, user=False, curve=True, direction=0,
+                                 check_counts=False),
                                  CYCLE_CURVES, where="cycle branch")
         diagram.add_branch(curve, f"{sp.kind} curve in ({vary}, {second.name})")
         cols.append(curve.u.shape[1] - 2)  # (x.., T, p1): the curve may have fewer segments than prob

@@ -110,16 +110,23 @@ class Steps:
         from ..continuation import UserPoint
         return (tuple(UserPoint(n, v) for n, v in self.at) + tuple(UserPoint(n, v, True) for n, v in self.stop_at))
 
-    def engine_options(self, lo, hi, *, cycle=False, user=True, **kw):
+    def engine_options(self, lo, hi, *, cycle=False, user=True, curve=False, **kw):
         """:class:`~bifurc.continuation.ContinuationOptions` over ``[lo, hi]`` (``kw`` passed on;
-        ``user``: with the ``at`` / ``stop_at`` points, not on two-parameter curves)."""
+        ``user``: with the ``at`` / ``stop_at`` points, not on two-parameter curves; ``curve``
+        with ``cycle``: a curve of cycles (LPC, PD, NS, GR) in ``(vary, second)``, whose default
+        ``ds_max`` is a quarter of the second range: the curves' step control takes long steps
+        where the corrector converges fast, and AUTO's tor demo's PD curve took 1269 points at
+        a 25th, 295 at a quarter, to the same ends)."""
         from ..continuation import ContinuationOptions
         if user:
             kw.setdefault("user_points", self.user_points())
         width = hi - lo
         ds_max = self.ds_max
         if ds_max is None:
-            ds_max = max(width / 25, 0.05) if cycle else max(width / 25, 1e-6)
+            if cycle:
+                ds_max = max(width / (4 if curve else 25), 0.05)
+            else:
+                ds_max = max(width / 25, 1e-6)
         ds = self.ds if self.ds is not None else min(width / 200, ds_max)
         return ContinuationOptions(ds=ds, ds_max=max(ds_max, ds), ds_min=min(1e-8, ds), lam_min=lo, lam_max=hi,
                                    max_points=int(self.max_points), **kw)

@@ -154,7 +154,8 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
         one = copy.copy(old)
         one.special_points = [sp]
         lo2, hi2 = second.range
-        opts = (steps.engine_options(lo2, hi2, cycle=True, user=False, direction=0, check_counts=False) if cycle
+        opts = (steps.engine_options(lo2, hi2, cycle=True, user=False, curve=True, direction=0,
+                                        check_counts=False) if cycle
                 else steps.engine_options(lo2, hi2, user=False, direction=0))
         _, branch = follow_point(problem, one, SecondParameter(second.name, second.range, sp.kind), lam_range,
                                  opts, kinds)
