@@ -114,9 +114,10 @@ class Steps:
         """:class:`~bifurc.continuation.ContinuationOptions` over ``[lo, hi]`` (``kw`` passed on;
         ``user``: with the ``at`` / ``stop_at`` points, not on two-parameter curves; ``curve``
         with ``cycle``: a curve of cycles (LPC, PD, NS, GR) in ``(vary, second)``, whose default
-        ``ds_max`` is a quarter of the second range: the curves' step control takes long steps
-        where the corrector converges fast, and AUTO's tor demo's PD curve took 1269 points at
-        a 25th, 295 at a quarter, to the same ends)."""
+        ``ds_max`` is also at least a quarter of the second range up to 0.5, the curves' own default
+        (:data:`bifurc.periodic.cycle_curves.CYCLE_STEPS`): AUTO's tor demo's PD curve took 1269
+        points at a 25th of its range (0.08), 295 at 0.5, to the same ends; a quarter of plp's
+        range (5) would cut the corner of its cusp of cycles, so wide ranges keep the 25th)."""
         from ..continuation import ContinuationOptions
         if user:
             kw.setdefault("user_points", self.user_points())
@@ -124,7 +125,7 @@ class Steps:
         ds_max = self.ds_max
         if ds_max is None:
             if cycle:
-                ds_max = max(width / (4 if curve else 25), 0.05)
+                ds_max = max(width / 25, min(width / 4, 0.5) if curve else 0.0, 0.05)
             else:
                 ds_max = max(width / 25, 1e-6)
         ds = self.ds if self.ds is not None else min(width / 200, ds_max)

@@ -133,3 +133,21 @@ def test_plp_lpc_curve_through_its_cusp_from_the_run_layer():
     for msg in (cb.message, cb.message_backward):
         assert "bound s0 = 100" in msg
     assert cb.u[:, -1].max() > 5.6  # through the cusp's side of the curve
+
+
+def test_tor_pd_curve_from_the_run_layer_within_a_point_budget():
+    """The tor demo's PD curve the way the CLI runs it (run.continue_cycles with a second parameter,
+    rn in [-0.7, -0.4], be in [0, 2]): it leaves the range through rn = -0.7 both ways within 60
+    points (the run layer's old default ds_max, a 25th of the be range, took 100 to the same ends).
+    Its end rows are flips by scipy's DOP853 monodromy (a multiplier -1)."""
+    r = run.continue_cycles("tor", "rn", (-0.7, -0.4), params={"rn": -0.6},
+                            start=run.CycleStart(from_integration=1000, x0=[0.1, 0.1, 0.1]),
+                            second=run.SecondParameter("be", (0.0, 2.0), "PD"))
+    m = bifurc.load_model("tor")
+    cb = r.branches[-1]
+    assert len(cb) <= 60
+    for msg in (cb.message, cb.message_backward):
+        assert "bound rn = -0.7" in msg
+    for k in (0, -1):
+        _, mu = scipy_monodromy(m, cb.u[k, :3], cb.u[k, 3], dict(zip(m.param_names, cb.params[k])))
+        assert multiplier_error("PD", mu) < 1e-6
