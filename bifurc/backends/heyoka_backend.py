@@ -19,7 +19,6 @@ astrodynamics and celestial mechanics, MNRAS 504, 2614 (2021).
 """
 from __future__ import annotations
 
-import hashlib
 import os
 import pickle
 import tempfile
@@ -27,6 +26,7 @@ import time
 
 import numpy as np
 
+from .._sha256 import sha256  # not hashlib: see bifurc._sha256
 from ..errors import IntegrationError, ParameterError
 from .base import Backend, EventRecord, FlowSecond, Trajectory
 from ..results import Status
@@ -543,7 +543,7 @@ def cached_integrator(model, prefix, key_parts, build, timings=None):
     """
     from ..model.codegen import cache_dir
     _import_heyoka()
-    key = hashlib.sha256(repr((model.key, hy.__version__, prefix, key_parts)).encode()).hexdigest()[:24]
+    key = sha256(repr((model.key, hy.__version__, prefix, key_parts)).encode()).hexdigest()[:24]
     if key in _MEM:
         return _MEM[key]
     path = cache_dir() / f"{prefix}_{model.name}_{key}.pickle"

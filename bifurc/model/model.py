@@ -13,13 +13,13 @@ sympy side on first access of a symbolic attribute.
 """
 from __future__ import annotations
 
-import hashlib
 import math
 from dataclasses import dataclass
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
+from .._sha256 import sha256  # not hashlib: see bifurc._sha256
 from ..errors import ModelError, ParameterError
 
 __all__ = ["Model", "Parameter", "DomainConstraint"]
@@ -419,7 +419,7 @@ class Model:
         """Hash of everything that determines generated code."""
         if self._key is None:
             import sympy as sp
-            h = hashlib.sha256()
+            h = sha256()
             for part in (CODEGEN_VERSION, self.kind, self._states, self.param_names,
                          sorted(self.constants.items()), [sp.srepr(e) for e in self.equations],
                          [sp.srepr(d.expr) for d in self.domain],

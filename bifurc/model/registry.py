@@ -19,13 +19,13 @@ be recorded so is always built in full.
 """
 from __future__ import annotations
 
-import hashlib
 import importlib.util
 import json
 import os
 import tempfile
 from pathlib import Path
 
+from .._sha256 import sha256  # not hashlib: see bifurc._sha256
 from ..errors import ModelError
 from .model import CODEGEN_VERSION, Model
 
@@ -121,7 +121,7 @@ def _build(path: Path) -> Model:
 
 def _meta_path(path: Path) -> Path:
     from .codegen import _safe, cache_dir
-    h = hashlib.sha256(repr((_META_VERSION, CODEGEN_VERSION, str(path))).encode())
+    h = sha256(repr((_META_VERSION, CODEGEN_VERSION, str(path))).encode())
     h.update(path.read_bytes())
     for sib in sorted(path.parent.iterdir()):
         if sib.suffix in (".py", ".toml") and sib != path:
@@ -146,7 +146,7 @@ def _checks_from(refs):
     out, mods = [], {}
     for fname, name in refs:
         if fname not in mods:
-            h = hashlib.sha256(fname.encode()).hexdigest()[:12]
+            h = sha256(fname.encode()).hexdigest()[:12]
             mods[fname] = _exec_file(Path(fname), f"_bifurc_checks_{Path(fname).stem}_{h}")
         fn = getattr(mods[fname], name, None)
         if not callable(fn):
