@@ -368,6 +368,12 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
                              spectrum.is_stable(mu, "map"))
 
 
+#: End statuses that :func:`~bifurc.periodic.homoclinic.mark_homoclinic_ends` (minimum step, maximum
+#: number of points, domain) or :func:`~bifurc.periodic.grazing.mark_grazing_ends` (minimum step,
+#: domain) look at; :func:`finish_cycle_branch` calls them only where an end has one.
+ENDS_CHECKED_AFTER = frozenset({Status.MIN_STEP, Status.MAX_POINTS, Status.DOMAIN})
+
+
 def finish_cycle_branch(branch: Branch, problem: "CycleContinuationProblem | None" = None) -> Branch:
     """A continuation's branch of a :class:`CycleContinuationProblem` as a cycle branch.
 
@@ -383,7 +389,9 @@ def finish_cycle_branch(branch: Branch, problem: "CycleContinuationProblem | Non
         sp.data.setdefault("period", float(sp.u[-1]))
         if sp.data.get("multipliers") is None and sp.data.get("eigenvalues") is not None:
             sp.data["multipliers"] = np.asarray(sp.data["eigenvalues"], complex)
-    if problem is not None:
+    # Only these ends are read by the two checks (each skips any other): a branch that ended at its
+    # range (or closed) does not import them (~4 ms at a process's first branch; issue 14).
+    if problem is not None and any(status in ENDS_CHECKED_AFTER for _, status, _ in branch.ends()):
         from .grazing import mark_grazing_ends
         from .homoclinic import mark_homoclinic_ends
         mark_homoclinic_ends(problem, branch)
