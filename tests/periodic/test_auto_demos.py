@@ -1,0 +1,135 @@
+"""AUTO-07p's demo ``tor`` (models/tor.toml) through bifurc, against independent truth.
+
+- the origin's Hopf point (where the cycles end) against Routh-Hurwitz on the linear part;
+- the located PD, NS and LPC points of the asymmetric cycles by scipy's DOP853: the return
+  ``|phi_T(x0) - x0|`` and the monodromy from the variational equations with the Jacobian by
+  central differences of the right-hand side, which must show
+  the multiplier -1, a pair with ``mu_1 mu_2 = 1`` on the unit circle, a second multiplier 1;
+- the PD and LPC curves in ``(rn, be)`` end at the bounds of the ranges (not at the point limit)
+  within a point budget, their end rows PD / LPC points by the same scipy check.
+"""
+import numpy as np
+import pytest
+
+import bifurc
+from bifurc import run
+from bifurc.continuation import ContinuationOptions
+from bifurc.periodic import CycleContinuationProblem
+from bifurc.periodic.cycle_curves import continue_cycle_curve
+from bifurc.periodic.segments import continue_cycle_adaptive
+
+from analyses.bench.auto_demos import hopf_routh_hurwitz, multiplier_error, scipy_monodromy
+
+
+@pytest.fixture(scope="module")
+def tor():
+    m = bifurc.load_model("tor")
+    found = run.find_cycle(m, {"rn": -0.6}, run.CycleStart(from_integration=1000, x0=[0.1, 0.1, 0.1]))
+    prob = CycleContinuationProblem(found.problem, "rn", found.orbit)
+    branch, prob = continue_cycle_adaptive(prob, options=ContinuationOptions(
+        lam_min=-0.7, lam_max=-0.4, direction=0, ds=0.005, ds_max=0.05, max_points=400))
+    return m, prob, branch
+
+
+def test_tor_cubic_starts_at_zero():
+    """heyoka's pow(b, 3.0) was NaN where b = 0 exactly: (y - x)**3 at x = y (the demo's start)."""
+    m = bifurc.load_model("tor")
+    from scipy.integrate import solve_ivp
+    p = {"rn": -0.6}
+    tr = bifurc.integrate(m, [0.1, 0.1, 0.1], 50.0, p)
+    ref = solve_ivp(lambda t, y: m.rhs(y, p), (0, 50), [0.1, 0.1, 0.1], method="DOP853", rtol=1e-13, atol=1e-14)
+    assert np.max(np.abs(tr.x[-1] - ref.y[:, -1])) < 1e-8
+    assert np.all(bifurc.integrate(m, [0.0, 0.0, 0.0], 10.0, p).x[-1] == 0.0)  # the origin stays
+
+
+def test_tor_branch_points(tor):
+    m, prob, branch = tor
+    kinds = [s.kind for s in branch.special_points]
+    for k in ("PD", "NS", "LPC"):
+        assert k in kinds
+    assert branch.status.name == "HOPF"  # the cycles shrink onto the origin's Hopf point
+    hb = branch.points_of("HB")[0]
+    assert abs(hb.lam - hopf_routh_hurwitz(m.param_dict(hb.params))) < 1e-7
+    for k, tol in (("PD", 1e-6), ("NS", 1e-6), ("LPC", 1e-3)):  # LPC: a double multiplier 1
+        sp = branch.points_of(k)[0]
+        ret, mu = scipy_monodromy(m, sp.u[:3], sp.u[3], sp.params)
+        assert ret < 1e-9
+        assert multiplier_error(k, mu) < tol, (k, mu)
+    ns = branch.points_of("NS")[0]
+    _, mu = scipy_monodromy(m, ns.u[:3], ns.u[3], ns.params)
+    pair = mu[np.argsort(np.abs(mu - 1.0))[1:]]
+    assert np.all(np.abs(pair.imag) > 0.1) and np.allclose(np.abs(pair), 1.0, atol=1e-6)  # a torus pair
+
+
+@pytest.mark.parametrize("kind, budget, ends", [("PD", 400, ("be", "rn")), ("LPC", 200, ("be", "be"))])
+def test_tor_curves_reach_their_ends(tor, kind, budget, ends):
+    m, prob, branch = tor
+    sp = branch.points_of(kind)[0]
+    cb = continue_cycle_curve(prob, sp, "be", first_range=(-0.9, -0.4), second_range=(0.0, 2.0))
+    assert len(cb) <= budget
+    assert cb.status.name == "BOUNDARY" and cb.status_backward.name == "BOUNDARY"
+    msgs = (cb.message_backward, cb.message)
+    for name, msg in zip(ends, msgs):
+        assert f"bound {name} =" in msg, msgs
+    for i in (0, -1):
+        ret, mu = scipy_monodromy(m, cb.u[i, :3], cb.u[i, 3], cb.params[i])
+        assert ret < 1e-8
+        assert multiplier_error(kind, mu) < (1e-6 if kind == "PD" else 1e-3), (kind, i, mu)
+
+
+def test_curve_from_a_finer_mesh_uses_the_segments_its_point_needs(tor):
+    """A PD point handed over on 4 shooting segments (as an adaptive branch does) is followed on the
+    segments its orbit needs (fewer), to the same end as from single shooting."""
+    from bifurc.periodic import MultipleShooting, continue_cycle, solve_cycle
+    from bifurc.periodic.segments import _problem_with
+    m, prob, branch = tor
+    sp = branch.points_of("PD")[0]
+    fine = _problem_with(prob, sp.u, sp.lam, 4, None)
+    sp4 = type(sp)(sp.kind, np.asarray(fine.u0, float), sp.lam, np.asarray(fine.u0[:3], float), sp.params, 0, {})
+    one = continue_cycle_curve(prob, sp, "be", first_range=(-0.9, -0.4), second_range=(0.0, 2.0), direction=-1)
+    four = continue_cycle_curve(fine, sp4, "be", first_range=(-0.9, -0.4), second_range=(0.0, 2.0), direction=-1)
+    assert four.u.shape[1] < 4 * 3 + 2  # (x_0 .. x_{k-1}, T, rn) with k < 4 (the policy's count: 2)
+    assert one.status.name == four.status.name == "BOUNDARY"
+    assert abs(one.u[-1, -1] - four.u[-1, -1]) < 1e-8 and abs(one.lam[-1] - four.lam[-1]) < 1e-8
+
+
+def test_tor_ns_curve_ends_and_work(tor, monkeypatch):
+    """The torus curve reaches rn = -0.9 both ways, past its R1 points (where the pair turns real,
+    checked by scipy: both nontrivial multipliers near 1), within 120 points and 12 Jacobians a point."""
+    from bifurc.periodic.cycle_curves import CycleCurveProblem
+    m, prob, branch = tor
+    calls = [0]
+    orig = CycleCurveProblem._residual_jacobian
+
+    def counted(self, u, lam):
+        calls[0] += 1
+        return orig(self, u, lam)
+    monkeypatch.setattr(CycleCurveProblem, "_residual_jacobian", counted)
+    cb = continue_cycle_curve(prob, branch.points_of("NS")[0], "be", first_range=(-0.9, -0.4), second_range=(0.0, 2.0))
+    assert len(cb) <= 120 and calls[0] <= 12 * len(cb)
+    for msg in (cb.message, cb.message_backward):
+        assert "bound rn = -0.9" in msg
+    r1 = [s for s in cb.special_points if s.kind == "R1"]
+    assert 1 <= len(r1) <= 2  # the one at the curve's sharp turn (-0.6, 0.6) is missed by some steps
+    for s in r1:
+        _, mu = scipy_monodromy(m, s.u[:3], s.u[3], s.params)
+        rest = np.delete(mu, np.argmin(np.abs(mu - 1.0)))
+        assert np.all(np.abs(rest - 1.0) < 2e-2), mu
+
+
+def test_plp_lpc_curve_through_its_cusp_from_the_run_layer():
+    """AUTO's demo plp the way the CLI runs it: the cycles from the first Hopf point, their first fold
+    (scipy: a second multiplier 1), its curve in (rho, s0) reaching s0 = 100 both ways (it stalled at its
+    cusp of cycles, rho ~ 5.679, to the 2000-point limit) within 400 points."""
+    r = run.continue_cycles("plp", "rho", (0.5, 6.0), params={"rho": 2.021628},
+                            start=run.CycleStart(from_hopf=True, equilibrium=run.EquilibriumStart([45.55974, 177.7987])),
+                            second=run.SecondParameter("s0", (100.0, 120.0), "LPC"))
+    m = bifurc.load_model("plp")
+    lpc = r.branches[1].points_of("LPC")[0]
+    ret, mu = scipy_monodromy(m, lpc.u[:2], lpc.u[2], lpc.params)
+    assert ret < 1e-8 and multiplier_error("LPC", mu) < 1e-3
+    cb = r.branches[-1]
+    assert len(cb) <= 400
+    for msg in (cb.message, cb.message_backward):
+        assert "bound s0 = 100" in msg
+    assert cb.u[:, -1].max() > 5.6  # through the cusp's side of the curve
