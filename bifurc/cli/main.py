@@ -124,6 +124,27 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("bifurc: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # stdout's reader left (``bifurc ... | head``): not an error of the run
+        return _stdout_gone()
+
+
+def _stdout_gone() -> int:
+    """Point stdout at the null device once its pipe has closed; return the exit status 120.
+
+    A write into a pipe whose reader has left raises :class:`BrokenPipeError` at once where stdout
+    is unbuffered (``PYTHONUNBUFFERED``, ``python -u``) and only at the final flush where it is
+    buffered; both end with CPython's status for an unflushable stdout, 120, and no traceback.
+    The null device takes what is still buffered, so the final flush cannot fail again (the
+    ``signal`` module's note on SIGPIPE recommends the same).
+    """
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):  # a stdout without a file (an in-process caller)
+        return 120
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, fd)
+    os.close(devnull)
+    return 120
 
 
 def end_process(rc: int):

@@ -9,14 +9,20 @@ def register(sub):
     p = sub.add_parser("models", help="list built-in models; with NAME, its equations, parameters, angles, domain")
     p.add_argument("name", nargs="?", default=None, metavar="NAME",
                    help="a built-in model or a .toml/.py file to describe")
-    p.add_argument("--json", action="store_true", help="(with NAME) print one JSON document")
+    p.add_argument("--json", action="store_true",
+                   help="print one JSON document (without NAME: a list of name, kind, states, params, description)")
     p.set_defaults(func=run)
 
 
 def run(args):
     if args.name is None:
-        for name in runs.available_models():
-            m = runs.load_model(name)
+        models = [(name, runs.load_model(name)) for name in runs.available_models()]
+        if args.json:  # the same fields as the text lines, one object per model
+            print_json([{"name": name, "kind": m.kind, "states": list(m.state_names),
+                         "params": list(m.param_names), "description": m.description}
+                        for name, m in models])
+            return 0
+        for name, m in models:
             print(f"{name:16s} {m.kind:5s} states={','.join(m.state_names)} "
                   f"params={','.join(m.param_names)}  {m.description}")
         return 0
