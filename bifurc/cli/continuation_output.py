@@ -155,6 +155,8 @@ def special_point_doc(sp, names, branch_id):
     """JSON of a special point: type, params (by name), state, data, branch."""
     from ..io import to_jsonable
     data = {k: v for k, v in sp.data.items() if k not in ("tangent", "located", "switched_from")}
+    if "located" in sp.data and not sp.data["located"]:  # only the exception is printed: a bracket, not a root
+        data["located"] = False
     if "label" in sp.data:
         data.pop("label")
     return {"type": sp.kind, "label": sp.data.get("label"), "params": dict(zip(names, np.asarray(sp.params, float).tolist())),
@@ -226,6 +228,8 @@ def print_special_points(sps, vary, second, out=None, winding=None):
             if k in sp["data"]:
                 v = sp["data"][k]
                 extra.append(name if v is True else f"{name}={v:.6g}" if isinstance(v, float) else f"{name}={v}")
+        if sp["data"].get("located") is False:  # the root finder stopped short of its tolerance
+            extra.append("(not located: approximate)")
         if sp.get("label") is not None:  # for --from DIR --label N
             extra.append(f"label {sp['label']}")
         print(f"{sp['type']:<5} {sp['branch']:>6} {vals}  ({st}) {' '.join(extra)}", file=out)

@@ -432,8 +432,13 @@ class _Walker:
         return SpecialPoint(kind, pt.u.copy(), pt.lam, np.asarray(p.state(pt.u), float).copy(),
                             np.asarray(p.params(pt.u, pt.lam), float).copy(), index, data)
 
-    def find_specials(self, zP, tP, h, TP, TQ, index):
-        """Locate every sign change between P and Q: list of (sigma, kind, point, data)."""
+    def find_specials(self, zP, tP, h, TP, TQ, lams):
+        """Locate every sign change between P and Q: list of (sigma, kind, point, data).
+
+        ``lams`` is ``(P.lam, Q.lam)``: a warning names the step by its parameter values, which
+        stay right when the two directions' walks are merged into one branch (their point
+        numbers do not: the backward walk is reversed and renumbered).
+        """
         found = []
         signs = zip(np.asarray(TP, float).tolist(), np.asarray(TQ, float).tolist())
         for i, (name, (a, b)) in enumerate(zip(self.test_names, signs)):
@@ -442,7 +447,8 @@ class _Walker:
             g = (lambda pt, i=i: float(self.tests(pt)[i]))
             sig, pt, ok = self.locate(zP, tP, h, g, TP[i], TQ[i])
             if pt is None:
-                self.warnings.append(f"{name} between points {index} and {index + 1} could not be located")
+                self.warnings.append(f"{name} between {self.p.param_name} = {lams[0]:.10g} and {lams[1]:.10g} "
+                                     "could not be located")
                 continue
             if i >= self.n_builtin:  # a user point: no refinement or confirmation by the problem
                 up = self.user[i - self.n_builtin]
@@ -608,12 +614,14 @@ class _Walker:
                         out = (_unknown_of(i), hi if Q.u[i] > hi else lo, name)
                         break
             found = []
+            n_warned = len(self.warnings)  # a rejected step takes back its warnings (it is tried again shorter)
             if o.detect:
-                found = self.find_specials(zP, tP, h, TP, TQ, n_rec - 1)
+                found = self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam))
                 if out is None and o.check_counts and not counts_ok and not self.explained(P, Q, found):
                     if h > o.ds_min * (1 + 1e-12):
                         counters["rejected"] += 1
                         h = max(h * 0.5, o.ds_min)
+                        del self.warnings[n_warned:]
                         continue
                     self.warnings.append(
                         f"eigenvalue counts change between {p.param_name} = {P.lam:.10g} and "
@@ -629,6 +637,7 @@ class _Walker:
                 if not at_bound and h > o.ds_min * (1 + 1e-12):
                     counters["rejected"] += 1
                     h = max(h * o.shrink, o.ds_min)
+                    del self.warnings[n_warned:]
                     continue
             break
         if out is not None:
