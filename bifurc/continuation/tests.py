@@ -44,6 +44,32 @@ def bp_test(Ju, Jlam, tangent) -> float:
     return float(small_linalg.det(A))
 
 
+def zero_end(g: Callable, a: float, b: float, ga: float, gb: float):
+    """``(done, end, value, payload)`` for a bracket with an end given as the zero (``ga`` or ``gb``
+    exactly 0, e.g. a branch that starts on a parameter bound): that end evaluated by ``g``, ``done``
+    when it is the zero there too, so a root finder returns it at once (regula falsi takes ~35
+    halvings towards a zero end). ``(False, None, None, None)`` when neither end is 0."""
+    for end, g_end in ((a, ga), (b, gb)):
+        if g_end == 0.0:
+            gx, payload = g(end)
+            return gx == 0.0, end, gx, payload
+    return False, None, None, None
+
+
+def evaluate_beside(g: Callable, x: float, a: float, b: float):
+    """``(x2, value, payload)`` of ``g`` beside a point ``x`` where it could not be evaluated (e.g. a
+    singular corrector at the special point itself): at ``x + d (b - a)``, d = ±1e-3 then ±1e-1,
+    strictly inside the bracket; ``(x, None, None)`` when none of them can be evaluated either."""
+    lo, hi = min(a, b), max(a, b)
+    for dx in (1e-3, -1e-3, 1e-1, -1e-1):
+        x2 = x + dx * (b - a)
+        if lo < x2 < hi:
+            gx, payload = g(x2)
+            if gx is not None:
+                return x2, gx, payload
+    return x, None, None
+
+
 def locate_zero(g: Callable, a: float, b: float, ga: float, gb: float, *, xtol: float = 1e-12,
                 max_iter: int = 60):
     """Zero of a scalar function bracketed by ``[a, b]`` (Illinois regula falsi).
@@ -67,15 +93,10 @@ def locate_zero(g: Callable, a: float, b: float, ga: float, gb: float, *, xtol: 
         The last evaluated point inside the bracket (payload None when no
         evaluation succeeded).
     """
-    x, gx, payload = None, None, None
-    for end, g_end in ((a, ga), (b, gb)):
-        if g_end == 0.0:
-            # an end is the zero (a branch that starts on a parameter bound): its point, at
-            # once, not the ~35 halvings towards it that regula falsi takes from a zero end
-            gx, payload = g(end)
-            if gx == 0.0:
-                return end, gx, payload, True
-            break
+    done, x, gx, payload = zero_end(g, a, b, ga, gb)
+    if done:
+        return x, gx, payload, True
+    x = None
     for _ in range(max_iter):
         if abs(b - a) <= xtol:
             break
@@ -85,17 +106,10 @@ def locate_zero(g: Callable, a: float, b: float, ga: float, gb: float, *, xtol: 
             x = 0.5 * (a + b)
         gx, payload_x = g(x)
         if gx is None:
-            # cannot evaluate exactly there (e.g. a singular corrector at the
-            # special point itself): try beside it, inside the bracket
-            for dx in (1e-3, -1e-3, 1e-1, -1e-1):
-                x2 = x + dx * (b - a)
-                if lo < x2 < hi:
-                    gx, payload_x = g(x2)
-                    if gx is not None:
-                        x = x2
-                        break
+            x2, gx, payload_x = evaluate_beside(g, x, a, b)
             if gx is None:
                 return x, None, payload, False
+            x = x2
         payload = payload_x
         if gx == 0.0:
             return x, gx, payload, True

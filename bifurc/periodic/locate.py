@@ -28,6 +28,8 @@ from __future__ import annotations
 
 from typing import Callable
 
+from ..continuation.tests import evaluate_beside, zero_end
+
 __all__ = ["locate_zero_secant"]
 
 
@@ -55,13 +57,10 @@ def locate_zero_secant(g: Callable, a: float, b: float, ga: float, gb: float, *,
         The evaluated point nearest the zero (smallest ``|g|``; payload None
         when no evaluation succeeded).
     """
-    x, gx, payload = None, None, None
-    for end, g_end in ((a, ga), (b, gb)):
-        if g_end == 0.0:
-            gx, payload = g(end)  # as locate_zero: the end's own point, if it is the zero
-            if gx == 0.0:
-                return end, gx, payload, True
-            break
+    done, x, gx, payload = zero_end(g, a, b, ga, gb)  # as locate_zero: an end that is the zero
+    if done:
+        return x, gx, payload, True
+    x = None
     # b: the best point (smallest |g|), a: the other end of the bracket, c: the point before b;
     # pa, pb: their payloads (None at the ends given, which were not evaluated here)
     pa = pb = None
@@ -83,16 +82,10 @@ def locate_zero_secant(g: Callable, a: float, b: float, ga: float, gb: float, *,
             s = b + (step if a > b else -step)
         gs, pl = g(s)
         if gs is None:
-            lo, hi = min(a, b), max(a, b)
-            for dx in (1e-3, -1e-3, 1e-1, -1e-1):  # beside the point that failed, inside the bracket
-                s2 = s + dx * (b - a)
-                if lo < s2 < hi:
-                    gs, pl = g(s2)
-                    if gs is not None:
-                        s = s2
-                        break
+            s2, gs, pl = evaluate_beside(g, s, a, b)
             if gs is None:
                 return s, None, payload, False
+            s = s2
         if gs == 0.0:
             return s, gs, pl, True
         c, gc = b, gb
