@@ -148,11 +148,12 @@ def strip_timings(obj):
     return obj
 
 
-def compare(new, ref, path="", out=None):
+def compare(new, ref, path="", out=None, diffs=None):
     """Differences between two JSON values: list of 'path: message' (floats to TOL).
 
     Keys the reference does not have are outputs added to the CLI since it was recorded
     (e.g. ``failures``, ``state_reduced``): not values of the reference, so not compared.
+    ``diffs`` (a list), if given, collects the absolute differences of the floats that differ.
     """
     out = [] if out is None else out
     if isinstance(ref, dict):
@@ -163,19 +164,21 @@ def compare(new, ref, path="", out=None):
                        f" != {sorted(ref)}")
             return out
         for k in ref:
-            compare(new[k], ref[k], f"{path}/{k}", out)
+            compare(new[k], ref[k], f"{path}/{k}", out, diffs)
     elif isinstance(ref, list):
         if not isinstance(new, list) or len(new) != len(ref):
             out.append(f"{path}: length {len(new) if isinstance(new, list) else new!r} != {len(ref)}")
             return out
         for i, (a, b) in enumerate(zip(new, ref)):
-            compare(a, b, f"{path}[{i}]", out)
+            compare(a, b, f"{path}[{i}]", out, diffs)
     elif isinstance(ref, float) and isinstance(new, (int, float)) and not isinstance(new, bool):
         if ref != ref:
             if new == new:
                 out.append(f"{path}: {new!r} != nan")
         elif abs(new - ref) > TOL * max(1.0, abs(ref)):
             out.append(f"{path}: {new!r} != {ref!r} (diff {abs(new - ref):.3g})")
+            if diffs is not None:
+                diffs.append(abs(new - ref))
     elif new != ref:
         out.append(f"{path}: {new!r} != {ref!r}")
     return out
@@ -204,22 +207,25 @@ def equilibrium_residual(doc):
 
 
 def compare_values(new, ref):
-    """``(special, samples)``: the differences (as :func:`compare`) of everything but the branches'
-    sampled points, and of the sampled points alone.
+    """``(special, samples, sample_diffs)``: the differences (as :func:`compare`) of everything but
+    the branches' sampled points, of the sampled points alone, and the sizes of the latter's
+    float differences.
 
     Special points, branch ends, statuses and messages must not move; the sampled points between them
     move wherever the step control changes (longer steps: fewer samples), and are then checked on
     their own (:func:`equilibrium_residual`; cycles: ``cycle_branch_resolve.py``).
     """
     special = compare(_without_samples(new), _without_samples(ref))
+    sample_diffs = []
     samples = compare({"b": [b.get("points", []) for b in new.get("branches", [])]},
-                      {"b": [b.get("points", []) for b in ref.get("branches", [])]})
-    return special, samples
+                      {"b": [b.get("points", []) for b in ref.get("branches", [])]}, diffs=sample_diffs)
+    return special, samples, sample_diffs
 
 
 def describe_values(new, ref):
-    """One line for the report and whether the special values agree."""
-    special, samples = compare_values(new, ref)
+    """One line for the report, and whether the values pass: the special values agree and every
+    printed equilibrium solves f = 0 to 1e-9."""
+    special, samples, sample_diffs = compare_values(new, ref)
     if special:
         return f"{len(special)} special values differ: " + "; ".join(special[:3]), False
     line = "special points, ends, messages same to 1e-10"
@@ -230,8 +236,7 @@ def describe_values(new, ref):
     res = equilibrium_residual(new)
     tail = f", max |f| at them {res:.1e}" if res is not None else " (re-solve: cycle_branch_resolve.py)"
     if np_new == np_ref:
-        worst = max((float(d.rsplit("diff ", 1)[1].rstrip(")")) for d in samples if "diff " in d), default=0.0)
-        moved += f" (by <= {worst:.2g})"
+        moved += f" (by <= {max(sample_diffs, default=0.0):.2g})"
     return f"{line}; {moved}{tail}", res is None or res < 1e-9
 
 
