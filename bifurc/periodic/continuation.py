@@ -198,10 +198,13 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         lo, hi = min(lam_a, lam_b), max(lam_a, lam_b)
         # Through zero amplitude the parameter barely moves (lam - lam_H ~ amplitude^2 on both sides),
         # so the step's own interval need not contain the Hopf point: widen it tenfold, twice, if needed.
+        try:
+            prob = EquilibriumProblem(self.model, self.param_name, self._p(0.5 * (lo + hi)), x)
+        except (BifurcError, ValueError, np.linalg.LinAlgError):
+            return None
         for widen in (1.0, 10.0, 100.0):
             pad = widen * ((hi - lo) + 1e-6 * (1 + abs(lo)))
             try:
-                prob = EquilibriumProblem(self.model, self.param_name, self._p(0.5 * (lo + hi)), x)
                 br = continuation(prob, PALC(), ContinuationOptions(
                     direction=0, lam_min=lo - pad, lam_max=hi + pad, ds=min(0.01, pad / 4), ds_max=pad,
                     max_points=200))
