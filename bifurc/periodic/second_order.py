@@ -54,7 +54,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import IntegrationError
 
 __all__ = ["SegmentDerivatives", "segment_derivatives", "DirectionalDerivatives", "directional_derivatives",
            "along_direction", "border_vectors", "curve_gradient", "ns_gradient", "GRADIENTS"]
@@ -115,10 +114,7 @@ def segment_derivatives(system, u, p, params) -> SegmentDerivatives:
     IntegrationError
         For a period that is not positive, or a failed integration.
     """
-    X, T = system.unpack(np.asarray(u, float))
-    if not (T > 0 and np.isfinite(T)):
-        raise IntegrationError(f"period T = {T!r} is not positive")
-    h = T / system.N
+    X, T, h = system.mesh_and_step(u)
     rs = [system.backend.flow_second(x, h, p, params=params, **system.tol) for x in X]
     return SegmentDerivatives(np.array([r.x for r in rs]), np.array([r.Phi for r in rs]),
                               np.array([r.Phi_p for r in rs]), np.array([r.Phi_xx for r in rs]),
@@ -182,10 +178,7 @@ def directional_derivatives(system, u, p, params, ends, Phis, dp_all, directions
     IntegrationError
         For a period that is not positive, or a failed integration.
     """
-    X, T = system.unpack(np.asarray(u, float))
-    if not (T > 0 and np.isfinite(T)):
-        raise IntegrationError(f"period T = {T!r} is not positive")
-    h = T / system.N
+    X, T, h = system.mesh_and_step(u)
     cols = list(params)
     V = np.asarray(directions, float).reshape(system.N, system.n)
     Dx = np.zeros_like(Phis)

@@ -152,6 +152,14 @@ class ShootingSystem:
     def f(self, x, p=None) -> np.ndarray:
         return np.asarray(self._f(list(map(float, x)), list(map(float, self.problem.p if p is None else p))))
 
+    def mesh_and_step(self, u):
+        """``(X, T, h)``: the mesh (N, n), the period and the segment time ``h = T / N`` of ``u``;
+        :class:`~bifurc.errors.IntegrationError` for a period that is not positive."""
+        X, T = self.unpack(np.asarray(u, float))
+        if not (T > 0 and np.isfinite(T)):
+            raise IntegrationError(f"period T = {T!r} is not positive")
+        return X, T, T / self.N
+
     def segments_eval(self, u, p=None, jacobians=True, params=False):
         """Integrate every segment: ends (N, n) and, optionally, Phis (N, n, n).
 
@@ -160,10 +168,7 @@ class ShootingSystem:
         Raises :class:`~bifurc.errors.IntegrationError` for a period that is not positive.
         """
         p = self.problem.p if p is None else p
-        X, T = self.unpack(u)
-        if not (T > 0 and np.isfinite(T)):
-            raise IntegrationError(f"period T = {T!r} is not positive")
-        h = T / self.N
+        X, T, h = self.mesh_and_step(u)
         ends = np.empty((self.N, self.n))
         Phis = np.empty((self.N, self.n, self.n)) if jacobians or params else None
         dp = np.empty((self.N, self.n, len(p))) if params else None
