@@ -51,22 +51,7 @@ from bifurc.periodic.codim2 import CycleCurveProblem  # noqa: E402
 PARAMS = {"eta_in": 5.0, "gamma": 0.04, "k_e": 1.0}
 FLOOR_MS = 20.0  # issue 14
 GRADS = ("directional", "exact", "fd")
-ROSSLER = """
-name = "rossler_bench"
-kind = "flow"
-[states]
-x = 1.0
-y = 0.0
-z = 0.0
-[parameters]
-a = 0.2
-b = 0.2
-c = 2.5
-[equations]
-x = "-y - z"
-y = "x + a*y"
-z = "b + z*(x - c)"
-"""
+
 _FLOWS = [0]
 
 
@@ -180,15 +165,11 @@ def gradient_errors(pr, o, lpc):
 def other_curves(repeat):
     """The Rossler PD curve and the capsule NS curve, each gradient: per-point cost and ends (see module
     docstring). Returns {(curve, gradient): (points, wall s, CPU s, flows, status, backward status)}."""
-    import tempfile
     from bifurc.periodic import continue_cycle
     out = {}
-    path = os.path.join(tempfile.mkdtemp(prefix="bench-cycle-curves-"), "rossler_bench.toml")
-    with open(path, "w") as fh:
-        fh.write(ROSSLER)
     cases = []
     for name, model, params, first, span, kind, second, rng in (
-            ("PD Rossler (c, a)", load_model(path), {"c": 2.5}, "c", (2.5, 3.2), "PD", "a", (0.1, 0.3)),
+            ("PD Rossler (c, a)", load_model("rossler"), {"c": 2.5}, "c", (2.5, 3.2), "PD", "a", (0.1, 0.3)),
             ("NS capsule (eta_in, gamma)", load_model("capsule"), {"eta_in": 5.74, "gamma": 1.2, "k_e": 1.0},
              "eta_in", (5.74, 5.76), "NS", "gamma", (1.15, 1.25))):
         probe = CycleProblem(model, params)

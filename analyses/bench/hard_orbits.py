@@ -44,18 +44,7 @@ from bifurc.continuation import ContinuationOptions  # noqa: E402
 SECTION_NAME = "hard_orbits"
 ORDER = 45
 
-FHN = """
-name = "fhn_bench"
-kind = "flow"
-[states]
-v = -1.0
-w = -0.3
-[parameters]
-I = 0.33
-[equations]
-v = "v - v**3/3 - w + I"
-w = "0.08*(v + 0.7 - 0.8*w)"
-"""
+
 
 
 def log(*a):
@@ -71,13 +60,8 @@ def _vdp(mu0):
 
 
 def _fhn():
-    import tempfile
-
     from bifurc.periodic.continuation import start_at_hopf
-    path = os.path.join(tempfile.mkdtemp(), "fhn_bench.toml")
-    with open(path, "w") as fh:
-        fh.write(FHN)
-    m = load_model(path)
+    m = load_model("fitzhugh_nagumo")
     v = -np.sqrt(1 - 0.064)  # Hopf: trace 1 - v^2 - 0.064 = 0
     w = (v + 0.7) / 0.8
     pr, orb, ph, d = start_at_hopf(m, {"I": w - v + v ** 3 / 3}, "I", np.array([v, w]))

@@ -17,23 +17,7 @@ def pytest_collection_modifyitems(config, items):
 
 from bifurc import load_model
 
-ROSSLER = """
-name = "rossler_test"
-kind = "flow"
-description = "Rossler system (test model)"
-[states]
-x = 1.0
-y = 0.0
-z = 0.0
-[parameters]
-a = 0.2
-b = 0.2
-c = 2.5
-[equations]
-x = "-y - z"
-y = "x + a*y"
-z = "b + z*(x - c)"
-"""
+
 
 # A circle of radius 1 around (a, 0), run at unit angular speed: period 2 pi, radial
 # multiplier exp(-2 * 2 pi) (r' = r (1 - r^2) has slope -2 at r = 1), for every a.
@@ -89,8 +73,8 @@ def _toml_model(tmp_path_factory, name, text):
 
 
 @pytest.fixture(scope="session")
-def rossler(tmp_path_factory):
-    return _toml_model(tmp_path_factory, "rossler_test", ROSSLER)
+def rossler():
+    return load_model("rossler")
 
 
 @pytest.fixture(scope="session")

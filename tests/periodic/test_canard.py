@@ -11,18 +11,7 @@ from bifurc.continuation import BranchStatus, ContinuationOptions
 from bifurc.periodic.continuation import CycleContinuationProblem, start_at_hopf
 from bifurc.periodic.segments import continue_cycle_adaptive
 
-FHN = """
-name = "fhn_test"
-kind = "flow"
-[states]
-v = -1.0
-w = -0.3
-[parameters]
-I = 0.33
-[equations]
-v = "v - v**3/3 - w + I"
-w = "0.08*(v + 0.7 - 0.8*w)"
-"""
+
 
 
 def _amplitude(I):
@@ -32,10 +21,8 @@ def _amplitude(I):
     return float(np.ptp(s.y[0]))
 
 
-def test_fitzhugh_nagumo_family_goes_through_the_canard_explosion(tmp_path):
-    path = tmp_path / "fhn_test.toml"
-    path.write_text(FHN)
-    m = load_model(str(path))
+def test_fitzhugh_nagumo_family_goes_through_the_canard_explosion():
+    m = load_model("fitzhugh_nagumo")
     v = -np.sqrt(1 - 0.064)  # Hopf: trace 1 - v^2 - 0.064 = 0
     w = (v + 0.7) / 0.8
     pr, orb, ph, d = start_at_hopf(m, {"I": w - v + v ** 3 / 3}, "I", np.array([v, w]))

@@ -15,18 +15,7 @@ from bifurc.periodic.collocation import (CollocationMesh, adapt_mesh, collocatio
                                          continue_cycle_collocation, solve_collocation)
 from bifurc.periodic.continuation import start_at_hopf
 
-FHN = """
-name = "fhn_collocation_test"
-kind = "flow"
-[states]
-v = -1.0
-w = -0.3
-[parameters]
-I = 0.33
-[equations]
-v = "v - v**3/3 - w + I"
-w = "0.08*(v + 0.7 - 0.8*w)"
-"""
+
 
 
 def test_vanderpol_period_matches_shooting_and_the_known_value():
@@ -70,10 +59,8 @@ def _amplitude(I):
 
 
 @pytest.mark.slow  # ~25 s with one BLAS thread, ~150 s where threaded dense solves oversubscribe 2 shared cores
-def test_collocation_traverses_the_canard_and_locates_its_fold(tmp_path):
-    path = tmp_path / "fhn_collocation_test.toml"
-    path.write_text(FHN)
-    m = load_model(str(path))
+def test_collocation_traverses_the_canard_and_locates_its_fold():
+    m = load_model("fitzhugh_nagumo")
     v = -np.sqrt(1 - 0.064)
     w = (v + 0.7) / 0.8
     pr, orb, ph, d = start_at_hopf(m, {"I": w - v + v ** 3 / 3}, "I", np.array([v, w]))
