@@ -251,10 +251,15 @@ def test_borders_state_round_trip():
     prob, sps = _start(m, {"a": a, "b": b}, [x, b * x], -0.5, 1.0, "LP")
     cp = curve_problem(prob, sps[0], "b")
     s0 = cp.get_state()
+    # Off the fold, where the bordered test function depends on the borders (at the located
+    # fold itself it is zero for every border, up to round-off).
+    u = cp.u0 + np.array([0.05, -0.02, 0.0])
+    before = cp.residual_jacobian(u, cp.lam0)[0][-1]
     cp.borders.b = cp.borders.b + 0.1
-    changed = cp.residual_jacobian(cp.u0, cp.lam0)[0][-1]
+    changed = cp.residual_jacobian(u, cp.lam0)[0][-1]
+    assert changed != pytest.approx(before, rel=1e-6)
     cp.set_state(s0)
-    assert cp.residual_jacobian(cp.u0, cp.lam0)[0][-1] != changed
+    assert cp.residual_jacobian(u, cp.lam0)[0][-1] == before
     assert np.array_equal(cp.get_state()["borders"]["b"], s0["borders"]["b"])
 
 
