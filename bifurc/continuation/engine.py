@@ -178,6 +178,13 @@ class ContinuationOptions:
     checkpoint : CheckpointOptions or None
         Write the engine's state to a file every N points and at the end, so
         that the run can be resumed (:mod:`bifurc.continuation.checkpoint`).
+    hold_after_retry : bool
+        After a step that had to be retried shorter (the corrector failed,
+        the turn was too sharp, the eigenvalue counts or the range end asked
+        for it), the next step keeps the length that worked instead of
+        growing: near a fold, where the step length the branch allows shrinks,
+        a step that grows straight back to the length that just failed fails
+        again (False: grow after every easy correction).
     corrector_halvings : int or None
         Line-search halvings of the corrector (None: ``newton.max_halvings``;
         the start's solve at fixed ``lam`` always uses ``newton``). 0 is
@@ -206,8 +213,11 @@ class ContinuationOptions:
     checkpoint: CheckpointOptions | None = None
     user_points: tuple = ()
     corrector_halvings: int | None = None
+    hold_after_retry: bool = False
 
     def __post_init__(self):
+        if not isinstance(self.hold_after_retry, bool):
+            raise ValueError(f"ContinuationOptions.hold_after_retry = {self.hold_after_retry!r}; expected True or False")
         if not (self.corrector_halvings is None or (isinstance(self.corrector_halvings, int)
                                                     and self.corrector_halvings >= 0)):
             raise ValueError(f"ContinuationOptions.corrector_halvings = {self.corrector_halvings!r}; "
@@ -562,6 +572,7 @@ class _Walker:
         n_rec = len(walk.points)
         s = walk.s[-1]
         failed = False
+        retried = False  # any rejection of this step: with hold_after_retry the next one does not grow
         self.walk_now = walk
         while True:
             counters["corrections"] += 1
@@ -582,13 +593,14 @@ class _Walker:
                     return walk.end(status, f"{status.message} at {p.param_name} = {walk.points[-1].lam:.10g}: "
                                             f"{bad or res.message}")
                 counters["rejected"] += 1
-                failed = True
+                failed = retried = True
                 h = max(h * o.shrink, o.ds_min)
                 continue
             Q = self.make_point(z_new, tP, res)
             self.step_end = (Q, h)
             if h > o.ds_min * (1 + 1e-12) and self.too_sharp(P, Q):
                 counters["rejected"] += 1
+                retried = True
                 h = max(h * 0.5, o.ds_min)
                 continue
             if self.own_ends:
@@ -620,6 +632,7 @@ class _Walker:
                 if out is None and o.check_counts and not counts_ok and not self.explained(P, Q, found):
                     if h > o.ds_min * (1 + 1e-12):
                         counters["rejected"] += 1
+                        retried = True
                         h = max(h * 0.5, o.ds_min)
                         del self.warnings[n_warned:]
                         continue
@@ -636,6 +649,7 @@ class _Walker:
                 at_bound = E is not None and ok and abs(value(E) - bound) <= 1e-6 * (1.0 + abs(bound))
                 if not at_bound and h > o.ds_min * (1 + 1e-12):
                     counters["rejected"] += 1
+                    retried = True
                     h = max(h * o.shrink, o.ds_min)
                     del self.warnings[n_warned:]
                     continue
@@ -684,7 +698,7 @@ class _Walker:
         if self.adapt(Q) and o.detect:
             TQ = self.tests(Q)  # borders/sections changed: test values on the new footing
         walk.TP = TQ
-        if res.iterations <= o.easy_iterations:
+        if res.iterations <= o.easy_iterations and not (retried and o.hold_after_retry):
             h = min(h * o.grow, o.ds_max)
         elif res.iterations >= o.newton.max_iter - 2:
             h = max(h * o.shrink, o.ds_min)

@@ -20,6 +20,10 @@ _CURVE_NAMES = {"LP": "fold", "HB": "Hopf", "PD": "flip", "NS": "Neimark-Sacker"
 #: is 1.5): measured on issue 14's T1 / T1' (vesicle), with the first step at ``ds_max`` (below),
 #: 165 -> 141 points, the same special points (to 1e-10) and no step longer than before.
 GROW = 2.0
+#: Near a fold a step that grows straight back to the length that just failed fails again (the
+#: undamped corrector's first step does not reduce the residual): hold the length after a retry
+#: (:class:`~bifurc.continuation.ContinuationOptions` ``hold_after_retry``).
+HOLD_AFTER_RETRY = True
 
 
 def engine_options(steps: Steps, lo, hi, **kw):
@@ -27,6 +31,7 @@ def engine_options(steps: Steps, lo, hi, **kw):
     :data:`GROW`, and the first step is ``ds_max`` unless ``steps.ds`` is given (the engine halves
     a first step whose correction fails; a branch that needs short steps gets them as before)."""
     kw.setdefault("grow", GROW)
+    kw.setdefault("hold_after_retry", HOLD_AFTER_RETRY)
     o = steps.engine_options(lo, hi, **kw)
     return o if steps.ds is not None else replace(o, ds=o.ds_max)
 

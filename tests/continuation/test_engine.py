@@ -400,3 +400,41 @@ def test_the_undamped_corrector_gives_the_vesicles_branch_with_fewer_residuals()
         assert np.max(np.abs(m.numeric.f(u, m.param_vector(dict(params, eta_in=lam))))) < 1e-9
     # ... for fewer residuals: the failed corrections near the fold stop at their first step
     assert n_undamped < 0.8 * n_damped
+
+
+def test_holding_the_step_after_a_retry_finds_the_vesicles_folds_with_fewer_residuals():
+    import bifurc
+    from bifurc.continuation.equilibria import EquilibriumProblem
+
+    m = bifurc.load_model("vesicle")
+    params = {"gamma": 0.5, "eta_in": 1.0}
+    x0 = [0.3434623351133241, 0.4545593748076232]  # the start of T1 of issue 14 (the settled state)
+    runs = {}
+    for hold in (False, True):
+        prob = EquilibriumProblem(m, "eta_in", params, x0)
+        count = {"n": 0}
+        rj = prob.residual_jacobian
+
+        def counted(u, lam, rj=rj, count=count):
+            count["n"] += 1
+            return rj(u, lam)
+        prob.residual_jacobian = counted
+        o = ContinuationOptions(ds=0.28, ds_max=0.28, ds_min=1e-8, lam_min=1.0, lam_max=8.0, direction=0,
+                                corrector_halvings=0, grow=2.0, hold_after_retry=hold)
+        runs[hold] = (continuation(prob, PALC(), o), count["n"])
+    (grown, n_grown), (held, n_held) = runs[False], runs[True]
+    assert [sp.kind for sp in held.special_points] == [sp.kind for sp in grown.special_points] \
+        == ["EP", "LP", "LP", "EP"]
+    for a, b in zip(grown.special_points, held.special_points):
+        assert abs(a.lam - b.lam) < 1e-10 and np.max(np.abs(a.u - b.u)) < 1e-9
+    # the folds themselves, from the model and not from the engine: f = 0 and det f_x = 0 there
+    for sp in held.points_of("LP"):
+        p = m.param_vector(dict(params, eta_in=sp.lam))
+        assert np.max(np.abs(m.numeric.f(sp.u, p))) < 1e-10
+        assert abs(np.linalg.det(m.numeric.J(sp.u, p))) < 1e-8
+    for u, lam in zip(held.u, held.lam):
+        assert np.max(np.abs(m.numeric.f(u, m.param_vector(dict(params, eta_in=lam))))) < 1e-9
+    # near the folds the step no longer grows straight back to the length that just failed
+    assert n_held < 0.95 * n_grown
+    with pytest.raises(ValueError, match="hold_after_retry"):
+        ContinuationOptions(hold_after_retry=1)
