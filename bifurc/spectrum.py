@@ -58,6 +58,27 @@ def _pairs(n):
     return [(i, j) for i in range(n) for j in range(i + 1, n)]
 
 
+#: Spectra up to this length are handled as Python complex numbers: a continuation point of a
+#: small model asks for its test functions and counts several times, and numpy's per-call overhead
+#: (~1-2 us per array built, reduced or compared) is most of it. The arithmetic is the same
+#: (sums, sequential products, comparisons of the same doubles), so the results are the same.
+_SMALL = 8
+
+
+def _small_values(values):
+    """``values`` as a list of Python complex numbers when it is a short 1-d array or sequence, else None."""
+    if type(values) is np.ndarray:
+        if values.ndim != 1 or values.size > _SMALL or values.dtype.kind not in "fc":
+            return None
+        return [complex(v) for v in values.tolist()]
+    if isinstance(values, (list, tuple)) and len(values) <= _SMALL:
+        try:
+            return [complex(v) for v in values]
+        except TypeError:
+            return None
+    return None
+
+
 def pair_sums(values) -> np.ndarray:
     """``lambda_i + lambda_j`` for ``i < j`` (complex, length n (n - 1) / 2)."""
     v = np.asarray(values, complex)
@@ -79,6 +100,15 @@ def fold_test(values, where: str = "flow") -> float:
 
 def hopf_test(values) -> float:
     """``prod_{i<j} (lambda_i + lambda_j)`` (real; 1.0 for fewer than two values)."""
+    v = _small_values(values)
+    if v is not None:
+        sums = [v[i] + v[j] for i, j in _pairs(len(v))]
+        if not sums:
+            return 1.0
+        prod = sums[0]
+        for q in sums[1:]:  # np.prod's order: ((s0 s1) s2) ...
+            prod = prod * q
+        return float(prod.real)
     return float(np.real(np.prod(pair_sums(values))))
 
 
@@ -134,6 +164,13 @@ def stability_counts(values, where: str = "flow", exclude: int = 0):
 
     A value on the boundary counts as stable (see the module notes).
     """
+    v = _small_values(values) if where == "flow" else None
+    if v is not None:  # Re lambda as Python floats; sorted() is stable, as argsort(kind="stable")
+        d = [a.real for a in v]
+        if exclude:
+            d = sorted(d, key=abs)[exclude:]
+        n_up = sum(1 for x in d if x > 0)
+        return n_up, sum(1 for x in d if x <= 0)
     d = distance_to_boundary(values, where)
     if exclude:
         d = d[np.argsort(np.abs(d), kind="stable")][exclude:]
@@ -142,6 +179,9 @@ def stability_counts(values, where: str = "flow", exclude: int = 0):
 
 def is_stable(values, where: str = "flow") -> bool:
     """Every value strictly inside the stable region (``Re < 0`` or ``|mu| < 1``)."""
+    v = _small_values(values) if where == "flow" else None
+    if v is not None:
+        return all(a.real < 0 for a in v)
     return bool(np.all(distance_to_boundary(values, where) < 0))
 
 

@@ -47,3 +47,43 @@ def test_one_counting_policy():
     assert spectrum.stability_counts([1.001, 0.2, 3.0], "map", exclude=1) == (1, 1)
     with pytest.raises(ValueError, match="where"):
         spectrum.stability_counts([1.0], "circle")
+
+
+def _numpy_reference(values, exclude):
+    """hopf_test, stability_counts and is_stable written out in numpy (the general path's formulas)."""
+    v = np.asarray(values, complex)
+    sums = np.array([v[i] + v[j] for i in range(len(v)) for j in range(i + 1, len(v))], complex)
+    d = np.real(v)
+    de = d[np.argsort(np.abs(d), kind="stable")][exclude:]
+    return (float(np.real(np.prod(sums))), (int(np.sum(de > 0)), int(np.sum(de <= 0))), bool(np.all(d < 0)))
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_small_spectra_in_python_floats_match_numpy_bit_for_bit(seed):
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 9))
+    re, im = rng.normal(size=n), rng.normal(size=n)
+    if seed % 4 == 0:
+        im[:] = 0.0  # a real spectrum (eigvals' float output)
+    if seed % 5 == 0:
+        re[0] = 0.0  # a value on the boundary counts as stable
+    vals = re if seed % 4 == 0 else re + 1j * im
+    for exclude in range(n + 1):
+        hopf, counts, stable = _numpy_reference(vals, exclude)
+        assert spectrum.hopf_test(vals) == hopf or (np.isnan(hopf) and np.isnan(spectrum.hopf_test(vals)))
+        assert spectrum.stability_counts(vals, "flow", exclude) == counts
+        assert spectrum.is_stable(vals, "flow") is stable
+    # a list and a long array take the same numbers (the long one through numpy)
+    assert spectrum.hopf_test(list(vals)) == spectrum.hopf_test(vals)
+    long_ = np.concatenate([vals, vals])
+    assert spectrum.stability_counts(long_, "flow", 1) == _numpy_reference(long_, 1)[1]
+
+
+def test_small_spectra_closed_forms():
+    # lambda = -1 +- 2i, -3: sums (-2), (-4 + 2i), (-4 - 2i): product -2 * 20 = -40
+    assert spectrum.hopf_test(np.array([-1 + 2j, -1 - 2j, -3])) == -40.0
+    assert spectrum.hopf_test(np.array([0.5])) == 1.0
+    assert spectrum.stability_counts(np.array([1e-3, -2.0, 3.0]), "flow", exclude=1) == (1, 1)
+    assert spectrum.is_stable(np.array([-1.0, 0.0]), "flow") is False
+    with pytest.raises(ValueError, match="where"):
+        spectrum.stability_counts(np.array([1.0]), "disc")
