@@ -369,6 +369,18 @@ class _Walker:
         user = [fn(pt) - up.value for fn, up in zip(self.user_fns, self.user)]
         return np.concatenate([np.asarray(vals, float), own, np.asarray(user, float)])
 
+    def test_value(self, pt, i) -> float:
+        """``tests(pt)[i]`` alone (what locating test ``i`` needs): the engine's test, the problem's
+        (its ``test_functions``, all of them: they come together) or the user point's value."""
+        k = len(self.engine_tests)
+        if i < k:
+            test = lp_test if self.engine_tests[i] == "LP" else bp_test
+            return float(test(pt.Ju, pt.Jlam, pt.tangent))
+        if i < self.n_builtin:
+            return float(np.asarray(self.p.test_functions(pt), float).reshape(-1)[i - k])
+        j = i - self.n_builtin
+        return float(self.user_fns[j](pt) - self.user[j].value)
+
     def too_sharp(self, P, Q):
         d = self.w * (Q.z - P.z)
         nd = math.sqrt(float(d @ d))  # np.linalg.norm(d): the same number
@@ -454,7 +466,7 @@ class _Walker:
         for i, (name, (a, b)) in enumerate(zip(self.test_names, signs)):
             if not (a > 0 > b or a < 0 < b):  # signs, not the product of two values (it may overflow)
                 continue
-            g = (lambda pt, i=i: float(self.tests(pt)[i]))
+            g = (lambda pt, i=i: self.test_value(pt, i))
             sig, pt, ok = self.locate(zP, tP, h, g, TP[i], TQ[i])
             if pt is None:
                 self.warnings.append(f"{name} between {self.p.param_name} = {lams[0]:.10g} and {lams[1]:.10g} "

@@ -438,3 +438,29 @@ def test_holding_the_step_after_a_retry_finds_the_vesicles_folds_with_fewer_resi
     assert n_held < 0.95 * n_grown
     with pytest.raises(ValueError, match="hold_after_retry"):
         ContinuationOptions(hold_after_retry=1)
+
+
+def test_one_test_value_is_that_entry_of_all_the_tests():
+    import bifurc
+    from bifurc.continuation import UserPoint
+    from bifurc.continuation.engine import _Walker
+    from bifurc.continuation.equilibria import EquilibriumProblem
+
+    m = bifurc.load_model("vesicle")
+    prob = EquilibriumProblem(m, "eta_in", {"gamma": 1.0, "eta_in": 3.0}, [0.3, 0.2])
+    o = ContinuationOptions(user_points=(UserPoint("eta_in", 3.5), UserPoint("gamma", 0.25)))
+    w = _Walker(prob, PALC(), o)
+    assert w.test_names == ("LP", "BP", "HB", "UZ", "UZ")
+    z0 = np.array([0.33, 0.05, 3.0])
+    F, Ju, Jl = w.fj(z0)
+    pt = w.make_point(z0, np.array([0.0, 0.0, 1.0]))
+    allv = w.tests(pt)
+    assert [w.test_value(pt, i) for i in range(len(allv))] == allv.tolist()
+    # the values themselves: the tangent's lam component, the bordered determinant, the Hopf product,
+    # the user points' distances
+    A = np.vstack([np.column_stack([Ju, Jl]), pt.tangent])
+    ev = np.linalg.eigvals(Ju)
+    assert allv[0] == pt.tangent[-1]
+    assert allv[1] == pytest.approx(np.linalg.det(A), rel=1e-12)
+    assert allv[2] == pytest.approx(np.real(ev[0] + ev[1]), rel=1e-12)
+    assert allv[3] == pytest.approx(3.0 - 3.5) and allv[4] == pytest.approx(1.0 - 0.25)
