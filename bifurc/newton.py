@@ -16,7 +16,7 @@ from . import small_linalg
 from .errors import IntegrationError
 from .results import Status
 
-__all__ = ["newton", "NewtonOptions", "NewtonResult", "NewtonStatus"]
+__all__ = ["newton", "newton_rows", "NewtonOptions", "NewtonResult", "NewtonStatus"]
 
 
 #: The outcome of a Newton solve is a :class:`bifurc.results.Status` (the old name stays).
@@ -224,3 +224,102 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
     if r <= options.tol or (dx is not None and at_noise(r, dx, x)):
         return NewtonResult(x, NewtonStatus.CONVERGED, r, options.max_iter, J, hist)
     return NewtonResult(x, NewtonStatus.MAX_ITERATIONS, r, options.max_iter, J, hist)
+
+
+def newton_rows(fun_jac: Callable, x0, options: NewtonOptions = NewtonOptions()) -> NewtonResult:
+    """:func:`newton` for a few unknowns on Python floats (the corrector of a small model's continuation).
+
+    The same iteration, tests and statuses as :func:`newton` with ``fun_jac`` and the default
+    solver, step for step; the linear solves are :func:`~bifurc.small_linalg.solve_rows`, so the
+    iterates agree with :func:`newton`'s to rounding. Per iteration it builds no arrays: for a 3 x 3
+    corrector numpy's per-call overhead (the arrays of the system, their finiteness checks and
+    norms, the LAPACK call's wrapping) was about as much as the model's own evaluation.
+
+    Parameters
+    ----------
+    fun_jac : callable ``x -> (F, rows)``
+        ``x``, ``F``: lists of floats (n,); ``rows``: the rows of the Jacobian, lists of floats
+        (square). May raise :class:`~bifurc.errors.IntegrationError` (as in :func:`newton`).
+    x0 : sequence of float, shape (n,)
+    options : NewtonOptions
+
+    Returns
+    -------
+    NewtonResult
+        As :func:`newton`'s: ``x`` an ndarray, ``jacobian`` the ndarray of the last rows evaluated
+        at ``x`` (None where :func:`newton` gives None).
+    """
+    isfinite, sqrt = math.isfinite, math.sqrt
+    solve = small_linalg.solve_rows
+    tol, step_tol, noise, damping = options.tol, options.step_tol, options.noise, options.damping
+
+    def amax(v):
+        return max(map(abs, v)) if v else 0.0
+
+    def finite_rows(J):
+        return all(all(map(isfinite, row)) for row in J)
+
+    def done(x, status, r, it, J, hist):
+        return NewtonResult(np.array(x, float), status, r, it, None if J is None else np.array(J, float), hist)
+
+    def at_noise(r, dx, x):  # a residual at round-off that the full Newton step cannot improve
+        return r <= noise and amax(dx) <= step_tol * (1 + amax(x))
+
+    x = [float(v) for v in x0]
+    hist = []
+    dx = None
+    try:
+        F, J = fun_jac(x)
+    except IntegrationError:
+        return done(x, NewtonStatus.DOMAIN, np.inf, 0, None, hist)
+    r = None
+    for it in range(options.max_iter + 1):
+        if not ((r is not None or all(map(isfinite, F))) and finite_rows(J)):
+            return done(x, NewtonStatus.NOT_FINITE, np.inf, it, None, hist)
+        if r is None:
+            r = amax(F)
+        hist.append(r)
+        if it == 0 and r <= tol:  # the start already solves the problem
+            return done(x, NewtonStatus.CONVERGED, r, 0, J, hist)
+        if it == options.max_iter:
+            break
+        dx = solve(J, F)
+        if dx is None:  # singular, or a non-finite step
+            return done(x, NewtonStatus.SINGULAR, r, it, J, hist)
+        lam, n2 = 1.0, sqrt(sum(f * f for f in F))
+        for _ in range(options.max_halvings + 1):
+            x_new = [a - b for a, b in zip(x, dx)] if lam == 1.0 else [a - lam * b for a, b in zip(x, dx)]
+            try:
+                F_new, J_new = fun_jac(x_new)
+                ok = all(map(isfinite, F_new))
+            except IntegrationError:
+                ok = False
+            if ok and not damping:
+                break
+            if ok:
+                n2_new = sqrt(sum(f * f for f in F_new))
+                if n2_new < n2 or lam == 1.0 and n2_new <= n2 * (1 + 1e-12) or r <= tol:
+                    break
+            if not damping:
+                break
+            lam *= 0.5
+        else:
+            if at_noise(r, dx, x):
+                return done(x, NewtonStatus.CONVERGED, r, it, J, hist)
+            return done(x, NewtonStatus.NO_DESCENT, r, it, J, hist)
+        if not ok:
+            return done(x, NewtonStatus.DOMAIN, r, it, J, hist)
+        step = lam * amax(dx)
+        x, F, J = x_new, F_new, J_new
+        r_new = amax(F)
+        if r_new <= tol and step <= step_tol * (1 + amax(x)):
+            hist.append(r_new)
+            return done(x, NewtonStatus.CONVERGED, r_new, it + 1, J, hist)
+        if r_new > 0.5 * r and at_noise(r_new, [lam * b for b in dx], x):  # stalled at round-off
+            hist.append(r_new)
+            return done(x, NewtonStatus.CONVERGED, r_new, it + 1, J, hist)
+        r = r_new
+    r = amax(F)
+    if r <= tol or (dx is not None and at_noise(r, dx, x)):
+        return done(x, NewtonStatus.CONVERGED, r, options.max_iter, J, hist)
+    return done(x, NewtonStatus.MAX_ITERATIONS, r, options.max_iter, J, hist)

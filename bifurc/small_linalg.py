@@ -7,6 +7,9 @@ call the same LAPACK gufuncs (``numpy.linalg._umath_linalg``, what the wrappers 
 float64 input, so they return the same numbers bit for bit; anything else (complex or integer
 input, stacks, a singular or non-finite matrix, a numpy without those gufuncs) goes to the
 public function, which raises its usual :class:`numpy.linalg.LinAlgError`.
+
+:func:`solve_rows` is the exception: Gaussian elimination on Python lists for the corrector that
+runs on Python floats (:func:`bifurc.newton.newton_rows`), equal to :func:`solve` to rounding.
 """
 from __future__ import annotations
 
@@ -14,7 +17,7 @@ import math
 
 import numpy as np
 
-__all__ = ["solve", "eigvals", "eig", "det"]
+__all__ = ["solve", "eigvals", "eig", "det", "solve_rows"]
 
 try:  # private to numpy, stable since numpy 1.8: the public wrappers are the fallback
     from numpy.linalg import _umath_linalg as _U
@@ -91,3 +94,48 @@ def det(A) -> float:
     if _DET is not None and _plain(A, 2) and A.shape[0] == A.shape[1]:
         return _DET(A, signature="d->d")
     return np.linalg.det(A)
+
+
+def solve_rows(rows, b):
+    """The solution of ``A x = b`` for a few unknowns on Python floats, or None where ``A`` is singular.
+
+    Gaussian elimination with partial pivoting (LAPACK's ``getrf``/``getrs`` order of pivots), on
+    ``rows`` (the rows of ``A``, lists of floats; not modified) and ``b`` (a list). For the 3 x 3
+    or 4 x 4 corrector of a continuation step of a small model this is faster than building arrays
+    for :func:`solve`; the numbers agree with it to rounding (not bit for bit: the operations are
+    LAPACK's, their order not always). None also where the solution is not finite (as
+    :func:`solve`'s ``LinAlgError`` and its non-finite results are one failure to the callers).
+    """
+    n = len(b)
+    a = [list(r) for r in rows]
+    x = list(b)
+    for k in range(n):
+        p = k
+        big = abs(a[k][k])
+        for i in range(k + 1, n):
+            v = abs(a[i][k])
+            if v > big:  # the first largest, as LAPACK's idamax
+                p, big = i, v
+        if not big > 0.0:  # zero pivot (or NaN): singular
+            return None
+        if p != k:
+            a[k], a[p] = a[p], a[k]
+            x[k], x[p] = x[p], x[k]
+        rk = a[k]
+        piv = rk[k]
+        for i in range(k + 1, n):
+            ri = a[i]
+            m = ri[k] / piv
+            if m != 0.0:
+                for j in range(k + 1, n):
+                    ri[j] -= m * rk[j]
+                x[i] -= m * x[k]
+    for k in range(n - 1, -1, -1):
+        rk = a[k]
+        s = x[k]
+        for j in range(k + 1, n):
+            s -= rk[j] * x[j]
+        x[k] = s / rk[k]
+    if not all(map(math.isfinite, x)):
+        return None
+    return x

@@ -55,3 +55,46 @@ def test_the_small_array_checks_are_numpys():
                 w.flat[rng.integers(v.size)] = bad
                 assert not _finite(w)
     assert not _finite(np.array([1.0, complex(np.inf, 0.0)])) and _finite(np.array([1 + 2j]))
+
+
+def _rows_of(F, J):
+    return lambda x: (F(np.array(x)).tolist(), J(np.array(x)).tolist())
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # the undamped arctan case overflows, as it should
+@pytest.mark.parametrize("options", [NewtonOptions(), NewtonOptions(max_halvings=0), NewtonOptions(damping=False),
+                                     NewtonOptions(max_iter=3), NewtonOptions(noise=1e-6, tol=1e-14)])
+def test_newton_rows_takes_newtons_steps(options):
+    from bifurc.newton import newton_rows
+    cases = [  # (F, J, x0): a closed-form root, one without a real root, a singular start, a far start
+        (lambda x: np.array([x[0] ** 2 - 2, x[1] - x[0] ** 3]),
+         lambda x: np.array([[2 * x[0], 0.0], [-3 * x[0] ** 2, 1.0]]), [1.0, 0.0]),
+        (lambda x: np.array([x[0] ** 2 + 1]), lambda x: np.array([[2 * x[0]]]), [0.5]),
+        (lambda x: np.array([x[0] ** 2 + 1]), lambda x: np.array([[0.0]]), [0.0]),
+        (lambda x: np.array([np.arctan(x[0]), x[1] + x[0]]), lambda x: np.array([[1 / (1 + x[0] ** 2), 0.0],
+                                                                               [1.0, 1.0]]), [1.5, 0.0]),
+        (lambda x: np.array([x[0] - 1.0, x[1] - 2.0, x[0] * x[2]]),
+         lambda x: np.array([[1.0, 0, 0], [0, 1.0, 0], [x[2], 0, x[0]]]), [3.0, 1.0, 1.0]),
+    ]
+    for F, J, x0 in cases:
+        a = newton(F, J, x0, options)
+        b = newton_rows(_rows_of(F, J), x0, options)
+        assert (a.status, a.iterations, len(a.history)) == (b.status, b.iterations, len(b.history))
+        assert np.allclose(a.x, b.x, rtol=1e-13, atol=1e-15)
+        assert np.allclose(a.history, b.history, rtol=1e-10, atol=1e-15)
+        assert (a.jacobian is None) == (b.jacobian is None)
+        if a.jacobian is not None:
+            assert np.allclose(a.jacobian, b.jacobian, rtol=1e-13, atol=1e-15)
+    r = newton_rows(_rows_of(*cases[0][:2]), [1.0, 0.0])
+    assert r.converged and np.allclose(r.x, [2 ** 0.5, 2 ** 1.5], rtol=1e-14)  # the closed form
+
+
+def test_newton_rows_statuses():
+    from bifurc.newton import newton_rows
+
+    def bad(x):
+        raise IntegrationError("left the domain")
+    assert newton_rows(bad, [0.0]).status is NewtonStatus.DOMAIN
+    assert newton_rows(lambda x: ([float("nan")], [[1.0]]), [0.0]).status is NewtonStatus.NOT_FINITE
+    r = newton_rows(lambda x: ([x[0] - 1.0], [[1.0]]), [1.0])
+    assert r.converged and r.iterations == 0 and isinstance(r.x, np.ndarray) and r.jacobian.shape == (1, 1)

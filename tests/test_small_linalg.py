@@ -67,3 +67,25 @@ def test_singular_cases_warn_nothing_and_leave_the_error_state_as_it_was():
     with np.errstate(divide="raise"):  # a caller's own state is restored after each call
         S.solve(np.eye(2), np.ones(2))
         assert np.geterr()["divide"] == "raise"
+
+
+def test_solve_rows_is_numpys_solution_to_rounding():
+    rng = np.random.default_rng(3)
+    for n in (1, 2, 3, 4, 5, 8):
+        for k in range(60):
+            A, b = rng.standard_normal((n, n)), rng.standard_normal(n)
+            if k % 4 == 0:
+                A[0] *= 1e-6  # a small first pivot: the rows swap
+            rows, bl = A.tolist(), b.tolist()
+            x = S.solve_rows(rows, bl)
+            ref = np.linalg.solve(A, b)
+            cond = np.linalg.cond(A)
+            assert np.max(np.abs(np.array(x) - ref)) <= 1e-14 * cond * (1 + np.max(np.abs(ref)))
+            # the residual of the solution itself, independently of numpy's
+            assert np.max(np.abs(A @ np.array(x) - b)) <= 1e-13 * cond * (1 + np.max(np.abs(b)))
+            assert rows == A.tolist() and bl == b.tolist()  # inputs untouched
+    assert S.solve_rows([[1.0, 2.0], [2.0, 4.0]], [1.0, 1.0]) is None  # singular
+    assert S.solve_rows([[0.0, 0.0], [0.0, 1.0]], [1.0, 1.0]) is None
+    assert S.solve_rows([[float("nan"), 0.0], [0.0, 1.0]], [1.0, 1.0]) is None
+    assert S.solve_rows([[1e-300, 0.0], [0.0, 1.0]], [1e300, 1.0]) is None  # overflows: not finite
+    assert S.solve_rows([[0.0, 2.0], [4.0, 0.0]], [2.0, 8.0]) == [2.0, 1.0]

@@ -282,6 +282,7 @@ class CurveProblem(ZeroProblem):
     """
 
     engine_tests = ()
+    rows_corrector = True  # generated derivatives: the corrector of a few states on Python floats
 
     def __init__(self, points, kind: str, p1: str, p2: str, params, y0, first_range=None):
         model = points.model

@@ -59,7 +59,7 @@ import numpy as np
 
 from .. import small_linalg
 from ..errors import BifurcError, IntegrationError
-from ..newton import NewtonOptions, newton
+from ..newton import NewtonOptions, newton, newton_rows
 from .branch import Branch, BranchStatus, SpecialPoint
 from .checkpoint import CheckpointOptions, load_checkpoint, save_checkpoint
 from .problem import PointData, ZeroProblem
@@ -254,6 +254,8 @@ class ContinuationOptions:
 
 # ---------------------------------------------------------------------------
 _CORRECTOR: dict = {}
+#: Largest corrector system (n + 1 unknowns) that :meth:`_Walker.correct_rows` solves on Python floats.
+_ROWS_MAX = 6
 
 
 def _corrector_options(o: ContinuationOptions) -> NewtonOptions:
@@ -297,6 +299,8 @@ class _Walker:
         self.own_loops = type(problem).closes is not ZeroProblem.closes
         self.own_ends = type(problem).ends is not ZeroProblem.ends
         self.start_hook = getattr(problem, "newton_start", None)  # see correct()
+        # the corrector on Python floats (correct_rows) where the problem asks for it and is small
+        self.rows = bool(getattr(problem, "rows_corrector", False)) and problem.n + 1 <= _ROWS_MAX
         self.walk_now = self.step_end = None  # the walk stepped now, the end of its step (for start_hook)
 
     # -- points ------------------------------------------------------------
@@ -312,6 +316,8 @@ class _Walker:
         """
         wt = self.w * t
         n = self.p.n
+        if self.rows:
+            return self.correct_rows(z_pred, wt, z_start)
 
         def fun_jac(z):  # [F; wt.(z - z_pred)] and its Jacobian, filled in place of stacking
             F, Ju, Jl = self.p.residual_jacobian(z[:-1], z[-1])
@@ -329,6 +335,25 @@ class _Walker:
         if not res.converged and res.status.name == "SINGULAR" and res.residual <= self.o.newton.tol:
             # the prediction already solves the system (exactly at a singular point)
             res = replace(res, status=type(res.status).CONVERGED)
+        return res.x, res
+
+    def correct_rows(self, z_pred, wt, z_start=None):
+        """:meth:`correct` on Python floats (:func:`~bifurc.newton.newton_rows`): the same corrector for
+        a problem with a few unknowns and a cheap residual (``problem.rows_corrector``), whose
+        iterations would otherwise be mostly numpy's overhead on arrays of three or four entries."""
+        rj = self.p.residual_jacobian_rows
+        zp, wl = z_pred.tolist(), wt.tolist()
+
+        def fun_jac(z):  # [F; wt.(z - z_pred)] and its rows
+            G, rows = rj(z[:-1], z[-1])
+            G.append(sum([a * (b - c) for a, b, c in zip(wl, z, zp)]))
+            rows.append(wl)
+            return G, rows
+
+        res = newton_rows(fun_jac, zp if z_start is None else np.asarray(z_start, float).tolist(),
+                          _corrector_options(self.o))
+        if not res.converged and res.status.name == "SINGULAR" and res.residual <= self.o.newton.tol:
+            res = replace(res, status=type(res.status).CONVERGED)  # as in correct()
         return res.x, res
 
     def tangent(self, Ju, Jl, t_prev):

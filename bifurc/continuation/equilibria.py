@@ -59,6 +59,7 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
     kind = "equilibrium"
     engine_tests = ("LP", "BP")
     crossings = {"LP": 1, "BP": 1, "HB": 2}
+    rows_corrector = True  # a generated f and J: the corrector of a few states on Python floats
 
     def __init__(self, model, param: str, params=None, x0=None, imag_tol: float = IMAG_TOL):
         if model.kind != "flow":
@@ -105,6 +106,19 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
         a = fused(np.asarray(u, float).tolist(), self._p(lam))  # [f, J row by row, Jp row by row]
         nn = n + n * n
         return a[:n], a[n:nn].reshape(n, n), a[nn + self.index::len(self._pl)]
+
+    def residual_jacobian_rows(self, u, lam):
+        """``f`` and the rows ``[f_x, f_lam]`` as lists, from the generated function's list (``u``: floats)."""
+        if getattr(self.residual_jacobian, "__func__", None) is not EquilibriumProblem.residual_jacobian:
+            # residual_jacobian replaced (a subclass, or on the instance): its numbers are the problem's
+            return ZeroProblem.residual_jacobian_rows(self, u, lam)
+        fused = self._fused
+        if fused is None:
+            fused = self._fused = self.model.numeric.fused()
+        n, k, m = self.n, self.index, len(self._pl)
+        a = fused(u, self._p(lam)).tolist()
+        nn = n + n * n
+        return a[:n], [a[n + i * n:n + i * n + n] + [a[nn + i * m + k]] for i in range(n)]
 
     def domain_violation(self, u, lam):
         why = basic_violation(u, lam, [(self._param, lam)])

@@ -90,6 +90,13 @@ class ZeroProblem:
         check that the change of :meth:`stability_counts` between two points is
         explained by the special points located between them, and refines the
         step until it is (so that no special point is stepped over).
+    rows_corrector : bool
+        The engine may run the corrector on Python floats
+        (:func:`~bifurc.newton.newton_rows`) when the corrector system is small
+        (``n + 1 <= 6``): for problems whose residual is cheap (a closed-form
+        model's equilibria and their curves), where numpy's overhead on arrays of
+        a few entries would be most of an iteration; it then calls
+        :meth:`residual_jacobian_rows`. Default False.
 
     Methods a subclass may override
     -------------------------------
@@ -97,6 +104,8 @@ class ZeroProblem:
     jacobian(u, lam) -> (Ju (n, n), Jlam (n,))
     residual_jacobian(u, lam) -> (F, Ju, Jlam)
         Both at once (override when that is cheaper, e.g. shooting).
+    residual_jacobian_rows(u, lam) -> (F list, rows of [Ju, Jlam] as lists)
+        The same as Python lists, for ``rows_corrector`` (default: converted).
     eigenvalues(point) -> complex array or None
         Stability information (eigenvalues, Floquet multipliers); may store
         eigenvectors in ``point.extra``.
@@ -175,6 +184,7 @@ class ZeroProblem:
     engine_tests: tuple = ("LP", "BP")
     test_names: tuple = ()
     crossings: dict = {}
+    rows_corrector: bool = False
     #: names of the entries of :meth:`params`
     param_names: tuple = ("lam",)
 
@@ -194,6 +204,16 @@ class ZeroProblem:
     def residual_jacobian(self, u, lam):
         Ju, Jl = self.jacobian(u, lam)
         return np.asarray(self.residual(u, lam), float), np.asarray(Ju, float), np.asarray(Jl, float)
+
+    def residual_jacobian_rows(self, u, lam):
+        """``F`` and the rows of ``[F_u, F_lam]`` as Python lists (``u`` a list of floats): what the
+        corrector on Python floats needs (``rows_corrector``); default: :meth:`residual_jacobian`'s
+        arrays converted (a problem may build the lists directly)."""
+        F, Ju, Jl = self.residual_jacobian(np.asarray(u, float), lam)
+        rows = np.asarray(Ju, float).reshape(self.n, self.n).tolist()
+        for row, jl in zip(rows, np.asarray(Jl, float).reshape(-1).tolist()):
+            row.append(jl)
+        return np.asarray(F, float).reshape(-1).tolist(), rows
 
     def eigenvalues(self, point: PointData):
         return None

@@ -464,3 +464,36 @@ def test_one_test_value_is_that_entry_of_all_the_tests():
     assert allv[1] == pytest.approx(np.linalg.det(A), rel=1e-12)
     assert allv[2] == pytest.approx(np.real(ev[0] + ev[1]), rel=1e-12)
     assert allv[3] == pytest.approx(3.0 - 3.5) and allv[4] == pytest.approx(1.0 - 0.25)
+
+
+@pytest.mark.parametrize("gamma,curve", [(0.5, "LP"), (1.0, "HB")])
+def test_the_rows_corrector_gives_the_numpy_correctors_branches_and_curves(gamma, curve, monkeypatch):
+    import bifurc
+    from bifurc.continuation import engine
+    from bifurc.continuation.codim2 import continue_codim2
+    from bifurc.continuation.equilibria import EquilibriumProblem
+
+    m = bifurc.load_model("vesicle")
+    params = {"gamma": gamma, "eta_in": 1.0}
+    x0 = [0.3434623351133241, 0.4545593748076232] if gamma == 0.5 else [0.33, 0.6]
+    o = ContinuationOptions(ds=0.28, ds_max=0.28, ds_min=1e-8, lam_min=1.0, lam_max=8.0, direction=0,
+                            corrector_halvings=0, grow=2.0)
+    runs = {}
+    for rows in (True, False):
+        monkeypatch.setattr(engine, "_ROWS_MAX", 6 if rows else 0)
+        prob = EquilibriumProblem(m, "eta_in", params, x0)
+        assert engine._Walker(prob, PALC(), o).rows is rows
+        b = continuation(prob, PALC(), o)
+        sp = b.points_of(curve)[0]
+        lo, hi = (0.05, 0.79) if curve == "LP" else (0.75, 3.0)
+        oc = ContinuationOptions(ds=0.03, ds_max=0.03, lam_min=lo, lam_max=hi, direction=0, corrector_halvings=0)
+        runs[rows] = (b, continue_codim2(m, sp, "eta_in", "gamma", options=oc, first_range=(1.0, 8.0)))
+    for fast, slow in zip(runs[True], runs[False]):
+        assert len(fast) == len(slow) and fast.status is slow.status
+        assert np.max(np.abs(fast.u - slow.u)) < 1e-11 and np.max(np.abs(fast.lam - slow.lam)) < 1e-11
+        assert [sp.kind for sp in fast.special_points] == [sp.kind for sp in slow.special_points]
+        for a, b in zip(fast.special_points, slow.special_points):
+            assert abs(a.lam - b.lam) < 1e-10 and np.max(np.abs(a.u - b.u)) < 1e-10
+    # and the fast branch is on the model's equilibria (independent of either corrector)
+    for u, lam in zip(runs[True][0].u, runs[True][0].lam):
+        assert np.max(np.abs(m.numeric.f(u, m.param_vector(dict(params, eta_in=lam))))) < 1e-9
