@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import IntegrationError, ModelError
 from .branch import Branch
 from .engine import PALC, ContinuationOptions, continuation
 from .. import small_linalg, spectrum
@@ -234,7 +234,9 @@ def guess_from_integration(model, params=None, T: float = 1000.0, x0=None, metho
     only seeds Newton's method), and with ``"taylor"`` where that would take too many
     steps (a stiff system) or the system is large; a trajectory certified to settle on a stable
     equilibrium before ``T`` returns that equilibrium
-    (:func:`~bifurc.continuation.settle.settled_equilibrium`). Raises
+    (:func:`~bifurc.continuation.settle.settled_equilibrium`), found by a first pass at a looser
+    tolerance (the equilibrium does not depend on the trajectory's accuracy; where none is
+    certified the second pass integrates to ``T`` at the full accuracy, as before). Raises
     :class:`~bifurc.errors.IntegrationError` when the integration fails.
     """
     if not (T > 0 and np.isfinite(T)):
@@ -251,13 +253,25 @@ def guess_from_integration(model, params=None, T: float = 1000.0, x0=None, metho
         # the Taylor integration's (at 1e-10 the printed start moved by 1e-9)
         # equilibrium=True: a trajectory certified to settle on a stable equilibrium before T
         # ends there, on that equilibrium (to Newton's accuracy: what the state at T is too)
-        x = settle(model, x0, float(T), model.param_vector(params), rtol=1e-12, atol=1e-14, equilibrium=True)
+        pv = model.param_vector(params)
+        x = None
+        try:  # that equilibrium does not depend on the trajectory's accuracy: first a looser pass
+            # (rtol 1e-10: the vesicle's 971 evaluations of f -> 401, the same equilibrium to 1e-16)
+            x = settle(model, x0, float(T), pv, rtol=_LOOSE_RTOL, atol=1e-14, equilibrium=True, certified_only=True)
+        except IntegrationError:
+            x = None  # the accurate pass below says where it fails (or does not)
+        if x is None:  # none certified: the state at T, at the accuracy the guess needs
+            x = settle(model, x0, float(T), pv, rtol=1e-12, atol=1e-14, equilibrium=True)
     if x is None:
         from ..integrate import integrate
         x = integrate(model, x0, float(T), model.param_dict(params), method=method or "taylor").x[-1]
     from ..angles import reduce_angles
     return reduce_angles(model, x)
 
+
+#: Relative tolerance of :func:`guess_from_integration`'s first pass, which only looks for a
+#: certified stable equilibrium (:func:`~bifurc.continuation.settle.settle`, ``certified_only``).
+_LOOSE_RTOL = 1e-10
 
 #: Largest system whose integration guess :func:`guess_from_integration` runs in plain numpy.
 _SETTLE_MAX_STATES = 8

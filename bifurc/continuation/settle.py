@@ -55,7 +55,7 @@ _SETTLE_GAP = 8
 
 
 def settle(model, x0, T: float, p, *, rtol: float = 1e-10, atol: float = 1e-12, max_steps: int = 5000,
-           equilibrium: bool = False):
+           equilibrium: bool = False, certified_only: bool = False):
     """The state of ``model``'s flow at time ``T`` from ``x0`` (Dormand-Prince 5(4), adaptive step).
 
     Parameters
@@ -75,6 +75,11 @@ def settle(model, x0, T: float, p, *, rtol: float = 1e-10, atol: float = 1e-12, 
     equilibrium : bool
         Stop before ``T`` where the trajectory is certified to settle on a stable equilibrium
         (:func:`settled_equilibrium`) and return that equilibrium (to Newton's accuracy).
+    certified_only : bool
+        With ``equilibrium``: return None where no certificate was found before ``T`` (the state
+        at ``T`` is not wanted at these tolerances: a caller runs a loose pass to find the
+        equilibrium, which does not depend on the trajectory's accuracy, and integrates again at
+        the accuracy the state at ``T`` needs only where none was certified).
 
     Returns
     -------
@@ -152,7 +157,7 @@ def settle(model, x0, T: float, p, *, rtol: float = 1e-10, atol: float = 1e-12, 
                 next_check, gap = steps + gap, 2 * gap
         else:
             h *= max(0.2, 0.9 * err ** -0.2)
-    return np.array(y)
+    return None if (equilibrium and certified_only) else np.array(y)
 
 
 def settled_equilibrium(model, y, p, *, f=None, J=None, newton_steps: int = 8, margin: float = 0.1):

@@ -118,3 +118,26 @@ def test_a_slow_passage_and_a_weakly_stable_point_are_integrated_to_the_end():
     x = settled_equilibrium(m, [star - 1e-4], p)
     assert x is not None and abs(x[0] - star) < 1e-14
     assert settled_equilibrium(m, [math.pi - star + 1e-6], p) is None  # beside the unstable point
+
+
+def test_the_loose_first_pass_finds_the_same_equilibrium_for_fewer_evaluations(monkeypatch):
+    m = bifurc.load_model("vesicle")
+    calls = _counting(monkeypatch, m)
+    for gamma in (0.5, 1.0):
+        params = {"gamma": gamma, "eta_in": 1.0}
+        p = m.param_vector(params)
+        calls["f"] = 0
+        tight = settle(m, m.x0, 200.0, p, rtol=1e-12, atol=1e-14, equilibrium=True)
+        n_tight = calls["f"]
+        calls["f"] = 0
+        guess = guess_from_integration(m, params, 200.0)
+        assert calls["f"] < 0.6 * n_tight  # the vesicle: ~970 -> ~400
+        assert np.max(np.abs(guess - tight)) < 1e-15
+        assert np.max(np.abs(m.numeric.f(guess, p))) < 1e-14  # a zero of f to rounding
+        # too short to settle: the loose pass certifies nothing, the state at T is the accurate pass's
+        assert settle(m, m.x0, 0.5, p, rtol=1e-10, atol=1e-14, equilibrium=True, certified_only=True) is None
+        short = guess_from_integration(m, params, 0.5)
+        from bifurc.angles import reduce_angles  # the guess's angles are reduced
+        accurate = reduce_angles(m, settle(m, m.x0, 0.5, p, rtol=1e-12, atol=1e-14, equilibrium=True))
+        assert np.array_equal(short, accurate)
+        assert np.max(np.abs(m.numeric.f(short, p))) > 1e-6  # not settled yet: not an equilibrium
