@@ -65,6 +65,14 @@ def _pairs(n):
 _SMALL = 8
 
 
+def _argmin(d) -> int:
+    """``np.argmin`` of a list of floats: the first smallest (the first NaN, as numpy, where there is one)."""
+    for k, x in enumerate(d):
+        if x != x:
+            return k
+    return d.index(min(d))
+
+
 def _small_values(values):
     """``values`` as a list of Python complex numbers when it is a short 1-d array or sequence, else None."""
     if type(values) is np.ndarray:
@@ -129,6 +137,13 @@ def critical_pair(values, where: str = "flow"):
     None for fewer than two values.
     """
     _check(where)
+    sv = _small_values(values)
+    if sv is not None:  # the same |sums| or |products - 1| (hypot, as np.abs), the first smallest
+        P = _pairs(len(sv))
+        if not P:
+            return None
+        d = [abs(sv[i] + sv[j]) for i, j in P] if where == "flow" else [abs(sv[i] * sv[j] - 1.0) for i, j in P]
+        return P[_argmin(d)]
     v = np.asarray(values, complex)
     P = _pairs(len(v))
     if not P:
@@ -143,6 +158,10 @@ def critical_index(values, kind: str) -> int:
     target = {"LP": 0.0, "LPm": 1.0, "PD": -1.0}
     if kind not in target:
         raise ValueError(f"kind = {kind!r}; expected one of {tuple(target)}")
+    sv = _small_values(v)
+    if sv is not None and sv:
+        c = target[kind]
+        return _argmin([abs(a - c) for a in sv])
     return int(np.argmin(np.abs(v - target[kind])))
 
 

@@ -87,3 +87,20 @@ def test_small_spectra_closed_forms():
     assert spectrum.is_stable(np.array([-1.0, 0.0]), "flow") is False
     with pytest.raises(ValueError, match="where"):
         spectrum.stability_counts(np.array([1.0]), "disc")
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_small_critical_pair_and_index_match_numpy(seed):
+    rng = np.random.default_rng(100 + seed)
+    n = int(rng.integers(1, 9))
+    vals = rng.normal(size=n) + 1j * rng.normal(size=n) * (seed % 3 != 0)
+    if seed % 7 == 0 and n >= 2:
+        vals[1] = vals[0]  # ties: the first, as argmin
+    P = [(i, j) for i in range(n) for j in range(i + 1, n)]
+    v = np.asarray(vals, complex)
+    for where, d in (("flow", lambda i, j: np.abs(v[i] + v[j])), ("map", lambda i, j: np.abs(v[i] * v[j] - 1.0))):
+        ref = P[int(np.argmin([d(i, j) for i, j in P]))] if P else None
+        assert spectrum.critical_pair(vals, where) == ref
+    for kind, c in (("LP", 0.0), ("LPm", 1.0), ("PD", -1.0)):
+        assert spectrum.critical_index(vals, kind) == int(np.argmin(np.abs(v - c)))
+    assert spectrum.critical_index(np.array([2.0, np.nan, 0.0]), "LP") == 1  # numpy's NaN rule

@@ -413,7 +413,10 @@ class CurveProblem(ZeroProblem):
         return [spectrum.critical_index(ev, "LP")]
 
     def _rest(self, ev):
-        return np.delete(np.asarray(ev, complex), self.critical(ev))
+        """``ev`` less its critical values (``np.delete``'s array, built from the few values directly)."""
+        ev = np.asarray(ev, complex)
+        drop = set(self.critical(ev))
+        return np.array([a for k, a in enumerate(ev.tolist()) if k not in drop], complex)
 
     def stable(self, point: PointData):
         return spectrum.is_stable(self._rest(point.eigenvalues), self.where)
