@@ -26,13 +26,26 @@ GROW = 2.0
 HOLD_AFTER_RETRY = True
 
 
-def engine_options(steps: Steps, lo, hi, **kw):
+#: Default largest step of a fold or Hopf curve of equilibria of a flow: this part of its range of the second
+#: parameter (branches: a 25th, :class:`~bifurc.run.options.Steps`). A curve of codimension-one points
+#: is smooth between its codimension-two points, which its test functions and eigenvalue counts
+#: locate and guard on any step (as on the curves of cycles, whose default is a quarter of the range,
+#: up to 0.5): issue 14's T1 / T1' (vesicle) fold and Hopf curves 28 -> 12 and 29 -> 13 points, their
+#: ends the same to 1e-11.
+CURVE_DS_MAX = 1 / 10
+
+
+def engine_options(steps: Steps, lo, hi, *, curve: bool = False, **kw):
     """``steps.engine_options(lo, hi, **kw)`` with the step control of equilibria: steps grow by
     :data:`GROW`, and the first step is ``ds_max`` unless ``steps.ds`` is given (the engine halves
-    a first step whose correction fails; a branch that needs short steps gets them as before)."""
+    a first step whose correction fails; a branch that needs short steps gets them as before);
+    ``curve``: a two-parameter curve, whose ``ds_max`` is at least :data:`CURVE_DS_MAX` of the range
+    unless ``steps.ds_max`` is given."""
     kw.setdefault("grow", GROW)
     kw.setdefault("hold_after_retry", HOLD_AFTER_RETRY)
     o = steps.engine_options(lo, hi, **kw)
+    if curve and steps.ds_max is None:
+        o = replace(o, ds_max=max(o.ds_max, (hi - lo) * CURVE_DS_MAX))
     return o if steps.ds is not None else replace(o, ds=o.ds_max)
 
 
@@ -126,7 +139,8 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     if second is not None:
         lo2, hi2 = second.range
         sp, curve = follow_point(problem, branch, second, lam_range,
-                                 engine_options(steps, lo2, hi2, user=False, direction=0, corrector_halvings=0),
+                                 engine_options(steps, lo2, hi2, curve=not is_map, user=False, direction=0,
+                                                corrector_halvings=0),
                                  curves)
         diagram.add_branch(curve, f"{_CURVE_NAMES.get(sp.kind, sp.kind)} curve in ({vary}, {second.name})")
         cols.append(None)

@@ -171,3 +171,41 @@ def test_the_bialternate_form_contracts_to_the_bialternate_product():
             assert abs(np.sum(K * D) - w @ bialternate(D) @ v) < 1e-12 * (1 + abs(w @ bialternate(D) @ v))
     D = rng.standard_normal((2, 2))
     assert abs(np.sum(bialternate_form([2.0], [3.0], 2) * D) - 6.0 * np.trace(D)) < 1e-14
+
+
+def test_the_runs_longer_default_curve_steps_still_find_the_codimension_two_points():
+    """continue_equilibria's fold and Hopf curves step up to a tenth of the second range by default
+    (run.equilibria.CURVE_DS_MAX): the cusp, Bogdanov-Takens and Bautin points of the normal forms
+    are still found, where the closed forms put them."""
+    from bifurc import run
+
+    x, y, b1, b2 = sp.symbols("x y b1 b2", real=True)
+    cusp = _cusp()
+    r = run.continue_equilibria(cusp, "b1", (-1, 1), params={"b1": 0.0, "b2": 1.0},
+                                start=run.EquilibriumStart(guess=[1.0]),
+                                second=run.SecondParameter("b2", (-0.5, 1.0), "LP"))
+    c = r.diagram.branches[1]
+    assert np.allclose(27 * c.param("b1") ** 2, 4 * c.param("b2") ** 3, atol=1e-9)
+    cp, = c.points_of("CP")
+    assert abs(cp.params[0]) < 1e-9 and abs(cp.params[1]) < 1e-6
+    bt = Model("bt", {"x": 0.0, "y": 0.0}, {"b1": -0.1, "b2": -0.2}, {"x": y, "y": b1 + b2 * x + x ** 2 - x * y})
+    r = run.continue_equilibria(bt, "b1", (-0.5, 0.5), params={"b1": -0.1, "b2": -0.2},
+                                start=run.EquilibriumStart(guess=[0.4, 0.0]),
+                                second=run.SecondParameter("b2", (-0.5, 0.5), "LP"))
+    c = r.diagram.branches[1]
+    assert np.allclose(c.param("b1"), c.param("b2") ** 2 / 4, atol=1e-9)  # the fold curve b2^2 = 4 b1
+    bts = c.points_of("BT")
+    assert len(bts) == 1 and np.max(np.abs(bts[0].params[:2])) < 1e-7
+    # Bautin: r' = r (b1 + b2 r^2 - r^4) in Cartesian form; Hopf curve b1 = 0, GH at b2 = 0 (l1 ~ b2)
+    b1_, b2_ = sp.symbols("b1 b2", real=True)
+    rr = x ** 2 + y ** 2
+    bautin = Model("bautin", {"x": 0.0, "y": 0.0}, {"b1": -0.5, "b2": -1.0},
+                   {"x": b1_ * x - y + x * (b2_ * rr - rr ** 2), "y": x + b1_ * y + y * (b2_ * rr - rr ** 2)})
+    r = run.continue_equilibria(bautin, "b1", (-1, 1), params={"b1": -0.5, "b2": -1.0},
+                                start=run.EquilibriumStart(guess=[0.0, 0.0]),
+                                second=run.SecondParameter("b2", (-1.0, 2.0), "HB"))
+    c = r.diagram.branches[1]
+    assert np.max(np.abs(c.param("b1"))) < 1e-9  # the Hopf curve b1 = 0
+    gh, = c.points_of("GH")
+    assert abs(gh.params[1]) < 1e-8
+    assert len(c) < 20  # the longer steps: 12 points over the range (a 25th of it: 27)
