@@ -70,11 +70,6 @@ def evaluate_beside(g: Callable, x: float, a: float, b: float):
     return x, None, None
 
 
-#: :func:`locate_zero` stops where the secant through its last two evaluations puts the zero within
-#: this part of ``xtol`` of the last one.
-_SECANT_STOP = 0.1
-
-
 def locate_zero(g: Callable, a: float, b: float, ga: float, gb: float, *, xtol: float = 1e-12,
                 max_iter: int = 60):
     """Zero of a scalar function bracketed by ``[a, b]`` (Illinois regula falsi).
@@ -117,11 +112,6 @@ def locate_zero(g: Callable, a: float, b: float, ga: float, gb: float, *, xtol: 
             x = x2
         payload = payload_x
         if gx == 0.0:
-            return x, gx, payload, True
-        # (b, gb) is the previous evaluation (or the end given): the secant through it and x puts the
-        # zero within |gx (x - b) / (gx - gb)| of x; where that is a small part of xtol the zero is
-        # located (shrinking the bracket to xtol would take more evaluations at round-off level)
-        if gx != gb and abs(gx * (x - b)) <= _SECANT_STOP * xtol * abs(gx - gb):
             return x, gx, payload, True
         if gx * gb < 0:
             a, ga = b, gb
