@@ -282,7 +282,12 @@ class CurveProblem(ZeroProblem):
     """
 
     engine_tests = ()
-    rows_corrector = True  # generated derivatives: the corrector of a few states on Python floats
+
+    @property
+    def rows_corrector(self) -> bool:
+        """Flows: the corrector of a few states on Python floats (a generated ``f`` and its
+        derivatives); maps keep the numpy corrector, as their points' own problem does."""
+        return self.where == "flow"
 
     def __init__(self, points, kind: str, p1: str, p2: str, params, y0, first_range=None):
         model = points.model
