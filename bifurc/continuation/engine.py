@@ -664,9 +664,11 @@ class _Walker:
                         break
             found = []
             n_warned = len(self.warnings)  # a rejected step takes back its warnings (it is tried again shorter)
-            if o.detect:
+            # a step that leaves the bounds: its special points are looked for once the end on the
+            # bound is known, between P and that end (below); those past the bound are not wanted
+            if o.detect and out is None:
                 found = self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam))
-                if out is None and o.check_counts and not counts_ok and not self.explained(P, Q, found):
+                if o.check_counts and not counts_ok and not self.explained(P, Q, found):
                     if h > o.ds_min * (1 + 1e-12):
                         counters["rejected"] += 1
                         retried = True
@@ -694,6 +696,9 @@ class _Walker:
         if out is not None:
             value, bound, _ = out
             inside = np.sign(value(P) - bound)
+            if o.detect:  # between P and the end on the bound (the whole step where there is none)
+                found = (self.find_specials(zP, tP, sig, TP, self.tests(E), (P.lam, E.lam)) if at_bound else
+                         self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam)))
             for sg, name, pt, data in found:
                 # before the bound along the step, and on the branch's side of it (a point located
                 # near a degenerate end can land a little past the bound: it is not on the branch)

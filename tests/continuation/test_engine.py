@@ -497,3 +497,39 @@ def test_the_rows_corrector_gives_the_numpy_correctors_branches_and_curves(gamma
     # and the fast branch is on the model's equilibria (independent of either corrector)
     for u, lam in zip(runs[True][0].u, runs[True][0].lam):
         assert np.max(np.abs(m.numeric.f(u, m.param_vector(dict(params, eta_in=lam))))) < 1e-9
+
+
+def test_the_last_step_locates_only_the_special_points_before_the_bound():
+    """A step that leaves lam's range: its end on the bound is located first, then the special points
+    between the last point and that end; a test function that changes sign past the bound costs nothing."""
+    class Curved(ZeroProblem):
+        """u = lam^2 / 2 (a curved branch: the corrector iterates), own test lam - c."""
+        n, u0, lam0, engine_tests, test_names = 1, [0.0], 0.0, (), ("X",)
+        c = 0.0
+        calls = 0
+
+        def residual(self, u, lam):
+            type(self).calls += 1
+            return np.array([u[0] - 0.5 * lam ** 2])
+
+        def jacobian(self, u, lam):
+            return np.array([[1.0]]), np.array([-lam])
+
+        def test_functions(self, pt):
+            return np.array([pt.lam - self.c])
+
+    o = ContinuationOptions(ds=0.1, ds_max=0.1, lam_max=0.95)  # the last step: lam 0.893 -> 0.968
+    counts = {}
+    for c in (0.96, 2.0, 0.93):  # past the bound within the last step; nowhere; before the bound in it
+        p = Curved()
+        p.c = c
+        Curved.calls = 0
+        b = continuation(p, options=o)
+        counts[c] = Curved.calls
+        assert b.status is BranchStatus.BOUNDARY and abs(b.lam[-1] - 0.95) < 1e-10
+        xs = b.points_of("X")
+        if c == 0.93:
+            assert len(xs) == 1 and abs(xs[0].lam - 0.93) < 1e-10 and abs(xs[0].u[0] - 0.5 * 0.93 ** 2) < 1e-10
+        else:
+            assert xs == []
+    assert counts[0.96] == counts[2.0] < counts[0.93]  # nothing located past the bound
