@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import os
 import pickle
-import tempfile
 import time
 
 import numpy as np
@@ -568,6 +567,7 @@ def cached_integrator(model, prefix, key_parts, build, timings=None):
         if timings is not None:
             timings["compile"] = time.perf_counter() - t0
         try:
+            import tempfile  # here: only a cache miss writes (see bifurc.model.codegen)
             fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
             with os.fdopen(fd, "wb") as fh:
                 pickle.dump(ta, fh)

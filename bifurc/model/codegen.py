@@ -16,22 +16,18 @@ from __future__ import annotations
 
 import importlib.util
 import os
-import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
+
+from .._cache import cache_dir  # its home: bifurc._cache (no numpy), for the CLI's start
 
 # sympy is imported where code is generated, not here: loading cached code needs no sympy.
 
 __all__ = ["NumericModel", "cache_dir"]
 
 
-def cache_dir() -> Path:
-    """Directory of generated code (``$BIFURC_CACHE`` or ``~/.cache/bifurc``)."""
-    d = Path(os.environ.get("BIFURC_CACHE", Path.home() / ".cache" / "bifurc"))
-    d.mkdir(parents=True, exist_ok=True)
-    return d
 
 
 _PRINTER_CLASS = None
@@ -239,6 +235,7 @@ class NumericModel:
         path = cache_dir() / f"{_safe(mdl.name)}_{mdl.key}_{group}.py"
         t0 = time.perf_counter()
         if not path.exists():
+            import tempfile  # here: ~3 ms of imports (shutil, random) a process that finds its code cached saves
             src = make_source()
             fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
             with os.fdopen(fd, "w") as fh:

@@ -22,7 +22,6 @@ from __future__ import annotations
 import importlib.util
 import json
 import os
-import tempfile
 from pathlib import Path
 
 from .._sha256 import sha256  # not hashlib: see bifurc._sha256
@@ -172,6 +171,7 @@ def _load_cached(path: Path) -> Model:
     refs = _check_refs(model)
     if meta_path is not None and refs is not None:
         try:
+            import tempfile  # here: only a cache miss writes (see codegen)
             meta_path.parent.mkdir(parents=True, exist_ok=True)
             fd, tmp = tempfile.mkstemp(dir=meta_path.parent, suffix=".tmp")
             with os.fdopen(fd, "w") as fh:
