@@ -177,7 +177,15 @@ def end_process(rc: int):
 def run():
     """The ``bifurc`` program (``python -m bifurc``, the console script): :func:`main` on
     ``sys.argv``, then :func:`end_process` with its exit status. Python callers use :func:`main`,
-    which returns the status."""
+    which returns the status.
+
+    Before :func:`main`, the process is set up (:func:`setup_process`) and its dataclasses take
+    their compiled methods from the disk cache (:mod:`bifurc.cli.dataclass_code`): both are
+    settings of a program, not of a library a Python session imports.
+    """
+    setup_process()
+    from .dataclass_code import install
+    install()
     end_process(main())
 
 
