@@ -179,14 +179,27 @@ def run():
     ``sys.argv``, then :func:`end_process` with its exit status. Python callers use :func:`main`,
     which returns the status.
 
-    Before :func:`main`, the process is set up (:func:`setup_process`) and its dataclasses take
-    their compiled methods from the disk cache (:mod:`bifurc.cli.dataclass_code`): both are
-    settings of a program, not of a library a Python session imports.
+    Before :func:`main`, the process is set up (:func:`setup_process`), the cyclic garbage
+    collector's first threshold raised to :data:`GC_THRESHOLD0` and its dataclasses take their
+    compiled methods from the disk cache (:mod:`bifurc.cli.dataclass_code`): settings of a
+    program, not of a library a Python session imports.
     """
+    import gc
     setup_process()
+    t0, t1, t2 = gc.get_threshold()
+    gc.set_threshold(max(t0, GC_THRESHOLD0), t1, t2)
     from .dataclass_code import install
     install()
     end_process(main())
+
+
+#: The CLI process's first threshold of the cyclic garbage collector (Python's default: 700). A
+#: start imports numpy, heyoka and bifurc: ~10^5 objects that live as long as the process, which
+#: the default traverses in ~45 young and again in the older generations' collections, ~2.4% of
+#: the instructions of a ``continue --cycle`` run (callgrind: 943 M -> 921 M; 20000 saves 9 M,
+#: 50000 and 100000 the same 22 M). Garbage cycles are still collected, every 50000 container
+#: objects allocated and not freed; the peak memory of that run does not change (119 MB).
+GC_THRESHOLD0 = 50_000
 
 
 if __name__ == "__main__":  # pragma: no cover

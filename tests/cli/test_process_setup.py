@@ -133,3 +133,18 @@ def test_end_process_runs_atexit_handlers_and_waits_for_threads():
     for mode, want in (("plain", "beforeatexit ran\n"), ("thread", "beforethread done\natexit ran\n")):
         r = subprocess.run([sys.executable, "-c", code, mode], env=env, capture_output=True, text=True, cwd=ROOT)
         assert (r.returncode, r.stdout) == (3, want), r.stderr
+
+
+def test_the_program_raises_the_gc_threshold_and_main_leaves_it():
+    """``run`` (the program) raises the collector's first threshold; ``main`` (Python callers) does not."""
+    import gc
+    code = ("import atexit, gc, sys\nfrom bifurc.cli import main as m\n"
+            "atexit.register(lambda: print(gc.get_threshold()[0], gc.isenabled()))\n"
+            "sys.argv = ['bifurc', 'models']\nm.run()\n")
+    threshold, enabled = _py(code).split()[-2:]
+    assert (int(threshold), enabled) == (cli_main.GC_THRESHOLD0, "True")
+    before = gc.get_threshold()
+    import contextlib, io
+    with contextlib.redirect_stdout(io.StringIO()):
+        assert cli_main.main(["models"]) == 0
+    assert gc.get_threshold() == before
