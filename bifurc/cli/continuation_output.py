@@ -84,7 +84,8 @@ def prepare(args):
     """
     model = runs.load_model(args.model)
     first, second = split_ranges(args)
-    runs.check_plot_state(model, getattr(args, "plot_state", None))
+    if getattr(args, "plot_state", None) is not None:  # (run.save, its module, imports tempfile: ~10 M instructions)
+        runs.check_plot_state(model, args.plot_state)
     if getattr(args, "plot_state", None) == "period" and not getattr(args, "cycle", False) \
             and getattr(args, "from_dir", None) is None:  # (a restart from HB may give cycles)
         raise ValueError("--plot-state period: equilibria have no period; it plots cycle branches (--cycle)")

@@ -35,6 +35,38 @@ def _command_module(argv):
     return None
 
 
+class HelpFormatter(argparse.HelpFormatter):
+    """argparse's help formatter, sized to the terminal when it first formats.
+
+    argparse makes a formatter for every argument added (to check its metavar), and its own
+    formatter asks the terminal's size when made: ``shutil`` is imported at the start of every run
+    (~9 M instructions, ~1% of a fresh ``continue --cycle``; callgrind), though a run prints no help.
+    Here the size is asked, with the same rule, when the help is formatted.
+    """
+
+    def __init__(self, prog, indent_increment=2, max_help_position=24, width=None, **kwargs):
+        super().__init__(prog, indent_increment, max_help_position, 80 if width is None else width, **kwargs)
+        if width is None:
+            del self._width, self._max_help_position  # made by __getattr__ when first asked for
+            self._max_help_asked = max_help_position
+
+    def __getattr__(self, name):
+        if name in ("_width", "_max_help_position") and "_max_help_asked" in self.__dict__:
+            import shutil
+            width = shutil.get_terminal_size().columns - 2  # as argparse.HelpFormatter.__init__
+            self._width = width
+            self._max_help_position = min(self._max_help_asked, max(width - 20, self._indent_increment * 2))
+            return self.__dict__[name]
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """:class:`argparse.ArgumentParser` with :class:`HelpFormatter` by default (the CLI's parsers)."""
+
+    def __init__(self, *args, formatter_class=HelpFormatter, **kwargs):
+        super().__init__(*args, formatter_class=formatter_class, **kwargs)
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The parser of every subcommand; with ``only`` (a module of :data:`SUBCOMMANDS`), of that one alone.
 
@@ -42,9 +74,9 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     ~0.1 s at start-up (the rotation commands import their numerics to build their choices).
     """
     from .. import __version__
-    parser = argparse.ArgumentParser(prog="bifurc", description=__doc__.splitlines()[0])
+    parser = ArgumentParser(prog="bifurc", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"bifurc {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=ArgumentParser)
     for name in SUBCOMMANDS if only is None else [only]:
         try:
             mod = importlib.import_module(f".{name}", __package__)
