@@ -14,7 +14,8 @@ CLI = Path(__file__).resolve().parents[2] / "bifurc" / "cli"
 # the CLI reaches the numerics through the run layer; the analyses built on it (rotation numbers,
 # staircases and tongues; phase diagrams) sit above it (DESIGN.md) and are called directly
 ALLOWED = ("bifurc.run", "bifurc.errors", "bifurc.io", "bifurc.__version__", "bifurc.rotation", "bifurc.scan",
-           "bifurc.bench")  # and the benchmark runner (a tool, not numerics)
+           "bifurc.bench",  # and the benchmark runner (a tool, not numerics)
+           "bifurc._cache")  # where the cache is (cli.dataclass_code keeps compiled dataclass methods there)
 
 
 def _bifurc_imports(path):
