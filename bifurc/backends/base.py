@@ -17,6 +17,7 @@ Rules every implementation follows
 """
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 
@@ -195,7 +196,7 @@ def time_span(t_span):
             t0 = t1 = float("nan")
     else:
         raise ValueError(f"t_span = {t_span!r}; expected a final time T or a pair (t0, t1)")
-    if not (np.isfinite(t0) and np.isfinite(t1)):
+    if not (math.isfinite(t0) and math.isfinite(t1)):  # floats here: math, a tenth of numpy's cost
         raise ValueError(f"t_span = {t_span!r}; expected finite times")
     return t0, t1
 
@@ -276,9 +277,10 @@ class Backend:
 
     def _check_start(self, t, x, p):
         """The initial state: in the domain, and the vector field finite there."""
-        self._check_state(t, x, p)
+        self._check_state(t, x, p)  # also x's shape and finiteness
+        # every flow starts here (a cycle continuation: ~100 a run): plain lists and math.isfinite, not numpy
         f = self.model.numeric.raw("f")(np.asarray(x, float).tolist(), np.asarray(p, float).tolist())
-        if not np.all(np.isfinite(f)):
+        if not all(map(math.isfinite, np.asarray(f, float).ravel().tolist())):
             self._fail("the vector field is not finite at the initial state (a singularity of the model)",
                        t, x, p)
 

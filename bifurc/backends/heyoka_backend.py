@@ -356,10 +356,15 @@ class HeyokaBackend(Backend):
         # compiled variational integrator from the cache costs 30-70 ms (see _compact), about a
         # hundred flows of the capsule's; the extra columns cost little per step.
         ta = self._integrator(tol, variational="params")
-        self._reset(ta, x0, t0, p)
+        self._reset(ta, x0, t0, p)  # every sensitivity 0
         k = n + m
-        # heyoka orders the first-order sensitivities row by row: d x_i / d arg_j.
-        ta.state[n:n + n * k].reshape(n, k)[:, :n] = np.eye(n)  # d x0 / d x0 = I; d x0 / dp = 0
+        # heyoka orders the first-order sensitivities row by row: d x_i / d arg_j, at n + i k + j;
+        # d x0 / d x0 = I is a 1 at each n + i (k + 1) (indexed once: np.eye and a reshaped view
+        # cost ~7 us of a ~100 us segment)
+        diag = self._slots.get(("identity", n, k))
+        if diag is None:
+            diag = self._slots[("identity", n, k)] = n + np.arange(n) * (k + 1)
+        ta.state[diag] = 1.0
         res = ta.propagate_until(t1, max_steps=max_steps)
         self._count(res[3], res[3])
         self._outcome(ta, res, t1, p, n)
