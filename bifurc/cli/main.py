@@ -35,6 +35,38 @@ def _command_module(argv):
     return None
 
 
+class HelpFormatter(argparse.HelpFormatter):
+    """argparse's help formatter, sized to the terminal when it first formats.
+
+    argparse makes a formatter for every argument added (to check its metavar), and its own
+    formatter asks the terminal's size when made: ``shutil`` is imported at the start of every run
+    (~9 M instructions, ~1% of a fresh ``continue --cycle``; callgrind), though a run prints no help.
+    Here the size is asked, with the same rule, when the help is formatted.
+    """
+
+    def __init__(self, prog, indent_increment=2, max_help_position=24, width=None, **kwargs):
+        super().__init__(prog, indent_increment, max_help_position, 80 if width is None else width, **kwargs)
+        if width is None:
+            del self._width, self._max_help_position  # made by __getattr__ when first asked for
+            self._max_help_asked = max_help_position
+
+    def __getattr__(self, name):
+        if name in ("_width", "_max_help_position") and "_max_help_asked" in self.__dict__:
+            import shutil
+            width = shutil.get_terminal_size().columns - 2  # as argparse.HelpFormatter.__init__
+            self._width = width
+            self._max_help_position = min(self._max_help_asked, max(width - 20, self._indent_increment * 2))
+            return self.__dict__[name]
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """:class:`argparse.ArgumentParser` with :class:`HelpFormatter` by default (the CLI's parsers)."""
+
+    def __init__(self, *args, formatter_class=HelpFormatter, **kwargs):
+        super().__init__(*args, formatter_class=formatter_class, **kwargs)
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The parser of every subcommand; with ``only`` (a module of :data:`SUBCOMMANDS`), of that one alone.
 
@@ -42,9 +74,9 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     ~0.1 s at start-up (the rotation commands import their numerics to build their choices).
     """
     from .. import __version__
-    parser = argparse.ArgumentParser(prog="bifurc", description=__doc__.splitlines()[0])
+    parser = ArgumentParser(prog="bifurc", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"bifurc {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=ArgumentParser)
     for name in SUBCOMMANDS if only is None else [only]:
         try:
             mod = importlib.import_module(f".{name}", __package__)
@@ -177,8 +209,29 @@ def end_process(rc: int):
 def run():
     """The ``bifurc`` program (``python -m bifurc``, the console script): :func:`main` on
     ``sys.argv``, then :func:`end_process` with its exit status. Python callers use :func:`main`,
-    which returns the status."""
+    which returns the status.
+
+    Before :func:`main`, the process is set up (:func:`setup_process`), the cyclic garbage
+    collector's first threshold raised to :data:`GC_THRESHOLD0` and its dataclasses take their
+    compiled methods from the disk cache (:mod:`bifurc.cli.dataclass_code`): settings of a
+    program, not of a library a Python session imports.
+    """
+    import gc
+    setup_process()
+    t0, t1, t2 = gc.get_threshold()
+    gc.set_threshold(max(t0, GC_THRESHOLD0), t1, t2)
+    from .dataclass_code import install
+    install()
     end_process(main())
+
+
+#: The CLI process's first threshold of the cyclic garbage collector (Python's default: 700). A
+#: start imports numpy, heyoka and bifurc: ~10^5 objects that live as long as the process, which
+#: the default traverses in ~45 young and again in the older generations' collections, ~2.4% of
+#: the instructions of a ``continue --cycle`` run (callgrind: 943 M -> 921 M; 20000 saves 9 M,
+#: 50000 and 100000 the same 22 M). Garbage cycles are still collected, every 50000 container
+#: objects allocated and not freed; the peak memory of that run does not change (119 MB).
+GC_THRESHOLD0 = 50_000
 
 
 if __name__ == "__main__":  # pragma: no cover
