@@ -72,7 +72,10 @@ class Steps:
         Initial step (default ``(hi - lo) / 200``).
     ds_max : float, optional
         Largest step (default ``(hi - lo) / 25``; for cycles at least 0.05,
-        since their arclength is dominated by the period and the states).
+        since their arclength is dominated by the period and the states; fold and Hopf
+        curves of equilibria default to a tenth of their range,
+        :data:`bifurc.run.equilibria.CURVE_DS_MAX`; curves of cycles to at least a quarter of
+        theirs, up to 0.5, see :meth:`engine_options`).
     max_points : int
         Points per direction.
     at : tuple of (name, value)
