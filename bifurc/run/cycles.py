@@ -62,13 +62,18 @@ def _guess(model, start):
     return g[:n], float(g[n])
 
 
-def find_cycle(model, params=None, start: CycleStart = CycleStart()) -> CycleRun:
+def find_cycle(model, params=None, start: CycleStart = CycleStart(), *, floquet_segments: int = 8) -> CycleRun:
     """Find one periodic orbit of a flow: from ``start.guess`` (states and period) by shooting, else
     from an integration of ``start.from_integration`` (default 1000) time units.
+
+    ``floquet_segments`` is :class:`~bifurc.periodic.shooting.ShootingOptions`'s: with single shooting
+    the orbit's multipliers come from a periodic QR on that many slices of it (8 variational flows
+    more), with 1 from the monodromy of the solve's last Newton iteration (no flow more).
 
     Returns a :class:`CycleRun`; a solve that did not converge is reported in ``orbit.status``.
     """
     from ..periodic import CycleGuess, CycleProblem, cycle_from_integration, solve_cycle
+    from ..periodic.shooting import ShootingOptions
     model = model_of(model)
     params = params_of(model, params)
     if model.kind != "flow":
@@ -78,16 +83,17 @@ def find_cycle(model, params=None, start: CycleStart = CycleStart()) -> CycleRun
         raise ValueError("from_hopf starts a cycle branch (continue_cycles), not one cycle")
     winding = dict(start.winding) if start.winding else None
     method = shooting_method(start.segments)
+    options = ShootingOptions(floquet_segments=floquet_segments)
     t0 = time.perf_counter()
     if start.guess is not None:
         x0, T = _guess(model, start)
         problem = CycleProblem(model, params, winding)
-        orbit = solve_cycle(problem, CycleGuess(x0, T), method)
+        orbit = solve_cycle(problem, CycleGuess(x0, T), method, options)
         return CycleRun(model, params, problem, orbit, None, time.perf_counter() - t0)
     T_tr = 1000.0 if start.from_integration is None else float(start.from_integration)
     x_start = None if start.x0 is None else state_vector(model, start.x0, "--x0")
     probe = CycleProblem(model, params, None)
-    orbit, guess = cycle_from_integration(probe, x_start, T_tr, method, winding=winding)
+    orbit, guess = cycle_from_integration(probe, x_start, T_tr, method, options, winding=winding)
     return CycleRun(model, params, CycleProblem(model, params, guess.winding), orbit, guess.winding,
                     time.perf_counter() - t0)
 
@@ -141,7 +147,10 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
         diagram.add_branch(branch, f"equilibrium in {vary}")
         cols.append(None)
     else:
-        found = find_cycle(model, params, start)
+        # The starting orbit's multipliers only tell an attracting return from the others in
+        # cycle_from_integration: the continuation computes every point's own (the first included),
+        # so the monodromy of the solve serves (8 variational flows fewer; issue 14).
+        found = find_cycle(model, params, start, floquet_segments=1)
         problem, orbit, phase, direction = found.problem, found.orbit, None, 0
         if not orbit.converged:
             raise StartFailed(f"the starting cycle did not converge: {orbit.status}: {orbit.message}")
