@@ -301,6 +301,7 @@ class _Walker:
         self.start_hook = getattr(problem, "newton_start", None)  # see correct()
         # the corrector on Python floats (correct_rows) where the problem asks for it and is small
         self.rows = bool(getattr(problem, "rows_corrector", False)) and problem.n + 1 <= _ROWS_MAX
+        self.own_corrector = getattr(problem, "corrector", None)  # see correct()
         self.walk_now = self.step_end = None  # the walk stepped now, the end of its step (for start_hook)
 
     # -- points ------------------------------------------------------------
@@ -330,8 +331,12 @@ class _Walker:
             J[n] = wt
             return G, J
 
-        res = newton(None, None, z_pred if z_start is None else z_start, _corrector_options(self.o),
-                     fun_jac=fun_jac)
+        z0 = z_pred if z_start is None else z_start
+        if self.own_corrector is not None:  # the problem's own (cycles: steps on flows without variational equations)
+            res = self.own_corrector(fun_jac, z0, z_pred, wt, _corrector_options(self.o),
+                                     self.walk_now.points if self.walk_now is not None else (), self.step_end)
+        else:
+            res = newton(None, None, z0, _corrector_options(self.o), fun_jac=fun_jac)
         if not res.converged and res.status.name == "SINGULAR" and res.residual <= self.o.newton.tol:
             # the prediction already solves the system (exactly at a singular point)
             res = replace(res, status=type(res.status).CONVERGED)

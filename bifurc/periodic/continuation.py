@@ -53,6 +53,7 @@ from ..continuation.problem import basic_violation
 from ..continuation.tests import start_crossing
 from ..errors import BifurcError, IntegrationError
 from ..results import Status
+from .corrector import chord_correct
 from .cycles import CycleProblem, PeriodicOrbit
 from .floquet import multipliers as periodic_qr, orbit_factors
 from .last_eval import LastEvaluation
@@ -151,6 +152,34 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         Jl = np.concatenate((dl.reshape(-1), [0.0]))
         self._last_eval.put(key, (F, J, Jl))
         return F, J, Jl
+
+    def plain_residual(self, z, z_pred, wt):
+        """The corrector's residual at ``z = [u, lam]`` from plain flows (no variational equations).
+
+        Returns ``(G, T_col)``: ``G = [F(u, lam); wt . (z - z_pred)]`` (n + 1,) as the engine's
+        corrector has it, and the exact period column of the matching rows, ``f(ends_k) / N`` (n - 1,).
+        Raises :class:`~bifurc.errors.IntegrationError` where a flow fails or ``lam`` is out of bounds.
+        """
+        z = np.asarray(z, float)
+        u, lam = z[:-1], float(z[-1])
+        why = basic_violation(u, lam, [(self._param, lam)])
+        if why:
+            raise IntegrationError(why)
+        p = self._p(lam)
+        c, x_ref = self.phase
+        ends = self.sys.segments_eval(u, p, jacobians=False)[0]
+        X, _ = self.sys.unpack(u)
+        G = np.empty(self.n + 1)
+        G[:-2] = self.sys.matching(u, ends)
+        G[-2] = c @ (X[0] - x_ref)
+        G[-1] = wt @ (z - z_pred)
+        T_col = np.concatenate([self.sys.f(e, p) for e in ends]) / self.N
+        return G, T_col
+
+    def corrector(self, fun_jac, z0, z_pred, wt, options, points, end=None):
+        """The engine's corrector for this problem (:func:`~bifurc.periodic.corrector.chord_correct`):
+        chord steps on plain flows, the exact Jacobian at the point it returns."""
+        return chord_correct(self, fun_jac, z0, z_pred, wt, options, points, end)
 
     def domain_violation(self, u, lam):
         p = self._p(lam)
