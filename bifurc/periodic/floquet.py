@@ -36,6 +36,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import small_linalg
+
 __all__ = ["FloquetResult", "multipliers", "multipliers_from_monodromy", "orbit_factors"]
 
 
@@ -119,8 +121,8 @@ def _periodic_qr(A, max_sweeps, tol):
     n = A[0].shape[0]
     if n == 0:
         return np.zeros(0, complex), 0, True
-    if len(A) == 1:
-        return np.linalg.eigvals(A[0]).astype(complex), 0, True
+    if len(A) == 1:  # small_linalg: numpy.linalg.eigvals's numbers without its checks (~20 us a call)
+        return small_linalg.eigvals(A[0]).astype(complex), 0, True
     Q0 = np.eye(n)
     converged = False
     Rs, blocks, sweeps = [], [], 0

@@ -150,7 +150,12 @@ class ShootingSystem:
         return u[:-1].reshape(self.N, self.n), float(u[-1])
 
     def f(self, x, p=None) -> np.ndarray:
-        return np.asarray(self._f(list(map(float, x)), list(map(float, self.problem.p if p is None else p))))
+        p = self.problem.p if p is None else p
+        # float arrays (every caller here) as lists of Python floats by tolist(): the same numbers as
+        # list(map(float, .)), a few microseconds sooner (this runs several times a continuation step)
+        x = x.tolist() if type(x) is np.ndarray and x.dtype == float else list(map(float, x))
+        p = p.tolist() if type(p) is np.ndarray and p.dtype == float else list(map(float, p))
+        return np.asarray(self._f(x, p))
 
     def mesh_and_step(self, u):
         """``(X, T, h)``: the mesh (N, n), the period and the segment time ``h = T / N`` of ``u``;
@@ -196,9 +201,10 @@ class ShootingSystem:
     def matching(self, u, ends):
         """Matching residuals (N n,) from segment ends."""
         X, _ = self.unpack(u)
-        nxt = np.roll(X, -1, axis=0)
-        nxt[-1] = X[0] + self.problem.shift
-        return (ends - nxt).reshape(-1)
+        out = np.array(ends, float)  # ends - [x_1, ..., x_{N-1}, x_0 + shift] (np.roll's 20 us spared)
+        out[:-1] -= X[1:]
+        out[-1] -= X[0] + self.problem.shift
+        return out.reshape(-1)
 
     def residual(self, u, ref, p=None) -> np.ndarray:
         """``F(u)`` (N n + 1,) for the phase reference ``ref = (x_ref, f_ref)``."""
