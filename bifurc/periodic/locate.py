@@ -12,6 +12,9 @@ still spends one or two evaluations on moving that end across. Here
   the midpoint;
 - a step shorter than ``xtol / 2`` is lengthened to ``xtol / 2`` towards the
   other end, so that the bracket closes around a converged estimate at once;
+  where the last step cut ``|g|`` tenfold (the secant converging superlinearly),
+  such a step instead ends the search at the best point: the zero lies within
+  ``xtol / 2`` of it (the closing evaluation would move it by that much at most);
 - a bracket that has not halved in three evaluations is bisected (superlinear
   where the function is smooth, never slower than bisection by more than that).
 
@@ -47,7 +50,8 @@ def locate_zero_secant(g: Callable, a: float, b: float, ga: float, gb: float, *,
     ga, gb : float
         Values at ``a`` and ``b``.
     xtol : float
-        Stop when the bracket is shorter than ``xtol`` or ``g`` is exactly 0.
+        Stop when the bracket is shorter than ``xtol``, ``g`` is exactly 0, or the secant's
+        next step after a tenfold cut of ``|g|`` is shorter than ``xtol / 2``.
     max_iter : int
         Evaluations at most.
 
@@ -79,6 +83,12 @@ def locate_zero_secant(g: Callable, a: float, b: float, ga: float, gb: float, *,
             s = m
         step = 0.5 * xtol
         if abs(s - b) < step:
+            if pb is not None and c != b and s != m and abs(gb) <= 0.1 * abs(gc):
+                # The secant through the last two points, the second of which cut |g| tenfold
+                # (superlinear: g is smooth here), puts the zero within xtol / 2 of b: b is
+                # returned as converged, one evaluation (a corrected orbit) sooner than the
+                # bracket's closure, which would move it by xtol / 2 at most.
+                return b, gb, pb, True
             s = b + (step if a > b else -step)
         gs, pl = g(s)
         if gs is None:
