@@ -130,10 +130,11 @@ def chord_correct(problem, fun_jac, z0, z_pred, wt, options, points, end=None) -
         if not math.isfinite(r):
             break
         hist.append(r)
-        if best is not None and r > CHORD_RATE * best[0]:
-            break  # not contracting: exact Newton from the best point
         rate = r / best[0] if best is not None else None
-        best = (r, x)
+        if best is None or r < best[0]:
+            best = (r, x)
+        if rate is not None and rate > CHORD_RATE:
+            break  # not contracting: exact Newton from the best point
         if r <= target or steps == CHORD_STEPS:
             break
         if G_prev is None:
@@ -165,10 +166,10 @@ def chord_correct(problem, fun_jac, z0, z_pred, wt, options, points, end=None) -
         return NewtonResult(x, NewtonStatus.CONVERGED, r, min(steps, 1), Jx, hist + [r])
     # Exact Newton from here (its first evaluation is the one just made), to a hundredth of the
     # tolerance where it gets there, else (round-off) where the tolerance is met and it stalls.
-    first = [x, (F, Jx)]
+    first = [x.tobytes(), (F, Jx)]  # newton() starts from a copy of x: known by its bytes
 
     def cached(z):
-        if first[0] is not None and z is first[0]:
+        if first[0] is not None and z.tobytes() == first[0]:
             first[0] = None
             return first[1]
         return fun_jac(z)
