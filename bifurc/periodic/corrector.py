@@ -48,9 +48,8 @@ CHORD_RATE = 0.25
 CHORD_TARGET = 1e-2
 
 
-def approximate_rows(z, points, end=None):
-    """The Jacobian ``[dF/du, dF/dlam]`` at ``z`` approximated from accepted points (its matching rows
-    are what :func:`chord_correct` takes).
+def approximate_rows(z, points, end=None, rows=None):
+    """The Jacobian ``[dF/du, dF/dlam]`` at ``z`` approximated from accepted points.
 
     Parameters
     ----------
@@ -60,26 +59,38 @@ def approximate_rows(z, points, end=None):
         The walk's accepted points (their ``Ju``, ``Jlam`` exact, of the same shape as at ``z``).
     end : (PointData, float) or None
         ``(Q, h)`` when ``z`` lies inside the step from ``points[-1]`` to ``Q``.
+    rows : int, optional
+        Only the first ``rows`` rows (default all ``n``; :func:`chord_correct` takes the matching rows).
 
     Returns
     -------
-    ndarray (n, n + 1) or None
+    ndarray (rows, n + 1) or None
         Linear in ``z`` along the segment ``P -> Q`` (inside a step) or along the last two points
         (past the last one); the last point's rows where it is the only one; None without one.
     """
     if not points:
         return None
     P = points[-1]
-    A = np.column_stack([P.Ju, P.Jlam])
+    A = _stacked(P, rows)
     Q = end[0] if end is not None else (points[-2] if len(points) >= 2 else None)
     if Q is None or np.shape(Q.Ju) != np.shape(P.Ju):
         return A
-    d = Q.z - P.z
+    zP = P.z
+    d = Q.z - zP
     dd = float(d @ d)
     if not dd > 0:
         return A
-    a = float((z - P.z) @ d) / dd  # z's position along P -> Q (inside a step: 0..1; past P: negative)
-    return A + a * (np.column_stack([Q.Ju, Q.Jlam]) - A)
+    a = float((z - zP) @ d) / dd  # z's position along P -> Q (inside a step: 0..1; past P: negative)
+    return A + a * (_stacked(Q, rows) - A)
+
+
+def _stacked(pt, rows):
+    """``[Ju | Jlam]`` of a point, its first ``rows`` rows (np.column_stack's numbers, without its overhead)."""
+    Ju = pt.Ju if rows is None else pt.Ju[:rows]
+    out = np.empty((Ju.shape[0], Ju.shape[1] + 1))
+    out[:, :-1] = Ju
+    out[:, -1] = pt.Jlam if rows is None else pt.Jlam[:rows]
+    return out
 
 
 def chord_correct(problem, fun_jac, z0, z_pred, wt, options, points, end=None) -> NewtonResult:
@@ -110,11 +121,11 @@ def chord_correct(problem, fun_jac, z0, z_pred, wt, options, points, end=None) -
     z0 = np.asarray(z0, float)
     n = problem.n  # unknowns u; the system has n + 1 equations in (u, lam)
     m = n - 1      # matching rows
-    A = approximate_rows(z0, points, end)
-    if A is None or A.shape != (n, n + 1):
+    A = approximate_rows(z0, points, end, rows=m)
+    if A is None or A.shape != (m, n + 1):
         return newton(None, None, z0, options, fun_jac=fun_jac)
     J = np.zeros((n + 1, n + 1))
-    J[:m] = A[:m]
+    J[:m] = A
     J[m, :problem.n_states] = problem.phase[0]
     J[n] = wt
     target = CHORD_TARGET * options.tol
@@ -161,8 +172,8 @@ def chord_correct(problem, fun_jac, z0, z_pred, wt, options, points, end=None) -
     except IntegrationError:
         return newton(None, None, x, options, fun_jac=fun_jac)
     F = np.asarray(F, float)
-    r = float(np.max(np.abs(F))) if np.all(np.isfinite(F)) else np.inf
-    if r <= target and np.all(np.isfinite(Jx)):
+    r = _amax(F) if _finite(F) else np.inf
+    if r <= target and _finite(Jx):
         return NewtonResult(x, NewtonStatus.CONVERGED, r, min(steps, 1), Jx, hist + [r])
     # Exact Newton from here (its first evaluation is the one just made), to a hundredth of the
     # tolerance where it gets there, else (round-off) where the tolerance is met and it stalls.

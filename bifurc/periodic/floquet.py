@@ -32,6 +32,7 @@ K. Lust, Improved numerical Floquet multipliers, Int. J. Bifurc. Chaos 11,
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -75,7 +76,8 @@ class FloquetResult:
 
 def _complete(v, n):
     """Orthogonal matrix whose first column is ``v / |v|`` (a Householder reflection)."""
-    v = np.asarray(v, float) / np.linalg.norm(v)
+    v = np.asarray(v, float)
+    v = v / math.sqrt(float(v @ v))  # np.linalg.norm's number for a vector (sqrt of the dot), without its checks
     s = 1.0 if v[0] >= 0 else -1.0
     u = v.copy()
     u[0] += s  # |u| >= 1: no cancellation
@@ -196,7 +198,7 @@ def multipliers(factors, flow_direction=None, *, flow_directions=None, max_sweep
     n = A[0].shape[0]
     if any(a.shape != (n, n) for a in A):
         raise ValueError(f"factors have shapes {[a.shape for a in A]}; expected equal square matrices")
-    if not all(np.all(np.isfinite(a)) for a in A):
+    if not all(np.isfinite(a).all() for a in A):
         raise ValueError("factors contain non-finite entries")
     N = len(A)
     if flow_directions is not None:
@@ -213,12 +215,13 @@ def multipliers(factors, flow_direction=None, *, flow_directions=None, max_sweep
         mu, sweeps, conv = _periodic_qr(A, max_sweeps, tol)
         mu = mu[np.argsort(-np.abs(mu), kind="stable")]
         return FloquetResult(mu, complex("nan"), sweeps, conv, _method(N))
-    if any(not np.linalg.norm(v) > 0 for v in F):
+    if any(not float(v @ v) > 0 for v in F):  # |v| > 0
         raise ValueError("a flow direction is zero (an equilibrium on the orbit?)")
     Qs = [_complete(v, n) for v in F]
     Qs.append(Qs[0])
     B = [Qs[k + 1][:, 1:].T @ A[k] @ Qs[k][:, 1:] for k in range(N)]
-    trivial = complex(np.prod([Qs[k + 1][:, 0] @ A[k] @ Qs[k][:, 0] for k in range(N)]))
+    diag = [Qs[k + 1][:, 0] @ A[k] @ Qs[k][:, 0] for k in range(N)]
+    trivial = complex(diag[0] if N == 1 else np.prod(diag))
     mu, sweeps, conv = _periodic_qr(B, max_sweeps, tol)
     mu = mu[np.argsort(-np.abs(mu), kind="stable")]
     return FloquetResult(mu, trivial, sweeps, conv, _method(N))
