@@ -3,7 +3,7 @@
 Each Newton iteration of the engine's corrector evaluates the shooting residual with its exact
 Jacobian, which integrates the variational equations of every segment: for the capsule with its
 parameter sensitivities 30 equations instead of 3, and (its variational part limits the Taylor
-steps) 4-6 times the cost of the plain flow. A step from a good start (:mod:`~bifurc.periodic.
+steps) 4-10 times the cost of the plain flow. A step from a good start (:mod:`~bifurc.periodic.
 predictor`) converges in one iteration, so every point cost two variational evaluations: at
 the start, and at the corrected point, whose Jacobian gives its tangent and multipliers.
 
@@ -11,14 +11,20 @@ Here (:func:`chord_correct`) the first one is replaced by plain flows: Newton-li
 the residual of the plain flow and an approximate Jacobian, whose rows of the matching
 conditions are taken from the points the walk accepted (the exact Jacobians of their last
 iterations): interpolated inside a step ``P -> Q`` (locating a special point), extrapolated
-linearly along the branch past its last point, or that point's where it is the walk's only
-one; the column of the period is exact (``f`` at the segment ends), the rows of the phase and
+along the branch past its last point (the quadratic through the last three points: the chord
+steps then contract ~1e-4 a step on the capsule, 3e-3 with the line through two), or that
+point's where it is the walk's only one; the column of the period is exact (``f`` at the segment ends), the rows of the phase and
 of the arclength are exact (linear), and Broyden's update improves the rest after each step.
 The steps go on while they contract, until the residual is a hundredth of the tolerance; the
 variational evaluation at that point gives the exact Jacobian of the point the step returns
 (what the tangent, the multipliers and the test functions read), and confirms the residual.
 Where the steps stall (a poor approximation, near a fold) or the confirmation misses,
 :func:`bifurc.newton.newton` goes on from the best point with exact Jacobians, as before.
+
+The engine grows or shrinks the next step by the iterations a correction reports: a step the
+chord steps converged counts one iteration (what one Newton iteration from the curved predictor
+takes), and exact iterations count as such, so that the branch takes the steps it took with
+exact Newton.
 
 References
 ----------
@@ -65,8 +71,9 @@ def approximate_rows(z, points, end=None, rows=None):
     Returns
     -------
     ndarray (rows, n + 1) or None
-        Linear in ``z`` along the segment ``P -> Q`` (inside a step) or along the last two points
-        (past the last one); the last point's rows where it is the only one; None without one.
+        Linear in ``z`` along the segment ``P -> Q`` (inside a step); past the last point, the
+        quadratic through the last three (linear through two) in the distance along their chords;
+        the last point's rows where it is the only one; None without one.
     """
     if not points:
         return None
@@ -81,7 +88,20 @@ def approximate_rows(z, points, end=None, rows=None):
     if not dd > 0:
         return A
     a = float((z - zP) @ d) / dd  # z's position along P -> Q (inside a step: 0..1; past P: negative)
-    return A + a * (_stacked(Q, rows) - A)
+    AQ = _stacked(Q, rows)
+    R = points[-3] if end is None and len(points) >= 3 else None
+    if R is not None and np.shape(R.Ju) == np.shape(P.Ju):
+        # past the last point: the quadratic through the last three (an error of order h^3, not h^2),
+        # in the distance along the branch's chords (t = 0 at P, -1 at Q = points[-2])
+        e = R.z - Q.z
+        b = -1.0 - math.sqrt(float(e @ e) / dd)  # R's position
+        t = -a
+        if b < -1.0:
+            wP = (t + 1.0) * (t - b) / -b  # Lagrange weights of the nodes 0 (P), -1 (Q), b (R)
+            wQ = t * (t - b) / (1.0 + b)
+            wR = t * (t + 1.0) / (b * (b + 1.0))
+            return wP * A + wQ * AQ + wR * _stacked(R, rows)
+    return A + a * (AQ - A)
 
 
 def _stacked(pt, rows):

@@ -40,6 +40,22 @@ def test_rows_are_exact_where_the_jacobian_is_linear_in_z():
     assert approximate_rows(z, []) is None
 
 
+def test_rows_past_three_points_are_exact_where_the_jacobian_is_quadratic():
+    rng = np.random.default_rng(4)
+    n = 3
+    A0, A1, A2 = (rng.normal(size=(n, n + 1)) for _ in range(3))
+    e = rng.normal(size=n + 1)
+    e /= np.linalg.norm(e)
+    z0 = rng.normal(size=n + 1)
+
+    def jac(s):  # quadratic in the distance s along a line: what the three-point extrapolation reproduces
+        return A0 + s * A1 + s * s * A2
+    pts = [_point(z0 + s * e, jac(s)) for s in (0.0, 0.07, 0.12)]  # unequal steps, as a walk has them
+    for s in (0.15, 0.2):
+        assert approximate_rows(z0 + s * e, pts) == pytest.approx(jac(s), abs=1e-12)
+    assert approximate_rows(z0 + 0.2 * e, pts, rows=2) == pytest.approx(jac(0.2)[:2], abs=1e-12)
+
+
 @pytest.fixture(scope="module")
 def capsule_orbit():
     m = load_model("capsule")
