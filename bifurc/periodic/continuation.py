@@ -151,6 +151,8 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         J = self.sys.jacobian(ends, Phis, p, c)
         Jl = np.concatenate((dl.reshape(-1), [0.0]))
         self._last_eval.put(key, (F, J, Jl))
+        if self.phase is self.phase0 and lam == self.lam0 and np.array_equal(u, self.u0):
+            self._last_eval.pin(key, (F, J, Jl))  # the start, on the initial section: every walk begins there
         return F, J, Jl
 
     def plain_residual(self, z, z_pred, wt):

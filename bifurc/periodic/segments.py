@@ -348,7 +348,8 @@ def continue_cycle_adaptive(prob, method: PALC = PALC(), options: ContinuationOp
         rows and special points are unknowns (for example to continue a special
         point in two parameters).
     """
-    g_fac = prob.sys.segments_eval(prob.u0, prob._p(prob.lam0))[1]
+    # the start's factors from its Jacobian, which the first walk's start then reuses (LastEvaluation)
+    g_fac = prob.sys.factors_from_jacobian(prob.residual_jacobian(prob.u0, prob.lam0)[1])
     if segment_growth(g_fac).max() > policy.max_growth and prob.N < policy.max_segments:
         prob = _problem_with(prob, prob.u0, prob.lam0, max(segments_for(g_fac, policy), prob.N + 1), prob.phase0)
     dirs = (-1, 1) if options.direction == 0 else (options.direction,)

@@ -113,3 +113,24 @@ def test_last_evaluation_reused_only_for_the_same_point(count_flows):
     F3, _, _ = prob.residual_jacobian(u, 2.4)
     assert len(count_flows) == 3 + 1  # (+1: the fresh problem)
     assert F3[-1] != F2[-1]
+
+
+def test_the_start_is_remembered_across_other_evaluations(count_flows):
+    """Each walk of a branch begins at its start on the initial section, after the other walk's
+    evaluations: that one is given again (the same numbers, no flow); the start on another section is not."""
+    m = load_model("brusselator")
+    pr = CycleProblem(m, {"A": 1.0, "B": 2.4})
+    o = solve_cycle(pr, guess_from_integration(pr, transient=100))
+    prob = CycleContinuationProblem(pr, "B", o)
+    count_flows.clear()
+    F1, J1, l1 = prob.residual_jacobian(prob.u0, prob.lam0)
+    prob.residual_jacobian(prob.u0, prob.lam0 + 1e-3)  # the walk goes on elsewhere
+    prob.phase = (prob.phase[0], prob.phase[1] + 1e-3)  # on a moved section
+    F3, _, _ = prob.residual_jacobian(prob.u0, prob.lam0)
+    assert len(count_flows) == 3 and F3[-1] != F1[-1]
+    prob.reset()  # the next walk: back on the initial section
+    F4, J4, l4 = prob.residual_jacobian(prob.u0.copy(), prob.lam0)
+    assert len(count_flows) == 3
+    np.testing.assert_array_equal(J4, J1)
+    np.testing.assert_array_equal(F4, F1)
+    np.testing.assert_array_equal(J4, CycleContinuationProblem(pr, "B", o).residual_jacobian(prob.u0, prob.lam0)[1])
