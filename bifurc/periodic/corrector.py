@@ -136,7 +136,8 @@ def chord_correct(problem, fun_jac, z0, z_pred, wt, options, points, end=None) -
     -------
     NewtonResult
         As :func:`~bifurc.newton.newton`'s, with ``jacobian`` exact at ``x`` when converged;
-        ``iterations`` counts the chord steps and the exact iterations.
+        ``iterations``: 1 for the chord steps (as one Newton iteration from the predicted start:
+        the engine's step control reads it), plus the exact iterations after them.
     """
     z0 = np.asarray(z0, float)
     n = problem.n  # unknowns u; the system has n + 1 equations in (u, lam)
