@@ -180,7 +180,11 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
 
     def corrector(self, fun_jac, z0, z_pred, wt, options, points, end=None):
         """The engine's corrector for this problem (:func:`~bifurc.periodic.corrector.chord_correct`):
-        chord steps on plain flows, the exact Jacobian at the point it returns."""
+        chord steps on plain flows, the exact Jacobian at the point it returns. A subclass with a
+        residual of its own (which :meth:`plain_residual` does not know) gets exact Newton."""
+        if type(self).residual_jacobian is not CycleContinuationProblem.residual_jacobian:
+            from ..newton import newton
+            return newton(None, None, z0, options, fun_jac=fun_jac)
         return chord_correct(self, fun_jac, z0, z_pred, wt, options, points, end)
 
     def domain_violation(self, u, lam):

@@ -164,3 +164,23 @@ def test_wrong_rows_fall_back_to_exact_newton(capsule_orbit):
     assert res.converged, res.message
     assert res.x == pytest.approx(ref.x, abs=1e-11)
     assert np.array_equal(res.jacobian, fun_jac(res.x)[1])
+
+
+def test_a_subclass_with_its_own_residual_gets_exact_newton(capsule_orbit):
+    """plain_residual knows the shooting residual only: a subclass that changes residual_jacobian is
+    corrected by exact Newton (no plain flow), to the same point."""
+    pr, o = capsule_orbit
+
+    class Own(_Counted):
+        variational = plain = 0
+
+        def residual_jacobian(self, u, lam):
+            return super().residual_jacobian(u, lam)
+    prob, pts, z_pred, wt, fun_jac = _step(pr, o)
+    own = Own(pr, "eta_in", o)
+    own.phase = prob.phase
+    opts = NewtonOptions(tol=1e-10, step_tol=1e-7, max_iter=10)
+    res = own.corrector(fun_jac, z_pred, z_pred, wt, opts, pts)
+    ref = newton(None, None, z_pred, opts, fun_jac=fun_jac)
+    assert Own.plain == 0 and res.converged
+    np.testing.assert_array_equal(res.x, ref.x)
