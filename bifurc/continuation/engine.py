@@ -279,6 +279,29 @@ def _unknown_of(i: int):
     return value
 
 
+def _first_bound_crossed(P, Q, o, p):
+    """``(value, bound, name)`` of the bound that the step from ``P`` to ``Q`` crosses first, or None
+    where ``Q`` is inside them all: ``lam``'s bounds and the problem's :meth:`unknown_bounds`.
+
+    A step may leave through two bounds at once (a long step of a curve near the corner of its
+    two ranges); its end is on the one the line ``P -> Q`` meets first, not on whichever is
+    checked first: past the other the curve is already outside its range.
+    """
+    crossed = []  # (the fraction of the step where the line P -> Q meets the bound, value, bound, name)
+    for value, lo, hi, name in ((_lam_of, o.lam_min, o.lam_max, p.param_name),
+                                *((_unknown_of(i), lo, hi, name) for i, lo, hi, name in p.unknown_bounds())):
+        q = value(Q)
+        if lo <= q <= hi:
+            continue
+        bound = hi if q > hi else lo
+        a = value(P)
+        crossed.append(((bound - a) / (q - a) if q != a else 0.0, value, bound, name))
+    if not crossed:
+        return None
+    _, value, bound, name = min(crossed, key=lambda c: c[0])
+    return value, bound, name
+
+
 class _Walker:
     """One direction of one continuation (internal state machine)."""
 
@@ -657,16 +680,7 @@ class _Walker:
             # outside the bounds: end at the bound
             # out: (value of a point, the bound it crossed, its name): lam's bounds, or the
             # bounds of an unknown that the problem declares (a curve's first parameter)
-            out = None
-            if Q.lam > o.lam_max:
-                out = (_lam_of, o.lam_max, p.param_name)
-            elif Q.lam < o.lam_min:
-                out = (_lam_of, o.lam_min, p.param_name)
-            else:
-                for i, lo, hi, name in p.unknown_bounds():
-                    if not lo <= Q.u[i] <= hi:
-                        out = (_unknown_of(i), hi if Q.u[i] > hi else lo, name)
-                        break
+            out = _first_bound_crossed(P, Q, o, p)
             found = []
             n_warned = len(self.warnings)  # a rejected step takes back its warnings (it is tried again shorter)
             # a step that leaves the bounds: its special points are looked for once the end on the

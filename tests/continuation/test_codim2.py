@@ -209,3 +209,23 @@ def test_the_runs_longer_default_curve_steps_still_find_the_codimension_two_poin
     gh, = c.points_of("GH")
     assert abs(gh.params[1]) < 1e-8
     assert len(c) < 20  # the longer steps: 12 points over the range (a 25th of it: 27)
+
+
+def test_a_curve_step_past_both_ranges_ends_on_the_bound_it_crosses_first():
+    """The cusp's fold curve (b1, b2) = (-2 x^3, 3 x^2) leaves the box b1 in [-1, 1], b2 in
+    [-0.5, 2] through b1 = +-1 (at b2 = 3 / 2^(2/3) = 1.88988 < 2), not through b2 = 2 (where
+    b1 = 1.08866): a step that crosses both must end on b1 = 1, and no point may lie outside the
+    first range."""
+    from bifurc import run
+
+    r = run.continue_equilibria(_cusp(), "b1", (-1, 1), params={"b1": 0.0, "b2": 1.0},
+                                start=run.EquilibriumStart(guess=[1.0]),
+                                second=run.SecondParameter("b2", (-0.5, 2.0), "LP"))
+    c = r.diagram.branches[1]
+    b1, b2 = c.param("b1"), c.param("b2")
+    assert np.all(np.abs(b1) <= 1 + 1e-9) and np.all((b2 >= -0.5 - 1e-9) & (b2 <= 2 + 1e-9))
+    ends = np.array(sorted(tuple(sp.params[:2]) for sp in c.points_of("EP")))
+    b2_end = 3 / 2 ** (2 / 3)  # b1 = -+2 x^3 = -+1: x^2 = 2^(-2/3)
+    assert np.allclose(ends, [(-1.0, b2_end), (1.0, b2_end)], atol=1e-9, rtol=0)
+    assert sorted([c.message, c.message_backward]) == ["reached the parameter bound b1 = -1",
+                                                       "reached the parameter bound b1 = 1"]
