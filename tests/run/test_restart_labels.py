@@ -173,3 +173,28 @@ def test_second_from_a_cycle_flip_is_a_flip_curve(tmp_path, capsys):
     alone = run.find_cycle(str(model), p["params"], run.CycleStart(guess=list(p["state"]) + [p["period"]]))
     assert alone.orbit.converged
     assert np.min(abs(np.asarray(alone.orbit.multipliers) + 1)) < 1e-5
+
+
+def test_a_curve_from_a_label_is_the_curve_second_follows(tmp_path, capsys):
+    """``--from DIR --label N --second`` follows the labelled Hopf point with the step control of
+    ``--second`` (a flow's fold and Hopf curves step up to a tenth of the second range, as --ds-max's
+    help says): the same points as the curve that ``--second`` gives from the same branch, on the
+    Brusselator's Hopf curve B = 1 + A^2. Before, the restart stepped at most a 25th of the range
+    (run/restart.py used the branches' step control): 3x the points."""
+    out = str(tmp_path / "bru")
+    base = ["continue", "brusselator", "--set", "A=1,B=1", "--vary", "B", "--range", "0.5:3", "--start", "1,1",
+            "--no-progress", "--json"]
+    second = ["--second", "A", "--range", "0.5:1.4"]
+    assert main(base + second) == 0
+    direct = _json(capsys)["branches"][1]["points"]
+    assert main(base + ["--out", out]) == 0
+    hb, = [sp for sp in _json(capsys)["special_points"] if sp["type"] == "HB"]
+    assert main(["continue", "brusselator", "--from", out, "--label", str(hb["label"]), "--vary", "B",
+                 "--range", "0.5:3", "--json", "--no-progress"] + second) == 0
+    restart = _json(capsys)["branches"][-1]["points"]
+    for curve in (direct, restart):
+        A = np.array([p["params"]["A"] for p in curve])
+        B = np.array([p["params"]["B"] for p in curve])
+        assert np.allclose(B, 1 + A ** 2, atol=1e-8)
+    key = lambda pts: sorted((p["params"]["A"], p["params"]["B"]) for p in pts)  # noqa: E731
+    assert len(restart) == len(direct) and np.allclose(key(restart), key(direct), atol=1e-10, rtol=0)
