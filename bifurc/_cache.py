@@ -8,11 +8,27 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-__all__ = ["cache_dir"]
+__all__ = ["cache_dir", "unwritable"]
 
 
 def cache_dir() -> Path:
-    """Directory of generated code (``$BIFURC_CACHE`` or ``~/.cache/bifurc``), made if missing."""
-    d = Path(os.environ.get("BIFURC_CACHE", Path.home() / ".cache" / "bifurc"))
-    d.mkdir(parents=True, exist_ok=True)
+    """Directory of generated code (``$BIFURC_CACHE`` or ``~/.cache/bifurc``), made if missing.
+
+    An empty ``$BIFURC_CACHE`` counts as unset (not as the working directory, which ``Path("")``
+    is). Raises :class:`bifurc.errors.CacheError` (an ``OSError``) naming the folder where it
+    cannot be made: a path under a file, a read-only file system.
+    """
+    d = Path(os.environ.get("BIFURC_CACHE") or Path.home() / ".cache" / "bifurc")
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise unwritable(d, exc) from None
     return d
+
+
+def unwritable(directory, exc: OSError):
+    """The :class:`~bifurc.errors.CacheError` for a cache ``directory`` that ``exc`` could not make or write."""
+    from .errors import CacheError
+    why = "it is not a folder" if isinstance(exc, (FileExistsError, NotADirectoryError)) else (exc.strerror or str(exc))
+    return CacheError(f"cache folder {str(directory)!r} (BIFURC_CACHE) cannot be made or written: {why}; "
+                      "set BIFURC_CACHE to a writable folder")

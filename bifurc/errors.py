@@ -52,6 +52,10 @@ class StartFailed(BifurcError, ValueError):
     """A computation's start did not converge: a numerical failure (the CLI exits 1), not bad input."""
 
 
+class CacheError(BifurcError, OSError):
+    """The cache directory (``$BIFURC_CACHE``, :func:`bifurc._cache.cache_dir`) cannot be made or written."""
+
+
 class IntegrationError(BifurcError, RuntimeError):
     """A trajectory became non-finite or left the model's domain.
 

@@ -237,7 +237,11 @@ class NumericModel:
         if not path.exists():
             import tempfile  # here: ~3 ms of imports (shutil, random) a process that finds its code cached saves
             src = make_source()
-            fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+            try:
+                fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+            except OSError as exc:  # a read-only cache folder: the module is imported from its file
+                from .._cache import unwritable
+                raise unwritable(path.parent, exc) from None
             with os.fdopen(fd, "w") as fh:
                 fh.write(src)
             os.replace(tmp, path)
