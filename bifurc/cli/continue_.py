@@ -41,7 +41,7 @@ def register(sub):
                         "--from a BT point (the homoclinic curve) (default: the first one found)")
     add_out_arg(p, "folder for the branch files (diagram.json, branch_<i>.json/.npz) and the PNGs")
     p.add_argument("--json", action="store_true", help="print one JSON document")
-    p.add_argument("--ds", type=positive_float, default=None, help="initial step (default: range/200)")
+    p.add_argument("--ds", type=positive_float, default=None, help="initial step (default: range/200; equilibria, fixed points and their curves: the largest step, shortened where its correction fails)")
     p.add_argument("--ds-max", dest="ds_max", type=positive_float, default=None,
                    help="largest step (default: range/25; fold and Hopf curves of equilibria (--second): a 10th of the second range; cycles: at least 0.05; curves of cycles: up to a quarter of the second range, at most 0.5)")
     p.add_argument("--max-points", dest="max_points", type=positive_int, default=2000,

@@ -69,7 +69,9 @@ class Steps:
     Attributes
     ----------
     ds : float, optional
-        Initial step (default ``(hi - lo) / 200``).
+        Initial step (default ``(hi - lo) / 200``; equilibria, fixed points and their curves start
+        at ``ds_max``, shortened where its correction fails,
+        :func:`bifurc.run.equilibria.engine_options`).
     ds_max : float, optional
         Largest step (default ``(hi - lo) / 25``; for cycles at least 0.05,
         since their arclength is dominated by the period and the states; fold and Hopf
