@@ -128,7 +128,13 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     with watch(problem, progress, label):
         branch = continuation(problem, options=engine_options(steps, lo, hi, direction=0, corrector_halvings=0))
     if len(branch) == 0:
-        raise StartFailed(f"{branch.message} (at {vary} = {params[vary]:g} from {', '.join(f'{v:g}' for v in x0)}); "
+        where = f"at {vary} = {params[vary]:g} from {', '.join(f'{v:g}' for v in x0)}"
+        if start.from_integration is not None:  # the hint below was taken: the flow settles on no equilibrium
+            raise StartFailed(f"{branch.message} ({where}, the end of the integration over T = "
+                              f"{start.from_integration:g}, which settled on no equilibrium: a cycle or other "
+                              "attractor there?); give --start X1,...,XN near an equilibrium (or try "
+                              "'bifurc continue --cycle')")
+        raise StartFailed(f"{branch.message} ({where}); "
                          "give a better --start, or --start-from-integration T for a stable equilibrium")
     one_pitchfork_row(branch)
     if is_map:  # what a restart from its points needs (run.continue_from: the doubled point at a PD)

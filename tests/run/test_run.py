@@ -151,3 +151,22 @@ def test_starts_are_values():
     assert hash(run.EquilibriumStart([1, 2])) == hash(run.EquilibriumStart((1.0, 2.0)))
     with pytest.raises(ValueError, match=r"guess = .*: expected a vector of finite numbers"):
         run.EquilibriumStart([1, float("nan")])
+
+
+def test_an_integration_start_that_settles_on_no_equilibrium_says_so():
+    """The capsule at eta_in = 5, gamma = 0.05, k_e = 1 is on its locked 1:2 orbit (README, Noguchi's
+    Fig. 5a): no equilibrium there, so the end of the integration is no start; the message says the
+    integration settled on none (|f| at its end is far from 0) instead of suggesting the
+    --start-from-integration that was given."""
+    from bifurc.continuation.equilibria import guess_from_integration
+    from bifurc.errors import StartFailed
+    from bifurc import load_model
+    model = load_model("capsule")
+    p = {"eta_in": 5.0, "gamma": 0.05, "k_e": 1.0}
+    x_end = guess_from_integration(model, p, 500.0)
+    assert np.max(np.abs(model.rhs(x_end, p))) > 1e-3  # not near an equilibrium
+    with pytest.raises(StartFailed) as err:
+        run.continue_equilibria(model, "gamma", (0.01, 1.0), params=p,
+                                start=run.EquilibriumStart(from_integration=500.0))
+    msg = str(err.value)
+    assert "T = 500" in msg and "settled on no equilibrium" in msg and "--start-from-integration" not in msg
