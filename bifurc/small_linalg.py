@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-__all__ = ["solve", "eigvals", "eig", "det", "solve_rows"]
+__all__ = ["solve", "eigvals", "eig", "det", "solve_rows", "solve_det_rows"]
 
 try:  # private to numpy, stable since numpy 1.8: the public wrappers are the fallback
     from numpy.linalg import _umath_linalg as _U
@@ -106,9 +106,21 @@ def solve_rows(rows, b):
     LAPACK's, their order not always). None also where the solution is not finite (as
     :func:`solve`'s ``LinAlgError`` and its non-finite results are one failure to the callers).
     """
+    return solve_det_rows(rows, b)[0]
+
+
+def solve_det_rows(rows, b):
+    """:func:`solve_rows`'s solution and ``det A`` from the same elimination: ``(x or None, det)``.
+
+    ``det`` is the product of the pivots with the sign of the row swaps (what ``numpy.linalg.det``
+    computes from LAPACK's ``getrf``, equal to it to rounding); 0.0 where a pivot is zero. A
+    continuation step's tangent solve gives the branch-point test this way at no extra cost
+    (:meth:`bifurc.continuation.engine._Walker.tangent_rows`).
+    """
     n = len(b)
     a = [list(r) for r in rows]
     x = list(b)
+    det = 1.0
     for k in range(n):
         p = k
         big = abs(a[k][k])
@@ -117,12 +129,14 @@ def solve_rows(rows, b):
             if v > big:  # the first largest, as LAPACK's idamax
                 p, big = i, v
         if not big > 0.0:  # zero pivot (or NaN): singular
-            return None
+            return None, (0.0 if big == 0.0 else float("nan"))
         if p != k:
             a[k], a[p] = a[p], a[k]
             x[k], x[p] = x[p], x[k]
+            det = -det
         rk = a[k]
         piv = rk[k]
+        det *= piv
         for i in range(k + 1, n):
             ri = a[i]
             m = ri[k] / piv
@@ -137,5 +151,5 @@ def solve_rows(rows, b):
             s -= rk[j] * x[j]
         x[k] = s / rk[k]
     if not all(map(math.isfinite, x)):
-        return None
-    return x
+        return None, det
+    return x, det

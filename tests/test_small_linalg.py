@@ -89,3 +89,20 @@ def test_solve_rows_is_numpys_solution_to_rounding():
     assert S.solve_rows([[float("nan"), 0.0], [0.0, 1.0]], [1.0, 1.0]) is None
     assert S.solve_rows([[1e-300, 0.0], [0.0, 1.0]], [1e300, 1.0]) is None  # overflows: not finite
     assert S.solve_rows([[0.0, 2.0], [4.0, 0.0]], [2.0, 8.0]) == [2.0, 1.0]
+
+
+def test_solve_det_rows_gives_numpys_determinant_to_rounding():
+    rng = np.random.default_rng(5)
+    for n in (1, 2, 3, 4, 6):
+        for k in range(60):
+            A, b = rng.standard_normal((n, n)), rng.standard_normal(n)
+            if k % 3 == 0:
+                A[0] *= 1e-6  # a small first pivot: the rows swap, the sign flips
+            x, d = S.solve_det_rows(A.tolist(), b.tolist())
+            assert x == S.solve_rows(A.tolist(), b.tolist())
+            ref = np.linalg.det(A)
+            assert abs(d - ref) <= 1e-13 * np.linalg.cond(A) * abs(ref)
+    # closed forms: a swap negates, a triangular matrix's is the product of its diagonal
+    assert S.solve_det_rows([[0.0, 2.0], [4.0, 0.0]], [2.0, 8.0]) == ([2.0, 1.0], -8.0)
+    assert S.solve_det_rows([[2.0, 1.0, 5.0], [0.0, 3.0, 1.0], [0.0, 0.0, -0.5]], [1.0, 1.0, 1.0])[1] == -3.0
+    assert S.solve_det_rows([[1.0, 2.0], [2.0, 4.0]], [1.0, 1.0]) == (None, 0.0)  # singular: det 0

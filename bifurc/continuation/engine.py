@@ -258,6 +258,11 @@ _CORRECTOR: dict = {}
 _ROWS_MAX = 6
 
 
+#: Key of a point's ``extra`` under which :meth:`_Walker.make_point` keeps the BP test that the
+#: tangent's solve gave (:meth:`_Walker.tangent_rows`).
+_BP_KEY = "engine_bp_test"
+
+
 def _corrector_options(o: ContinuationOptions) -> NewtonOptions:
     """The corrector's NewtonOptions: ``o.newton`` with ``o.corrector_halvings`` (built once per pair)."""
     k = o.corrector_halvings
@@ -288,8 +293,10 @@ class _Walker:
         self.o = options
         self.w = np.ones(problem.n + 1)
         self.w[-1] = method.lam_weight
+        self.wl = self.w.tolist()
         self.names = ("LP", "BP")
         self.engine_tests = tuple(t for t in self.names if t in problem.engine_tests)
+        self.has_bp = "BP" in self.engine_tests
         self.n_builtin = len(self.engine_tests) + len(tuple(problem.test_names))
         self.user = tuple(options.user_points)
         self.user_fns = tuple(user_value(problem, up.name) for up in self.user)
@@ -378,34 +385,69 @@ class _Walker:
                 t = -t
         return t / np.sqrt(((self.w * t) ** 2).sum())
 
+    def tangent_rows(self, rows, t_prev):
+        """:meth:`tangent` on Python floats from the corrector's rows ``[F_u, F_lam]`` (and a last row
+        that is replaced), with the BP test ``det [[F_u, F_lam], [t^T]]`` from the same elimination:
+        ``(t (n + 1,) ndarray, bp)``, or None where the bordered system is singular.
+
+        The solve is ``A t' = e`` with ``A = [[F_u, F_lam], [(w t_prev)^T]]``; the rows of ``A`` above
+        the last give its last row's cofactors ``C``, so ``t' = C / det A`` and, for ``t = t' / |t'|_w``,
+        ``det [[F_u, F_lam], [t^T]] = t . C = det A (t . t')``: the determinant the elimination
+        already has (:func:`~bifurc.small_linalg.solve_det_rows`), not a second factorisation.
+        """
+        n = self.p.n
+        wl = self.wl
+        rows = rows[:n]
+        rows.append([a * b for a, b in zip(wl, t_prev.tolist())])
+        e = [0.0] * (n + 1)
+        e[n] = 1.0
+        t, det = small_linalg.solve_det_rows(rows, e)
+        if t is None:
+            return None
+        c = 1.0 / math.sqrt(sum([(a * b) ** 2 for a, b in zip(wl, t)]))
+        tn = [v * c for v in t]
+        return np.array(tn), det * sum([a * b for a, b in zip(tn, t)])
+
     def make_point(self, z, t_prev, res=None):
         n = self.p.n
+        bp = None
         if res is not None and res.jacobian is not None and res.converged and res.jacobian.shape == (n + 1, n + 1):
             # the corrector's last Jacobian was evaluated at z: reuse it (F is below tolerance there)
-            Ju, Jl, F = res.jacobian[:n, :n].copy(), res.jacobian[:n, n].copy(), np.zeros(n)
+            J = res.jacobian
+            Ju, Jl, F = J[:n, :n].copy(), J[:n, n].copy(), np.zeros(n)
+            tb = self.tangent_rows(J.tolist(), t_prev) if self.rows else None
+            if tb is None:
+                t = self.tangent(Ju, Jl, t_prev)
+            else:
+                t, bp = tb
         else:
             F, Ju, Jl = self.fj(z)
-        t = self.tangent(Ju, Jl, t_prev)
+            t = self.tangent(Ju, Jl, t_prev)
         pt = PointData(z[:-1].copy(), float(z[-1]), F, Ju, Jl, t)
+        if bp is not None and self.has_bp:
+            pt.extra[_BP_KEY] = bp  # tests() reads it (adapt() drops it where the problem moves Ju)
         pt.eigenvalues = self.p.eigenvalues(pt)
         return pt
 
+    def bp_value(self, pt) -> float:
+        """The BP test at ``pt``: the tangent solve's where :meth:`make_point` kept it, else :func:`bp_test`."""
+        v = pt.extra.get(_BP_KEY)
+        return float(bp_test(pt.Ju, pt.Jlam, pt.tangent)) if v is None else v
+
     def tests(self, pt):
-        vals = []
-        for name in self.engine_tests:
-            vals.append(lp_test(pt.Ju, pt.Jlam, pt.tangent) if name == "LP" else
-                        bp_test(pt.Ju, pt.Jlam, pt.tangent))
-        own = np.asarray(self.p.test_functions(pt), float).reshape(-1) if self.p.test_names else np.zeros(0)
-        user = [fn(pt) - up.value for fn, up in zip(self.user_fns, self.user)]
-        return np.concatenate([np.asarray(vals, float), own, np.asarray(user, float)])
+        vals = [float(pt.tangent[-1]) if name == "LP" else self.bp_value(pt) for name in self.engine_tests]
+        if self.p.test_names:
+            vals += np.asarray(self.p.test_functions(pt), float).reshape(-1).tolist()
+        for fn, up in zip(self.user_fns, self.user):
+            vals.append(fn(pt) - up.value)
+        return np.array(vals, float)
 
     def test_value(self, pt, i) -> float:
         """``tests(pt)[i]`` alone (what locating test ``i`` needs): the engine's test, the problem's
         (its ``test_functions``, all of them: they come together) or the user point's value."""
         k = len(self.engine_tests)
         if i < k:
-            test = lp_test if self.engine_tests[i] == "LP" else bp_test
-            return float(test(pt.Ju, pt.Jlam, pt.tangent))
+            return float(lp_test(pt.Ju, pt.Jlam, pt.tangent)) if self.engine_tests[i] == "LP" else self.bp_value(pt)
         if i < self.n_builtin:
             return float(np.asarray(self.p.test_functions(pt), float).reshape(-1)[i - k])
         j = i - self.n_builtin
@@ -430,6 +472,7 @@ class _Walker:
             # bordered solve is singular and would lose the chosen direction
             t = np.asarray(pt.tangent, float)
             pt.tangent = t / np.sqrt(((self.w * t) ** 2).sum())
+            pt.extra.pop(_BP_KEY, None)  # the tangent solve's BP test was for the old footing
         return self.adaptive
 
     def closed(self, P, Q, start, h):

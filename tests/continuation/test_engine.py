@@ -533,3 +533,49 @@ def test_the_last_step_locates_only_the_special_points_before_the_bound():
         else:
             assert xs == []
     assert counts[0.96] == counts[2.0] < counts[0.93]  # nothing located past the bound
+
+
+def test_the_rows_tangent_and_its_bp_test_are_the_bordered_solve_and_determinant():
+    """make_point after a rows correction: the tangent from the rows' elimination and the BP test
+    from its determinant (det A (t . t')), against numpy's bordered solve and det of [[F_u, F_lam], [t]]."""
+    import bifurc
+    from bifurc.continuation.engine import _BP_KEY, _Walker
+    from bifurc.continuation.equilibria import EquilibriumProblem
+
+    m = bifurc.load_model("vesicle")
+    prob = EquilibriumProblem(m, "eta_in", {"gamma": 0.5, "eta_in": 3.0}, [0.3, 0.2])
+    rng = np.random.default_rng(2)
+    for lam_weight in (1.0, 0.3):
+        w = _Walker(prob, PALC(lam_weight), ContinuationOptions())
+        assert w.rows and w.has_bp
+        z = np.append(prob.u0, 3.0)
+        z, _ = w.correct(z, np.array([0.0, 0.0, 1.0]))  # on the branch
+        for k in range(20):
+            t_prev = rng.standard_normal(3)
+            z_pred = z + 1e-3 * rng.standard_normal(3)
+            zc, res = w.correct(z_pred, t_prev / np.linalg.norm(t_prev))
+            assert res.converged
+            pt = w.make_point(zc, t_prev, res)
+            assert _BP_KEY in pt.extra
+            slow = w.make_point(zc, t_prev)  # the general path: F and J evaluated, numpy's solve
+            assert _BP_KEY not in slow.extra
+            assert np.max(np.abs(pt.tangent - slow.tangent)) < 1e-12
+            wt = w.w * pt.tangent
+            assert abs(np.sqrt(wt @ wt) - 1) < 1e-15 and (w.w * pt.tangent) @ t_prev > 0
+            A = np.vstack([np.column_stack([pt.Ju, pt.Jlam]), pt.tangent])
+            assert w.tests(pt)[1] == pytest.approx(np.linalg.det(A), rel=1e-12, abs=1e-15)
+            assert w.tests(pt)[1] == w.test_value(pt, 1)
+
+
+class RowsPitchfork(Pitchfork):
+    """The pitchfork with the corrector on Python floats (the BP test from the tangent's solve)."""
+    rows_corrector = True
+
+
+def test_a_branch_point_is_found_where_the_rows_tangents_determinant_changes_sign():
+    o = ContinuationOptions(ds=0.05, ds_max=0.1, lam_max=1.0)
+    fast, slow = continuation(RowsPitchfork(), PALC(), o), continuation(Pitchfork(), PALC(), o)
+    bp = [sp for sp in fast.special_points if sp.kind == "BP"]
+    assert len(bp) == 1 and abs(bp[0].lam) < 1e-8 and abs(bp[0].u[0]) < 1e-8  # at (0, 0), the closed form
+    assert len(fast) == len(slow) and np.max(np.abs(fast.lam - slow.lam)) < 1e-12
+    assert [sp.kind for sp in fast.special_points] == [sp.kind for sp in slow.special_points]
