@@ -13,11 +13,12 @@ runs on Python floats (:func:`bifurc.newton.newton_rows`), equal to :func:`solve
 """
 from __future__ import annotations
 
+import cmath
 import math
 
 import numpy as np
 
-__all__ = ["solve", "eigvals", "eig", "det", "solve_rows", "solve_det_rows"]
+__all__ = ["solve", "eigvals", "eigvals_complex", "eig", "det", "solve_rows", "solve_det_rows"]
 
 try:  # private to numpy, stable since numpy 1.8: the public wrappers are the fallback
     from numpy.linalg import _umath_linalg as _U
@@ -87,6 +88,22 @@ def eigvals(A):
         if np.isfinite(w).all():
             return w.real.copy() if not w.imag.any() else w
     return np.linalg.eigvals(A)
+
+
+def eigvals_complex(A):
+    """``eigvals(A).astype(complex)`` (the same numbers bit for bit: a real spectrum's imaginary
+    parts +0.0) for a small real (n, n) ``A``, with its finiteness checks on Python floats: a
+    continuation point of a few states asks for this at every point, where the checks and the
+    copies of :func:`eigvals` cost more than LAPACK's 2 x 2 eigenvalues."""
+    if _EIGVALS is not None and _plain(A, 2) and A.shape[0] == A.shape[1] and A.size <= 64 \
+            and all(map(math.isfinite, A.ravel().tolist())):
+        w = _quietly(_EIGVALS, A, signature="d->D")
+        wl = w.tolist()
+        if all(map(cmath.isfinite, wl)):
+            if not any([v.imag for v in wl]):
+                w.imag = 0.0  # as eigvals' real copy cast back: +0.0, never a -0.0 left by LAPACK
+            return w
+    return eigvals(A).astype(complex)
 
 
 def det(A) -> float:

@@ -106,3 +106,22 @@ def test_solve_det_rows_gives_numpys_determinant_to_rounding():
     assert S.solve_det_rows([[0.0, 2.0], [4.0, 0.0]], [2.0, 8.0]) == ([2.0, 1.0], -8.0)
     assert S.solve_det_rows([[2.0, 1.0, 5.0], [0.0, 3.0, 1.0], [0.0, 0.0, -0.5]], [1.0, 1.0, 1.0])[1] == -3.0
     assert S.solve_det_rows([[1.0, 2.0], [2.0, 4.0]], [1.0, 1.0]) == (None, 0.0)  # singular: det 0
+
+
+def test_eigvals_complex_is_eigvals_as_complex_bit_for_bit():
+    rng = np.random.default_rng(8)
+    for n in (1, 2, 3, 4):
+        for k in range(80):
+            A = rng.standard_normal((n, n))
+            if k % 4 == 0:
+                A = A + A.T  # symmetric: a real spectrum
+            elif k % 4 == 1:
+                A = np.diag(rng.standard_normal(n)) * (-1.0)  # diagonal: exact real eigenvalues
+            ref = S.eigvals(A).astype(complex)
+            got = S.eigvals_complex(A)
+            assert got.dtype == complex and got.tobytes() == ref.tobytes()  # same bits, +0.0 imaginary parts
+            # and the eigenvalues of the matrix (independent: the characteristic polynomial's roots)
+            assert np.allclose(np.sort_complex(got), np.sort_complex(np.roots(np.poly(A))), atol=1e-8)
+    bad = np.array([[np.nan, 0.0], [0.0, 1.0]])
+    with pytest.raises(np.linalg.LinAlgError):  # as numpy's: a NaN named, no numbers from it
+        S.eigvals_complex(bad)

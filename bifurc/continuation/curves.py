@@ -406,7 +406,7 @@ class CurveProblem(ZeroProblem):
 
     # -- spectrum -------------------------------------------------------------
     def eigenvalues(self, point: PointData):
-        ev = small_linalg.eigvals(np.asarray(self.spectrum_matrix(point), float)).astype(complex)
+        ev = small_linalg.eigvals_complex(np.asarray(self.spectrum_matrix(point), float))
         return ev[np.argsort(-np.abs(ev), kind="stable")] if self.where == "map" else ev
 
     def critical(self, ev):

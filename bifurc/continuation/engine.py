@@ -294,6 +294,7 @@ class _Walker:
         self.w = np.ones(problem.n + 1)
         self.w[-1] = method.lam_weight
         self.wl = self.w.tolist()
+        self.cos_max_angle = math.cos(options.max_angle)
         self.names = ("LP", "BP")
         self.engine_tests = tuple(t for t in self.names if t in problem.engine_tests)
         self.has_bp = "BP" in self.engine_tests
@@ -454,12 +455,19 @@ class _Walker:
         return float(self.user_fns[j](pt) - self.user[j].value)
 
     def too_sharp(self, P, Q):
-        d = self.w * (Q.z - P.z)
-        nd = math.sqrt(float(d @ d))  # np.linalg.norm(d): the same number
+        """Whether the secant P -> Q makes an angle above ``max_angle`` with a tangent at either end
+        (on Python floats: a few entries, where numpy's per-call overhead was most of the cost)."""
+        wl = self.wl
+        zP, zQ = P.u.tolist(), Q.u.tolist()
+        zP.append(P.lam)
+        zQ.append(Q.lam)
+        d = [a * (q - p) for a, q, p in zip(wl, zQ, zP)]
+        nd = math.sqrt(sum([v * v for v in d]))
         if nd == 0:
             return False
-        c = min((self.w * P.tangent) @ d, (self.w * Q.tangent) @ d) / nd
-        return c < np.cos(self.o.max_angle)
+        cP = sum([a * b * v for a, b, v in zip(wl, P.tangent.tolist(), d)])
+        cQ = sum([a * b * v for a, b, v in zip(wl, Q.tangent.tolist(), d)])
+        return min(cP, cQ) / nd < self.cos_max_angle
 
     def valid(self, z):
         return self.p.domain_violation(z[:-1], z[-1])
@@ -486,8 +494,12 @@ class _Walker:
         ends of the step: a step that passes the start and then a fold moves
         the other way at its end only.
         """
-        d = np.sqrt(((self.w * (Q.z - start.z)) ** 2).sum())  # ndarray.sum: np.sum without its dispatch
-        if d < 0.5 * h and (self.w * Q.tangent) @ (self.w * start.tangent) > 0.9:
+        wl = self.wl
+        zQ, z0 = Q.u.tolist(), start.u.tolist()
+        zQ.append(Q.lam)
+        z0.append(start.lam)
+        d = math.sqrt(sum([(a * (q - p)) ** 2 for a, q, p in zip(wl, zQ, z0)]))  # Python floats: a few entries
+        if d < 0.5 * h and sum([a * a * b * c for a, b, c in zip(wl, Q.tangent.tolist(), start.tangent.tolist())]) > 0.9:
             return True
         if not (self.own_loops and self.p.closes(P, Q, start, h)):
             return False

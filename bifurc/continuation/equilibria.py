@@ -147,7 +147,7 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
 
     # -- stability ------------------------------------------------------------
     def eigenvalues(self, point: PointData):
-        return small_linalg.eigvals(point.Ju).astype(complex)
+        return small_linalg.eigvals_complex(point.Ju)
 
     def test_functions(self, point: PointData):
         return np.array([hopf_test(point.eigenvalues)]) if self.test_names else np.zeros(0)
