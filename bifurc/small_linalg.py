@@ -13,11 +13,12 @@ runs on Python floats (:func:`bifurc.newton.newton_rows`), equal to :func:`solve
 """
 from __future__ import annotations
 
+import cmath
 import math
 
 import numpy as np
 
-__all__ = ["solve", "eigvals", "eig", "det", "solve_rows"]
+__all__ = ["solve", "eigvals", "eigvals_complex", "eig", "det", "solve_rows", "solve_det_rows"]
 
 try:  # private to numpy, stable since numpy 1.8: the public wrappers are the fallback
     from numpy.linalg import _umath_linalg as _U
@@ -89,6 +90,22 @@ def eigvals(A):
     return np.linalg.eigvals(A)
 
 
+def eigvals_complex(A):
+    """``eigvals(A).astype(complex)`` (the same numbers bit for bit: a real spectrum's imaginary
+    parts +0.0) for a small real (n, n) ``A``, with its finiteness checks on Python floats: a
+    continuation point of a few states asks for this at every point, where the checks and the
+    copies of :func:`eigvals` cost more than LAPACK's 2 x 2 eigenvalues."""
+    if _EIGVALS is not None and _plain(A, 2) and A.shape[0] == A.shape[1] and A.size <= 64 \
+            and all(map(math.isfinite, A.ravel().tolist())):
+        w = _quietly(_EIGVALS, A, signature="d->D")
+        wl = w.tolist()
+        if all(map(cmath.isfinite, wl)):
+            if not any([v.imag for v in wl]):
+                w.imag = 0.0  # as eigvals' real copy cast back: +0.0, never a -0.0 left by LAPACK
+            return w
+    return eigvals(A).astype(complex)
+
+
 def det(A) -> float:
     """``numpy.linalg.det(A)`` for a real square matrix (same result)."""
     if _DET is not None and _plain(A, 2) and A.shape[0] == A.shape[1]:
@@ -106,9 +123,21 @@ def solve_rows(rows, b):
     LAPACK's, their order not always). None also where the solution is not finite (as
     :func:`solve`'s ``LinAlgError`` and its non-finite results are one failure to the callers).
     """
+    return solve_det_rows(rows, b)[0]
+
+
+def solve_det_rows(rows, b):
+    """:func:`solve_rows`'s solution and ``det A`` from the same elimination: ``(x or None, det)``.
+
+    ``det`` is the product of the pivots with the sign of the row swaps (what ``numpy.linalg.det``
+    computes from LAPACK's ``getrf``, equal to it to rounding); 0.0 where a pivot is zero. A
+    continuation step's tangent solve gives the branch-point test this way at no extra cost
+    (:meth:`bifurc.continuation.engine._Walker.tangent_rows`).
+    """
     n = len(b)
     a = [list(r) for r in rows]
     x = list(b)
+    det = 1.0
     for k in range(n):
         p = k
         big = abs(a[k][k])
@@ -117,12 +146,14 @@ def solve_rows(rows, b):
             if v > big:  # the first largest, as LAPACK's idamax
                 p, big = i, v
         if not big > 0.0:  # zero pivot (or NaN): singular
-            return None
+            return None, (0.0 if big == 0.0 else float("nan"))
         if p != k:
             a[k], a[p] = a[p], a[k]
             x[k], x[p] = x[p], x[k]
+            det = -det
         rk = a[k]
         piv = rk[k]
+        det *= piv
         for i in range(k + 1, n):
             ri = a[i]
             m = ri[k] / piv
@@ -137,5 +168,5 @@ def solve_rows(rows, b):
             s -= rk[j] * x[j]
         x[k] = s / rk[k]
     if not all(map(math.isfinite, x)):
-        return None
-    return x
+        return None, det
+    return x, det

@@ -89,3 +89,39 @@ def test_solve_rows_is_numpys_solution_to_rounding():
     assert S.solve_rows([[float("nan"), 0.0], [0.0, 1.0]], [1.0, 1.0]) is None
     assert S.solve_rows([[1e-300, 0.0], [0.0, 1.0]], [1e300, 1.0]) is None  # overflows: not finite
     assert S.solve_rows([[0.0, 2.0], [4.0, 0.0]], [2.0, 8.0]) == [2.0, 1.0]
+
+
+def test_solve_det_rows_gives_numpys_determinant_to_rounding():
+    rng = np.random.default_rng(5)
+    for n in (1, 2, 3, 4, 6):
+        for k in range(60):
+            A, b = rng.standard_normal((n, n)), rng.standard_normal(n)
+            if k % 3 == 0:
+                A[0] *= 1e-6  # a small first pivot: the rows swap, the sign flips
+            x, d = S.solve_det_rows(A.tolist(), b.tolist())
+            assert x == S.solve_rows(A.tolist(), b.tolist())
+            ref = np.linalg.det(A)
+            assert abs(d - ref) <= 1e-13 * np.linalg.cond(A) * abs(ref)
+    # closed forms: a swap negates, a triangular matrix's is the product of its diagonal
+    assert S.solve_det_rows([[0.0, 2.0], [4.0, 0.0]], [2.0, 8.0]) == ([2.0, 1.0], -8.0)
+    assert S.solve_det_rows([[2.0, 1.0, 5.0], [0.0, 3.0, 1.0], [0.0, 0.0, -0.5]], [1.0, 1.0, 1.0])[1] == -3.0
+    assert S.solve_det_rows([[1.0, 2.0], [2.0, 4.0]], [1.0, 1.0]) == (None, 0.0)  # singular: det 0
+
+
+def test_eigvals_complex_is_eigvals_as_complex_bit_for_bit():
+    rng = np.random.default_rng(8)
+    for n in (1, 2, 3, 4):
+        for k in range(80):
+            A = rng.standard_normal((n, n))
+            if k % 4 == 0:
+                A = A + A.T  # symmetric: a real spectrum
+            elif k % 4 == 1:
+                A = np.diag(rng.standard_normal(n)) * (-1.0)  # diagonal: exact real eigenvalues
+            ref = S.eigvals(A).astype(complex)
+            got = S.eigvals_complex(A)
+            assert got.dtype == complex and got.tobytes() == ref.tobytes()  # same bits, +0.0 imaginary parts
+            # and the eigenvalues of the matrix (independent: the characteristic polynomial's roots)
+            assert np.allclose(np.sort_complex(got), np.sort_complex(np.roots(np.poly(A))), atol=1e-8)
+    bad = np.array([[np.nan, 0.0], [0.0, 1.0]])
+    with pytest.raises(np.linalg.LinAlgError):  # as numpy's: a NaN named, no numbers from it
+        S.eigvals_complex(bad)
