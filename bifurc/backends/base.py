@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -213,10 +214,11 @@ class Backend:
     trajectory(x0, t_span, p, *, t_eval=None, events=(), **tolerances) -> Trajectory
     flow(x0, t_span, p, **tolerances) -> ndarray (n,)
         Final state only (the fast path of Newton loops).
-    flow_jacobian(x0, t_span, p, *, with_params=False, **tolerances)
-        -> (x_final (n,), Phi (n, n)[, dxdp (n, m)])
+    flow_jacobian(x0, t_span, p, *, with_params=False, params=None, **tolerances)
+        -> (x_final (n,), Phi (n, n)[, dxdp (n, k)])
         The state-transition matrix d x(t1) / d x(t0) from the variational
-        equations, and optionally the parameter sensitivities.
+        equations, and optionally the sensitivities to the parameters
+        ``params`` (default: all); see :meth:`flow_jacobian`.
     flow_second(x0, t_span, p, *, params=None, **tolerances) -> FlowSecond
         Second-order variational equations: the second derivatives of the flow
         in the initial state and mixed in (state, parameter). Backends listed in
@@ -295,8 +297,58 @@ class Backend:
     def flow(self, x0, t_span, p, **options):  # pragma: no cover
         raise NotImplementedError
 
-    def flow_jacobian(self, x0, t_span, p, *, with_params=False, **options):  # pragma: no cover
+    def flow_jacobian(self, x0, t_span, p, *, with_params=False, params=None, **options):  # pragma: no cover
+        """The flow, its state-transition matrix and optionally its parameter sensitivities.
+
+        Parameters
+        ----------
+        x0 : array_like, shape (n,)
+        t_span : float or (float, float)
+        p : array_like, shape (n_params,), or mapping
+        with_params : bool
+            Also return ``d x(t1) / d p_a`` for the parameters ``params``.
+        params : sequence of int or str, optional
+            The parameters (indices into ``Model.param_vector``, or names) whose sensitivities
+            are returned, in this order (default: all). Without ``with_params`` it names the
+            variational system that computes ``Phi`` (heyoka compiles one integrator per sorted
+            set: the set of a run's other calls lets one integrator serve all of them); ``Phi``
+            is the same to round-off whatever the set. A call without ``params`` and without
+            ``with_params`` inside :meth:`variational_set` uses that set.
+        **options
+            The backend's tolerances.
+
+        Returns
+        -------
+        x1 : ndarray, shape (n,)
+        Phi : ndarray, shape (n, n)
+            ``d x_i(t1) / d x0_j``.
+        dxdp : ndarray, shape (n, k)
+            ``d x_i(t1) / d p_params[a]`` (only with ``with_params``).
+
+        Raises
+        ------
+        ValueError
+            ``params`` with an index out of range, an unknown name or a repeat (naming it).
+        """
         raise NotImplementedError
+
+    @contextmanager
+    def variational_set(self, params):
+        """Within the block, :meth:`flow_jacobian` calls that give neither ``params`` nor
+        ``with_params`` integrate the sensitivities of ``params`` (indices or names) alongside
+        ``Phi``: a run that differentiates in those parameters elsewhere then loads one
+        compiled variational integrator, not two (heyoka; a scipy run ignores the set). The
+        previous set is restored on leaving.
+        """
+        before = self._default_set
+        self._default_set = self._sensitivity_set(params)[1]
+        try:
+            yield self
+        finally:
+            self._default_set = before
+
+    #: The parameter set (sorted indices) of Phi-only variational flows; None: all (see variational_set).
+    _default_set = None
 
     def flow_second(self, x0, t_span, p, *, params=None, **tol) -> FlowSecond:
         """The flow with its first and second derivatives (see :class:`FlowSecond`).
@@ -315,16 +367,42 @@ class Backend:
                                   f"use one of {list(SECOND_ORDER_BACKENDS)}")
 
     def _param_indices(self, params):
-        """``params`` as a tuple of valid parameter indices (default: all)."""
+        """``params`` (indices into ``Model.param_vector`` or parameter names) as a tuple of
+        parameter indices (default: all); a ValueError names a bad or repeated item."""
         m = self.model.n_params
         if params is None:
             return tuple(range(m))
-        ok = isinstance(params, (tuple, list, np.ndarray)) and all(
-            isinstance(i, (int, np.integer)) and not isinstance(i, bool) and 0 <= i < m for i in params)
-        if not ok or len(set(map(int, params))) != len(params):
-            raise ValueError(f"params = {params!r}; expected distinct parameter indices in 0..{m - 1}")
-        idx = tuple(int(i) for i in params)
-        return idx
+        if isinstance(params, (str, bytes)) or not isinstance(params, (tuple, list, np.ndarray)):
+            raise ValueError(f"params = {params!r}; expected a sequence of parameter indices or names")
+        names = self.model.param_names
+        idx = []
+        for i in params:
+            if isinstance(i, str):
+                if i not in names:
+                    raise ValueError(f"params = {params!r}: {i!r} is not a parameter of model "
+                                     f"{self.model.name!r}; expected one of {', '.join(names)}")
+                i = names.index(i)
+            elif not (isinstance(i, (int, np.integer)) and not isinstance(i, bool) and 0 <= i < m):
+                raise ValueError(f"params = {params!r}: {i!r} is no parameter index of model "
+                                 f"{self.model.name!r}; expected indices in 0..{m - 1} or names")
+            idx.append(int(i))
+        if len(set(idx)) != len(idx):
+            raise ValueError(f"params = {params!r}; expected distinct parameters")
+        return tuple(idx)
+
+    def _sensitivity_set(self, params):
+        """``(indices as asked, sorted indices)`` of a ``params`` argument (None: all), memoised:
+        every variational flow asks (~100 a cycle continuation)."""
+        memo = self.__dict__.setdefault("_sets", {})
+        # memoised by value only where equal means the same: True == 1 and 1.0 == 1 are not
+        plain = params is None or (type(params) is tuple and all(type(i) in (int, str) for i in params))
+        hit = memo.get(params) if plain else None
+        if hit is None:
+            idx = self._param_indices(params)
+            hit = (idx, tuple(sorted(idx)))
+            if plain:
+                memo[params] = hit
+        return hit
 
     def flow_many(self, X0, t_span, P, **tol):
         """Final states of many runs (ensembles, parameter scans).

@@ -171,9 +171,10 @@ class HeyokaBackend(Backend):
         sm = model_symbol_map(self.model, hy)
         vars_ = [sm[s] for s in self.model.state_symbols]
         sys_ = [(v, to_heyoka(e, sm, hy)) for v, e in zip(vars_, self.model.equations)]
-        if isinstance(variational, tuple):  # ("order2", parameter indices)
-            sys_ = hy.var_ode_sys(sys_, vars_ + [hy.par[i] for i in variational[1]], order=2)
-        elif variational is not None:
+        if isinstance(variational, tuple):  # ("order2" or "params", sorted parameter indices)
+            sys_ = hy.var_ode_sys(sys_, vars_ + [hy.par[i] for i in variational[1]],
+                                  order=2 if variational[0] == "order2" else 1)
+        elif variational is not None:  # "params" (all of them) or "states" (none)
             args = vars_ + ([hy.par[i] for i in range(self.model.n_params)] if variational == "params" else [])
             sys_ = hy.var_ode_sys(sys_, args, order=1)
         return sys_, sm
@@ -347,17 +348,26 @@ class HeyokaBackend(Backend):
         self._outcome(ta, res, t1, p, self.model.n_states)
         return ta.state[:self.model.n_states].copy()
 
-    def flow_jacobian(self, x0, t_span, p, *, with_params=False, tol=1e-15, max_steps=10**7):
+    def flow_jacobian(self, x0, t_span, p, *, with_params=False, params=None, tol=1e-15, max_steps=10**7):
+        """See :meth:`Backend.flow_jacobian`: one compiled variational integrator per sorted
+        parameter set (``d/dx0`` and ``d/dp`` of those parameters), cached like the others."""
         t0, t1 = self._span(t_span)
         p = self._params(p)
-        n, m = self.model.n_states, self.model.n_params
+        n = self.model.n_states
+        if params is None and not with_params and self._default_set is not None:
+            srt = self._default_set
+            idx = srt
+        else:
+            idx, srt = self._sensitivity_set(params)
         self._check_start(t0, x0, p)
-        # One variational integrator, with the parameter sensitivities, serves both: loading a
-        # compiled variational integrator from the cache costs 30-70 ms (see _compact), about a
-        # hundred flows of the capsule's; the extra columns cost little per step.
-        ta = self._integrator(tol, variational="params")
+        # One integrator serves a run's flows with and without sensitivities (params, or the set of
+        # variational_set): loading a compiled variational integrator from the cache costs 15-70 ms
+        # (see _compact), a hundred flows of the capsule's; the extra columns cost little per step.
+        # All parameters is "params" (the key of the integrator before parameter sets).
+        var = "params" if len(srt) == self.model.n_params else ("params", srt) if srt else "states"
+        ta = self._integrator(tol, variational=var)
         self._reset(ta, x0, t0, p)  # every sensitivity 0
-        k = n + m
+        k = n + len(srt)
         # heyoka orders the first-order sensitivities row by row: d x_i / d arg_j, at n + i k + j;
         # d x0 / d x0 = I is a 1 at each n + i (k + 1) (indexed once: np.eye and a reshaped view
         # cost ~7 us of a ~100 us segment)
@@ -371,7 +381,9 @@ class HeyokaBackend(Backend):
         st = ta.state
         S = st[n:n + n * k].reshape(n, k)
         if with_params:
-            return st[:n].copy(), S[:, :n].copy(), S[:, n:].copy()
+            if idx == srt:
+                return st[:n].copy(), S[:, :n].copy(), S[:, n:].copy()
+            return st[:n].copy(), S[:, :n].copy(), S[:, [n + srt.index(i) for i in idx]]
         return st[:n].copy(), S[:, :n].copy()
 
     def flow_second(self, x0, t_span, p, *, params=None, tol=1e-15, max_steps=10**7, **_):
@@ -497,15 +509,22 @@ def _compact(model, variational) -> bool:
     sensitivities: 3 + 3 * 9 = 30) is compiled in full: about twice the compile
     time (0.44 s instead of 0.2 s, once into the disk cache), but loading it
     from the cache costs half the CPU time (33 ms instead of 65 ms; the compact
-    code is 16 LLVM modules) and a step ~35% less. Larger and second-order
+    code is 16 LLVM modules) and a step ~35% less; with one parameter's sensitivities
+    (``("params", (i,))``, 15 equations) the same holds. Larger and second-order
     systems stay compact, whose full compile grows quickly with their size.
     """
     if variational is None:
         return False
-    if variational not in ("params", "states"):
-        return True
     n, m = model.n_states, model.n_params
-    return n * (1 + n + (m if variational == "params" else 0)) > FULL_MODE_MAX_EQUATIONS
+    if isinstance(variational, tuple):  # ("params", a parameter subset) is first order; "order2" is not
+        if variational[0] != "params":
+            return True
+        m = len(variational[1])
+    elif variational == "states":
+        m = 0
+    elif variational != "params":
+        return True
+    return n * (1 + n + m) > FULL_MODE_MAX_EQUATIONS
 
 
 def _directions():

@@ -61,19 +61,23 @@ class ScipyBackend(Backend):
         pl = list(map(float, p))
         return lambda t, y: J(y.tolist(), pl)
 
-    def _var_rhs(self, p, with_params):
+    def _var_rhs(self, p, cols):
+        """The first-order variational system in ``y = [x, Phi, Phi_p]`` with ``Phi_p`` the
+        sensitivities to the parameters ``cols`` (indices; None or empty: none)."""
         n, m = self.model.n_states, self.model.n_params
         f, J, Jp = (self.model.numeric.raw(k) for k in ("f", "J", "Jp"))
         pl = list(map(float, p))
-        k = n + (m if with_params else 0)
+        cols = list(cols or ())
+        k = n + len(cols)
+        every = cols == list(range(m))  # all parameters in order: Jp as it is
 
         def rhs(t, y):
             x = y[:n].tolist()
             S = y[n:].reshape(n, k)
             A = J(x, pl)
             dS = A @ S
-            if with_params:
-                dS[:, n:] += Jp(x, pl)
+            if cols:
+                dS[:, n:] += Jp(x, pl) if every else Jp(x, pl)[:, cols]
             return np.concatenate((f(x, pl), dS.ravel()))
         return rhs
 
@@ -250,16 +254,20 @@ class ScipyBackend(Backend):
                                   max_steps=max_steps, jac=self._jac(p), record_steps=False)
         return np.asarray(ys[-1], float)
 
-    def flow_jacobian(self, x0, t_span, p, *, with_params=False, method="dop853", rtol=1e-10,
+    def flow_jacobian(self, x0, t_span, p, *, with_params=False, params=None, method="dop853", rtol=1e-10,
                       atol=1e-12, max_steps=10**7):
+        """See :meth:`Backend.flow_jacobian`: the augmented system of :meth:`_var_rhs`, with the
+        sensitivities of ``params`` only when they are returned (there is nothing to compile)."""
         t0, t1 = self._span(t_span)
         p = self._params(p)
-        n, m = self.model.n_states, self.model.n_params
-        k = n + (m if with_params else 0)
+        n = self.model.n_states
+        idx = self._sensitivity_set(params)[0]  # checked also where only Phi is returned
+        cols = idx if with_params else ()
+        k = n + len(cols)
         S0 = np.zeros((n, k))
         S0[:, :n] = np.eye(n)
         y0 = np.concatenate((np.asarray(x0, float), S0.ravel()))
-        ts, ys, *_r = self._solve(self._var_rhs(p, with_params), y0, t0, t1, p, method=method,
+        ts, ys, *_r = self._solve(self._var_rhs(p, cols), y0, t0, t1, p, method=method,
                                   rtol=rtol, atol=atol, max_steps=max_steps, record_steps=False,
                                   check_n=n)
         y = np.asarray(ys[-1])
