@@ -136,8 +136,8 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         if why:  # outside the parameter's bounds: a failed step (shorter next time), not an error
             raise IntegrationError(why)
         X, T = self.sys.unpack(np.asarray(u, float))
-        ends, Phis, dp = self.sys.segments_eval(np.asarray(u, float), p, params=True)
-        return p, X, T, ends, Phis, dp[:, :, self.index]
+        ends, Phis, dp = self.sys.segments_eval(np.asarray(u, float), p, params=(self.index,))
+        return p, X, T, ends, Phis, dp[:, :, 0]
 
     def residual_jacobian(self, u, lam):
         u = np.asarray(u, float)

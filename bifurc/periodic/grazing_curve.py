@@ -122,23 +122,25 @@ class GrazingCurveProblem(MovingSectionState, ZeroProblem):
             raise IntegrationError(why)
         v = u[:-1]
         n, b = self.n_states, self.ib
-        ends, Phis, dp = self.sys.segments_eval(v, p, params=True)
+        pair = (self.ia, self.ic)  # the two parameters' sensitivities only: columns 0 and 1
+        ends, Phis, dp = self.sys.segments_eval(v, p, params=pair)
         X, _ = self.sys.unpack(v)
         c, x_ref = self.phase
         k, t_rel, _, _ = self.minimum(u, lam)
         if t_rel > 0:
-            xm, Pm, dpm = self.sys.backend.flow_jacobian(X[k], t_rel, p, with_params=True, **self.sys.tol)
+            xm, Pm, dpm = self.sys.backend.flow_jacobian(X[k], t_rel, p, with_params=True, params=pair,
+                                                         **self.sys.tol)
         else:
-            xm, Pm, dpm = X[k], np.eye(n), np.zeros((n, len(p)))
+            xm, Pm, dpm = X[k], np.eye(n), np.zeros((n, 2))
         s = 1.0 if xm[b] >= 0 else -1.0
         m = self.sys.size - 1  # matching rows
         F = np.concatenate((self.sys.matching(v, ends), [c @ (X[0] - x_ref), s * xm[b] - self.eps]))
         J = np.zeros((self.n, self.n))
         J[:m + 1, :m + 1] = self.sys.jacobian(ends, Phis, p, c)
-        J[:m, -1] = dp[:, :, self.ia].reshape(-1)
+        J[:m, -1] = dp[:, :, 0].reshape(-1)
         J[m + 1, k * n:(k + 1) * n] = s * Pm[b]
-        J[m + 1, -1] = s * dpm[b, self.ia]
-        Jl = np.concatenate((dp[:, :, self.ic].reshape(-1), [0.0, s * dpm[b, self.ic]]))
+        J[m + 1, -1] = s * dpm[b, 0]
+        Jl = np.concatenate((dp[:, :, 1].reshape(-1), [0.0, s * dpm[b, 1]]))
         return F, J, Jl
 
     def domain_violation(self, u, lam):

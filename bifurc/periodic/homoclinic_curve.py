@@ -87,14 +87,14 @@ class HomoclinicCurveProblem(MovingSectionState, ZeroProblem):
         if why:
             raise IntegrationError(why)
         v = np.append(u[:-1], self.period)  # the shooting system's unknowns, the period held
-        ends, Phis, dp = self.sys.segments_eval(v, p, params=True)
+        ends, Phis, dp = self.sys.segments_eval(v, p, params=(self.ia, self.ib))
         X, _ = self.sys.unpack(v)
         c, x_ref = self.phase
         F = np.concatenate((self.sys.matching(v, ends), [c @ (X[0] - x_ref)]))
         J = self.sys.jacobian(ends, Phis, p, c)
-        J[:-1, -1] = dp[:, :, self.ia].reshape(-1)  # the first parameter's column replaces the period's
+        J[:-1, -1] = dp[:, :, 0].reshape(-1)  # the first parameter's column replaces the period's
         J[-1, -1] = 0.0
-        Jl = np.concatenate((dp[:, :, self.ib].reshape(-1), [0.0]))
+        Jl = np.concatenate((dp[:, :, 1].reshape(-1), [0.0]))
         return F, J, Jl
 
     def domain_violation(self, u, lam):

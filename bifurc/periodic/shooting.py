@@ -169,22 +169,27 @@ class ShootingSystem:
         """Integrate every segment: ends (N, n) and, optionally, Phis (N, n, n).
 
         With ``params=True`` (implies ``jacobians``) also the parameter
-        sensitivities ``d ends / dp`` (N, n, n_params) and returns three arrays.
+        sensitivities ``d ends / dp`` (N, n, n_params) and returns three arrays;
+        ``params`` a sequence of parameter indices: only those, ``(N, n, len(params))``
+        in its order (a one-parameter variational system is half the capsule's full one).
         Raises :class:`~bifurc.errors.IntegrationError` for a period that is not positive.
         """
         p = self.problem.p if p is None else p
         X, T, h = self.mesh_and_step(u)
         ends = np.empty((self.N, self.n))
-        Phis = np.empty((self.N, self.n, self.n)) if jacobians or params else None
-        dp = np.empty((self.N, self.n, len(p))) if params else None
+        with_p = params is not False and params is not None
+        subset = None if params is True or not with_p else tuple(params)
+        Phis = np.empty((self.N, self.n, self.n)) if jacobians or with_p else None
+        dp = np.empty((self.N, self.n, len(p) if subset is None else len(subset))) if with_p else None
         for k in range(self.N):
-            if params:
-                ends[k], Phis[k], dp[k] = self.backend.flow_jacobian(X[k], h, p, with_params=True, **self.tol)
+            if with_p:
+                ends[k], Phis[k], dp[k] = self.backend.flow_jacobian(X[k], h, p, with_params=True, params=subset,
+                                                                     **self.tol)
             elif jacobians:
                 ends[k], Phis[k] = self.backend.flow_jacobian(X[k], h, p, **self.tol)
             else:
                 ends[k] = self.backend.flow(X[k], h, p, **self.tol)
-        return (ends, Phis, dp) if params else (ends, Phis)
+        return (ends, Phis, dp) if with_p else (ends, Phis)
 
     def orbit_violation(self, u, p) -> str | None:
         """Why the mesh ``u`` is no orbit at parameters ``p``: a period that is not positive, a point

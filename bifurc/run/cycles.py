@@ -133,46 +133,50 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
     lo, hi = lam_range
     t0 = time.perf_counter()
     diagram, cols = BifurcationDiagram(), []
-    if start.from_hopf:
-        # the at/stop-at points are the cycles' (a stop value must not end the branch before its Hopf point)
-        eq = continue_equilibria(model, vary, lam_range, params=params, start=start.equilibrium,
-                                 steps=dataclasses.replace(steps, at=(), stop_at=()), progress=progress)
-        branch = eq.diagram.branches[0]
-        hb = branch.points_of("HB")
-        if not hb:
-            raise ValueError(f"no Hopf point on the equilibrium branch in {vary} over {lo:g}:{hi:g}; nothing to "
-                             "start the cycles from")
-        problem, orbit, phase, direction = start_at_hopf(model, hb[0].params, vary, hb[0].state,
-                                                         segments=start.segments)
-        diagram.add_branch(branch, f"equilibrium in {vary}")
-        cols.append(None)
-    else:
-        # The starting orbit's multipliers only tell an attracting return from the others in
-        # cycle_from_integration: the continuation computes every point's own (the first included),
-        # so the monodromy of the solve serves (8 variational flows fewer; issue 14).
-        found = find_cycle(model, params, start, floquet_segments=1)
-        problem, orbit, phase, direction = found.problem, found.orbit, None, 0
-        if not orbit.converged:
-            raise StartFailed(f"the starting cycle did not converge: {orbit.status}: {orbit.message}")
-    prob = CycleContinuationProblem(problem, vary, orbit, phase)
-    label = f"periodic orbit in {vary}"
-    opts = steps.engine_options(lo, hi, cycle=True, direction=direction)
-    with watch(prob, progress, label):  # the shooting segments adapt along the branch (issue 11)
-        branch, prob = continue_cycle_adaptive(prob, options=opts)
-        if through_graze and branch.status.name == "GRAZING":
-            from ..periodic.grazing import continue_through_graze
-            branch = continue_through_graze(prob, branch, opts)
-            if "winding" in branch.meta:
-                branch.meta["windings"] = branch.meta.pop("winding")
-            if branch.u.shape[1] != prob.n:  # the rows were re-meshed to the most segments of either side
-                from ..periodic.segments import _problem_with
-                prob = _problem_with(prob, prob.u0, prob.lam0, (branch.u.shape[1] - 1) // model.n_states, None)
-    # the period is u's last column: through a graze the rows are on the most segments of either side
-    if orbit_profiles:
-        add_orbit_profiles(model, branch, branch.u.shape[1] - 1)
-    branch.meta["winding"] = dict(problem.winding_map)  # for a restart from its points (run.continue_from)
-    diagram.add_branch(branch, label)
-    cols.append(branch.u.shape[1] - 1)
+    # every variational flow up to the cycle branch's end differentiates in `vary` only: one compiled
+    # integrator (heyoka; 15 instead of 30 equations on the capsule) for the start, the branch and its
+    # special points; the curve in two parameters asks for its own
+    with _variational_set(model, vary):
+        if start.from_hopf:
+            # the at/stop-at points are the cycles' (a stop value must not end the branch before its Hopf point)
+            eq = continue_equilibria(model, vary, lam_range, params=params, start=start.equilibrium,
+                                     steps=dataclasses.replace(steps, at=(), stop_at=()), progress=progress)
+            branch = eq.diagram.branches[0]
+            hb = branch.points_of("HB")
+            if not hb:
+                raise ValueError(f"no Hopf point on the equilibrium branch in {vary} over {lo:g}:{hi:g}; nothing to "
+                                 "start the cycles from")
+            problem, orbit, phase, direction = start_at_hopf(model, hb[0].params, vary, hb[0].state,
+                                                             segments=start.segments)
+            diagram.add_branch(branch, f"equilibrium in {vary}")
+            cols.append(None)
+        else:
+            # The starting orbit's multipliers only tell an attracting return from the others in
+            # cycle_from_integration: the continuation computes every point's own (the first included),
+            # so the monodromy of the solve serves (8 variational flows fewer; issue 14).
+            found = find_cycle(model, params, start, floquet_segments=1)
+            problem, orbit, phase, direction = found.problem, found.orbit, None, 0
+            if not orbit.converged:
+                raise StartFailed(f"the starting cycle did not converge: {orbit.status}: {orbit.message}")
+        prob = CycleContinuationProblem(problem, vary, orbit, phase)
+        label = f"periodic orbit in {vary}"
+        opts = steps.engine_options(lo, hi, cycle=True, direction=direction)
+        with watch(prob, progress, label):  # the shooting segments adapt along the branch (issue 11)
+            branch, prob = continue_cycle_adaptive(prob, options=opts)
+            if through_graze and branch.status.name == "GRAZING":
+                from ..periodic.grazing import continue_through_graze
+                branch = continue_through_graze(prob, branch, opts)
+                if "winding" in branch.meta:
+                    branch.meta["windings"] = branch.meta.pop("winding")
+                if branch.u.shape[1] != prob.n:  # the rows were re-meshed to the most segments of either side
+                    from ..periodic.segments import _problem_with
+                    prob = _problem_with(prob, prob.u0, prob.lam0, (branch.u.shape[1] - 1) // model.n_states, None)
+        # the period is u's last column: through a graze the rows are on the most segments of either side
+        if orbit_profiles:
+            add_orbit_profiles(model, branch, branch.u.shape[1] - 1)
+        branch.meta["winding"] = dict(problem.winding_map)  # for a restart from its points (run.continue_from)
+        diagram.add_branch(branch, label)
+        cols.append(branch.u.shape[1] - 1)
     if second is not None:
         lo2, hi2 = second.range
         sp, curve = follow_point(prob, branch, second, lam_range,
@@ -183,6 +187,16 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
         cols.append(curve.u.shape[1] - 2)  # (x.., T, p1): the curve may have fewer segments than prob
     return ContinuationRun(diagram, model, params, vary, lam_range, second, cols, dict(problem.winding_map),
                            orbit, time.perf_counter() - t0)
+
+
+def _variational_set(model, vary):
+    """The context of :meth:`~bifurc.backends.base.Backend.variational_set` for ``vary`` on the
+    backend of the run's cycle problems (a no-op context where there is none)."""
+    import contextlib
+    from ..periodic import CycleProblem
+    if model.kind != "flow" or vary not in model.param_names:
+        return contextlib.nullcontext()
+    return CycleProblem(model, None).get_backend().variational_set((vary,))
 
 
 def add_orbit_profiles(model, branch, period_col: int, samples: int = 100):
