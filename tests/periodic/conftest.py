@@ -72,6 +72,20 @@ def _toml_model(tmp_path_factory, name, text):
     return load_model(str(path))
 
 
+@pytest.fixture(scope="module")
+def capsule_orbit():
+    """The capsule's swinging cycle at (eta_in, gamma, k_e) = (5.7, 1.2, 1), from an integration: (model,
+    problem, orbit); per module, as the corrector's and the predictor's tests count evaluations on it."""
+    from bifurc.periodic import CycleProblem, guess_from_integration, solve_cycle
+    m = load_model("capsule")
+    probe = CycleProblem(m, {"eta_in": 5.7, "gamma": 1.2, "k_e": 1.0})
+    g = guess_from_integration(probe, transient=500)
+    pr = CycleProblem(m, probe.p, g.winding)
+    o = solve_cycle(pr, g)
+    assert o.converged, o.message
+    return m, pr, o
+
+
 @pytest.fixture(scope="session")
 def rossler():
     return load_model("rossler")

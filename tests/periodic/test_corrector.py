@@ -5,10 +5,9 @@ linear in z (where the interpolation is exact)."""
 import numpy as np
 import pytest
 
-from bifurc import load_model
 from bifurc.continuation import ContinuationOptions, PointData, continuation
 from bifurc.newton import NewtonOptions, newton
-from bifurc.periodic import CycleGuess, CycleProblem, guess_from_integration, solve_cycle
+from bifurc.periodic import CycleGuess, solve_cycle
 from bifurc.periodic.continuation import CycleContinuationProblem
 from bifurc.periodic.corrector import approximate_rows, chord_correct
 from bifurc.periodic.shooting import ShootingOptions
@@ -56,17 +55,6 @@ def test_rows_past_three_points_are_exact_where_the_jacobian_is_quadratic():
     assert approximate_rows(z0 + 0.2 * e, pts, rows=2) == pytest.approx(jac(0.2)[:2], abs=1e-12)
 
 
-@pytest.fixture(scope="module")
-def capsule_orbit():
-    m = load_model("capsule")
-    probe = CycleProblem(m, {"eta_in": 5.7, "gamma": 1.2, "k_e": 1.0})
-    g = guess_from_integration(probe, transient=500)
-    pr = CycleProblem(m, probe.p, g.winding)
-    o = solve_cycle(pr, g)
-    assert o.converged, o.message
-    return pr, o
-
-
 class _Counted(CycleContinuationProblem):
     """Counts the variational evaluations (residual and exact Jacobian) and the plain ones."""
     variational = plain = 0
@@ -97,7 +85,7 @@ def _branch(cls, pr, o):
 
 
 def test_chord_steps_give_the_exact_newton_branch_with_fewer_variational_flows(capsule_orbit):
-    pr, o = capsule_orbit
+    _, pr, o = capsule_orbit
     ref, new = _branch(_Exact, pr, o), _branch(_Chord, pr, o)
     assert _Exact.plain == 0 and _Chord.plain > 0
     assert len(new) == len(ref)  # the same steps: the same points
@@ -142,7 +130,7 @@ def _step(pr, o):
 
 
 def test_the_point_returned_carries_its_exact_jacobian(capsule_orbit):
-    pr, o = capsule_orbit
+    _, pr, o = capsule_orbit
     prob, pts, z_pred, wt, fun_jac = _step(pr, o)
     opts = NewtonOptions(tol=1e-10, step_tol=1e-7, max_iter=10)
     ref = newton(None, None, z_pred, NewtonOptions(tol=1e-13, step_tol=1e-12, max_iter=20), fun_jac=fun_jac)
@@ -155,7 +143,7 @@ def test_the_point_returned_carries_its_exact_jacobian(capsule_orbit):
 
 
 def test_wrong_rows_fall_back_to_exact_newton(capsule_orbit):
-    pr, o = capsule_orbit
+    _, pr, o = capsule_orbit
     prob, pts, z_pred, wt, fun_jac = _step(pr, o)
     bad = [PointData(p.u, p.lam, p.F, 3.0 * p.Ju + 1.0, -p.Jlam, p.tangent) for p in pts]
     opts = NewtonOptions(tol=1e-10, step_tol=1e-7, max_iter=10)
@@ -169,7 +157,7 @@ def test_wrong_rows_fall_back_to_exact_newton(capsule_orbit):
 def test_a_subclass_with_its_own_residual_gets_exact_newton(capsule_orbit):
     """plain_residual knows the shooting residual only: a subclass that changes residual_jacobian is
     corrected by exact Newton (no plain flow), to the same point."""
-    pr, o = capsule_orbit
+    _, pr, o = capsule_orbit
 
     class Own(_Counted):
         variational = plain = 0

@@ -4,9 +4,8 @@ predictor and against independent shooting solves, in fewer evaluations."""
 import numpy as np
 import pytest
 
-from bifurc import load_model
 from bifurc.continuation import PointData
-from bifurc.periodic import CycleGuess, CycleProblem, continue_cycle, guess_from_integration, solve_cycle
+from bifurc.periodic import CycleGuess, continue_cycle, solve_cycle
 from bifurc.periodic.continuation import CycleContinuationProblem
 from bifurc.periodic.predictor import extrapolated_start, interpolated_start
 
@@ -65,17 +64,6 @@ def test_hermite_start_inside_a_step_is_fourth_order_and_on_the_hyperplane():
         return np.linalg.norm(start - exact)
     for frac in (0.3, 0.5, 0.8):
         assert error(0.4, frac) / error(0.2, frac) == pytest.approx(16, rel=0.25)
-
-
-@pytest.fixture(scope="module")
-def capsule_orbit():
-    m = load_model("capsule")
-    probe = CycleProblem(m, {"eta_in": 5.7, "gamma": 1.2, "k_e": 1.0})
-    g = guess_from_integration(probe, transient=500)
-    pr = CycleProblem(m, probe.p, g.winding)
-    o = solve_cycle(pr, g)
-    assert o.converged, o.message
-    return m, pr, o
 
 
 class _Counted(CycleContinuationProblem):
