@@ -370,26 +370,33 @@ def test_the_undamped_corrector_fails_a_non_descending_step_at_once():
         ContinuationOptions(corrector_halvings=-1)
 
 
-def test_the_undamped_corrector_gives_the_vesicles_branch_with_fewer_residuals():
+def _t1_vesicle():
+    """The vesicle and its parameters at the start of issue 14's T1."""
     import bifurc
+    return bifurc.load_model("vesicle"), {"gamma": 0.5, "eta_in": 1.0}
+
+
+def _counted_vesicle_branch(ds, **options):
+    """T1's eta_in branch of the vesicle over [1, 8] from its settled state, with ``ds_max`` 0.28 and
+    the engine ``options``: (branch, residual evaluations)."""
     from bifurc.continuation.equilibria import EquilibriumProblem
-
-    m = bifurc.load_model("vesicle")
-    params = {"gamma": 0.5, "eta_in": 1.0}
+    m, params = _t1_vesicle()
     x0 = [0.3434623351133241, 0.4545593748076232]  # the start of T1 of issue 14 (the settled state)
-    runs = {}
-    for halvings in (None, 0):
-        prob = EquilibriumProblem(m, "eta_in", params, x0)
-        count = {"n": 0}
-        rj = prob.residual_jacobian
+    prob = EquilibriumProblem(m, "eta_in", params, x0)
+    count = {"n": 0}
+    rj = prob.residual_jacobian
 
-        def counted(u, lam, rj=rj, count=count):
-            count["n"] += 1
-            return rj(u, lam)
-        prob.residual_jacobian = counted
-        o = ContinuationOptions(ds=0.035, ds_max=0.28, ds_min=1e-8, lam_min=1.0, lam_max=8.0, direction=0,
-                                corrector_halvings=halvings)
-        runs[halvings] = (continuation(prob, PALC(), o), count["n"])
+    def counted(u, lam):
+        count["n"] += 1
+        return rj(u, lam)
+    prob.residual_jacobian = counted
+    o = ContinuationOptions(ds=ds, ds_max=0.28, ds_min=1e-8, lam_min=1.0, lam_max=8.0, direction=0, **options)
+    return continuation(prob, PALC(), o), count["n"]
+
+
+def test_the_undamped_corrector_gives_the_vesicles_branch_with_fewer_residuals():
+    m, params = _t1_vesicle()
+    runs = {h: _counted_vesicle_branch(ds=0.035, corrector_halvings=h) for h in (None, 0)}
     (damped, n_damped), (undamped, n_undamped) = runs[None], runs[0]
     # the same points (the damped corrector's converging solves never halved a step here) ...
     assert len(damped) == len(undamped)
@@ -403,25 +410,9 @@ def test_the_undamped_corrector_gives_the_vesicles_branch_with_fewer_residuals()
 
 
 def test_holding_the_step_after_a_retry_finds_the_vesicles_folds_with_fewer_residuals():
-    import bifurc
-    from bifurc.continuation.equilibria import EquilibriumProblem
-
-    m = bifurc.load_model("vesicle")
-    params = {"gamma": 0.5, "eta_in": 1.0}
-    x0 = [0.3434623351133241, 0.4545593748076232]  # the start of T1 of issue 14 (the settled state)
-    runs = {}
-    for hold in (False, True):
-        prob = EquilibriumProblem(m, "eta_in", params, x0)
-        count = {"n": 0}
-        rj = prob.residual_jacobian
-
-        def counted(u, lam, rj=rj, count=count):
-            count["n"] += 1
-            return rj(u, lam)
-        prob.residual_jacobian = counted
-        o = ContinuationOptions(ds=0.28, ds_max=0.28, ds_min=1e-8, lam_min=1.0, lam_max=8.0, direction=0,
-                                corrector_halvings=0, grow=2.0, hold_after_retry=hold)
-        runs[hold] = (continuation(prob, PALC(), o), count["n"])
+    m, params = _t1_vesicle()
+    runs = {hold: _counted_vesicle_branch(ds=0.28, corrector_halvings=0, grow=2.0, hold_after_retry=hold)
+            for hold in (False, True)}
     (grown, n_grown), (held, n_held) = runs[False], runs[True]
     assert [sp.kind for sp in held.special_points] == [sp.kind for sp in grown.special_points] \
         == ["EP", "LP", "LP", "EP"]
