@@ -72,7 +72,7 @@ TASKS = {
 #: AUTO-07p on the same tasks (issue 14): process wall (s), own time (s), points.
 AUTO = {"T1": (0.35, 0.020, "461 + 49"), "T1'": (0.34, 0.018, "355 + 57"),
         "T2": (0.25, 0.044, "37"), "T3": (0.65, 0.098, "113")}
-IMPORT_CMD = [sys.executable, "-c", "import bifurc; bifurc.load_model('capsule')"]
+IMPORT_CODE = "import bifurc; bifurc.load_model('capsule')"
 #: Keys whose values are timings or counters of work, not results.
 TIMING_KEYS = {"wall_s", "timings", "time_s", "cpu_s"}
 TOL = 1e-10
@@ -80,6 +80,13 @@ TOL = 1e-10
 
 #: Set by run(): whether children use a bytecode cache (a private PYTHONPYCACHEPREFIX).
 _PYCACHE = {"dir": None}
+#: Set by run(): the interpreter of the children (``--python``; default this one).
+_PYTHON = {"exe": sys.executable}
+
+
+def python_argv(*args):
+    """The children's interpreter with ``args``."""
+    return [_PYTHON["exe"], *args]
 
 
 def _env(cache, root=ROOT):
@@ -131,12 +138,12 @@ print(json.dumps(out))
 
 def session_times(repeat, cache, root=ROOT):
     """Own ``wall_s`` and CPU of each task run ``repeat`` times in one Python session (after a first run)."""
-    argv = [sys.executable, "-c", SESSION_CODE, json.dumps({t: TASKS[t].split() for t in TASKS}), str(repeat)]
+    argv = python_argv("-c", SESSION_CODE, json.dumps({t: TASKS[t].split() for t in TASKS}), str(repeat))
     return json.loads(run_timed(argv, cache, root)[2])
 
 
 def task_argv(task):
-    return [sys.executable, "-m", "bifurc", *TASKS[task].split()]
+    return python_argv("-m", "bifurc", *TASKS[task].split())
 
 
 def strip_timings(obj):
@@ -270,7 +277,7 @@ def run(quick: bool = False):
 
 
 def measure(quick: bool = False, rounds: int | None = None, out_dir: Path | None = None, record: bool = False,
-            baseline: Path | None = None, bytecode: bool = True):
+            baseline: Path | None = None, bytecode: bool = True, python: str | None = None):
     """Time the tasks; return the results dict (also written as markdown and JSON).
 
     Parameters
@@ -287,7 +294,13 @@ def measure(quick: bool = False, rounds: int | None = None, out_dir: Path | None
         Another checkout timed in the same rounds (warm only), e.g. main before the speed work.
     bytecode : bool
         Let the children cache bytecode (in a private folder) even where the environment says not to.
+    python : str, optional
+        The children's interpreter (default this one), e.g. that of a virtual environment made as
+        the README installs bifurc (``python -m venv V && V/bin/pip install .``): its start-up runs
+        only that environment's ``.pth`` hooks (none of an editable install's finder, ~20 ms, or of
+        the host's other hooks). The checkout timed still comes first on ``PYTHONPATH``.
     """
+    _PYTHON["exe"] = python or sys.executable
     rounds = rounds or (2 if quick else 5)
     _PYCACHE["dir"] = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-pyc-")) if bytecode else None
     out_dir = Path(out_dir or Path(__file__).with_name("out"))
@@ -297,8 +310,8 @@ def measure(quick: bool = False, rounds: int | None = None, out_dir: Path | None
     try:
         docs = {}
         if _PYCACHE["dir"] is not None:  # libraries' bytecode as an ordinary install has it (cold = empty BIFURC_CACHE)
-            subprocess.run([sys.executable, "-c", "import bifurc.cli.main, sympy, heyoka, scipy.integrate, networkx, "
-                            "matplotlib.pyplot"], env=_env(warm), capture_output=True, cwd=ROOT)
+            subprocess.run(python_argv("-c", "import bifurc.cli.main, sympy, heyoka, scipy.integrate, networkx, "
+                            "matplotlib.pyplot"), env=_env(warm), capture_output=True, cwd=ROOT)
         for task in TASKS:  # cold first runs, each into an empty cache
             cold = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-cold-"))
             try:
@@ -327,10 +340,10 @@ def measure(quick: bool = False, rounds: int | None = None, out_dir: Path | None
                     w, c, text = run_timed(task_argv(task), base_warm, baseline)
                     r = res["baseline"]["tasks"][task]
                     r["wall"].append(w), r["cpu"].append(c), r["own"].append(json.loads(text).get("wall_s"))
-            w, c, _ = run_timed(IMPORT_CMD, warm)
+            w, c, _ = run_timed(python_argv("-c", IMPORT_CODE), warm)
             imp["wall"].append(w), imp["cpu"].append(c)
             if baseline:
-                w, c, _ = run_timed(IMPORT_CMD, base_warm, baseline)
+                w, c, _ = run_timed(python_argv("-c", IMPORT_CODE), base_warm, baseline)
                 res["baseline"]["import"]["wall"].append(w), res["baseline"]["import"]["cpu"].append(c)
         sess = session_times(max(3, rounds), warm)
         for task, rows in sess.items():
@@ -391,7 +404,8 @@ def measure(quick: bool = False, rounds: int | None = None, out_dir: Path | None
         bi["wall_median"], bi["cpu_median"] = statistics.median(bi["wall"]), statistics.median(bi["cpu"])
         lines.append(f"| import + load_model | {bi['wall_median']:.3f} s (x{bi['wall_median'] / imp['wall_median']:.2f})"
                      f" | {bi['cpu_median']:.3f} s (x{bi['cpu_median'] / imp['cpu_median']:.2f}) | | |")
-    lines.append(f"bytecode cache: {'on (private PYTHONPYCACHEPREFIX)' if bytecode else 'as the environment has it'}")
+    lines.append(f"bytecode cache: {'on (private PYTHONPYCACHEPREFIX)' if bytecode else 'as the environment has it'}; "
+                 f"interpreter of the children: `{_PYTHON['exe']}`")
     try:
         load = os.getloadavg()
         lines.append(f"load average at the end: {load[0]:.1f} on {os.cpu_count()} CPUs")
@@ -444,12 +458,17 @@ def main(argv=None):
     ap.add_argument("--no-bytecode", action="store_true", help="keep the environment's PYTHONDONTWRITEBYTECODE")
     ap.add_argument("--record-from", type=Path, default=None, metavar="DIR",
                     help="write the reference from another checkout (main without the speed work)")
+    ap.add_argument("--python", default=None, metavar="EXE",
+                    help="the children's interpreter (default this one), e.g. a venv's made by the README's "
+                         "`pip install .`")
     a = ap.parse_args(argv)
+    if a.python is not None and not shutil.which(a.python):
+        ap.error(f"--python {a.python!r}: no such executable (expected the path of a Python interpreter)")
     if a.record_from is not None:
         return record_from(a.record_from)
     if a.check is not None:
         return check(a.check or list(TASKS))
-    res = measure(a.quick, a.rounds, a.out, a.record, a.baseline, not a.no_bytecode)
+    res = measure(a.quick, a.rounds, a.out, a.record, a.baseline, not a.no_bytecode, a.python)
     bad = [t for t, r in res["tasks"].items() if not r["values_ok"]]
     return 1 if bad else 0
 
