@@ -70,7 +70,9 @@ def check_choices(model, params, vary, lam_range, second, cycle=False):
     if second is not None:
         model.param_index(second.name)
         if second.name == vary:
-            raise ValueError("--second must differ from --vary")
+            others = [n for n in model.param_names if n != vary]
+            raise ValueError(f"--second {second.name!r} is the parameter --vary already varies: expected a "
+                             f"second parameter, one of {', '.join(others)}")
         check_curve(model, second.curve, cycle)
     lo, hi = lam_range
     if not lo <= params[vary] <= hi:

@@ -87,6 +87,10 @@ def test_text_table_and_errors(capsys):
     assert main(["continue", "lorenz", "--set", "rho=0.5", "--vary", "rho", "--range", "0:2",
                  "--second", "sigma"]) == 2
     assert "second --range" in capsys.readouterr().err
+    assert main(["continue", "lorenz", "--set", "rho=0.5", "--vary", "rho", "--range", "0:2",
+                 "--second", "rho", "--range", "0:1"]) == 2
+    err = capsys.readouterr().err
+    assert "--second 'rho'" in err and "one of sigma, beta" in err
     assert main(["continue", "lorenz", "--set", "rho=0.5", "--vary", "rho", "--range", "0:2", "--curve", "XX"]) == 2
     err = capsys.readouterr().err
     assert "--curve 'XX'" in err and "expected LP or HB" in err
