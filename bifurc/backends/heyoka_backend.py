@@ -206,13 +206,16 @@ class HeyokaBackend(Backend):
                     t_events.append(hy.t_event(g, direction=EVENT_DIRECTIONS[ev.direction]()))
                 else:
                     nt_events.append(hy.nt_event(g, _Recorder(k), direction=EVENT_DIRECTIONS[ev.direction]()))
-            n_state = len(sys_.sys) if variational is not None else self.model.n_states
+            if variational is not None and _as_plain_system(variational):
+                sys_ = sys_.sys  # see _as_plain_system
+            n_state = len(sys_.sys) if hasattr(sys_, "sys") else len(sys_)
             return hy.taylor_adaptive(sys_, [0.0] * n_state, pars=[0.0] * self.model.n_params, tol=tol,
                                       t_events=t_events, nt_events=nt_events, compact_mode=compact)
         compact = _compact(self.model, variational)
         return cached_integrator(self.model, "hy", (float(tol), ev_key, variational, "v1")
-                                 + (() if compact == (variational is not None) else ("full",)), build,
-                                 self.timings)
+                                 + (() if compact == (variational is not None) else ("full",))
+                                 + (("plain",) if variational is not None and _as_plain_system(variational) else ()),
+                                 build, self.timings)
 
     # -- running -----------------------------------------------------------------
     def _reset(self, ta, x0, t0, p):
@@ -525,6 +528,24 @@ def _compact(model, variational) -> bool:
     elif variational != "params":
         return True
     return n * (1 + n + m) > FULL_MODE_MAX_EQUATIONS
+
+
+def _as_plain_system(variational) -> bool:
+    """Whether a variational integrator is built from its equations as a plain system.
+
+    heyoka's ``var_ode_sys`` integrator of order 1 steps exactly as a plain integrator of the
+    same equations (``var_ode_sys.sys``: the same Taylor decomposition, the same compiled step;
+    the flows agree bit for bit), but it also keeps, and pickles, the ``var_ode_sys`` and a
+    compiled function for its Taylor map (``eval_taylor_map``), which bifurc never calls.
+    Unpickling those is half the cost of loading the integrator from the cache in a fresh
+    process (the capsule with eta_in's sensitivities: 79 M instructions of which 43 M are the
+    ``var_ode_sys``' expressions and the Taylor map's 3 LLVM states, ~9 ms). The layout of the
+    state is that of ``var_ode_sys.sys``, which :meth:`HeyokaBackend.flow_jacobian` reads.
+
+    Order 2 keeps the variational integrator: :meth:`HeyokaBackend._order2_slots` reads its
+    multi-indices (``get_mindex``).
+    """
+    return not (isinstance(variational, tuple) and variational[0] == "order2")
 
 
 def _directions():
