@@ -536,11 +536,12 @@ def _as_plain_system(variational) -> bool:
     heyoka's ``var_ode_sys`` integrator of order 1 steps exactly as a plain integrator of the
     same equations (``var_ode_sys.sys``: the same Taylor decomposition, the same compiled step;
     the flows agree bit for bit), but it also keeps, and pickles, the ``var_ode_sys`` and a
-    compiled function for its Taylor map (``eval_taylor_map``), which bifurc never calls.
-    Unpickling those is half the cost of loading the integrator from the cache in a fresh
-    process (the capsule with eta_in's sensitivities: 79 M instructions of which 43 M are the
-    ``var_ode_sys``' expressions and the Taylor map's 3 LLVM states, ~9 ms). The layout of the
-    state is that of ``var_ode_sys.sys``, which :meth:`HeyokaBackend.flow_jacobian` reads.
+    compiled function for its Taylor map (``eval_taylor_map``, 3 LLVM states), which bifurc
+    never calls. Loading the capsule's integrator with eta_in's sensitivities (15 equations) from
+    the cache in a fresh process costs 78.6 M instructions as a ``var_ode_sys`` integrator and
+    43.3 M as a plain one (callgrind; 16 LLVM JITs built instead of 7; ~17 ms -> ~9 ms CPU). The
+    layout of the state is that of ``var_ode_sys.sys``, which :meth:`HeyokaBackend.flow_jacobian`
+    reads.
 
     Order 2 keeps the variational integrator: :meth:`HeyokaBackend._order2_slots` reads its
     multi-indices (``get_mindex``).
