@@ -7,9 +7,10 @@ while its estimates converge, so that after the zero is found to a few ulps it
 still spends one or two evaluations on moving that end across. Here
 (Dekker's method with Brent's safeguards):
 
-- the next point is the secant through the last two points (regula falsi at
-  the start), kept between the best point and the bracket's midpoint, else
-  the midpoint;
+- the next point is the inverse quadratic through the last three points
+  (Brent; the secant through the last two where there are not three distinct
+  ones, regula falsi at the start), kept between the best point and the
+  bracket's midpoint, else the midpoint;
 - a step shorter than ``xtol / 2`` is lengthened to ``xtol / 2`` towards the
   other end, so that the bracket closes around a converged estimate at once;
   where the last step cut ``|g|`` tenfold (the secant converging superlinearly),
@@ -76,7 +77,15 @@ def locate_zero_secant(g: Callable, a: float, b: float, ga: float, gb: float, *,
         if abs(b - a) <= xtol:
             break
         m = 0.5 * (a + b)
-        s = b - gb * (b - c) / (gb - gc) if (gb != gc and c != b) else (a * gb - b * ga) / (gb - ga)
+        if c != a and c != b and ga != gc and gb != gc and ga != gb:
+            # three distinct points: inverse quadratic interpolation (Brent), of order 1.84 instead of
+            # the secant's 1.62 (a located cycle point costs one corrected orbit less, sometimes two)
+            s = (a * gb * gc / ((ga - gb) * (ga - gc)) + b * ga * gc / ((gb - ga) * (gb - gc))
+                 + c * ga * gb / ((gc - ga) * (gc - gb)))
+        elif gb != gc and c != b:
+            s = b - gb * (b - c) / (gb - gc)
+        else:
+            s = (a * gb - b * ga) / (gb - ga)
         if len(widths) > 3 and widths[-1] > 0.5 * widths[-4]:
             s = m  # three evaluations without halving the bracket
         elif not min(b, m) <= s <= max(b, m):

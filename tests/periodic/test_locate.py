@@ -59,3 +59,17 @@ def test_a_point_it_cannot_evaluate_is_stepped_around():
     # nowhere evaluable: not converged, no payload
     x, gx, payload, ok = locate_zero_secant(lambda x: (None, None), 0.0, 1.0, -1.0, 1.0)
     assert not ok and payload is None
+
+
+@pytest.mark.parametrize("g, bracket, zero", [
+    (lambda x: np.sin(3 * x) - 0.5, (0.0, 0.6), np.pi / 18),
+    (lambda x: np.sqrt(x) - 0.3, (0.0, 1.0), 0.09),
+    (lambda x: (x - 0.25) * (1 + x * x), (0.0, 5.0), 0.25),
+])
+def test_inverse_quadratic_steps_on_smooth_zeros(g, bracket, zero):
+    """Through three points the estimate is the inverse quadratic (order 1.84): these closed-form zeros
+    to 1e-11 in at most 6 evaluations (the secant through two took 7 to 8: a corrected orbit each)."""
+    gs, n = _count(g)
+    a, b = bracket
+    x, gx, payload, ok = locate_zero_secant(gs, a, b, g(a), g(b), xtol=1e-11)
+    assert ok and abs(x - zero) <= 1e-11 and n[0] <= 6
