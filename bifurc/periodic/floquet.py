@@ -192,6 +192,10 @@ def multipliers(factors, flow_direction=None, *, flow_directions=None, max_sweep
     the eigenvalues of ``B_{N-1} ... B_0`` (by periodic QR) and the trivial one
     is ``prod_k (f_{k+1}/|f_{k+1}|)^T A_k f_k/|f_k|``.
     """
+    if flow_directions is not None and len(factors) == 1 and len(flow_directions) == 1:
+        one = _one_factor(factors[0], flow_directions[0])
+        if one is not None:
+            return one
     A = [np.asarray(a, float) for a in factors]
     if not A:
         raise ValueError("factors is empty; expected at least one (n, n) matrix")
@@ -225,6 +229,51 @@ def multipliers(factors, flow_direction=None, *, flow_directions=None, max_sweep
     mu, sweeps, conv = _periodic_qr(B, max_sweeps, tol)
     mu = mu[np.argsort(-np.abs(mu), kind="stable")]
     return FloquetResult(mu, trivial, sweeps, conv, _method(N))
+
+
+#: ``np.eye(n)`` by size (read only): :func:`_one_factor` runs at every point of a cycle branch.
+_EYE = {}
+
+
+def _one_factor(A, v):
+    """:func:`multipliers` of one factor ``A`` (n, n) with the flow direction ``v`` (n,): the same numbers.
+
+    Single shooting asks for this at every point of a cycle branch (the monodromy and ``f(x_0)``),
+    where the general path's checks and copies (a list of factors, ``np.eye`` and ``np.outer`` for
+    the reflection, numpy's reductions on 2 x 2 data) cost ~0.15 ms, more than a plain flow of the
+    capsule's orbit. The arithmetic is the general path's, in its order, so the result is the same
+    bit for bit (tests/periodic/test_floquet.py). None where the general path must decide (not plain
+    float data of matching shapes, non-finite entries, a zero direction): it raises the errors.
+    """
+    if not (type(A) is np.ndarray and A.dtype == float and A.ndim == 2 and type(v) is np.ndarray
+            and v.dtype == float and v.ndim == 1):
+        return None
+    n = v.shape[0]
+    if A.shape != (n, n) or n < 2 or not all(map(math.isfinite, A.ravel().tolist())):
+        return None
+    vv = float(v @ v)
+    if not vv > 0:
+        return None
+    # _complete(v, n), with the identity kept
+    w = v / math.sqrt(vv)
+    u = w.copy()
+    u[0] += 1.0 if w[0] >= 0 else -1.0
+    eye = _EYE.get(n)
+    if eye is None:
+        eye = _EYE[n] = np.eye(n)
+        eye.flags.writeable = False
+    Q = eye - (2.0 / (u @ u)) * np.outer(u, u)
+    Q[:, 0] = w
+    P = Q[:, 1:]
+    B = P.T @ A @ P
+    trivial = complex(Q[:, 0] @ A @ Q[:, 0])
+    mu = small_linalg.eigvals_complex(B)  # eigvals(B).astype(complex), as _periodic_qr's one factor
+    if len(mu) == 2:  # argsort(-|mu|, kind="stable") of two values
+        if abs(mu[1]) > abs(mu[0]):
+            mu = mu[::-1].copy()
+    else:
+        mu = mu[np.argsort(-np.abs(mu), kind="stable")]
+    return FloquetResult(mu, trivial, 0, True, "eig (1 factor)")
 
 
 def _method(N):

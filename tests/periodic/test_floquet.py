@@ -110,3 +110,36 @@ def test_one_factor_by_its_eigenvalues_also_where_the_unshifted_iteration_stalls
     assert res.trivial == pytest.approx(1.0, abs=1e-12)
     assert np.sort(res.multipliers.real) == pytest.approx([-0.6, 1e-9, 0.6], abs=1e-12)
     assert np.all(res.multipliers.imag == 0)
+
+
+@pytest.mark.parametrize("n", [2, 3, 5])
+def test_one_factor_fast_path_is_the_general_path_bit_for_bit_and_exact_on_a_known_spectrum(n):
+    """The single-factor path (single shooting, every point of a cycle branch) against the general
+    one, reached with the factor as nested lists (not an ndarray): equal numbers; and both against a
+    monodromy S D S^-1 with the flow direction S e_0 (trivial 1, the rest D's, a complex pair)."""
+    rng = np.random.default_rng(20 + n)
+    lam = [1.0] + ([0.3] if n == 2 else [0.5, -0.2] if n == 3 else [2.0, 1e-7])
+    pairs = [] if n <= 3 else [(0.8, 1.1)]
+    D = _block_diag(lam, pairs)
+    A, S0 = _chain(D, 1, rng)
+    fast = multipliers(A, flow_directions=[S0[:, 0]])
+    slow = multipliers([A[0].tolist()], flow_directions=[S0[:, 0].tolist()])
+    assert fast.multipliers.tobytes() == slow.multipliers.tobytes()
+    assert fast.trivial == slow.trivial and fast.method == slow.method == "eig (1 factor)"
+    assert fast.trivial == pytest.approx(1.0, abs=1e-12)
+    want = np.sort_complex(np.array(lam[1:] + [r * np.exp(s * 1j * a) for r, a in pairs for s in (1, -1)]))
+    assert np.sort_complex(fast.multipliers) == pytest.approx(want, abs=1e-11)
+    assert list(np.abs(fast.multipliers)) == sorted(np.abs(fast.multipliers), reverse=True)
+    for _ in range(20):  # random monodromies: the same numbers whatever the spectrum
+        M, v = rng.normal(size=(n, n)), rng.normal(size=n)
+        a, b = multipliers([M], flow_directions=[v]), multipliers([M.tolist()], flow_directions=[v.tolist()])
+        assert a.multipliers.tobytes() == b.multipliers.tobytes() and a.trivial == b.trivial
+
+
+def test_one_factor_fast_path_leaves_bad_input_to_the_general_checks():
+    with pytest.raises(ValueError, match="non-finite"):
+        multipliers([np.full((3, 3), np.nan)], flow_directions=[np.ones(3)])
+    with pytest.raises(ValueError, match="flow direction is zero"):
+        multipliers([np.eye(3)], flow_directions=[np.zeros(3)])
+    with pytest.raises(ValueError, match="flow_directions"):
+        multipliers([np.eye(3)], flow_directions=[np.ones(2)])
