@@ -122,8 +122,35 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         self.moving_phase = bool(moving_phase)
         self._start_orbit = None  # (start point, samples of its orbit) for closes()
         self._last_eval = LastEvaluation()
+        self._flows = {}  # (u, lam, base parameters) -> f at the mesh points (see flow_at_mesh)
 
     # -- the zero problem -------------------------------------------------------
+    #: Orbits whose flow directions :meth:`flow_at_mesh` keeps (a step reads its two ends and the two
+    #: points before them).
+    FLOWS_KEPT = 8
+
+    def flow_at_mesh(self, u, lam) -> list:
+        """``f(x_k)`` (n,) at every mesh point of ``u`` at ``lam``: N read-only arrays.
+
+        Every accepted point's ``f(x_0)`` is read six times (its domain check, multipliers, the
+        ends test of two steps, the section moved through it, the start of two later steps), each
+        ``f`` ~10 us on the capsule: the last :attr:`FLOWS_KEPT` orbits' are kept, under the bytes of
+        what they depend on (the same numbers as evaluating again).
+        """
+        u = np.asarray(u, float)
+        key = (u.tobytes(), float(lam), self.cycle.p.tobytes())
+        fs = self._flows.get(key)
+        if fs is None:
+            X, _ = self.sys.unpack(u)
+            p = self._p(lam)
+            fs = [self.sys.f(x, p) for x in X]
+            for v in fs:
+                v.flags.writeable = False  # shared by the callers
+            if len(self._flows) >= self.FLOWS_KEPT:
+                del self._flows[next(iter(self._flows))]  # the oldest
+            self._flows[key] = fs
+        return fs
+
     def _p(self, lam):
         p = self.cycle.p.copy()
         p[self.index] = float(lam)
@@ -155,11 +182,13 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
             self._last_eval.pin(key, (F, J, Jl))  # the start, on the initial section: every walk begins there
         return F, J, Jl
 
-    def plain_residual(self, z, z_pred, wt):
+    def plain_residual(self, z, z_pred, wt, period_column: bool = True):
         """The corrector's residual at ``z = [u, lam]`` from plain flows (no variational equations).
 
         Returns ``(G, T_col)``: ``G = [F(u, lam); wt . (z - z_pred)]`` (n + 1,) as the engine's
-        corrector has it, and the exact period column of the matching rows, ``f(ends_k) / N`` (n - 1,).
+        corrector has it, and the exact period column of the matching rows, ``f(ends_k) / N`` (n - 1,),
+        or None without ``period_column`` (the chord steps read it at their first iterate only:
+        Broyden's update keeps it after that; ``f`` at every end costs ~10 us each on the capsule).
         Raises :class:`~bifurc.errors.IntegrationError` where a flow fails or ``lam`` is out of bounds.
         """
         z = np.asarray(z, float)
@@ -175,6 +204,8 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         G[:-2] = self.sys.matching(u, ends)
         G[-2] = c @ (X[0] - x_ref)
         G[-1] = wt @ (z - z_pred)
+        if not period_column:
+            return G, None
         T_col = np.concatenate([self.sys.f(e, p) for e in ends]) / self.N
         return G, T_col
 
@@ -193,7 +224,7 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         if why:
             return why
         X, T = self.sys.unpack(np.asarray(u, float))
-        if max(np.max(np.abs(self.sys.f(x, p))) for x in X) * T < 1e-9:
+        if max(np.max(np.abs(v)) for v in self.flow_at_mesh(u, lam)) * T < 1e-9:
             return "the orbit collapsed onto an equilibrium"
         return None
 
@@ -210,7 +241,7 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         the same location as the equilibrium branch's HB).
         """
         (XP, TP), (XQ, TQ) = self.sys.unpack(np.asarray(previous.u, float)), self.sys.unpack(np.asarray(point.u, float))
-        fP, fQ = self.sys.f(XP[0], self._p(previous.lam)), self.sys.f(XQ[0], self._p(point.lam))
+        fP, fQ = self.flow_at_mesh(previous.u, previous.lam)[0], self.flow_at_mesh(point.u, point.lam)[0]
         if not fP @ fQ < 0:
             return None
         scale = 1.0 + max(np.max(np.abs(XP[0])), np.max(np.abs(XQ[0])))
@@ -269,7 +300,8 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         """
         if not self.moving_phase:
             return False
-        phase = move_section(self.sys, point, self._p(point.lam), self.n - 1)
+        phase = move_section(self.sys, point, self._p(point.lam), self.n - 1,
+                             fs=self.flow_at_mesh(point.u, point.lam))
         if phase is None:
             return False
         self.phase = phase
@@ -284,9 +316,8 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         of the step squared and the error of the order of its fourth power.
         """
         X, T = self.sys.unpack(np.asarray(point.u, float))
-        p = self._p(point.lam)
         c, x_ref = self.phase
-        fs = [self.sys.f(x, p) for x in X]
+        fs = self.flow_at_mesh(point.u, point.lam)
         cf = float(c @ fs[0])
         z = point.z
         if cf != 0 and np.isfinite(cf):
@@ -343,9 +374,7 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         return self.sys.factors_from_jacobian(point.Ju)
 
     def eigenvalues(self, point: PointData):
-        X, _ = self.sys.unpack(point.u)
-        p = self._p(point.lam)
-        fl = periodic_qr(self.factors(point), flow_directions=[self.sys.f(x, p) for x in X])
+        fl = periodic_qr(self.factors(point), flow_directions=self.flow_at_mesh(point.u, point.lam))
         point.extra["trivial_multiplier"] = fl.trivial
         return fl.multipliers
 

@@ -155,7 +155,7 @@ def chord_correct(problem, fun_jac, z0, z_pred, wt, options, points, end=None) -
     G_prev = dx = None
     while True:
         try:
-            G, T_col = problem.plain_residual(x, z_pred, wt)
+            G, T_col = problem.plain_residual(x, z_pred, wt, period_column=G_prev is None)
         except IntegrationError:
             break
         r = _amax(G)

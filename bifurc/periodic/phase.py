@@ -36,7 +36,7 @@ def phase_functional(problem: CycleProblem, x_ref, hopf_q=None):
     return c / np.linalg.norm(c), x_ref.copy()
 
 
-def move_section(sys: ShootingSystem, point: PointData, p, row: int):
+def move_section(sys: ShootingSystem, point: PointData, p, row: int, fs=None):
     """The phase section through ``x_0`` of ``point``, normal to the flow there; ``point`` refreshed.
 
     Parameters
@@ -49,6 +49,8 @@ def move_section(sys: ShootingSystem, point: PointData, p, row: int):
         Its parameters.
     row : int
         The phase condition's row in ``point.F`` / ``point.Ju``.
+    fs : sequence of ndarray (n,), optional
+        ``f(x_k)`` at the point's mesh at ``p``, where the caller has them (else evaluated).
 
     Returns
     -------
@@ -62,7 +64,7 @@ def move_section(sys: ShootingSystem, point: PointData, p, row: int):
     """
     n = sys.n
     X, _ = sys.unpack(np.asarray(point.u[:sys.size], float))
-    fs = [sys.f(x, p) for x in X]
+    fs = [sys.f(x, p) for x in X] if fs is None else fs
     nf = float(np.linalg.norm(fs[0]))
     if not (np.isfinite(nf) and nf > 0):
         return None

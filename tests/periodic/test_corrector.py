@@ -63,9 +63,9 @@ class _Counted(CycleContinuationProblem):
         type(self).variational += 1
         return super()._evaluate(u, lam)
 
-    def plain_residual(self, z, z_pred, wt):
+    def plain_residual(self, z, z_pred, wt, **kw):
         type(self).plain += 1
-        return super().plain_residual(z, z_pred, wt)
+        return super().plain_residual(z, z_pred, wt, **kw)
 
 
 class _Exact(_Counted):
