@@ -47,6 +47,39 @@ def _closest_on_polyline(D, X, cand):
     return best_d, best_s
 
 
+def _section_return(D, X, t, c, i, s):
+    """The time the sampled path crosses the section through ``xa`` normal to ``c = f(xa)`` near the
+    close return at sample ``i`` (``s``: its fractional sample index on the polyline).
+
+    The closest point of the polyline puts the return time within O(dt^2) of the orbit's period, which
+    leaves Newton a residual of ~1e-7 on the capsule: two iterations where the converged step is
+    checked against ``step_tol``. The section's values ``c . (x_k - xa)`` at the four samples around
+    the return (along one lift: the steps ``X[k] - X[j]`` from the piece's start) give the crossing
+    by inverse cubic interpolation, to O(dt^4) (~1e-10: one iteration). Where they do not bracket
+    a zero monotonically within a sample of ``s`` (no transversal crossing: a near miss of a torus or
+    chaotic path, the window's ends), the polyline's time is kept.
+    """
+    dt = t[1] - t[0]
+    j = min(int(np.floor(s)), i)
+    linear = float(s * dt)  # linear interpolation between samples
+    if not (1 <= j and j + 2 < len(X)):
+        return linear
+    gv = (D[j] + (X[j - 1:j + 3] - X[j])) @ c  # (4,)
+    dg = np.diff(gv)
+    if not (np.all(dg > 0) or np.all(dg < 0)) or not gv[0] * gv[3] < 0:
+        return linear
+    tk = t[j - 1:j + 3]
+    T = 0.0  # inverse Lagrange interpolation of t(g) at g = 0
+    for k in range(4):
+        wk = 1.0
+        for m_ in range(4):
+            if m_ != k:
+                wk *= gv[m_] / (gv[m_] - gv[k])
+        T += wk * tk[k]
+    T = float(T)
+    return T if (np.isfinite(T) and abs(T - linear) <= dt) else linear
+
+
 def guess_from_integration(problem, x0=None, transient: float = 1000.0, *, window: float | None = None,
                            samples_per_unit: float = 20.0, return_tol: float = 1e-2,
                            min_period: float | None = None, **tol) -> CycleGuess:
@@ -149,8 +182,9 @@ def _returns_in(problem, model, be, tol, xa, t, transient, window, return_tol, m
     d = np.linalg.norm(D, axis=1)  # torus_distance(model, X, xa)
     i_min = 5 if min_period is None else max(int(np.searchsorted(t, min_period)), 1)
     # Local minima of the sampled distance after the initial departure (vectorised: a long
-    # integration has ~10^5 samples).
-    idx = np.arange(max(i_min, 1), len(d) - 1)
+    # integration has ~10^5 samples), each with two samples after it (_section_return reads them:
+    # a leading part of the grid then refines its returns as the whole window does).
+    idx = np.arange(max(i_min, 1), len(d) - 2)
     cand = idx[(d[idx] <= d[idx - 1]) & (d[idx] <= d[idx + 1])]
     scale = np.max(d) if len(X) else 1.0
     if scale < 1e-9:
@@ -169,6 +203,7 @@ def _returns_in(problem, model, be, tol, xa, t, transient, window, return_tol, m
     # of hundreds of returns cost O(returns * samples). Read-only, as the guesses share it.
     X.flags.writeable = False
     t.flags.writeable = False
+    c = None  # f(xa): the normal of the section through xa (evaluated at the first return)
     for g in good:
         i = int(cand[g])
         w = winding_dict(model, Winding.from_lift(model, X[i] - xa))
@@ -176,8 +211,9 @@ def _returns_in(problem, model, be, tol, xa, t, transient, window, return_tol, m
             first.update(w)
         if winding is not None and w != winding:
             continue
-        # Linear interpolation between samples: T to O(dt^2); Newton fixes the rest.
-        T = float(s_ret[g] * (t[1] - t[0]))
+        if c is None:
+            c = np.asarray(model.rhs(xa, problem.p), float)
+        T = _section_return(D, X, t, c, i, float(s_ret[g]))
         keep = int(np.searchsorted(t, T, side="left"))  # t is increasing: t[:keep] is t < T
         out.append(CycleGuess(xa, T, mesh=X[:keep], times=t[:keep], winding=w, source="integration"))
         if limit is not None and len(out) >= limit:

@@ -113,3 +113,25 @@ def test_first_returns_from_a_leading_part_of_the_window_are_those_of_the_whole(
         np.testing.assert_array_equal(a.mesh, b.mesh)
         np.testing.assert_array_equal(a.times, b.times)
     assert first == every[0].winding
+
+
+def test_return_time_on_the_section_through_the_start(circle):
+    """On the drifting circle (period 2 pi, closed form) the return time of an integration that has
+    settled on the cycle is the section crossing, to O(dt^4): within 5e-8 of 2 pi at 20 samples a
+    unit (the polyline's closest point, O(dt^2), was 7.6e-7 off), from any phase."""
+    pr = CycleProblem(circle, {"a": 0.0})
+    for x0 in ([1.0, 0.0], [0.3, 0.2], [2.0, -1.0]):
+        g = guess_from_integration(pr, np.array(x0), transient=20.0)
+        assert abs(g.period - 2 * np.pi) < 5e-8
+
+
+def test_capsule_start_converges_in_one_newton_iteration():
+    """T2's start (issue 14): the orbit the integration settled on, from its section return, in one
+    Newton iteration (two variational flows; the polyline's return needed two iterations)."""
+    from bifurc.run.cycles import find_cycle
+    from bifurc.run.options import CycleStart
+    m = load_model("capsule")
+    run = find_cycle(m, {"eta_in": 5.5, "gamma": 1.2, "k_e": 1.0}, CycleStart(from_integration=500),
+                     floquet_segments=1)
+    assert run.orbit.converged and run.orbit.iterations == 1
+    assert run.orbit.residual < 1e-12
