@@ -169,17 +169,26 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
     def residual_jacobian(self, u, lam):
         u = np.asarray(u, float)
         c, x_ref = self.phase
-        key = LastEvaluation.key(u, [lam], c, x_ref, self.cycle.p)  # a walk's start is evaluated twice in a row
+        # The flows do not depend on the phase section: what they give (every row but the phase
+        # condition's) is kept under (u, lam) alone, and the phase row is put in for the section in
+        # use now. A walk's start is evaluated twice in a row, every walk begins there, and a branch
+        # that starts on its range's bound locates its end there after the section has moved.
+        key = LastEvaluation.key(u, [lam], self.cycle.p)
         hit = self._last_eval.get(key)
         if hit is not None:
-            return hit
-        p, X, T, ends, Phis, dl = self._evaluate(u, lam)
-        F = np.concatenate((self.sys.matching(u, ends), [c @ (X[0] - x_ref)]))
-        J = self.sys.jacobian(ends, Phis, p, c)
-        Jl = np.concatenate((dl.reshape(-1), [0.0]))
-        self._last_eval.put(key, (F, J, Jl))
-        if self.phase is self.phase0 and lam == self.lam0 and np.array_equal(u, self.u0):
-            self._last_eval.pin(key, (F, J, Jl))  # the start, on the initial section: every walk begins there
+            F, J, Jl = hit
+            X, _ = self.sys.unpack(u)
+        else:
+            p, X, T, ends, Phis, dl = self._evaluate(u, lam)
+            F = np.concatenate((self.sys.matching(u, ends), [0.0]))
+            J = self.sys.jacobian(ends, Phis, p, c)
+            Jl = np.concatenate((dl.reshape(-1), [0.0]))
+            self._last_eval.put(key, (F, J, Jl))
+            if lam == self.lam0 and np.array_equal(u, self.u0):
+                self._last_eval.pin(key, (F, J, Jl))  # the start: every walk begins there
+        F[-1] = c @ (X[0] - x_ref)
+        J[-1, :] = 0.0
+        J[-1, :self.n_states] = c
         return F, J, Jl
 
     def plain_residual(self, z, z_pred, wt, period_column: bool = True):

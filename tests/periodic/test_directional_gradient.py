@@ -109,15 +109,19 @@ def test_last_evaluation_reused_only_for_the_same_point(count_flows):
     fresh = CycleContinuationProblem(pr, "B", o)
     np.testing.assert_array_equal(J2, fresh.residual_jacobian(u, 2.4)[1])
     prob.residual_jacobian(u, 2.4 + 1e-9)  # another lam
-    prob.phase = (prob.phase[0], prob.phase[1] + 1e-3)  # another section: another phase residual
-    F3, _, _ = prob.residual_jacobian(u, 2.4)
-    assert len(count_flows) == 3 + 1  # (+1: the fresh problem)
-    assert F3[-1] != F2[-1]
+    assert len(count_flows) == 2 + 1  # (+1: the fresh problem)
+    prob.phase = (prob.phase[0], prob.phase[1] + 1e-3)  # another section: the same flows, another phase residual
+    F3, J3, _ = prob.residual_jacobian(u, 2.4)
+    assert len(count_flows) == 2 + 1 and F3[-1] != F2[-1]
+    F3f, J3f, _ = CycleContinuationProblem(pr, "B", o, phase=prob.phase).residual_jacobian(u, 2.4)
+    np.testing.assert_array_equal(F3, F3f)
+    np.testing.assert_array_equal(J3, J3f)
 
 
 def test_the_start_is_remembered_across_other_evaluations(count_flows):
     """Each walk of a branch begins at its start on the initial section, after the other walk's
-    evaluations: that one is given again (the same numbers, no flow); the start on another section is not."""
+    evaluations: that one is given again (the same numbers, no flow), also on another section (a
+    branch that starts on its range's bound locates its end there once the section has moved)."""
     m = load_model("brusselator")
     pr = CycleProblem(m, {"A": 1.0, "B": 2.4})
     o = solve_cycle(pr, guess_from_integration(pr, transient=100))
@@ -127,10 +131,12 @@ def test_the_start_is_remembered_across_other_evaluations(count_flows):
     prob.residual_jacobian(prob.u0, prob.lam0 + 1e-3)  # the walk goes on elsewhere
     prob.phase = (prob.phase[0], prob.phase[1] + 1e-3)  # on a moved section
     F3, _, _ = prob.residual_jacobian(prob.u0, prob.lam0)
-    assert len(count_flows) == 3 and F3[-1] != F1[-1]
+    assert len(count_flows) == 2 and F3[-1] != F1[-1]
+    assert F3[-1] == CycleContinuationProblem(pr, "B", o, phase=prob.phase).residual_jacobian(prob.u0, prob.lam0)[0][-1]
+    count_flows.clear()
     prob.reset()  # the next walk: back on the initial section
     F4, J4, l4 = prob.residual_jacobian(prob.u0.copy(), prob.lam0)
-    assert len(count_flows) == 3
+    assert len(count_flows) == 0
     np.testing.assert_array_equal(J4, J1)
     np.testing.assert_array_equal(F4, F1)
     np.testing.assert_array_equal(J4, CycleContinuationProblem(pr, "B", o).residual_jacobian(prob.u0, prob.lam0)[1])
