@@ -562,17 +562,24 @@ class _Walker:
         return SpecialPoint(kind, pt.u.copy(), pt.lam, np.asarray(p.state(pt.u), float).copy(),
                             np.asarray(p.params(pt.u, pt.lam), float).copy(), index, data)
 
-    def find_specials(self, zP, tP, h, TP, TQ, lams):
+    def find_specials(self, zP, tP, h, TP, TQ, lams, before=None):
         """Locate every sign change between P and Q: list of (sigma, kind, point, data).
 
         ``lams`` is ``(P.lam, Q.lam)``: a warning names the step by its parameter values, which
         stay right when the two directions' walks are merged into one branch (their point
-        numbers do not: the backward walk is reversed and renumbered).
+        numbers do not: the backward walk is reversed and renumbered). ``before``: the walk's
+        point before P, where a test is exactly 0 at P (a point that landed on the special point
+        to rounding: van der Pol's eigenvalues +-i at mu = -6e-17, whose Hopf test is 0.0) and
+        changes sign between ``before`` and Q: the zero at P is that crossing (located at P).
         """
         found = []
         signs = zip(np.asarray(TP, float).tolist(), np.asarray(TQ, float).tolist())
         for i, (name, (a, b)) in enumerate(zip(self.test_names, signs)):
-            if not (a > 0 > b or a < 0 < b):  # signs, not the product of two values (it may overflow)
+            if a == 0.0 and b != 0.0 and before is not None:
+                c = self.test_value(before, i)
+                if not (c > 0 > b or c < 0 < b):
+                    continue
+            elif not (a > 0 > b or a < 0 < b):  # signs, not the product of two values (it may overflow)
                 continue
             g = (lambda pt, i=i: self.test_value(pt, i))
             sig, pt, ok = self.locate(zP, tP, h, g, TP[i], TQ[i])
@@ -688,6 +695,7 @@ class _Walker:
         """
         o, p = self.o, self.p
         P, TP, h, counts_ok = walk.points[-1], walk.TP, walk.h, walk.counts_ok
+        before = walk.points[-2] if len(walk.points) > 1 else None  # see find_specials
         zP, tP = P.z, P.tangent
         n_rec = len(walk.points)
         s = walk.s[-1]
@@ -741,7 +749,7 @@ class _Walker:
             # a step that leaves the bounds: its special points are looked for once the end on the
             # bound is known, between P and that end (below); those past the bound are not wanted
             if o.detect and out is None:
-                found = self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam))
+                found = self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam), before)
                 if o.check_counts and not counts_ok and not self.explained(P, Q, found):
                     if h > o.ds_min * (1 + 1e-12):
                         counters["rejected"] += 1
@@ -771,8 +779,8 @@ class _Walker:
             value, bound, _ = out
             inside = np.sign(value(P) - bound)
             if o.detect:  # between P and the end on the bound (the whole step where there is none)
-                found = (self.find_specials(zP, tP, sig, TP, self.tests(E), (P.lam, E.lam)) if at_bound else
-                         self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam)))
+                found = (self.find_specials(zP, tP, sig, TP, self.tests(E), (P.lam, E.lam), before) if at_bound else
+                         self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam), before))
             for sg, name, pt, data in found:
                 # before the bound along the step, and on the branch's side of it (a point located
                 # near a degenerate end can land a little past the bound: it is not on the branch)
