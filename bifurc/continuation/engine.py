@@ -192,6 +192,21 @@ class ContinuationOptions:
         residual fails the correction at once and the step is retried at
         half the length, where the damped corrector would first crawl
         through up to ``max_halvings`` more residuals per iteration.
+    interpolate_inside : bool
+        Newton's start at arclength ``sigma`` inside an accepted step (the
+        evaluations that locate a special point or the end on a bound) is
+        the cubic Hermite interpolant of the step's two ends and their
+        tangents (error O(h^4)), not the line ``z_P + sigma t_P`` (error
+        O(h^2)): fewer iterations per evaluation, and evaluations that
+        converge inside a long step (False: the line). Problems with their
+        own ``newton_start`` keep it.
+    polish_located : bool
+        Correct each located point (special points, ends on a bound) again
+        from itself to ``1e-3`` of the corrector's tolerance (its round-off
+        counting as converged), so that what is printed does not depend on
+        how close to ``newton.tol`` the last evaluation happened to stop: at
+        a fold the parameter moves with the residual (a fold of the vesicle
+        moved by 8e-10 between two step controls at the residual 1e-10).
     """
 
     ds: float = 0.01
@@ -214,8 +229,13 @@ class ContinuationOptions:
     user_points: tuple = ()
     corrector_halvings: int | None = None
     hold_after_retry: bool = False
+    interpolate_inside: bool = False
+    polish_located: bool = False
 
     def __post_init__(self):
+        for name in ("interpolate_inside", "polish_located"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"ContinuationOptions.{name} = {getattr(self, name)!r}; expected True or False")
         if not isinstance(self.hold_after_retry, bool):
             raise ValueError(f"ContinuationOptions.hold_after_retry = {self.hold_after_retry!r}; expected True or False")
         if not (self.corrector_halvings is None or (isinstance(self.corrector_halvings, int)
@@ -271,6 +291,20 @@ def _corrector_options(o: ContinuationOptions) -> NewtonOptions:
     key = (o.newton, k)
     if key not in _CORRECTOR:
         _CORRECTOR[key] = replace(o.newton, max_halvings=k)
+    return _CORRECTOR[key]
+
+
+#: A located point is polished (``ContinuationOptions.polish_located``) to this fraction of the corrector's tolerance.
+_POLISH = 1e-3
+
+
+def _polish_options(o: ContinuationOptions) -> NewtonOptions:
+    """The corrector's options for polishing a located point: ``_POLISH`` of its tolerance, its
+    tolerance as the round-off level (a residual there that a full step cannot improve is converged)."""
+    c = _corrector_options(o)
+    key = ("polish", c)
+    if key not in _CORRECTOR:
+        _CORRECTOR[key] = replace(c, tol=c.tol * _POLISH, noise=max(c.noise, c.tol))
     return _CORRECTOR[key]
 
 
@@ -340,16 +374,19 @@ class _Walker:
         F, Ju, Jl = self.p.residual_jacobian(z[:-1], z[-1])
         return np.asarray(F, float), np.asarray(Ju, float), np.asarray(Jl, float).reshape(-1)
 
-    def correct(self, z_pred, t, z_start=None):
+    def correct(self, z_pred, t, z_start=None, newton_options=None):
         """Newton on [F; w t . (z - z_pred)] = 0 from ``z_start`` (default ``z_pred``); returns (z, NewtonResult).
+
+        ``newton_options``: the corrector's options (default :func:`_corrector_options`).
 
         ``z_start`` comes from the problem's ``newton_start(points, s, sigma, w, end)`` hook where it has one
         (cycles, whose evaluations integrate the orbit; ``end``: ``(Q, h)`` inside the step to ``Q``).
         """
         wt = self.w * t
         n = self.p.n
+        no = _corrector_options(self.o) if newton_options is None else newton_options
         if self.rows:
-            return self.correct_rows(z_pred, wt, z_start)
+            return self.correct_rows(z_pred, wt, z_start, no)
 
         def fun_jac(z):  # [F; wt.(z - z_pred)] and its Jacobian, filled in place of stacking
             F, Ju, Jl = self.p.residual_jacobian(z[:-1], z[-1])
@@ -364,16 +401,16 @@ class _Walker:
 
         z0 = z_pred if z_start is None else z_start
         if self.own_corrector is not None:  # the problem's own (cycles: steps on flows without variational equations)
-            res = self.own_corrector(fun_jac, z0, z_pred, wt, _corrector_options(self.o),
+            res = self.own_corrector(fun_jac, z0, z_pred, wt, no,
                                      self.walk_now.points if self.walk_now is not None else (), self.step_end)
         else:
-            res = newton(None, None, z0, _corrector_options(self.o), fun_jac=fun_jac)
+            res = newton(None, None, z0, no, fun_jac=fun_jac)
         if not res.converged and res.status.name == "SINGULAR" and res.residual <= self.o.newton.tol:
             # the prediction already solves the system (exactly at a singular point)
             res = replace(res, status=type(res.status).CONVERGED)
         return res.x, res
 
-    def correct_rows(self, z_pred, wt, z_start=None):
+    def correct_rows(self, z_pred, wt, z_start=None, newton_options=None):
         """:meth:`correct` on Python floats (:func:`~bifurc.newton.newton_rows`): the same corrector for
         a problem with a few unknowns and a cheap residual (``problem.rows_corrector``), whose
         iterations would otherwise be mostly numpy's overhead on arrays of three or four entries."""
@@ -387,7 +424,7 @@ class _Walker:
             return G, rows
 
         res = newton_rows(fun_jac, zp if z_start is None else np.asarray(z_start, float).tolist(),
-                          _corrector_options(self.o))
+                          _corrector_options(self.o) if newton_options is None else newton_options)
         if not res.converged and res.status.name == "SINGULAR" and res.residual <= self.o.newton.tol:
             res = replace(res, status=type(res.status).CONVERGED)  # as in correct()
         return res.x, res
@@ -531,9 +568,58 @@ class _Walker:
     # -- special points ----------------------------------------------------
     def point_on_step(self, zP, tP, sigma):
         """Corrected point at arclength ``sigma`` from zP along tP, or None."""
-        z, res = self.correct(zP + sigma * tP, tP, self.start_of(sigma, self.step_end))
+        z0 = self.start_of(sigma, self.step_end)
+        if z0 is None and self.o.interpolate_inside and self.start_hook is None:
+            z0 = self.inside_start(zP, tP, sigma)
+        z, res = self.correct(zP + sigma * tP, tP, z0)
         if not res.converged or self.valid(z):
             return None
+        return self.make_point(z, tP, res)
+
+    def inside_start(self, zP, tP, sigma):
+        """The cubic Hermite interpolant of the step to ``self.step_end`` = ``(Q, h)`` where it crosses
+        the border ``w t_P . (z - z_P - sigma t_P) = 0`` (None where there is no step end).
+
+        Parametrised by ``tau`` in [0, 1] with end slopes ``L t`` (``L`` the step's weighted chord, the
+        tangents unit in the weighted norm); ``tau`` from the linear guess ``sigma / c_Q`` (``c`` the
+        border's coordinate, ``c_Q`` at Q) and two Newton steps on the cubic ``c(tau)``. On Python
+        floats: a few entries.
+        """
+        if self.step_end is None:
+            return None
+        Q = self.step_end[0]
+        wl = self.wl
+        a, b = zP.tolist(), Q.u.tolist()
+        b.append(Q.lam)
+        ta, tb = tP.tolist(), Q.tangent.tolist()
+        wt = [w * t for w, t in zip(wl, ta)]
+        L = math.sqrt(sum([(w * (y - x)) ** 2 for w, x, y in zip(wl, a, b)]))
+        if L == 0:
+            return None
+        # c(z) = wt . (z - z_P) on the cubic's four terms
+        cA, cB = 0.0, sum([c * (y - x) for c, x, y in zip(wt, a, b)])
+        cTa, cTb = L * sum([c * t for c, t in zip(wt, ta)]), L * sum([c * t for c, t in zip(wt, tb)])
+        target = sigma * sum([c * t for c, t in zip(wt, ta)])
+        if cB <= 0:
+            return None
+        tau = min(max(target / cB, 0.0), 1.0)
+        for _ in range(2):
+            t2, t3 = tau * tau, tau * tau * tau
+            c = (t3 - 2 * t2 + tau) * cTa + (-2 * t3 + 3 * t2) * cB + (t3 - t2) * cTb
+            dc = (3 * t2 - 4 * tau + 1) * cTa + (-6 * t2 + 6 * tau) * cB + (3 * t2 - 2 * tau) * cTb
+            if dc <= 0:
+                break
+            tau = min(max(tau - (c - target) / dc, 0.0), 1.0)
+        t2, t3 = tau * tau, tau * tau * tau
+        h00, h10, h01, h11 = 2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + tau) * L, -2 * t3 + 3 * t2, (t3 - t2) * L
+        return np.array([h00 * x + h10 * s + h01 * y + h11 * r for x, s, y, r in zip(a, ta, b, tb)])
+
+    def polish(self, zP, tP, sigma, pt):
+        """``pt`` (corrected at arclength ``sigma`` along the step) corrected again from itself with
+        :func:`_polish_options`; ``pt`` itself where that does not converge."""
+        z, res = self.correct(zP + sigma * tP, tP, pt.z, _polish_options(self.o))
+        if not res.converged or self.valid(z):
+            return pt
         return self.make_point(z, tP, res)
 
     def start_of(self, sigma, end=None):
@@ -550,6 +636,8 @@ class _Walker:
             return g_of_point(pt), pt
         find = getattr(self.p, "locate_zero", locate_zero)  # a problem's own root finder (cycles: fewer calls)
         sig, val, pt, ok = find(g, 0.0, h, gP, gQ, xtol=self.o.locate_tol)
+        if pt is not None and self.o.polish_located:
+            pt = self.polish(zP, tP, sig, pt)
         return sig, pt, ok
 
     def special(self, kind, pt, index, extra=None):
