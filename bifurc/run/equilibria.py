@@ -24,28 +24,53 @@ GROW = 2.0
 #: undamped corrector's first step does not reduce the residual): hold the length after a retry
 #: (:class:`~bifurc.continuation.ContinuationOptions` ``hold_after_retry``).
 HOLD_AFTER_RETRY = True
+#: Points located inside a step (special points, ends on a bound): Newton started from the step's
+#: cubic Hermite interpolant, and the located point polished
+#: (:class:`~bifurc.continuation.ContinuationOptions` ``interpolate_inside``, ``polish_located``).
+#: T1 / T1' (vesicle): residual evaluations 422 -> 403 and 253 -> 226 at the same points (the
+#: polish: +7 and +5 of them); the evaluations inside long steps converge (T1' at three times its
+#: ds_max: the Hopf point could not be located from the line's starts).
+INTERPOLATE_INSIDE = POLISH_LOCATED = True
 
 
 #: Default largest step of a fold or Hopf curve of equilibria of a flow: this part of its range of the second
-#: parameter (branches: a 25th, :class:`~bifurc.run.options.Steps`). A curve of codimension-one points
+#: parameter (branches: :data:`BRANCH_DS_MAX`). A curve of codimension-one points
 #: is smooth between its codimension-two points, which its test functions and eigenvalue counts
-#: locate and guard on any step (as on the curves of cycles, whose default is a quarter of the range,
-#: up to 0.5): issue 14's T1 / T1' (vesicle) fold and Hopf curves 28 -> 12 and 29 -> 13 points, their
-#: ends the same to 1e-11.
-CURVE_DS_MAX = 1 / 10
+#: locate and guard on any step (as on the curves of cycles, whose default is also a quarter of the range,
+#: up to 0.5): issue 14's T1 / T1' (vesicle) fold and Hopf curves 28 -> 12 and 29 -> 13 points at a tenth,
+#: 7 and 7 at a quarter, their ends the same to 1e-10; the cusp, Bogdanov-Takens and Bautin points of
+#: the normal forms where the closed forms put them (tests/continuation/test_codim2.py).
+CURVE_DS_MAX = 1 / 4
 
 
-def engine_options(steps: Steps, lo, hi, *, curve: bool = False, **kw):
+#: Default largest step of a branch of equilibria of a flow: this part of its parameter range (other
+#: branches, e.g. fixed points of maps: a 25th, :class:`~bifurc.run.options.Steps`). Between its
+#: special points a branch is smooth, and a step is shortened where it is not: by the corrector (a
+#: failed correction is retried shorter), the turning test (``max_angle``) and the eigenvalue counts
+#: (a step over an unexplained change of stability is refined); the points located inside a step
+#: start from its Hermite interpolant, which converges inside long steps too (``interpolate_inside``).
+#: Issue 14's T1 / T1' (vesicle) branches 57 -> 39 and 28 -> 13 points, the same special points and
+#: ends to 1e-10; the special points of the cusp, Bautin, van der Pol, Brusselator and Lorenz branches
+#: where their closed forms put them (tests/run/test_equilibrium_steps.py).
+BRANCH_DS_MAX = 1 / 10
+
+
+def engine_options(steps: Steps, lo, hi, *, curve: bool = False, flow_branch: bool = False, **kw):
     """``steps.engine_options(lo, hi, **kw)`` with the step control of equilibria: steps grow by
     :data:`GROW`, and the first step is ``ds_max`` unless ``steps.ds`` is given (the engine halves
     a first step whose correction fails; a branch that needs short steps gets them as before);
     ``curve``: a two-parameter curve, whose ``ds_max`` is at least :data:`CURVE_DS_MAX` of the range
-    unless ``steps.ds_max`` is given."""
+    unless ``steps.ds_max`` is given; ``flow_branch``: a branch of equilibria of a flow, whose ``ds_max``
+    is at least :data:`BRANCH_DS_MAX` of the range unless ``steps.ds_max`` is given. Points located inside
+    a step start from its Hermite interpolant and are polished (:data:`INTERPOLATE_INSIDE`,
+    :data:`POLISH_LOCATED`)."""
     kw.setdefault("grow", GROW)
     kw.setdefault("hold_after_retry", HOLD_AFTER_RETRY)
+    kw.setdefault("interpolate_inside", INTERPOLATE_INSIDE)
+    kw.setdefault("polish_located", POLISH_LOCATED)
     o = steps.engine_options(lo, hi, **kw)
-    if curve and steps.ds_max is None:
-        o = replace(o, ds_max=max(o.ds_max, (hi - lo) * CURVE_DS_MAX))
+    if (curve or flow_branch) and steps.ds_max is None:
+        o = replace(o, ds_max=max(o.ds_max, (hi - lo) * (CURVE_DS_MAX if curve else BRANCH_DS_MAX)))
     return o if steps.ds is not None else replace(o, ds=o.ds_max)
 
 
@@ -126,7 +151,8 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     # corrector_halvings=0: AUTO's undamped corrector; a correction whose Newton step does not reduce
     # the residual fails at once and the step is halved (a converging one takes full steps anyway)
     with watch(problem, progress, label):
-        branch = continuation(problem, options=engine_options(steps, lo, hi, direction=0, corrector_halvings=0))
+        branch = continuation(problem, options=engine_options(steps, lo, hi, flow_branch=not is_map, direction=0,
+                                                              corrector_halvings=0))
     if len(branch) == 0:
         where = f"at {vary} = {params[vary]:g} from {', '.join(f'{v:g}' for v in x0)}"
         if start.from_integration is not None:  # the hint below was taken: the flow settles on no equilibrium

@@ -74,8 +74,9 @@ class Steps:
         :func:`bifurc.run.equilibria.engine_options`).
     ds_max : float, optional
         Largest step (default ``(hi - lo) / 25``; for cycles at least 0.05,
-        since their arclength is dominated by the period and the states; fold and Hopf
-        curves of equilibria default to a tenth of their range,
+        since their arclength is dominated by the period and the states; branches of equilibria
+        of a flow default to a tenth of their range, :data:`bifurc.run.equilibria.BRANCH_DS_MAX`,
+        and their fold and Hopf curves to a quarter of theirs,
         :data:`bifurc.run.equilibria.CURVE_DS_MAX`; curves of cycles to at least a quarter of
         theirs, up to 0.5, see :meth:`engine_options`).
     max_points : int

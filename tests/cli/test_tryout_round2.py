@@ -218,8 +218,11 @@ def test_branch_running_to_a_log_singularity_raises_no_overflow_warning(tmp_path
                                       start=run.EquilibriumStart([1.0, 0.0]))
     b = res.branches[0]
     mu = b.param("mu")
-    assert np.allclose(b.state[:, 0], np.sqrt(mu), rtol=1e-8)
-    assert np.allclose(b.state[:, 1], 0.5 * np.log(mu), rtol=1e-8, atol=1e-8)
+    # where mu is a normal float: below it (the subnormals, reached by longer steps) mu has too few
+    # digits for the closed form to hold at every point (many x share one mu there)
+    normal = mu >= np.finfo(float).tiny
+    assert np.allclose(b.state[normal, 0], np.sqrt(mu[normal]), rtol=1e-8)
+    assert np.allclose(b.state[normal, 1], 0.5 * np.log(mu[normal]), rtol=1e-8, atol=1e-8)
     assert mu.min() < 1e-100  # it did follow the branch far down
     bad = [str(w.message) for w in caught if issubclass(w.category, RuntimeWarning)]
     assert not bad, bad

@@ -174,7 +174,7 @@ def test_the_bialternate_form_contracts_to_the_bialternate_product():
 
 
 def test_the_runs_longer_default_curve_steps_still_find_the_codimension_two_points():
-    """continue_equilibria's fold and Hopf curves step up to a tenth of the second range by default
+    """continue_equilibria's fold and Hopf curves step up to a quarter of the second range by default
     (run.equilibria.CURVE_DS_MAX): the cusp, Bogdanov-Takens and Bautin points of the normal forms
     are still found, where the closed forms put them."""
     from bifurc import run
@@ -208,7 +208,7 @@ def test_the_runs_longer_default_curve_steps_still_find_the_codimension_two_poin
     assert np.max(np.abs(c.param("b1"))) < 1e-9  # the Hopf curve b1 = 0
     gh, = c.points_of("GH")
     assert abs(gh.params[1]) < 1e-8
-    assert len(c) < 20  # the longer steps: 12 points over the range (a 25th of it: 27)
+    assert len(c) < 20  # the longer steps: 7 points over the range at a quarter of it (a 10th: 12; a 25th: 27)
 
 
 def test_a_curve_step_past_both_ranges_ends_on_the_bound_it_crosses_first():
