@@ -201,12 +201,16 @@ class ContinuationOptions:
         converge inside a long step (False: the line). Problems with their
         own ``newton_start`` keep it.
     polish_located : bool
-        Correct each located point (special points, ends on a bound) again
-        from itself to ``1e-3`` of the corrector's tolerance (its round-off
-        counting as converged), so that what is printed does not depend on
-        how close to ``newton.tol`` the last evaluation happened to stop: at
-        a fold the parameter moves with the residual (a fold of the vesicle
+        A point corrected inside a step (the evaluations that locate special
+        points and ends on a bound) whose residual is above ``1e-3`` of the
+        corrector's tolerance is corrected again from itself to that (its
+        round-off counting as converged), so that what is printed does not
+        depend on how close to ``newton.tol`` an evaluation happened to stop
+        (a prediction next to the step's start can be taken as it is): at a
+        fold the parameter moves with the residual (a fold of the vesicle
         moved by 8e-10 between two step controls at the residual 1e-10).
+        Most corrections end far below that (Newton's last step squares the
+        residual) and cost nothing more.
     """
 
     ds: float = 0.01
@@ -572,6 +576,8 @@ class _Walker:
         if z0 is None and self.o.interpolate_inside and self.start_hook is None:
             z0 = self.inside_start(zP, tP, sigma)
         z, res = self.correct(zP + sigma * tP, tP, z0)
+        if res.converged and self.o.polish_located and res.residual > _POLISH * _corrector_options(self.o).tol:
+            z, res = self.polish(zP + sigma * tP, tP, z, res)
         if not res.converged or self.valid(z):
             return None
         return self.make_point(z, tP, res)
@@ -614,13 +620,11 @@ class _Walker:
         h00, h10, h01, h11 = 2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + tau) * L, -2 * t3 + 3 * t2, (t3 - t2) * L
         return np.array([h00 * x + h10 * s + h01 * y + h11 * r for x, s, y, r in zip(a, ta, b, tb)])
 
-    def polish(self, zP, tP, sigma, pt):
-        """``pt`` (corrected at arclength ``sigma`` along the step) corrected again from itself with
-        :func:`_polish_options`; ``pt`` itself where that does not converge."""
-        z, res = self.correct(zP + sigma * tP, tP, pt.z, _polish_options(self.o))
-        if not res.converged or self.valid(z):
-            return pt
-        return self.make_point(z, tP, res)
+    def polish(self, z_pred, tP, z, res):
+        """``(z, res)``, a converged correction of ``z_pred`` with border ``tP``, corrected again from ``z``
+        with :func:`_polish_options`; as it was where that does not converge."""
+        z2, res2 = self.correct(z_pred, tP, z, _polish_options(self.o))
+        return (z2, res2) if res2.converged else (z, res)
 
     def start_of(self, sigma, end=None):
         """Newton's start at arclength ``sigma`` from the walk's last point (``end``: inside the step to it)."""
@@ -636,8 +640,6 @@ class _Walker:
             return g_of_point(pt), pt
         find = getattr(self.p, "locate_zero", locate_zero)  # a problem's own root finder (cycles: fewer calls)
         sig, val, pt, ok = find(g, 0.0, h, gP, gQ, xtol=self.o.locate_tol)
-        if pt is not None and self.o.polish_located:
-            pt = self.polish(zP, tP, sig, pt)
         return sig, pt, ok
 
     def special(self, kind, pt, index, extra=None):
