@@ -211,6 +211,14 @@ class ContinuationOptions:
         moved by 8e-10 between two step controls at the residual 1e-10).
         Most corrections end far below that (Newton's last step squares the
         residual) and cost nothing more.
+    correct_on_bound : bool
+        A step that leaves the bounds ends on the bound it crosses first at
+        the point corrected with that quantity held on the bound, from the
+        step's Hermite interpolant where it meets the bound: one correction,
+        and exactly on the bound, where the root finder on the step's
+        arclength takes several and stops within ``1e-6`` of it (False, or
+        where that correction fails or lands far from its start: the root
+        finder).
     """
 
     ds: float = 0.01
@@ -235,9 +243,10 @@ class ContinuationOptions:
     hold_after_retry: bool = False
     interpolate_inside: bool = False
     polish_located: bool = False
+    correct_on_bound: bool = False
 
     def __post_init__(self):
-        for name in ("interpolate_inside", "polish_located"):
+        for name in ("interpolate_inside", "polish_located", "correct_on_bound"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"ContinuationOptions.{name} = {getattr(self, name)!r}; expected True or False")
         if not isinstance(self.hold_after_retry, bool):
@@ -323,26 +332,27 @@ def _unknown_of(i: int):
 
 
 def _first_bound_crossed(P, Q, o, p):
-    """``(value, bound, name)`` of the bound that the step from ``P`` to ``Q`` crosses first, or None
-    where ``Q`` is inside them all: ``lam``'s bounds and the problem's :meth:`unknown_bounds`.
+    """``(value, bound, name, k)`` of the bound that the step from ``P`` to ``Q`` crosses first, or None
+    where ``Q`` is inside them all: ``lam``'s bounds and the problem's :meth:`unknown_bounds`
+    (``k``: the bounded entry of ``z = (u, lam)``).
 
     A step may leave through two bounds at once (a long step of a curve near the corner of its
     two ranges); its end is on the one the line ``P -> Q`` meets first, not on whichever is
     checked first: past the other the curve is already outside its range.
     """
-    crossed = []  # (the fraction of the step where the line P -> Q meets the bound, value, bound, name)
-    for value, lo, hi, name in ((_lam_of, o.lam_min, o.lam_max, p.param_name),
-                                *((_unknown_of(i), lo, hi, name) for i, lo, hi, name in p.unknown_bounds())):
+    crossed = []  # (the fraction of the step where the line P -> Q meets the bound, value, bound, name, k)
+    for value, lo, hi, name, k in ((_lam_of, o.lam_min, o.lam_max, p.param_name, p.n),
+                                   *((_unknown_of(i), lo, hi, name, i) for i, lo, hi, name in p.unknown_bounds())):
         q = value(Q)
         if lo <= q <= hi:
             continue
         bound = hi if q > hi else lo
         a = value(P)
-        crossed.append(((bound - a) / (q - a) if q != a else 0.0, value, bound, name))
+        crossed.append(((bound - a) / (q - a) if q != a else 0.0, value, bound, name, k))
     if not crossed:
         return None
-    _, value, bound, name = min(crossed, key=lambda c: c[0])
-    return value, bound, name
+    _, value, bound, name, k = min(crossed, key=lambda c: c[0])
+    return value, bound, name, k
 
 
 class _Walker:
@@ -582,43 +592,92 @@ class _Walker:
             return None
         return self.make_point(z, tP, res)
 
-    def inside_start(self, zP, tP, sigma):
-        """The cubic Hermite interpolant of the step to ``self.step_end`` = ``(Q, h)`` where it crosses
-        the border ``w t_P . (z - z_P - sigma t_P) = 0`` (None where there is no step end).
-
-        Parametrised by ``tau`` in [0, 1] with end slopes ``L t`` (``L`` the step's weighted chord, the
-        tangents unit in the weighted norm); ``tau`` from the linear guess ``sigma / c_Q`` (``c`` the
-        border's coordinate, ``c_Q`` at Q) and two Newton steps on the cubic ``c(tau)``. On Python
-        floats: a few entries.
-        """
+    def hermite(self, zP, tP):
+        """The cubic Hermite interpolant of the step from ``(zP, tP)`` to ``self.step_end = (Q, h)``: a
+        function ``tau -> (z(tau), z'(tau))`` (lists) on [0, 1] with end slopes ``L t`` (``L`` the step's
+        weighted chord; the tangents are unit in the weighted norm), or None where there is no step end.
+        On Python floats: a few entries."""
         if self.step_end is None:
             return None
         Q = self.step_end[0]
-        wl = self.wl
         a, b = zP.tolist(), Q.u.tolist()
         b.append(Q.lam)
         ta, tb = tP.tolist(), Q.tangent.tolist()
-        wt = [w * t for w, t in zip(wl, ta)]
-        L = math.sqrt(sum([(w * (y - x)) ** 2 for w, x, y in zip(wl, a, b)]))
+        L = math.sqrt(sum([(w * (y - x)) ** 2 for w, x, y in zip(self.wl, a, b)]))
         if L == 0:
             return None
-        # c(z) = wt . (z - z_P) on the cubic's four terms
-        cA, cB = 0.0, sum([c * (y - x) for c, x, y in zip(wt, a, b)])
-        cTa, cTb = L * sum([c * t for c, t in zip(wt, ta)]), L * sum([c * t for c, t in zip(wt, tb)])
-        target = sigma * sum([c * t for c, t in zip(wt, ta)])
-        if cB <= 0:
-            return None
-        tau = min(max(target / cB, 0.0), 1.0)
-        for _ in range(2):
+
+        def at(tau):
             t2, t3 = tau * tau, tau * tau * tau
-            c = (t3 - 2 * t2 + tau) * cTa + (-2 * t3 + 3 * t2) * cB + (t3 - t2) * cTb
-            dc = (3 * t2 - 4 * tau + 1) * cTa + (-6 * t2 + 6 * tau) * cB + (3 * t2 - 2 * tau) * cTb
-            if dc <= 0:
+            c = (2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + tau) * L, -2 * t3 + 3 * t2, (t3 - t2) * L)
+            d = (6 * t2 - 6 * tau, (3 * t2 - 4 * tau + 1) * L, -6 * t2 + 6 * tau, (3 * t2 - 2 * tau) * L)
+            return ([c[0] * x + c[1] * s + c[2] * y + c[3] * r for x, s, y, r in zip(a, ta, b, tb)],
+                    [d[0] * x + d[1] * s + d[2] * y + d[3] * r for x, s, y, r in zip(a, ta, b, tb)])
+        return at
+
+    @staticmethod
+    def _tau_where(at, f, target, tau):
+        """``tau`` in [0, 1] where ``f(z(tau)) = target`` for a linear ``f`` (a list of coefficients) on the
+        cubic ``at``: two Newton steps from ``tau``."""
+        for _ in range(2):
+            z, dz = at(tau)
+            c = sum([a * b for a, b in zip(f, z)])
+            dc = sum([a * b for a, b in zip(f, dz)])
+            if dc == 0:
                 break
             tau = min(max(tau - (c - target) / dc, 0.0), 1.0)
-        t2, t3 = tau * tau, tau * tau * tau
-        h00, h10, h01, h11 = 2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + tau) * L, -2 * t3 + 3 * t2, (t3 - t2) * L
-        return np.array([h00 * x + h10 * s + h01 * y + h11 * r for x, s, y, r in zip(a, ta, b, tb)])
+        return tau
+
+    def inside_start(self, zP, tP, sigma):
+        """The step's Hermite interpolant (:meth:`hermite`) where it crosses the border
+        ``w t_P . (z - z_P - sigma t_P) = 0`` (None where there is no step end); ``tau`` from the
+        linear guess ``sigma / c_Q`` (``c`` the border's coordinate ``w t_P . (z - z_P)``)."""
+        at = self.hermite(zP, tP)
+        if at is None:
+            return None
+        wt = (self.w * tP).tolist()
+        cQ = sum([c * (y - x) for c, x, y in zip(wt, zP.tolist(), at(1.0)[0])])
+        if cQ <= 0:
+            return None
+        target = sigma * sum([c * t for c, t in zip(wt, tP.tolist())])
+        zl = zP.tolist()
+        f = wt  # c(z) = wt . z - wt . zP: the target shifted by wt . zP
+        shift = sum([c * x for c, x in zip(wt, zl)])
+        tau = self._tau_where(at, f, target + shift, min(max(target / cQ, 0.0), 1.0))
+        return np.array(at(tau)[0])
+
+    def end_on_bound(self, zP, tP, k, bound):
+        """``(sigma, E, True)``: the branch's point E with ``z[k]`` on ``bound`` inside the step to
+        ``self.step_end``, corrected with ``z[k]`` held there from the step's Hermite interpolant
+        where it meets the bound (:attr:`ContinuationOptions.correct_on_bound`); ``sigma`` is E's
+        arclength along the step (its border coordinate). None where that correction does not
+        converge inside the domain, lands farther than a quarter of the step from its start, or
+        outside the step: the root finder locates it then.
+        """
+        at = self.hermite(zP, tP)
+        if at is None:
+            return None
+        zQ = self.step_end[0].z
+        vP, vQ = float(zP[k]), float(zQ[k])
+        if vQ == vP:
+            return None
+        f = [0.0] * len(zP)
+        f[k] = 1.0
+        tau = self._tau_where(at, f, bound, min(max((bound - vP) / (vQ - vP), 0.0), 1.0))
+        z0 = np.array(at(tau)[0])
+        z0[k] = bound
+        e = np.zeros_like(zP)
+        e[k] = 1.0 / self.w[k]  # the border w e . (z - z0) = 0 holds z[k] on the bound
+        z, res = self.correct(z0, e)
+        if not res.converged or self.valid(z) or z[k] != bound:
+            return None
+        wt = self.w * tP
+        sig = float(wt @ (z - zP)) / float(wt @ tP)
+        chord = math.sqrt(float(((self.w * (zQ - zP)) ** 2).sum()))
+        if not (0.0 < sig <= self.step_end[1] * (1 + 1e-12)) or \
+                math.sqrt(float(((self.w * (z - z0)) ** 2).sum())) > 0.25 * chord:
+            return None
+        return sig, self.make_point(z, tP, res), True
 
     def polish(self, z_pred, tP, z, res):
         """``(z, res)``, a converged correction of ``z_pred`` with border ``tP``, corrected again from ``z``
@@ -851,9 +910,13 @@ class _Walker:
                         f"eigenvalue counts change between {p.param_name} = {P.lam:.10g} and "
                         f"{Q.lam:.10g} without a located special point (at the minimum step)")
             if out is not None:
-                value, bound, _ = out
-                sig, E, ok = self.locate(zP, tP, h, lambda pt: value(pt) - bound, value(P) - bound,
-                                         value(Q) - bound)
+                value, bound = out[:2]
+                end = self.end_on_bound(zP, tP, out[3], bound) if o.correct_on_bound else None
+                if end is not None:
+                    sig, E, ok = end
+                else:
+                    sig, E, ok = self.locate(zP, tP, h, lambda pt: value(pt) - bound, value(P) - bound,
+                                             value(Q) - bound)
                 # The end point counts only where it was located on the bound: near a
                 # degenerate point the corrector can land anywhere on a long step (a
                 # circle map's tongue edge near K = 0); a shorter step approaches it.
@@ -866,7 +929,7 @@ class _Walker:
                     continue
             break
         if out is not None:
-            value, bound, _ = out
+            value, bound = out[:2]
             inside = np.sign(value(P) - bound)
             if o.detect:  # between P and the end on the bound (the whole step where there is none)
                 found = (self.find_specials(zP, tP, sig, TP, self.tests(E), (P.lam, E.lam), before) if at_bound else

@@ -31,6 +31,9 @@ HOLD_AFTER_RETRY = True
 #: polish: +7 and +5 of them); the evaluations inside long steps converge (T1' at three times its
 #: ds_max: the Hopf point could not be located from the line's starts).
 INTERPOLATE_INSIDE = POLISH_LOCATED = True
+#: A step over a bound ends on it at the point corrected there (:class:`~bifurc.continuation.ContinuationOptions`
+#: ``correct_on_bound``).
+CORRECT_ON_BOUND = True
 
 
 #: Default largest step of a fold or Hopf curve of equilibria of a flow: this part of its range of the second
@@ -68,6 +71,7 @@ def engine_options(steps: Steps, lo, hi, *, curve: bool = False, flow_branch: bo
     kw.setdefault("hold_after_retry", HOLD_AFTER_RETRY)
     kw.setdefault("interpolate_inside", INTERPOLATE_INSIDE)
     kw.setdefault("polish_located", POLISH_LOCATED)
+    kw.setdefault("correct_on_bound", CORRECT_ON_BOUND)
     o = steps.engine_options(lo, hi, **kw)
     if (curve or flow_branch) and steps.ds_max is None:
         o = replace(o, ds_max=max(o.ds_max, (hi - lo) * (CURVE_DS_MAX if curve else BRANCH_DS_MAX)))

@@ -1,5 +1,6 @@
 """Points inside an accepted step (issue 14): Newton's start from the step's cubic Hermite interpolant
-(``ContinuationOptions.interpolate_inside``) and located points polished (``polish_located``).
+(``ContinuationOptions.interpolate_inside``), located points polished (``polish_located``), the end on
+a bound corrected there (``correct_on_bound``).
 
 Truth: the unit circle's points in closed form; the fold of u^2 + lam = 0 at lam = 0; the vesicle's
 folds re-solved by scipy's ``fsolve`` on ``f = 0, det f_x = 0``.
@@ -74,6 +75,8 @@ def test_the_hermite_start_inside_a_step_is_fourth_order_on_a_circle(theta0):
         ContinuationOptions(interpolate_inside=1)
     with pytest.raises(ValueError, match="polish_located"):
         ContinuationOptions(polish_located="yes")
+    with pytest.raises(ValueError, match="correct_on_bound"):
+        ContinuationOptions(correct_on_bound=0)
 
 
 def _vesicle_fold_truth(model, sp, params):
@@ -127,3 +130,26 @@ def test_a_point_located_next_to_the_steps_start_is_polished():
         lams[polish] = pt.lam
     assert abs(lams[False]) > 1e-11  # the corrector's tolerance alone
     assert abs(lams[True]) < 1e-15
+
+
+def test_a_step_over_the_bound_ends_on_it_in_one_correction():
+    """The unit circle from (u, lam) = (1, 0) up to lam_max = 0.5: the end is (sqrt(3)/2, 1/2). Corrected
+    with lam held on the bound it is there exactly, at one correction; the root finder on the step's
+    arclength takes several and stops within its tolerance of it."""
+    calls = {"n": 0}
+
+    class Counted(Circle):
+        def residual_jacobian(self, u, lam):
+            calls["n"] += 1
+            return super().residual_jacobian(u, lam)
+
+    ends, evaluations = {}, {}
+    for on_bound in (False, True):
+        calls["n"] = 0
+        b = continuation(Counted(), options=ContinuationOptions(ds=0.2, ds_max=0.2, lam_max=0.5, direction=1,
+                                                                interpolate_inside=True, correct_on_bound=on_bound))
+        assert b.status.name == "BOUNDARY"
+        ends[on_bound], evaluations[on_bound] = (b.u[-1, 0], b.lam[-1]), calls["n"]
+        assert abs(b.lam[-1] - 0.5) < 1e-9 and abs(b.u[-1, 0] - math.sqrt(0.75)) < 1e-9
+    assert ends[True][1] == 0.5 and abs(ends[True][0] - math.sqrt(0.75)) < 1e-15
+    assert evaluations[True] < evaluations[False]
