@@ -711,7 +711,7 @@ class _Walker:
         return SpecialPoint(kind, pt.u.copy(), pt.lam, np.asarray(p.state(pt.u), float).copy(),
                             np.asarray(p.params(pt.u, pt.lam), float).copy(), index, data)
 
-    def find_specials(self, zP, tP, h, TP, TQ, lams, before=None):
+    def find_specials(self, zP, tP, h, TP, TQ, lams, before=None, ends=None):
         """Locate every sign change between P and Q: list of (sigma, kind, point, data).
 
         ``lams`` is ``(P.lam, Q.lam)``: a warning names the step by its parameter values, which
@@ -720,6 +720,8 @@ class _Walker:
         point before P, where a test is exactly 0 at P (a point that landed on the special point
         to rounding: van der Pol's eigenvalues +-i at mu = -6e-17, whose Hopf test is 0.0) and
         changes sign between ``before`` and Q: the zero at P is that crossing (located at P).
+        ``ends``: the points ``(P, Q)``, where the problem's :meth:`~ZeroProblem.may_cross` can
+        tell that a sign change is no special point (it is then not located).
         """
         found = []
         signs = zip(np.asarray(TP, float).tolist(), np.asarray(TQ, float).tolist())
@@ -729,6 +731,8 @@ class _Walker:
                 if not (c > 0 > b or c < 0 < b):
                     continue
             elif not (a > 0 > b or a < 0 < b):  # signs, not the product of two values (it may overflow)
+                continue
+            if ends is not None and i < self.n_builtin and not self.p.may_cross(name, *ends):
                 continue
             g = (lambda pt, i=i: self.test_value(pt, i))
             sig, pt, ok = self.locate(zP, tP, h, g, TP[i], TQ[i])
@@ -898,7 +902,7 @@ class _Walker:
             # a step that leaves the bounds: its special points are looked for once the end on the
             # bound is known, between P and that end (below); those past the bound are not wanted
             if o.detect and out is None:
-                found = self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam), before)
+                found = self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam), before, (P, Q))
                 if o.check_counts and not counts_ok and not self.explained(P, Q, found):
                     if h > o.ds_min * (1 + 1e-12):
                         counters["rejected"] += 1
@@ -932,8 +936,8 @@ class _Walker:
             value, bound = out[:2]
             inside = np.sign(value(P) - bound)
             if o.detect:  # between P and the end on the bound (the whole step where there is none)
-                found = (self.find_specials(zP, tP, sig, TP, self.tests(E), (P.lam, E.lam), before) if at_bound else
-                         self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam), before))
+                found = (self.find_specials(zP, tP, sig, TP, self.tests(E), (P.lam, E.lam), before, (P, E))
+                         if at_bound else self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam), before, (P, Q)))
             for sg, name, pt, data in found:
                 # before the bound along the step, and on the branch's side of it (a point located
                 # near a degenerate end can land a little past the bound: it is not on the branch)

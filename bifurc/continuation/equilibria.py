@@ -156,6 +156,21 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
     def refine_special(self, kind, point: PointData):
         return refine_bp(self, kind, point)
 
+    def may_cross(self, kind, previous: PointData, point: PointData) -> bool:
+        """False for a Hopf test that changes sign between two points whose eigenvalues are all real
+        (:mod:`bifurc.spectrum`'s ``imag_tol``) with the same stability counts: a Hopf point there
+        would need the eigenvalues to turn complex and back inside the step and cross with the count
+        changing by two, so the zero of the test (a sum of two real eigenvalues) is a neutral saddle,
+        which :meth:`accept_special` rejects after locating it (the vesicle's saddle branch in T1:
+        9 corrected points saved)."""
+        if kind != "HB":
+            return True
+        for pt in (previous, point):
+            ev = pt.eigenvalues
+            if ev is None or any(abs(v.imag) > self.imag_tol * (1.0 + abs(v)) for v in np.asarray(ev).tolist()):
+                return True
+        return self.stability_counts(previous) != self.stability_counts(point)
+
     def curve_problem(self, sp, second: str, kind: str, first_range=None):
         """The fold or Hopf curve through ``sp`` in ``(param, second)`` (:mod:`bifurc.continuation.curves`)."""
         from .curves import CurveProblem, FlowPoints

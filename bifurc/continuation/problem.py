@@ -123,6 +123,13 @@ class ZeroProblem:
         coefficient). The engine calls it for the generic points too.
     refine_special(kind, point) -> (u, lam) or None
         Optional Newton solve of an extended system after location by secant.
+    may_cross(kind, previous, point) -> bool
+        Whether the sign change of the test ``kind`` between two points can be a
+        special point that :meth:`accept_special` would confirm (default True):
+        False where the two points already show it cannot (equilibria: a Hopf
+        test that changes sign between two points whose eigenvalues are all real,
+        with the same stability counts, is a neutral saddle), so that it is not
+        located only to be rejected.
     update(point) -> bool or None
         Called by the engine after each accepted point (and the start), for
         problems that adapt auxiliary data between points (e.g. the border
@@ -232,6 +239,9 @@ class ZeroProblem:
 
     def refine_special(self, kind: str, point: PointData):
         return None
+
+    def may_cross(self, kind: str, previous: PointData, point: PointData) -> bool:
+        return True
 
     def update(self, point: PointData):
         return None
