@@ -652,14 +652,14 @@ class _Walker:
         where it meets the bound (:attr:`ContinuationOptions.correct_on_bound`); ``sigma`` is E's
         arclength along the step (its border coordinate). None where that correction does not
         converge inside the domain, lands farther than a quarter of the step from its start, or
-        outside the step: the root finder locates it then.
+        outside the step, and where P is on the bound: the root finder locates it then.
         """
         at = self.hermite(zP, tP)
         if at is None:
             return None
         zQ = self.step_end[0].z
         vP, vQ = float(zP[k]), float(zQ[k])
-        if vQ == vP:
+        if vQ == vP or vP == bound:  # P on the bound (a walk that starts there): the root finder's zero end
             return None
         f = [0.0] * len(zP)
         f[k] = 1.0
@@ -669,8 +669,8 @@ class _Walker:
         e = np.zeros_like(zP)
         e[k] = 1.0 / self.w[k]  # the border w e . (z - z0) = 0 holds z[k] on the bound
         z, res = self.correct(z0, e)
-        if not res.converged or self.valid(z) or z[k] != bound:
-            return None
+        if not res.converged or self.valid(z) or abs(z[k] - bound) > 1e-12 * (1.0 + abs(bound)):
+            return None  # the border holds z[k] there (to the elimination's rounding)
         wt = self.w * tP
         sig = float(wt @ (z - zP)) / float(wt @ tP)
         chord = math.sqrt(float(((self.w * (zQ - zP)) ** 2).sum()))
