@@ -192,6 +192,33 @@ class ContinuationOptions:
         residual fails the correction at once and the step is retried at
         half the length, where the damped corrector would first crawl
         through up to ``max_halvings`` more residuals per iteration.
+    interpolate_inside : bool
+        Newton's start at arclength ``sigma`` inside an accepted step (the
+        evaluations that locate a special point or the end on a bound) is
+        the cubic Hermite interpolant of the step's two ends and their
+        tangents (error O(h^4)), not the line ``z_P + sigma t_P`` (error
+        O(h^2)): fewer iterations per evaluation, and evaluations that
+        converge inside a long step (False: the line). Problems with their
+        own ``newton_start`` keep it.
+    polish_located : bool
+        A point corrected inside a step (the evaluations that locate special
+        points and ends on a bound) whose residual is above ``1e-3`` of the
+        corrector's tolerance is corrected again from itself to that (its
+        round-off counting as converged), so that what is printed does not
+        depend on how close to ``newton.tol`` an evaluation happened to stop
+        (a prediction next to the step's start can be taken as it is): at a
+        fold the parameter moves with the residual (a fold of the vesicle
+        moved by 8e-10 between two step controls at the residual 1e-10).
+        Most corrections end far below that (Newton's last step squares the
+        residual) and cost nothing more.
+    correct_on_bound : bool
+        A step that leaves the bounds ends on the bound it crosses first at
+        the point corrected with that quantity held on the bound, from the
+        step's Hermite interpolant where it meets the bound: one correction,
+        and exactly on the bound, where the root finder on the step's
+        arclength takes several and stops within ``1e-6`` of it (False, or
+        where that correction fails or lands far from its start: the root
+        finder).
     """
 
     ds: float = 0.01
@@ -214,8 +241,14 @@ class ContinuationOptions:
     user_points: tuple = ()
     corrector_halvings: int | None = None
     hold_after_retry: bool = False
+    interpolate_inside: bool = False
+    polish_located: bool = False
+    correct_on_bound: bool = False
 
     def __post_init__(self):
+        for name in ("interpolate_inside", "polish_located", "correct_on_bound"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"ContinuationOptions.{name} = {getattr(self, name)!r}; expected True or False")
         if not isinstance(self.hold_after_retry, bool):
             raise ValueError(f"ContinuationOptions.hold_after_retry = {self.hold_after_retry!r}; expected True or False")
         if not (self.corrector_halvings is None or (isinstance(self.corrector_halvings, int)
@@ -274,6 +307,20 @@ def _corrector_options(o: ContinuationOptions) -> NewtonOptions:
     return _CORRECTOR[key]
 
 
+#: A located point is polished (``ContinuationOptions.polish_located``) to this fraction of the corrector's tolerance.
+_POLISH = 1e-3
+
+
+def _polish_options(o: ContinuationOptions) -> NewtonOptions:
+    """The corrector's options for polishing a located point: ``_POLISH`` of its tolerance, its
+    tolerance as the round-off level (a residual there that a full step cannot improve is converged)."""
+    c = _corrector_options(o)
+    key = ("polish", c)
+    if key not in _CORRECTOR:
+        _CORRECTOR[key] = replace(c, tol=c.tol * _POLISH, noise=max(c.noise, c.tol))
+    return _CORRECTOR[key]
+
+
 def _lam_of(pt) -> float:
     return pt.lam
 
@@ -285,26 +332,27 @@ def _unknown_of(i: int):
 
 
 def _first_bound_crossed(P, Q, o, p):
-    """``(value, bound, name)`` of the bound that the step from ``P`` to ``Q`` crosses first, or None
-    where ``Q`` is inside them all: ``lam``'s bounds and the problem's :meth:`unknown_bounds`.
+    """``(value, bound, name, k)`` of the bound that the step from ``P`` to ``Q`` crosses first, or None
+    where ``Q`` is inside them all: ``lam``'s bounds and the problem's :meth:`unknown_bounds`
+    (``k``: the bounded entry of ``z = (u, lam)``).
 
     A step may leave through two bounds at once (a long step of a curve near the corner of its
     two ranges); its end is on the one the line ``P -> Q`` meets first, not on whichever is
     checked first: past the other the curve is already outside its range.
     """
-    crossed = []  # (the fraction of the step where the line P -> Q meets the bound, value, bound, name)
-    for value, lo, hi, name in ((_lam_of, o.lam_min, o.lam_max, p.param_name),
-                                *((_unknown_of(i), lo, hi, name) for i, lo, hi, name in p.unknown_bounds())):
+    crossed = []  # (the fraction of the step where the line P -> Q meets the bound, value, bound, name, k)
+    for value, lo, hi, name, k in ((_lam_of, o.lam_min, o.lam_max, p.param_name, p.n),
+                                   *((_unknown_of(i), lo, hi, name, i) for i, lo, hi, name in p.unknown_bounds())):
         q = value(Q)
         if lo <= q <= hi:
             continue
         bound = hi if q > hi else lo
         a = value(P)
-        crossed.append(((bound - a) / (q - a) if q != a else 0.0, value, bound, name))
+        crossed.append(((bound - a) / (q - a) if q != a else 0.0, value, bound, name, k))
     if not crossed:
         return None
-    _, value, bound, name = min(crossed, key=lambda c: c[0])
-    return value, bound, name
+    _, value, bound, name, k = min(crossed, key=lambda c: c[0])
+    return value, bound, name, k
 
 
 class _Walker:
@@ -340,16 +388,19 @@ class _Walker:
         F, Ju, Jl = self.p.residual_jacobian(z[:-1], z[-1])
         return np.asarray(F, float), np.asarray(Ju, float), np.asarray(Jl, float).reshape(-1)
 
-    def correct(self, z_pred, t, z_start=None):
+    def correct(self, z_pred, t, z_start=None, newton_options=None):
         """Newton on [F; w t . (z - z_pred)] = 0 from ``z_start`` (default ``z_pred``); returns (z, NewtonResult).
+
+        ``newton_options``: the corrector's options (default :func:`_corrector_options`).
 
         ``z_start`` comes from the problem's ``newton_start(points, s, sigma, w, end)`` hook where it has one
         (cycles, whose evaluations integrate the orbit; ``end``: ``(Q, h)`` inside the step to ``Q``).
         """
         wt = self.w * t
         n = self.p.n
+        no = _corrector_options(self.o) if newton_options is None else newton_options
         if self.rows:
-            return self.correct_rows(z_pred, wt, z_start)
+            return self.correct_rows(z_pred, wt, z_start, no)
 
         def fun_jac(z):  # [F; wt.(z - z_pred)] and its Jacobian, filled in place of stacking
             F, Ju, Jl = self.p.residual_jacobian(z[:-1], z[-1])
@@ -364,16 +415,16 @@ class _Walker:
 
         z0 = z_pred if z_start is None else z_start
         if self.own_corrector is not None:  # the problem's own (cycles: steps on flows without variational equations)
-            res = self.own_corrector(fun_jac, z0, z_pred, wt, _corrector_options(self.o),
+            res = self.own_corrector(fun_jac, z0, z_pred, wt, no,
                                      self.walk_now.points if self.walk_now is not None else (), self.step_end)
         else:
-            res = newton(None, None, z0, _corrector_options(self.o), fun_jac=fun_jac)
+            res = newton(None, None, z0, no, fun_jac=fun_jac)
         if not res.converged and res.status.name == "SINGULAR" and res.residual <= self.o.newton.tol:
             # the prediction already solves the system (exactly at a singular point)
             res = replace(res, status=type(res.status).CONVERGED)
         return res.x, res
 
-    def correct_rows(self, z_pred, wt, z_start=None):
+    def correct_rows(self, z_pred, wt, z_start=None, newton_options=None):
         """:meth:`correct` on Python floats (:func:`~bifurc.newton.newton_rows`): the same corrector for
         a problem with a few unknowns and a cheap residual (``problem.rows_corrector``), whose
         iterations would otherwise be mostly numpy's overhead on arrays of three or four entries."""
@@ -387,7 +438,7 @@ class _Walker:
             return G, rows
 
         res = newton_rows(fun_jac, zp if z_start is None else np.asarray(z_start, float).tolist(),
-                          _corrector_options(self.o))
+                          _corrector_options(self.o) if newton_options is None else newton_options)
         if not res.converged and res.status.name == "SINGULAR" and res.residual <= self.o.newton.tol:
             res = replace(res, status=type(res.status).CONVERGED)  # as in correct()
         return res.x, res
@@ -531,10 +582,108 @@ class _Walker:
     # -- special points ----------------------------------------------------
     def point_on_step(self, zP, tP, sigma):
         """Corrected point at arclength ``sigma`` from zP along tP, or None."""
-        z, res = self.correct(zP + sigma * tP, tP, self.start_of(sigma, self.step_end))
+        z0 = self.start_of(sigma, self.step_end)
+        if z0 is None and self.o.interpolate_inside and self.start_hook is None:
+            z0 = self.inside_start(zP, tP, sigma)
+        z, res = self.correct(zP + sigma * tP, tP, z0)
+        if res.converged and self.o.polish_located and res.residual > _POLISH * _corrector_options(self.o).tol:
+            z, res = self.polish(zP + sigma * tP, tP, z, res)
         if not res.converged or self.valid(z):
             return None
         return self.make_point(z, tP, res)
+
+    def hermite(self, zP, tP):
+        """The cubic Hermite interpolant of the step from ``(zP, tP)`` to ``self.step_end = (Q, h)``: a
+        function ``tau -> (z(tau), z'(tau))`` (lists) on [0, 1] with end slopes ``L t`` (``L`` the step's
+        weighted chord; the tangents are unit in the weighted norm), or None where there is no step end.
+        On Python floats: a few entries."""
+        if self.step_end is None:
+            return None
+        Q = self.step_end[0]
+        a, b = zP.tolist(), Q.u.tolist()
+        b.append(Q.lam)
+        ta, tb = tP.tolist(), Q.tangent.tolist()
+        L = math.sqrt(sum([(w * (y - x)) ** 2 for w, x, y in zip(self.wl, a, b)]))
+        if L == 0:
+            return None
+
+        def at(tau):
+            t2, t3 = tau * tau, tau * tau * tau
+            c = (2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + tau) * L, -2 * t3 + 3 * t2, (t3 - t2) * L)
+            d = (6 * t2 - 6 * tau, (3 * t2 - 4 * tau + 1) * L, -6 * t2 + 6 * tau, (3 * t2 - 2 * tau) * L)
+            return ([c[0] * x + c[1] * s + c[2] * y + c[3] * r for x, s, y, r in zip(a, ta, b, tb)],
+                    [d[0] * x + d[1] * s + d[2] * y + d[3] * r for x, s, y, r in zip(a, ta, b, tb)])
+        return at
+
+    @staticmethod
+    def _tau_where(at, f, target, tau):
+        """``tau`` in [0, 1] where ``f(z(tau)) = target`` for a linear ``f`` (a list of coefficients) on the
+        cubic ``at``: two Newton steps from ``tau``."""
+        for _ in range(2):
+            z, dz = at(tau)
+            c = sum([a * b for a, b in zip(f, z)])
+            dc = sum([a * b for a, b in zip(f, dz)])
+            if dc == 0:
+                break
+            tau = min(max(tau - (c - target) / dc, 0.0), 1.0)
+        return tau
+
+    def inside_start(self, zP, tP, sigma):
+        """The step's Hermite interpolant (:meth:`hermite`) where it crosses the border
+        ``w t_P . (z - z_P - sigma t_P) = 0`` (None where there is no step end); ``tau`` from the
+        linear guess ``sigma / c_Q`` (``c`` the border's coordinate ``w t_P . (z - z_P)``)."""
+        at = self.hermite(zP, tP)
+        if at is None:
+            return None
+        wt = (self.w * tP).tolist()
+        cQ = sum([c * (y - x) for c, x, y in zip(wt, zP.tolist(), at(1.0)[0])])
+        if cQ <= 0:
+            return None
+        target = sigma * sum([c * t for c, t in zip(wt, tP.tolist())])
+        zl = zP.tolist()
+        f = wt  # c(z) = wt . z - wt . zP: the target shifted by wt . zP
+        shift = sum([c * x for c, x in zip(wt, zl)])
+        tau = self._tau_where(at, f, target + shift, min(max(target / cQ, 0.0), 1.0))
+        return np.array(at(tau)[0])
+
+    def end_on_bound(self, zP, tP, k, bound):
+        """``(sigma, E, True)``: the branch's point E with ``z[k]`` on ``bound`` inside the step to
+        ``self.step_end``, corrected with ``z[k]`` held there from the step's Hermite interpolant
+        where it meets the bound (:attr:`ContinuationOptions.correct_on_bound`); ``sigma`` is E's
+        arclength along the step (its border coordinate). None where that correction does not
+        converge inside the domain, lands farther than a quarter of the step from its start, or
+        outside the step, and where P is on the bound: the root finder locates it then.
+        """
+        at = self.hermite(zP, tP)
+        if at is None:
+            return None
+        zQ = self.step_end[0].z
+        vP, vQ = float(zP[k]), float(zQ[k])
+        if vQ == vP or vP == bound:  # P on the bound (a walk that starts there): the root finder's zero end
+            return None
+        f = [0.0] * len(zP)
+        f[k] = 1.0
+        tau = self._tau_where(at, f, bound, min(max((bound - vP) / (vQ - vP), 0.0), 1.0))
+        z0 = np.array(at(tau)[0])
+        z0[k] = bound
+        e = np.zeros_like(zP)
+        e[k] = 1.0 / self.w[k]  # the border w e . (z - z0) = 0 holds z[k] on the bound
+        z, res = self.correct(z0, e)
+        if not res.converged or self.valid(z) or abs(z[k] - bound) > 1e-12 * (1.0 + abs(bound)):
+            return None  # the border holds z[k] there (to the elimination's rounding)
+        wt = self.w * tP
+        sig = float(wt @ (z - zP)) / float(wt @ tP)
+        chord = math.sqrt(float(((self.w * (zQ - zP)) ** 2).sum()))
+        if not (0.0 < sig <= self.step_end[1] * (1 + 1e-12)) or \
+                math.sqrt(float(((self.w * (z - z0)) ** 2).sum())) > 0.25 * chord:
+            return None
+        return sig, self.make_point(z, tP, res), True
+
+    def polish(self, z_pred, tP, z, res):
+        """``(z, res)``, a converged correction of ``z_pred`` with border ``tP``, corrected again from ``z``
+        with :func:`_polish_options`; as it was where that does not converge."""
+        z2, res2 = self.correct(z_pred, tP, z, _polish_options(self.o))
+        return (z2, res2) if res2.converged else (z, res)
 
     def start_of(self, sigma, end=None):
         """Newton's start at arclength ``sigma`` from the walk's last point (``end``: inside the step to it)."""
@@ -562,17 +711,28 @@ class _Walker:
         return SpecialPoint(kind, pt.u.copy(), pt.lam, np.asarray(p.state(pt.u), float).copy(),
                             np.asarray(p.params(pt.u, pt.lam), float).copy(), index, data)
 
-    def find_specials(self, zP, tP, h, TP, TQ, lams):
+    def find_specials(self, zP, tP, h, TP, TQ, lams, before=None, ends=None):
         """Locate every sign change between P and Q: list of (sigma, kind, point, data).
 
         ``lams`` is ``(P.lam, Q.lam)``: a warning names the step by its parameter values, which
         stay right when the two directions' walks are merged into one branch (their point
-        numbers do not: the backward walk is reversed and renumbered).
+        numbers do not: the backward walk is reversed and renumbered). ``before``: the walk's
+        point before P, where a test is exactly 0 at P (a point that landed on the special point
+        to rounding: van der Pol's eigenvalues +-i at mu = -6e-17, whose Hopf test is 0.0) and
+        changes sign between ``before`` and Q: the zero at P is that crossing (located at P).
+        ``ends``: the points ``(P, Q)``, where the problem's :meth:`~ZeroProblem.may_cross` can
+        tell that a sign change is no special point (it is then not located).
         """
         found = []
         signs = zip(np.asarray(TP, float).tolist(), np.asarray(TQ, float).tolist())
         for i, (name, (a, b)) in enumerate(zip(self.test_names, signs)):
-            if not (a > 0 > b or a < 0 < b):  # signs, not the product of two values (it may overflow)
+            if a == 0.0 and b != 0.0 and before is not None:
+                c = self.test_value(before, i)
+                if not (c > 0 > b or c < 0 < b):
+                    continue
+            elif not (a > 0 > b or a < 0 < b):  # signs, not the product of two values (it may overflow)
+                continue
+            if ends is not None and i < self.n_builtin and not self.p.may_cross(name, *ends):
                 continue
             g = (lambda pt, i=i: self.test_value(pt, i))
             sig, pt, ok = self.locate(zP, tP, h, g, TP[i], TQ[i])
@@ -688,6 +848,7 @@ class _Walker:
         """
         o, p = self.o, self.p
         P, TP, h, counts_ok = walk.points[-1], walk.TP, walk.h, walk.counts_ok
+        before = walk.points[-2] if len(walk.points) > 1 else None  # see find_specials
         zP, tP = P.z, P.tangent
         n_rec = len(walk.points)
         s = walk.s[-1]
@@ -741,7 +902,7 @@ class _Walker:
             # a step that leaves the bounds: its special points are looked for once the end on the
             # bound is known, between P and that end (below); those past the bound are not wanted
             if o.detect and out is None:
-                found = self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam))
+                found = self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam), before, (P, Q))
                 if o.check_counts and not counts_ok and not self.explained(P, Q, found):
                     if h > o.ds_min * (1 + 1e-12):
                         counters["rejected"] += 1
@@ -753,9 +914,13 @@ class _Walker:
                         f"eigenvalue counts change between {p.param_name} = {P.lam:.10g} and "
                         f"{Q.lam:.10g} without a located special point (at the minimum step)")
             if out is not None:
-                value, bound, _ = out
-                sig, E, ok = self.locate(zP, tP, h, lambda pt: value(pt) - bound, value(P) - bound,
-                                         value(Q) - bound)
+                value, bound = out[:2]
+                end = self.end_on_bound(zP, tP, out[3], bound) if o.correct_on_bound else None
+                if end is not None:
+                    sig, E, ok = end
+                else:
+                    sig, E, ok = self.locate(zP, tP, h, lambda pt: value(pt) - bound, value(P) - bound,
+                                             value(Q) - bound)
                 # The end point counts only where it was located on the bound: near a
                 # degenerate point the corrector can land anywhere on a long step (a
                 # circle map's tongue edge near K = 0); a shorter step approaches it.
@@ -768,11 +933,11 @@ class _Walker:
                     continue
             break
         if out is not None:
-            value, bound, _ = out
+            value, bound = out[:2]
             inside = np.sign(value(P) - bound)
             if o.detect:  # between P and the end on the bound (the whole step where there is none)
-                found = (self.find_specials(zP, tP, sig, TP, self.tests(E), (P.lam, E.lam)) if at_bound else
-                         self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam)))
+                found = (self.find_specials(zP, tP, sig, TP, self.tests(E), (P.lam, E.lam), before, (P, E))
+                         if at_bound else self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam), before, (P, Q)))
             for sg, name, pt, data in found:
                 # before the bound along the step, and on the branch's side of it (a point located
                 # near a degenerate end can land a little past the bound: it is not on the branch)
