@@ -9,39 +9,16 @@ import math
 
 import numpy as np
 import pytest
-from scipy.optimize import fsolve
 
 import bifurc
-from bifurc.continuation import PALC, ContinuationOptions, ZeroProblem, continuation
+from bifurc.continuation import PALC, ContinuationOptions, continuation
 from bifurc.continuation.engine import _Walker
 from bifurc.continuation.equilibria import EquilibriumProblem
 from bifurc.continuation.problem import PointData
-
-
-class Circle(ZeroProblem):
-    """u^2 + lam^2 = 1."""
-    n = 1
-    u0 = [1.0]
-    lam0 = 0.0
-
-    def residual(self, u, lam):
-        return np.array([u[0] ** 2 + lam ** 2 - 1])
-
-    def jacobian(self, u, lam):
-        return np.array([[2 * u[0]]]), np.array([2 * lam])
-
-
-class Fold(ZeroProblem):
-    """u^2 + lam = 0: fold at (0, 0)."""
-    n = 1
-    u0 = [1.0]
-    lam0 = -1.0
-
-    def residual(self, u, lam):
-        return np.array([u[0] ** 2 + lam])
-
-    def jacobian(self, u, lam):
-        return np.array([[2 * u[0]]]), np.array([1.0])
+# the closed-form zero problems of the engine's tests and its fsolve fold (tests/ is importable:
+# tests/conftest.py)
+from continuation.test_engine import Circle, Fold
+from run.test_equilibrium_steps import _fsolve_fold as _vesicle_fold_truth
 
 
 def _on_circle(theta):
@@ -77,19 +54,6 @@ def test_the_hermite_start_inside_a_step_is_fourth_order_on_a_circle(theta0):
         ContinuationOptions(polish_located="yes")
     with pytest.raises(ValueError, match="correct_on_bound"):
         ContinuationOptions(correct_on_bound=0)
-
-
-def _vesicle_fold_truth(model, sp, params):
-    p = model.param_vector(params)
-    k = model.param_index("eta_in")
-
-    def F(z):
-        q = p.copy()
-        q[k] = z[-1]
-        return np.append(model.numeric.f(z[:-1], q), np.linalg.det(model.numeric.J(z[:-1], q)))
-    z, _, ier, msg = fsolve(F, np.append(sp.state, sp.lam) + 1e-6, xtol=1e-14, full_output=True)
-    assert ier == 1, msg
-    return z
 
 
 def test_the_vesicles_folds_located_from_hermite_starts_do_not_depend_on_the_step_control():
