@@ -37,7 +37,9 @@ keeps the environment as it is. ``--baseline DIR`` also times another checkout (
 before the speed work, ``git archive <commit> | tar -x -C DIR``) in the same rounds,
 alternating with this one, so that before/after ratios compare like with like.
 
-The machine may be shared: wall times are upper bounds; CPU times are the fairer measure.
+The machine may be shared: wall times are upper bounds; CPU times are the fairer measure. Its speed
+also moves with its host: the report ends with a fixed Python loop's time before and after the
+rounds and the share of CPU time the host stole meanwhile (``/proc/stat``), to read the timings by.
 Outputs: ``analyses/bench/out/vs_auto.{md,json}`` (or ``--out DIR``).
 """
 from __future__ import annotations
@@ -254,6 +256,34 @@ def _points(doc):
 SECTION_NAME = "vs_auto"
 
 
+def _cpu_ticks():
+    """``(steal, total)`` jiffies of all CPUs since boot (Linux ``/proc/stat``), or None elsewhere."""
+    try:
+        with open("/proc/stat") as f:
+            fields = [int(v) for v in f.readline().split()[1:]]
+    except (OSError, ValueError):
+        return None
+    return (fields[7] if len(fields) > 7 else 0), sum(fields[:8])
+
+
+def reference_loop(n: int = 2_000_000) -> float:
+    """Seconds of a fixed pure-Python loop (median of 3): this machine's speed at the moment.
+
+    The same code measured at two times of one session differed twofold (T2's process wall 0.33 s
+    and 0.19 s ten minutes apart, the same checkout, load below 1): the virtual machine's host
+    lends its cores unevenly (steal time). Read the timings beside this number and the steal share:
+    AUTO's figures (issue 14) came from a machine of this kind at one such moment.
+    """
+    times = []
+    for _ in range(3):
+        t = time.perf_counter()
+        s = 0
+        for i in range(n):
+            s += i
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
 def run(quick: bool = False):
     """The benchmark as a report section (:class:`bifurc.bench.Section`; see :func:`measure`)."""
     sys.path.insert(0, str(ROOT))
@@ -305,7 +335,8 @@ def measure(quick: bool = False, rounds: int | None = None, out_dir: Path | None
     _PYCACHE["dir"] = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-pyc-")) if bytecode else None
     out_dir = Path(out_dir or Path(__file__).with_name("out"))
     out_dir.mkdir(parents=True, exist_ok=True)
-    res = {"rounds": rounds, "tasks": {}, "import": {}}
+    res = {"rounds": rounds, "tasks": {}, "import": {}, "machine": {"reference_loop_s": [reference_loop()]}}
+    ticks0 = _cpu_ticks()
     warm = Path(tempfile.mkdtemp(prefix="bifurc-vs-auto-warm-"))
     try:
         docs = {}
@@ -359,6 +390,11 @@ def measure(quick: bool = False, rounds: int | None = None, out_dir: Path | None
         if _PYCACHE["dir"] is not None:
             shutil.rmtree(_PYCACHE["dir"], ignore_errors=True)
 
+    mach = res["machine"]
+    mach["reference_loop_s"].append(reference_loop())
+    ticks1 = _cpu_ticks()
+    if ticks0 and ticks1 and ticks1[1] > ticks0[1]:
+        mach["steal_share"] = (ticks1[0] - ticks0[0]) / (ticks1[1] - ticks0[1])
     values = {t: strip_timings(d) for t, d in docs.items()}
     if record:
         REFERENCE.write_text(json.dumps(values, indent=1) + "\n")
@@ -411,6 +447,10 @@ def measure(quick: bool = False, rounds: int | None = None, out_dir: Path | None
         lines.append(f"load average at the end: {load[0]:.1f} on {os.cpu_count()} CPUs")
     except OSError:
         pass
+    loops = mach["reference_loop_s"]
+    lines.append(f"machine speed: reference loop (`reference_loop`, 2e6 Python additions) {loops[0]:.3f} s before, "
+                 f"{loops[1]:.3f} s after" + (f"; CPU time stolen by the host during the run: "
+                                              f"{100 * mach['steal_share']:.1f}%" if "steal_share" in mach else ""))
     text = "\n".join(lines) + "\n"
     (out_dir / "vs_auto.md").write_text(text)
     (out_dir / "vs_auto.json").write_text(json.dumps(res, indent=1) + "\n")
