@@ -938,11 +938,14 @@ class _Walker:
             if o.detect:  # between P and the end on the bound (the whole step where there is none)
                 found = (self.find_specials(zP, tP, sig, TP, self.tests(E), (P.lam, E.lam), before, (P, E))
                          if at_bound else self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam), before, (P, Q)))
+            # before the bound along the step, and on the branch's side of it (a point located
+            # near a degenerate end can land a little past the bound: it is not on the branch)
+            before_bound = sig if E is not None else h
+            found = [f for f in found if f[0] < before_bound and np.sign(value(f[2]) - bound) != -inside]
+        stops = [f for f in found if f[1] == "UZ" and f[3].get("stop")]
+        if out is not None and not stops:  # a stop value before the bound ends the branch there (below)
             for sg, name, pt, data in found:
-                # before the bound along the step, and on the branch's side of it (a point located
-                # near a degenerate end can land a little past the bound: it is not on the branch)
-                if sg < (sig if E is not None else h) and np.sign(value(pt) - bound) != -inside:
-                    walk.specials.append(self.special(name, pt, n_rec - 1, data))
+                walk.specials.append(self.special(name, pt, n_rec - 1, data))
             if at_bound:
                 walk.points.append(E)
                 walk.s.append(s + sig)
@@ -952,7 +955,6 @@ class _Walker:
             if not at_bound:
                 msg += f" (the point on the bound did not converge; last point at {P.lam:.10g})"
             return walk.end(BranchStatus.BOUNDARY, msg)
-        stops = [f for f in found if f[1] == "UZ" and f[3].get("stop")]
         if stops:  # the branch ends at the first stop value inside the step (AUTO's UZSTOP)
             sg0, _, E, d0 = stops[0]
             for sg, name, pt, data in found:

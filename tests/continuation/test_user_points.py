@@ -57,3 +57,20 @@ def test_cli_at_and_stop_at(capsys):
     with pytest.raises(SystemExit) as e:
         main(["continue", "brusselator", "--vary", "B", "--range", "0.5:3", "--at", "B"])
     assert e.value.code == 2
+
+
+@pytest.mark.parametrize("direction, stop", [(1, 3.75), (-1, 0.55)])
+def test_a_stop_value_inside_the_step_that_reaches_the_bound_ends_the_branch_there(direction, stop):
+    """A stop value between the last point and the range's bound (the step that leaves the range
+    passes it first) ends the branch at the stop value, as one further from the bound does; the bound
+    is not reached. Truth: the Brusselator's equilibrium (A, B/A) at the stop value."""
+    m = bifurc.load_model("brusselator")
+    prob = EquilibriumProblem(m, "B", {"A": 1.5, "B": 2.0}, [1.5, 2.0 / 1.5])
+    # steps of ~0.33 in B from B = 2: ... 3.664 -> 3.997 (past 3.8) and 1.002 -> 0.669 -> 0.336 (past 0.5)
+    opts = ContinuationOptions(direction=direction, lam_min=0.5, lam_max=3.8, ds=0.4, ds_max=0.4,
+                               user_points=(UserPoint("B", stop, stop=True),))
+    br = continuation(prob, options=opts)
+    assert br.status == Status.USER_STOP, br.message
+    assert abs(br.lam[-1] - stop) < 1e-10 and np.allclose(br.state[-1], [1.5, stop / 1.5], atol=1e-10)
+    assert [sp.kind for sp in br.special_points if sp.kind in ("UZ", "EP")][-1] == "UZ"
+    assert all(abs(sp.lam - stop) > 1e-3 for sp in br.special_points if sp.kind == "EP")
