@@ -38,6 +38,7 @@ curves; LPPD and PDNS on PD curves. Their ``data``: ``period``,
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 
 import numpy as np
@@ -137,6 +138,8 @@ class CycleCurveProblem(ZeroProblem):
         self.crossings = dict(self.CODIM2[kind])
         self.i1 = base.index
         self.i2 = self.model.param_index(second)
+        #: the two parameters of the curve: its variational flows differentiate in these only
+        self.pair = (self.i1, self.i2)
         self.param_name = second
         self.first_name = base.param_name
         self.param_names = base.param_names
@@ -225,10 +228,10 @@ class CycleCurveProblem(ZeroProblem):
             if self.kind_name == "NS":
                 along = None
                 if isinstance(d, DirectionalDerivatives):
-                    sys_, h, cols = self.base.sys, e["T"] / self.base.N, [self.i1, self.i2]
+                    sys_, h = self.base.sys, e["T"] / self.base.N
 
                     def along(s, direction):
-                        return along_direction(sys_, e["X"][s], h, e["p"], cols, e["Phis"][s], e["dp"][s],
+                        return along_direction(sys_, e["X"][s], h, e["p"], self.pair, e["Phis"][s], e["dp"][s],
                                                direction, self.fd_step)
                 grad = ns_gradient(d, e["X"], e["p"], num.J, num.Jp, self.base.sys.f, along=along)
             else:
@@ -264,31 +267,28 @@ class CycleCurveProblem(ZeroProblem):
             why = basic_violation(u, lam, zip(self._params, (u[-1], lam)))
             if why:
                 raise IntegrationError(why)
-            d = segment_derivatives(b.sys, u[:-1], p, (self.i1, self.i2))
-            dp = np.zeros((b.N, b.n_states, len(p)))
-            dp[:, :, [self.i1, self.i2]] = d.dp
+            d = segment_derivatives(b.sys, u[:-1], p, self.pair)
             X, T = b.sys.unpack(u[:-1])
-            e = {"p": p, "X": X, "T": T, "ends": d.ends, "Phis": d.Phis, "dp": dp, "w": u[:-1]}
-        else:
-            e = self._eval(u, lam, params=True)
+            e = {"p": p, "X": X, "T": T, "ends": d.ends, "Phis": d.Phis, "dp": d.dp, "w": u[:-1]}
+        else:  # the sensitivities of the two parameters only (dp: (N, n, 2), in pair order)
+            e = self._eval(u, lam, params=self.pair)
         c, x_ref = self.phase
         if self.gradient == "directional" and self.borders is not None:
             # LPC, PD: g, v, w from one bordered solve, then dA along v
             A = self._matrix(e["Phis"], self._shoot_jac(e))
             v, _, g = self.borders.solve(A)
-            d = directional_derivatives(b.sys, e["w"], e["p"], (self.i1, self.i2), e["ends"], e["Phis"],
+            d = directional_derivatives(b.sys, e["w"], e["p"], self.pair, e["ends"], e["Phis"],
                                         e["dp"], v[:b.N * b.n_states], step=self.fd_step)
         else:
             g = self._g(e)
             if self.gradient == "directional":  # NS: the directions come out of the gradient itself
-                d = DirectionalDerivatives(e["ends"], e["Phis"], e["dp"][:, :, [self.i1, self.i2]], None, None,
-                                           None, (self.i1, self.i2), b.N)
+                d = DirectionalDerivatives(e["ends"], e["Phis"], e["dp"], None, None, None, self.pair, b.N)
         F = np.concatenate((b.sys.matching(e["w"], e["ends"]), [c @ (e["X"][0] - x_ref)], [g]))
         J = np.zeros((self.n, self.n))
         J[:self.m, :self.m] = self._shoot_jac(e)
-        J[:self.m - 1, self.m] = e["dp"][:, :, self.i1].reshape(-1)
+        J[:self.m - 1, self.m] = e["dp"][:, :, 0].reshape(-1)  # d/dp1
         Jl = np.zeros(self.n)
-        Jl[:self.m - 1] = e["dp"][:, :, self.i2].reshape(-1)
+        Jl[:self.m - 1] = e["dp"][:, :, 1].reshape(-1)  # d/dlam
         J[-1], Jl[-1] = self.defining_gradient(u, lam, g, d, e)
         return F, J, Jl
 
@@ -463,8 +463,14 @@ def continue_cycle_curve(base: "CycleContinuationProblem", sp: SpecialPoint, sec
         options = default_options(second_range, dict(CYCLE_STEPS, **option_kw))
     elif options.newton == ContinuationOptions().newton:  # the engine's default: the curves' own
         options = dataclasses.replace(options, newton=CYCLE_NEWTON)
-    base, sp = fit_segments(base, sp)
-    prob = CycleCurveProblem(base, sp, second, sp.kind, first_range=first_range, gradient=gradient)
-    branch = continuation(prob, method, options)
+    # every variational flow of the curve (its Jacobians, the directional second derivatives, the
+    # segments' fit, Phi-only flows) differentiates in the curve's two parameters: one compiled
+    # integrator (heyoka; 18 instead of 30 equations on the capsule, with its 6 parameters)
+    pair = (base.index, base.model.param_index(second)) if second in base.model.param_names else None
+    scope = base.sys.backend.variational_set(pair) if pair and pair[0] != pair[1] else contextlib.nullcontext()
+    with scope:
+        base, sp = fit_segments(base, sp)
+        prob = CycleCurveProblem(base, sp, second, sp.kind, first_range=first_range, gradient=gradient)
+        branch = continuation(prob, method, options)
     branch.kind = prob.kind
     return branch

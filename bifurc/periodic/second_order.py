@@ -152,7 +152,7 @@ class DirectionalDerivatives:
     N: int
 
 
-def directional_derivatives(system, u, p, params, ends, Phis, dp_all, directions,
+def directional_derivatives(system, u, p, params, ends, Phis, dp, directions,
                             step: float = 1e-7) -> DirectionalDerivatives:
     """The segments' second derivatives along ``directions`` by forward differences of their Jacobians.
 
@@ -163,9 +163,11 @@ def directional_derivatives(system, u, p, params, ends, Phis, dp_all, directions
         Mesh and period.
     p : ndarray (n_params,)
     params : sequence of int
-        Parameters of ``dp`` and ``Dp``.
-    ends, Phis, dp_all : ndarray (N, n), (N, n, n), (N, n, n_params)
-        The segments at ``u`` (``ShootingSystem.segments_eval(..., params=True)``).
+        Parameters of ``dp`` and ``Dp``, in their order.
+    ends, Phis, dp : ndarray (N, n), (N, n, n), (N, n, len(params))
+        The segments at ``u`` (``ShootingSystem.segments_eval(..., params=params)``): the difference
+        along ``v_k`` takes ``Phi_k`` and ``dp_k`` from the same variational system (heyoka: the
+        integrator of that parameter set), so that its steps, and their error, are alike at both ends.
     directions : ndarray (N, n)
         ``v_k`` of each segment.
     step : float
@@ -179,28 +181,29 @@ def directional_derivatives(system, u, p, params, ends, Phis, dp_all, directions
         For a period that is not positive, or a failed integration.
     """
     X, T, h = system.mesh_and_step(u)
-    cols = list(params)
+    params = tuple(params)
     V = np.asarray(directions, float).reshape(system.N, system.n)
     Dx = np.zeros_like(Phis)
-    Dp = np.zeros((system.N, system.n, len(cols)))
+    Dp = np.zeros((system.N, system.n, len(params)))
     for s in range(system.N):
-        Dx[s], Dp[s] = along_direction(system, X[s], h, p, cols, Phis[s], dp_all[s], V[s], step)
-    return DirectionalDerivatives(np.asarray(ends, float), np.asarray(Phis, float),
-                                  np.asarray(dp_all, float)[:, :, cols], Dx, Dp, V, tuple(params), system.N)
+        Dx[s], Dp[s] = along_direction(system, X[s], h, p, params, Phis[s], dp[s], V[s], step)
+    return DirectionalDerivatives(np.asarray(ends, float), np.asarray(Phis, float), np.asarray(dp, float),
+                                  Dx, Dp, V, params, system.N)
 
 
-def along_direction(system, x, h, p, cols, Phi, dp_all, direction, step: float = 1e-7):
-    """``(Dx (n, n), Dp (n, k))``: the derivatives of one segment's ``Phi`` and ``d e/dp[cols]`` along
-    ``direction``, by a forward difference from ``x`` (see :func:`directional_derivatives`; zeros,
+def along_direction(system, x, h, p, params, Phi, dp, direction, step: float = 1e-7):
+    """``(Dx (n, n), Dp (n, k))``: the derivatives of one segment's ``Phi`` and of its sensitivities
+    ``dp`` (n, k) to the ``k`` parameters ``params`` along ``direction``, by a forward difference from
+    ``x`` with the variational system of ``params`` (see :func:`directional_derivatives`; zeros,
     without an integration, for a zero direction)."""
     direction = np.asarray(direction, float)
     vmax = float(np.max(np.abs(direction)))
     if vmax == 0.0:
-        return np.zeros_like(Phi), np.zeros((len(x), len(cols)))
+        return np.zeros_like(Phi), np.zeros((len(x), len(params)))
     e = step / vmax
     _, Phi_e, dp_e = system.backend.flow_jacobian(np.asarray(x, float) + e * direction, h, p, with_params=True,
-                                                  **system.tol)
-    return (Phi_e - Phi) / e, (dp_e[:, cols] - np.asarray(dp_all)[:, cols]) / e
+                                                  params=tuple(params), **system.tol)
+    return (Phi_e - Phi) / e, (dp_e - np.asarray(dp)) / e
 
 
 def border_vectors(A, b, c):

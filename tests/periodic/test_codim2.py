@@ -76,3 +76,43 @@ def test_capsule_ns_curve_strong_resonances():
                         CycleGuess(o.x0, o.period))
         assert np.abs(r.multipliers) == pytest.approx([1.0, 1.0], abs=1e-7)
         assert abs(np.angle(r.multipliers[0])) == pytest.approx(theta, abs=1e-7)
+
+
+def test_a_curves_flows_differentiate_in_its_two_parameters_only(rossler):
+    """Every variational flow of a cycle curve (its Jacobians, the directional second derivatives,
+    Phi-only flows) is that of the curve's two parameters (c, a) of Rossler's three: one compiled
+    integrator; the directional derivatives of the subset's sensitivities are those of the
+    all-parameter system's columns (forward differences of both, to the difference's own error)."""
+    from bifurc.periodic.second_order import along_direction
+    m = rossler
+    pr, o, br = _family(m, {"c": 2.5}, "c", (2.5, 3.2), 1, 300)
+    pd, = br.points_of("PD")
+    base = CycleContinuationProblem(pr, "c", o)
+    backend = base.sys.backend
+    ia, ic = m.param_index("a"), m.param_index("c")
+    seen = []
+    real = type(backend).flow_jacobian
+
+    def recording(self, x0, t_span, p, *, with_params=False, params=None, **kw):
+        seen.append(tuple(sorted(self._param_indices(params))) if params is not None or with_params
+                    else self._default_set)
+        return real(self, x0, t_span, p, with_params=with_params, params=params, **kw)
+
+    type(backend).flow_jacobian = recording
+    try:
+        cur = continue_cycle_curve(base, pd, "a", second_range=(0.19, 0.21), max_points=4)
+    finally:
+        type(backend).flow_jacobian = real
+    assert len(cur) >= 3 and seen
+    assert set(seen) == {tuple(sorted((ic, ia)))}, set(seen)
+    # the subset's difference along a direction against the all-parameter system's columns
+    X, T = base.sys.unpack(np.asarray(pd.u, float))
+    x, h, p = X[0], T / base.N, np.asarray(pd.params, float)
+    v = np.array([0.3, -1.0, 0.5])
+    _, Phi2, dp2 = backend.flow_jacobian(x, h, p, with_params=True, params=(ic, ia), **base.sys.tol)
+    _, Phi3, dp3 = backend.flow_jacobian(x, h, p, with_params=True, **base.sys.tol)
+    Dx2, Dp2 = along_direction(base.sys, x, h, p, (ic, ia), Phi2, dp2, v)
+    Dx3, Dp3 = along_direction(base.sys, x, h, p, tuple(range(m.n_params)), Phi3, dp3, v)
+    scale = np.max(np.abs(Dx3))
+    assert np.max(np.abs(Dx2 - Dx3)) < 1e-5 * scale
+    assert np.max(np.abs(Dp2 - Dp3[:, [ic, ia]])) < 1e-5 * max(1.0, np.max(np.abs(Dp3)))
