@@ -18,3 +18,21 @@ if "BIFURC_CACHE" not in os.environ:
 import matplotlib
 
 matplotlib.use("Agg")
+
+
+import pytest  # noqa: E402
+
+
+@pytest.fixture
+def count_flows(monkeypatch):
+    """The calls of heyoka's variational flow (``HeyokaBackend.flow_jacobian``, the cost of a cycle
+    point) during a test: a list that grows by one per call."""
+    from bifurc.backends.heyoka_backend import HeyokaBackend
+    calls = []
+    orig = HeyokaBackend.flow_jacobian
+
+    def counted(self, *a, **k):
+        calls.append(1)
+        return orig(self, *a, **k)
+    monkeypatch.setattr(HeyokaBackend, "flow_jacobian", counted)
+    return calls

@@ -98,6 +98,26 @@ def find_cycle(model, params=None, start: CycleStart = CycleStart(), *, floquet_
                     time.perf_counter() - t0)
 
 
+#: A step of a cycle branch or curve over its range's bound ends on it at the orbit corrected with
+#: the bounded quantity held there (:class:`~bifurc.continuation.ContinuationOptions`
+#: ``correct_on_bound``, as for equilibria), from the step's Hermite interpolant, instead of the
+#: root finder's evaluations on the step's arclength: issue 14's T2 / T3 76 + 47 -> 72 + 45 and
+#: 136 + 49 -> 130 + 46 plain + variational flows, their ends exactly on the bound (T2's EP at
+#: eta_in = 6.000000000000085 before), the other printed values the same to 1e-10.
+CORRECT_ON_BOUND = True
+
+
+def cycle_engine_options(steps: Steps, lo, hi, *, curve: bool = False, **kw):
+    """``steps.engine_options(lo, hi, cycle=True, **kw)`` with the step control of cycles: a step over
+    the range's bound ends on it (:data:`CORRECT_ON_BOUND`); ``curve``: a curve of cycles in two
+    parameters (its own default steps, no user points, no eigenvalue-count check)."""
+    kw.setdefault("correct_on_bound", CORRECT_ON_BOUND)
+    if curve:
+        kw.setdefault("user", False)
+        kw.setdefault("check_counts", False)
+    return steps.engine_options(lo, hi, cycle=True, curve=curve, **kw)
+
+
 def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleStart = CycleStart(),
                     second=None, steps: Steps = Steps(), progress=None, through_graze: bool = False,
                     orbit_profiles: bool = True) -> ContinuationRun:
@@ -160,7 +180,7 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
                 raise StartFailed(f"the starting cycle did not converge: {orbit.status}: {orbit.message}")
         prob = CycleContinuationProblem(problem, vary, orbit, phase)
         label = f"periodic orbit in {vary}"
-        opts = steps.engine_options(lo, hi, cycle=True, direction=direction)
+        opts = cycle_engine_options(steps, lo, hi, direction=direction)
         with watch(prob, progress, label):  # the shooting segments adapt along the branch (issue 11)
             branch, prob = continue_cycle_adaptive(prob, options=opts)
             if through_graze and branch.status.name == "GRAZING":
@@ -180,8 +200,7 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
     if second is not None:
         lo2, hi2 = second.range
         sp, curve = follow_point(prob, branch, second, lam_range,
-                                 steps.engine_options(lo2, hi2, cycle=True, user=False, curve=True, direction=0,
-                                 check_counts=False),
+                                 cycle_engine_options(steps, lo2, hi2, curve=True, direction=0),
                                  CYCLE_CURVES, where="cycle branch")
         diagram.add_branch(curve, f"{sp.kind} curve in ({vary}, {second.name})")
         cols.append(curve.u.shape[1] - 2)  # (x.., T, p1): the curve may have fewer segments than prob

@@ -157,9 +157,9 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
         # equilibria and fixed points: the step control of continue_equilibria's own curves (its
         # engine_options: a flow's fold and Hopf curves step up to CURVE_DS_MAX of the range), so that a
         # restart from a label follows the curve that --second follows
+        from .cycles import cycle_engine_options
         from .equilibria import engine_options
-        opts = (steps.engine_options(lo2, hi2, cycle=True, user=False, curve=True, direction=0,
-                                        check_counts=False) if cycle
+        opts = (cycle_engine_options(steps, lo2, hi2, curve=True, direction=0) if cycle
                 else engine_options(steps, lo2, hi2, curve=model.kind == "flow", user=False, direction=0,
                                     corrector_halvings=0))
         _, branch = follow_point(problem, one, SecondParameter(second.name, second.range, sp.kind), lam_range,
@@ -168,13 +168,13 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
         cols.append(None if col is None else branch.u.shape[1] - 2)  # cycles: (x.., T, p1), its own segments
     elif on_equilibria and sp.kind == "HB":
         from ..periodic.continuation import CycleContinuationProblem, finish_cycle_branch, start_at_hopf
-        from .cycles import add_orbit_profiles
+        from .cycles import add_orbit_profiles, cycle_engine_options
         problem, orbit, phase, direction = start_at_hopf(model, params, vary, np.asarray(sp.state, float))
         prob = CycleContinuationProblem(problem, vary, orbit, phase)
         name = f"periodic orbit in {vary} from label {label}"
         with watch(prob, progress, name):
-            branch = finish_cycle_branch(continuation(prob, options=steps.engine_options(
-                lo, hi, cycle=True, direction=direction)))
+            branch = finish_cycle_branch(continuation(prob, options=cycle_engine_options(
+                steps, lo, hi, direction=direction)))
         add_orbit_profiles(model, branch, prob.n - 1)
         diagram.add_branch(branch, name)
         cols.append(prob.n - 1)
@@ -190,11 +190,11 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
         # the doubled cycle (bifurc.periodic.switch_at_pd), on the branch's own winding
         from ..periodic import CycleProblem
         from ..periodic.continuation import finish_cycle_branch, switch_at_pd
-        from .cycles import add_orbit_profiles
+        from .cycles import add_orbit_profiles, cycle_engine_options
         w = {a: int(m) for a, m in dict(old.meta.get("winding") or {}).items()}
         problem = CycleProblem(model, params, w or None)
         name = f"periodic orbit (period doubled) in {vary} from label {label}"
-        branch = switch_at_pd(problem, old, sp, vary, options=steps.engine_options(lo, hi, cycle=True, direction=0))
+        branch = switch_at_pd(problem, old, sp, vary, options=cycle_engine_options(steps, lo, hi, direction=0))
         add_orbit_profiles(model, branch, branch.u.shape[1] - 1)
         diagram.add_branch(branch, name)
         cols.append(branch.u.shape[1] - 1)

@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 from bifurc import load_model
-from bifurc.backends.heyoka_backend import HeyokaBackend
 from bifurc.continuation import SpecialPoint
 from bifurc.periodic import (CycleContinuationProblem, CycleProblem, MultipleShooting, SingleShooting,
                              guess_from_integration, solve_cycle)
@@ -33,18 +32,6 @@ def _central(prob, z, h=1e-5):
     def g(zz):
         return prob._g(prob._eval(zz[:-1], zz[-1]))
     return np.array([(g(z + h * e) - g(z - h * e)) / (2 * h) for e in np.eye(len(z))])
-
-
-@pytest.fixture
-def count_flows(monkeypatch):
-    calls = []
-    orig = HeyokaBackend.flow_jacobian
-
-    def counted(self, *a, **k):
-        calls.append(1)
-        return orig(self, *a, **k)
-    monkeypatch.setattr(HeyokaBackend, "flow_jacobian", counted)
-    return calls
 
 
 @pytest.mark.parametrize("kind", ["LPC", "PD"])
