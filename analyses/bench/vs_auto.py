@@ -78,6 +78,9 @@ IMPORT_CODE = "import bifurc; bifurc.load_model('capsule')"
 #: Keys whose values are timings or counters of work, not results.
 TIMING_KEYS = {"wall_s", "timings", "time_s", "cpu_s"}
 TOL = 1e-10
+#: A cycle's special-point state printed at another point of its orbit must lie this close to the
+#: reference's orbit (T2, T3 under longer steps: 6.9e-13 and 2.9e-12).
+ORBIT_TOL = 1e-10
 
 
 #: Set by run(): whether children use a bytecode cache (a private PYTHONPYCACHEPREFIX).
@@ -215,6 +218,72 @@ def equilibrium_residual(doc):
     return max(float(np.max(np.abs(model.rhs(np.asarray(p["state"], float), p["params"])))) for p in rows)
 
 
+def _without_orbit_phase(doc):
+    """The document less the states of a cycle task's special points (and their angle-reduced copies).
+
+    A cycle's printed state is its orbit's point on the phase section, which moves with every accepted
+    point of the branch: under another step control the same orbit is printed at another point of
+    it (T2's NS point under longer steps: 1.2e-6 along phi, its parameter, period and multipliers the
+    same to 1e-12). :func:`orbit_distance` checks those states instead: on the reference's orbit.
+    """
+    doc = json.loads(json.dumps(doc))
+    if doc.get("cycle"):
+        for sp in doc.get("special_points", []):
+            sp.pop("state", None)
+            sp.pop("state_reduced", None)
+    return doc
+
+
+def orbit_distance(new, ref):
+    """The largest distance of a cycle task's printed special-point states from the reference's orbits.
+
+    Each reference special point's orbit is integrated from its printed state at its parameters (the
+    model's own flow); the nearest of 400 samples over its period to the new state starts Newton on
+    the time ``t`` along the orbit where ``f(x(t)) . (x(t) - x_new) = 0`` (the foot of the
+    perpendicular), and the distance there is returned; angles compared modulo their period.
+    Returns ``(distance, n)``, or ``(None, 0)`` where the states are the same or the task has no cycles.
+    """
+    if not ref.get("cycle"):
+        return None, 0
+    pairs = [(a, b) for a, b in zip(new.get("special_points", []), ref.get("special_points", []))
+             if a.get("state") != b.get("state")]
+    if not pairs:
+        return None, 0
+    from bifurc import load_model
+    from bifurc.backends.registry import get_backend
+    model = load_model(ref["model"])
+    backend, num = get_backend(model), model.numeric
+    per = np.where(model.angle_mask, model.periods, np.inf)
+    wrap = np.isfinite(per)
+
+    def gap(x, y):
+        d = np.asarray(x, float) - np.asarray(y, float)
+        d[wrap] = (d[wrap] + per[wrap] / 2) % per[wrap] - per[wrap] / 2
+        return d
+
+    worst = 0.0
+    for a, b in pairs:
+        x0, T = np.asarray(b["state"], float), float(b["data"]["period"])
+        p = model.param_vector(b["params"])
+        xn = np.asarray(a["state"], float)
+        K = 400
+        xs, x = [x0], x0
+        for _ in range(K - 1):
+            x = backend.flow(x, T / K, p)
+            xs.append(x)
+        k = int(np.argmin([np.linalg.norm(gap(y, xn)) for y in xs]))
+        t, x = k * T / K, xs[k]
+        for _ in range(8):  # Newton on g(t) = f . gap; g' = f . f + (J f) . gap
+            d, fx = gap(x, xn), np.asarray(num.f(x, p), float)
+            step = -float(fx @ d) / float(fx @ fx + (np.asarray(num.J(x, p), float) @ fx) @ d)
+            t = (t + step) % T
+            x = backend.flow(x0, t, p) if t > 0 else x0
+            if abs(step) <= 1e-14 * T:
+                break
+        worst = max(worst, float(np.linalg.norm(gap(x, xn))))
+    return worst, len(pairs)
+
+
 def compare_values(new, ref):
     """``(special, samples, sample_diffs)``: the differences (as :func:`compare`) of everything but
     the branches' sampled points, of the sampled points alone, and the sizes of the latter's
@@ -222,9 +291,11 @@ def compare_values(new, ref):
 
     Special points, branch ends, statuses and messages must not move; the sampled points between them
     move wherever the step control changes (longer steps: fewer samples), and are then checked on
-    their own (:func:`equilibrium_residual`; cycles: ``cycle_branch_resolve.py``).
+    their own (:func:`equilibrium_residual`; cycles: ``cycle_branch_resolve.py``). A cycle's special
+    points are compared less their states (the orbit's point on the moving phase section), which
+    :func:`orbit_distance` checks instead.
     """
-    special = compare(_without_samples(new), _without_samples(ref))
+    special = compare(_without_samples(_without_orbit_phase(new)), _without_samples(_without_orbit_phase(ref)))
     sample_diffs = []
     samples = compare({"b": [b.get("points", []) for b in new.get("branches", [])]},
                       {"b": [b.get("points", []) for b in ref.get("branches", [])]}, diffs=sample_diffs)
@@ -238,6 +309,12 @@ def describe_values(new, ref):
     if special:
         return f"{len(special)} special values differ: " + "; ".join(special[:3]), False
     line = "special points, ends, messages same to 1e-10"
+    gap, n_moved = orbit_distance(new, ref)
+    if gap is not None:
+        line += (f" ({n_moved} special points' states printed at another point of the same orbit: "
+                 f"{gap:.1e} from the reference's orbit)")
+        if gap > ORBIT_TOL:
+            return line, False
     if not samples:
         return line + "; samples same", True
     np_new, np_ref = _points(new), _points(ref)

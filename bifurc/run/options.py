@@ -62,6 +62,17 @@ def _vector(name, v):
     return tuple(float(x) for x in g)
 
 
+#: The least default ``ds_max`` of a branch of cycles (:meth:`Steps.engine_options`): their arclength
+#: is mostly the period's and the orbit's change, not the parameter's, so a part of the parameter
+#: range is no scale for it. Measured over ten branches of seven models (capsule: issue 14's T2, T3,
+#: k_e, the 1:1 locked orbit; Brusselator, Rossler, AUTO's demos tor and plp, FitzHugh-Nagumo;
+#: ``analyses/bench/cycle_steps.py``): at 0.2 instead of 0.05 the same special points (to 1e-10 in
+#: the parameter) in 17 instead of 31 points (T2), 22 / 34, 61 / 152, 25 / 42, 42 / 75, and
+#: FitzHugh-Nagumo's canard branch reaches its second Hopf point in 858 points (at 0.05 it stopped
+#: at 2000, short of it); plp and Rossler (their range / 25 is 0.22 and 0.14) unchanged or fewer.
+CYCLE_DS_MAX_MIN = 0.2
+
+
 @dataclass(frozen=True)
 class Steps:
     """Step control of a branch over its parameter range ``[lo, hi]``.
@@ -73,8 +84,9 @@ class Steps:
         at ``ds_max``, shortened where its correction fails,
         :func:`bifurc.run.equilibria.engine_options`).
     ds_max : float, optional
-        Largest step (default ``(hi - lo) / 25``; for cycles at least 0.05,
-        since their arclength is dominated by the period and the states; branches of equilibria
+        Largest step (default ``(hi - lo) / 25``; for branches of cycles at least
+        :data:`CYCLE_DS_MAX_MIN`, since their arclength is dominated by the period and the states
+        (their curves: at least 0.05); branches of equilibria
         of a flow default to a tenth of their range, :data:`bifurc.run.equilibria.BRANCH_DS_MAX`,
         and their fold and Hopf curves to a quarter of theirs,
         :data:`bifurc.run.equilibria.CURVE_DS_MAX`; curves of cycles to at least a quarter of
@@ -131,7 +143,7 @@ class Steps:
         ds_max = self.ds_max
         if ds_max is None:
             if cycle:
-                ds_max = max(width / 25, min(width / 4, 0.5) if curve else 0.0, 0.05)
+                ds_max = max(width / 25, min(width / 4, 0.5) if curve else CYCLE_DS_MAX_MIN, 0.05)
             else:
                 ds_max = max(width / 25, 1e-6)
         ds = self.ds if self.ds is not None else min(width / 200, ds_max)

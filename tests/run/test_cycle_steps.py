@@ -1,8 +1,10 @@
-"""The run layer's step control of cycles (bifurc.run.cycles): branches and curves of cycles end
-exactly on their range's bound (``CORRECT_ON_BOUND``; the root finder on the step's arclength, before,
-stopped 6e-15 to 4e-13 from it on these runs).
+"""The run layer's step control of cycles (bifurc.run.cycles, bifurc.run.options): branches and curves
+of cycles end exactly on their range's bound (``CORRECT_ON_BOUND``; the root finder on the step's
+arclength, before, stopped 6e-15 to 4e-13 from it on these runs), and branches step up to at least
+``CYCLE_DS_MAX_MIN``.
 
-Truth: the orbit solved alone at the bound's parameter value (single shooting from the end's orbit).
+Truth: the orbit solved alone at the bound's parameter value (single shooting from the end's orbit);
+FitzHugh-Nagumo's Hopf point in closed form; tor's special points at short steps.
 """
 from bifurc import run
 from bifurc.run import cycles as run_cycles
@@ -50,3 +52,35 @@ def test_a_curve_of_cycles_ends_on_the_bounds_of_its_second_range():
     assert _on(ends[0], 0.19) and _on(ends[1], 0.21), ends
     # and the cycle branch the curve started from, at c = 3.2
     assert any(_on(sp.lam, 3.2) for sp in res.branches[0].special_points if sp.kind == "EP")
+
+
+def test_the_canard_family_reaches_its_second_hopf_point_with_the_default_steps():
+    """FitzHugh-Nagumo's cycles from its first Hopf point in I grow through a canard explosion (period
+    up to ~70) and shrink into the second Hopf point, where the equilibrium's trace 1 - v^2 - 0.064
+    vanishes: v = sqrt(0.936), I = w - v + v^3 / 3 with w = (v + 0.7) / 0.8. At the branches' least
+    default step before (0.05 of arclength) the family stopped at 2000 points short of it."""
+    import math
+    res = run.continue_cycles("fitzhugh_nagumo", "I", (0.2, 1.6), params={"I": 0.2},
+                              start=run.CycleStart(from_hopf=True))
+    br = res.branches[-1]
+    assert br.status.name == "HOPF", br.message
+    v = math.sqrt(1 - 0.08 * 0.8)
+    i_hopf = (v + 0.7) / 0.8 - v + v ** 3 / 3
+    hb, = [sp for sp in br.special_points if sp.kind == "HB"]
+    assert abs(hb.lam - i_hopf) < 1e-8
+    assert len([sp for sp in br.special_points if sp.kind == "LPC"]) == 2  # the canard's two folds
+    assert len(br) < 1000
+
+
+def test_the_tor_demos_special_points_at_the_default_steps_are_those_of_short_steps():
+    """AUTO's demo tor: PD, NS, LPC and the Hopf end within 0.03 of each other in rn; at the default
+    steps (CYCLE_DS_MAX_MIN) the same points to 1e-9 as at a fixed 0.05, in fewer points."""
+    def cycles(steps):
+        return run.continue_cycles("tor", "rn", (-0.7, -0.4), params={"rn": -0.6}, steps=steps,
+                                   start=run.CycleStart(from_integration=1000, x0=[0.1, 0.1, 0.1])).branches[-1]
+    short, default = cycles(run.Steps(ds_max=0.05)), cycles(run.Steps())
+    kinds = sorted((sp.kind, sp.lam) for sp in short.special_points)
+    got = sorted((sp.kind, sp.lam) for sp in default.special_points)
+    assert [k for k, _ in got] == [k for k, _ in kinds] and {"PD", "NS", "LPC", "HB"} <= {k for k, _ in got}
+    assert all(abs(a - b) < 1e-9 for (_, a), (_, b) in zip(got, kinds))
+    assert len(default) < 0.7 * len(short)
