@@ -134,6 +134,13 @@ def solve_det_rows(rows, b):
     continuation step's tangent solve gives the branch-point test this way at no extra cost
     (:meth:`bifurc.continuation.engine._Walker.tangent_rows`).
     """
+    if len(b) == 3:
+        return _solve_det_rows3(rows, b)
+    return _solve_det_rows_loops(rows, b)
+
+
+def _solve_det_rows_loops(rows, b):
+    """:func:`solve_det_rows` for any size: the elimination's loops."""
     n = len(b)
     a = [list(r) for r in rows]
     x = list(b)
@@ -167,6 +174,75 @@ def solve_det_rows(rows, b):
         for j in range(k + 1, n):
             s -= rk[j] * x[j]
         x[k] = s / rk[k]
+    if not all(map(math.isfinite, x)):
+        return None, det
+    return x, det
+
+
+def _solve_det_rows3(rows, b):
+    """:func:`solve_det_rows` for 3 x 3, unrolled: the same operations in the same order (pivots,
+    skipped zero multipliers, back substitution), so the same numbers bit for bit. A continuation
+    step of a two-state model solves ~7 of these (its 3 x 3 corrector and tangent), where the
+    general loops' Python overhead was ~60% of the solve."""
+    (a00, a01, a02), (a10, a11, a12), (a20, a21, a22) = rows
+    x0, x1, x2 = b
+    # column 0: the first largest |a_i0| (LAPACK's idamax), rows swapped in place of copying
+    big = abs(a00)
+    p = 0
+    v = abs(a10)
+    if v > big:
+        p, big = 1, v
+    v = abs(a20)
+    if v > big:
+        p, big = 2, v
+    if not big > 0.0:
+        return None, (0.0 if big == 0.0 else float("nan"))
+    det = 1.0
+    if p == 1:
+        a00, a01, a02, a10, a11, a12 = a10, a11, a12, a00, a01, a02
+        x0, x1 = x1, x0
+        det = -det
+    elif p == 2:
+        a00, a01, a02, a20, a21, a22 = a20, a21, a22, a00, a01, a02
+        x0, x2 = x2, x0
+        det = -det
+    det *= a00
+    m = a10 / a00
+    if m != 0.0:
+        a11 -= m * a01
+        a12 -= m * a02
+        x1 -= m * x0
+    m = a20 / a00
+    if m != 0.0:
+        a21 -= m * a01
+        a22 -= m * a02
+        x2 -= m * x0
+    # column 1
+    big = abs(a11)
+    v = abs(a21)
+    swap = v > big
+    if swap:
+        big = v
+    if not big > 0.0:
+        return None, (0.0 if big == 0.0 else float("nan"))
+    if swap:
+        a11, a12, a21, a22 = a21, a22, a11, a12
+        x1, x2 = x2, x1
+        det = -det
+    det *= a11
+    m = a21 / a11
+    if m != 0.0:
+        a22 -= m * a12
+        x2 -= m * x1
+    # column 2
+    big = abs(a22)
+    if not big > 0.0:
+        return None, (0.0 if big == 0.0 else float("nan"))
+    det *= a22
+    x2 = x2 / a22
+    x1 = (x1 - a12 * x2) / a11
+    x0 = ((x0 - a01 * x1) - a02 * x2) / a00
+    x = [x0, x1, x2]
     if not all(map(math.isfinite, x)):
         return None, det
     return x, det

@@ -1,4 +1,6 @@
 """bifurc.small_linalg returns numpy.linalg's numbers bit for bit, and its errors."""
+import math
+
 import numpy as np
 import pytest
 
@@ -125,3 +127,57 @@ def test_eigvals_complex_is_eigvals_as_complex_bit_for_bit():
     bad = np.array([[np.nan, 0.0], [0.0, 1.0]])
     with pytest.raises(np.linalg.LinAlgError):  # as numpy's: a NaN named, no numbers from it
         S.eigvals_complex(bad)
+
+
+def _same(a, b) -> bool:
+    """Equal bit for bit: NaN to NaN, and the sign of a zero counts."""
+    return (math.isnan(a) and math.isnan(b)) or (a == b and math.copysign(1.0, a) == math.copysign(1.0, b))
+
+
+def test_solve_det_rows_3x3_is_the_loops_bit_for_bit():
+    """The unrolled 3 x 3 elimination against the general loops: the same solution and determinant
+    bit for bit, on random matrices and on the cases its branches handle (every pivot row, ties,
+    zero multipliers and -0.0 entries, singular and NaN pivots, overflow)."""
+    rng = np.random.default_rng(11)
+    cases = []
+    for k in range(3000):
+        A = rng.standard_normal((3, 3))
+        b = rng.standard_normal(3)
+        kind = k % 10
+        if kind == 1:
+            A[rng.integers(3), rng.integers(3)] = 0.0  # a zero multiplier or pivot
+        elif kind == 2:
+            A[:, 0] = np.round(A[:, 0])  # ties between pivot candidates
+            A[:, 1] = np.round(A[:, 1])
+        elif kind == 3:
+            A[rng.integers(3)] = -0.0  # a zero row: singular
+        elif kind == 4:
+            A[2] = A[0] + A[1]  # singular to rounding
+        elif kind == 5:
+            A[rng.integers(3), rng.integers(3)] = float("nan")
+        elif kind == 6:
+            A[rng.integers(3), rng.integers(3)] = float("inf")
+        elif kind == 7:
+            A *= 1e-300  # underflow in the elimination
+            b *= 1e300
+        elif kind == 8:
+            A = np.where(rng.random((3, 3)) < 0.5, -0.0, A)  # -0.0 entries and zero multipliers
+            b = np.where(rng.random(3) < 0.5, -0.0, b)
+        elif kind == 9:
+            A = np.round(A * 2) / 2  # small integers: exact cancellations
+        cases.append((A.tolist(), b.tolist()))
+    cases += [([[0.0, 2.0, 1.0], [4.0, 0.0, 1.0], [1.0, 1.0, 0.0]], [1.0, 2.0, 3.0]),
+              ([[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], [1.0, 1.0, 1.0]),
+              ([[1.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 1.0]], [1.0, 1.0, 1.0]),
+              ([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]], [1.0, 1.0, 1.0]),
+              ([[float("nan")] * 3] * 3, [1.0, 1.0, 1.0])]
+    swaps = set()
+    for rows, b in cases:
+        x, d = S.solve_det_rows(rows, b)
+        x_ref, d_ref = S._solve_det_rows_loops(rows, b)
+        assert _same(d, d_ref), (rows, b, d, d_ref)
+        assert (x is None) == (x_ref is None), (rows, b)
+        if x is not None:
+            assert all(_same(u, v) for u, v in zip(x, x_ref)), (rows, b, x, x_ref)
+            swaps.add(max(range(3), key=lambda i: abs(rows[i][0])))
+    assert swaps == {0, 1, 2}  # every first pivot row was taken
