@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from itertools import chain
+from operator import mul, sub
 from typing import Callable
 
 import numpy as np
@@ -251,13 +253,15 @@ def newton_rows(fun_jac: Callable, x0, options: NewtonOptions = NewtonOptions())
     """
     isfinite, sqrt = math.isfinite, math.sqrt
     solve = small_linalg.solve_rows
+    # map() over operator's functions rather than generator expressions: the same operations in
+    # the same order (the same floats), without a Python frame per entry
     tol, step_tol, noise, damping = options.tol, options.step_tol, options.noise, options.damping
 
     def amax(v):
         return max(map(abs, v)) if v else 0.0
 
     def finite_rows(J):
-        return all(all(map(isfinite, row)) for row in J)
+        return all(map(isfinite, chain.from_iterable(J)))
 
     def done(x, status, r, it, J, hist):
         return NewtonResult(np.array(x, float), status, r, it, None if J is None else np.array(J, float), hist)
@@ -286,9 +290,9 @@ def newton_rows(fun_jac: Callable, x0, options: NewtonOptions = NewtonOptions())
         dx = solve(J, F)
         if dx is None:  # singular, or a non-finite step
             return done(x, NewtonStatus.SINGULAR, r, it, J, hist)
-        lam, n2 = 1.0, sqrt(sum(f * f for f in F))
+        lam, n2 = 1.0, sqrt(sum(map(mul, F, F)))
         for _ in range(options.max_halvings + 1):
-            x_new = [a - b for a, b in zip(x, dx)] if lam == 1.0 else [a - lam * b for a, b in zip(x, dx)]
+            x_new = list(map(sub, x, dx)) if lam == 1.0 else [a - lam * b for a, b in zip(x, dx)]
             try:
                 F_new, J_new = fun_jac(x_new)
                 ok = all(map(isfinite, F_new))
@@ -297,7 +301,7 @@ def newton_rows(fun_jac: Callable, x0, options: NewtonOptions = NewtonOptions())
             if ok and not damping:
                 break
             if ok:
-                n2_new = sqrt(sum(f * f for f in F_new))
+                n2_new = sqrt(sum(map(mul, F_new, F_new)))
                 if n2_new < n2 or lam == 1.0 and n2_new <= n2 * (1 + 1e-12) or r <= tol:
                     break
             if not damping:

@@ -53,6 +53,7 @@ from __future__ import annotations
 
 import math
 import os
+from operator import mul, sub
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -433,7 +434,7 @@ class _Walker:
 
         def fun_jac(z):  # [F; wt.(z - z_pred)] and its rows
             G, rows = rj(z[:-1], z[-1])
-            G.append(sum([a * (b - c) for a, b, c in zip(wl, z, zp)]))
+            G.append(sum(map(mul, wl, map(sub, z, zp))))  # the list comprehension's products, no frame
             rows.append(wl)
             return G, rows
 

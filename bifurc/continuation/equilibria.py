@@ -23,6 +23,8 @@ HB (a pair).
 """
 from __future__ import annotations
 
+from operator import itemgetter
+
 import numpy as np
 
 from ..errors import IntegrationError, ModelError
@@ -83,6 +85,10 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
         self._fused = None  # f, J, Jp in one generated function (NumericModel.fused), fetched on first use
         self._pl = self.p0.tolist()
         self._param = model.parameters[self.index]
+        # the rows [f_x, f_lam] of the generated function's list [f, J row by row, Jp row by row]
+        n, m = self.n, len(self._pl)
+        self._rows_of = [itemgetter(*range(n + i * n, n + i * n + n), n + n * n + i * m + self.index)
+                         for i in range(n)]
 
     # -- the zero problem ---------------------------------------------------
     def _p(self, lam):
@@ -115,10 +121,8 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
         fused = self._fused
         if fused is None:
             fused = self._fused = self.model.numeric.fused()
-        n, k, m = self.n, self.index, len(self._pl)
         a = fused(u, self._p(lam)).tolist()
-        nn = n + n * n
-        return a[:n], [a[n + i * n:n + i * n + n] + [a[nn + i * m + k]] for i in range(n)]
+        return a[:self.n], [list(row(a)) for row in self._rows_of]
 
     def domain_violation(self, u, lam):
         why = basic_violation(u, lam, [(self._param, lam)])

@@ -135,3 +135,21 @@ def test_linear_centre_hopf_is_degenerate_not_supercritical():
     assert len(hb) == 1 and abs(hb[0].lam) < 1e-10
     assert abs(hb[0].data["l1"]) < 1e-12
     assert hb[0].data["criticality"].startswith("degenerate")
+
+
+@pytest.mark.parametrize("name, param, x", [("vesicle", "eta_in", [0.34, 0.45]), ("vesicle", "gamma", [0.3, 0.2]),
+                                            ("lorenz", "rho", [1.5, -0.7, 20.0]), ("lorenz", "beta", [0.1, 2.0, 3.0])])
+def test_residual_jacobian_rows_are_the_arrays_bit_for_bit(name, param, x):
+    """The rows corrector's lists (f and [f_x, f_lam] picked out of the generated function's list)
+    are residual_jacobian's arrays entry for entry, for every continuation parameter's column."""
+    m = bifurc.load_model(name)
+    prob = EquilibriumProblem(m, param, None, x)
+    lam = 0.7 * float(prob.lam0) + 0.1
+    F, rows = prob.residual_jacobian_rows(list(x), lam)
+    F_a, Ju, Jl = prob.residual_jacobian(np.array(x), lam)
+    assert F == F_a.tolist() and all(type(r) is list for r in rows)
+    assert rows == np.column_stack([Ju, Jl]).tolist()
+    # and against the model's separate J and Jp, which know nothing of the fused function's layout
+    # (their own subexpressions: equal to rounding)
+    J, Jp = prob.jacobian(np.array(x), lam)
+    assert np.allclose(np.column_stack([J, Jp]), np.array(rows), rtol=1e-13, atol=1e-15)
