@@ -65,14 +65,42 @@ def bialternate_form(w, v, n):
     for all ``z`` in place of a bialternate product per ``z``. ``w, v`` have ``n (n - 1) / 2``
     entries (real or complex).
     """
-    i, j, sign, a, b = _bialternate_entries(n)
     w, v = np.asarray(w), np.asarray(v)
+    if w.dtype == _F8 and v.dtype == _F8 and w.ndim == v.ndim == 1:
+        terms = _bialternate_terms(n)
+        if len(terms) <= _SMALL_TERMS:
+            # real borders (a flow's Hopf curve, at every evaluation of its Jacobian): np.add.at's
+            # products and sums in its order on Python floats, without its ~10 us of overhead
+            wl, vl = w.tolist(), v.tolist()
+            K = [0.0] * (n * n)
+            for k, s, a, b in terms:
+                K[k] += s * (wl[a] * vl[b])
+            return np.array(K).reshape(n, n)
+    return _bialternate_form_at(w, v, n)
+
+
+def _bialternate_form_at(w, v, n):
+    """:func:`bialternate_form` by ``np.add.at`` (any size, real or complex)."""
+    i, j, sign, a, b = _bialternate_entries(n)
     K = np.zeros((n, n), dtype=np.result_type(w, v, float))
     np.add.at(K, (i, j), sign * (w[a] * v[b]))
     return K
 
 
+_F8 = np.dtype(float)
+#: Largest number of terms that :func:`bialternate_form` sums on Python floats (n = 2: 2, 3: 12, 4: 36).
+_SMALL_TERMS = 64
 _ENTRIES: dict = {}
+_TERMS: dict = {}
+
+
+def _bialternate_terms(n):
+    """:func:`_bialternate_entries` as a list ``(i n + j, sign, a, b)``, in their order."""
+    if n not in _TERMS:
+        i, j, sign, a, b = _bialternate_entries(n)
+        _TERMS[n] = [(ii * n + jj, s, aa, bb) for ii, jj, s, aa, bb in
+                     zip(i.tolist(), j.tolist(), sign.tolist(), a.tolist(), b.tolist())]
+    return _TERMS[n]
 
 
 def _bialternate_entries(n):

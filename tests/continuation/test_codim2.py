@@ -173,6 +173,35 @@ def test_the_bialternate_form_contracts_to_the_bialternate_product():
     assert abs(np.sum(bialternate_form([2.0], [3.0], 2) * D) - 6.0 * np.trace(D)) < 1e-14
 
 
+def test_the_bialternate_forms_python_sums_are_np_add_at_bit_for_bit():
+    """Real borders of a few states take the sums on Python floats: the same K as np.add.at's,
+    bit for bit (signs of zeros too), for every n where they are taken, and against the product
+    itself for real w and v (the other test's v is complex: np.add.at's path)."""
+    import math
+    from bifurc.continuation.defining import _SMALL_TERMS, _bialternate_form_at, _bialternate_terms, \
+        bialternate, bialternate_form
+    rng = np.random.default_rng(17)
+    sizes = [n for n in range(2, 8) if len(_bialternate_terms(n)) <= _SMALL_TERMS]
+    assert sizes == [2, 3, 4]
+    for n in sizes:
+        m = n * (n - 1) // 2
+        for k in range(200):
+            w, v = rng.standard_normal(m), rng.standard_normal(m)
+            if k % 4 == 1:
+                w[rng.integers(m)] = -0.0
+            elif k % 4 == 2:
+                v = np.where(rng.random(m) < 0.5, -0.0, v)
+            elif k % 4 == 3:
+                w, v = np.round(w * 4) / 4, np.round(v * 4) / 4  # exact cancellations in the sums
+            K, K_at = bialternate_form(w, v, n), _bialternate_form_at(w, v, n)
+            assert K.dtype == K_at.dtype == float and K.shape == K_at.shape == (n, n)
+            assert [math.copysign(1.0, x) for x in K.ravel()] == [math.copysign(1.0, x) for x in K_at.ravel()]
+            assert K.tolist() == K_at.tolist()
+            D = rng.standard_normal((n, n))
+            ref = w @ bialternate(D) @ v
+            assert abs(np.sum(K * D) - ref) < 1e-12 * (1 + abs(ref))
+
+
 def test_the_runs_longer_default_curve_steps_still_find_the_codimension_two_points():
     """continue_equilibria's fold and Hopf curves step up to a quarter of the second range by default
     (run.equilibria.CURVE_DS_MAX): the cusp, Bogdanov-Takens and Bautin points of the normal forms
