@@ -300,12 +300,22 @@ _BP_KEY = "engine_bp_test"
 def _corrector_options(o: ContinuationOptions) -> NewtonOptions:
     """The corrector's NewtonOptions: ``o.newton`` with ``o.corrector_halvings`` (built once per pair)."""
     k = o.corrector_halvings
-    if k is None or k == o.newton.max_halvings:
-        return o.newton
-    key = (o.newton, k)
+    newton_options = o.newton
+    if k is None or k == newton_options.max_halvings:
+        return newton_options
+    last = _LAST_CORRECTOR
+    if last and last[0] is newton_options and last[1] == k:  # the run's own options again
+        return last[2]
+    key = (newton_options, k)  # hashes every field of the frozen dataclass: once per run, not per correction
     if key not in _CORRECTOR:
-        _CORRECTOR[key] = replace(o.newton, max_halvings=k)
-    return _CORRECTOR[key]
+        _CORRECTOR[key] = replace(newton_options, max_halvings=k)
+    last[:] = newton_options, k, _CORRECTOR[key]
+    return last[2]
+
+
+#: The last (``o.newton``, halvings, options) of :func:`_corrector_options`, by identity: every
+#: correction of a run asks for the same, and the dictionary's key hashes all of NewtonOptions' fields.
+_LAST_CORRECTOR: list = []
 
 
 #: A located point is polished (``ContinuationOptions.polish_located``) to this fraction of the corrector's tolerance.

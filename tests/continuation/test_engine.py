@@ -570,3 +570,23 @@ def test_a_branch_point_is_found_where_the_rows_tangents_determinant_changes_sig
     assert len(bp) == 1 and abs(bp[0].lam) < 1e-8 and abs(bp[0].u[0]) < 1e-8  # at (0, 0), the closed form
     assert len(fast) == len(slow) and np.max(np.abs(fast.lam - slow.lam)) < 1e-12
     assert [sp.kind for sp in fast.special_points] == [sp.kind for sp in slow.special_points]
+
+
+def test_corrector_options_follow_the_options_asked_for():
+    """The corrector's options (``newton`` with ``corrector_halvings``), memoised by identity for a
+    run's repeated calls, are those of the options passed each time, alternating or not."""
+    from bifurc.continuation.engine import _corrector_options, _polish_options
+    from bifurc.newton import NewtonOptions
+    a = ContinuationOptions(newton=NewtonOptions(tol=1e-9, max_halvings=4), corrector_halvings=0)
+    b = ContinuationOptions(newton=NewtonOptions(tol=1e-7, max_halvings=4), corrector_halvings=2)
+    c = ContinuationOptions(newton=NewtonOptions(tol=1e-9, max_halvings=4), corrector_halvings=0)  # equal to a
+    e = ContinuationOptions(newton=a.newton, corrector_halvings=1)  # a's NewtonOptions, other halvings
+    for o in (a, a, b, a, b, b, c, a, e, a, e):
+        no = _corrector_options(o)
+        assert (no.tol, no.max_halvings) == (o.newton.tol, o.corrector_halvings)
+        assert no == NewtonOptions(tol=o.newton.tol, max_halvings=o.corrector_halvings)
+        po = _polish_options(o)
+        assert po.tol == no.tol * 1e-3 and po.max_halvings == o.corrector_halvings
+    assert _corrector_options(a) is _corrector_options(c)  # equal options: one entry
+    d = ContinuationOptions(newton=NewtonOptions(max_halvings=3), corrector_halvings=3)
+    assert _corrector_options(d) is d.newton  # nothing to change
