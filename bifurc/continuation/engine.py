@@ -373,9 +373,9 @@ class _Walker:
         self.p = problem
         self.m = method
         self.o = options
-        self.w = np.ones(problem.n + 1)
-        self.w[-1] = method.lam_weight
-        self.wl = self.w.tolist()
+        # the weights [1, ..., 1, lam_weight] as floats first (np.ones, a store and tolist cost more)
+        self.wl = [1.0] * problem.n + [float(method.lam_weight)]
+        self.w = np.array(self.wl)
         self.cos_max_angle = math.cos(options.max_angle)
         self.names = ("LP", "BP")
         self.engine_tests = tuple(t for t in self.names if t in problem.engine_tests)

@@ -183,12 +183,12 @@ def step_passes_start(problem, model, previous, point, start, solutions, step) -
     a fold (a coarse step along a tongue's loop of periodic points), where
     the crossing seen from the step's ends goes the other way or not at all.
     """
+    lam0, t0 = float(start.lam), float(start.tangent[-1])
+    if t0 == 0 or not min(previous.lam, point.lam) - step <= lam0 <= max(previous.lam, point.lam) + step:
+        return False  # (asked at every step of such a branch: the cheap test first)
     from ..angles import lift_difference
     uP, uQ = np.asarray(previous.u, float), np.asarray(point.u, float)
     chord = uQ - uP
-    lam0, t0 = float(start.lam), float(start.tangent[-1])
-    if t0 == 0 or not min(previous.lam, point.lam) - step <= lam0 <= max(previous.lam, point.lam) + step:
-        return False
     for y in np.atleast_2d(np.asarray(solutions, float)):
         d = lift_difference(model, y, uP)[0]  # y lifted next to the step, relative to its start
         c = float(np.clip(d @ chord / max(chord @ chord, 1e-300), 0.0, 1.0))
