@@ -11,14 +11,18 @@ from pathlib import Path
 __all__ = ["cache_dir", "unwritable"]
 
 
-def cache_dir() -> Path:
+def cache_dir(make: bool = True) -> Path:
     """Directory of generated code (``$BIFURC_CACHE`` or ``~/.cache/bifurc``), made if missing.
 
     An empty ``$BIFURC_CACHE`` counts as unset (not as the working directory, which ``Path("")``
     is). Raises :class:`bifurc.errors.CacheError` (an ``OSError``) naming the folder where it
-    cannot be made: a path under a file, a read-only file system.
+    cannot be made: a path under a file, a read-only file system. ``make=False``: the path only
+    (a reader that finds its file there needs no ``mkdir``, two system calls and an exception
+    per file of a process's generated code; it makes the folder before it writes).
     """
     d = Path(os.environ.get("BIFURC_CACHE") or Path.home() / ".cache" / "bifurc")
+    if not make:
+        return d
     try:
         d.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

@@ -232,9 +232,11 @@ class NumericModel:
 
     def _load(self, group, make_source):
         mdl = self.model
-        path = cache_dir() / f"{_safe(mdl.name)}_{mdl.key}_{group}.py"
+        name = f"{_safe(mdl.name)}_{mdl.key}_{group}.py"
+        path = cache_dir(make=False) / name
         t0 = time.perf_counter()
         if not path.exists():
+            path = cache_dir() / name  # made (or named in a CacheError) before the file is written
             import tempfile  # here: ~3 ms of imports (shutil, random) a process that finds its code cached saves
             src = make_source()
             try:

@@ -73,3 +73,22 @@ def test_an_empty_bifurc_cache_is_the_default_not_the_working_directory(tmp_path
     monkeypatch.setenv("HOME", str(tmp_path))
     monkeypatch.chdir(tmp_path)
     assert cache_dir() == tmp_path / ".cache" / "bifurc"
+
+
+def test_a_reader_does_not_make_the_folder_a_writer_does(tmp_path, monkeypatch):
+    """``cache_dir(make=False)`` names the folder without making it; the generated code's loader
+    makes it only where it writes a file (a folder removed under a running process is made again)."""
+    import shutil
+    import bifurc
+    d = tmp_path / "new" / "deeper"
+    monkeypatch.setenv("BIFURC_CACHE", str(d))
+    assert cache_dir(make=False) == d and not d.exists()
+    model = tmp_path / "cusp.toml"
+    model.write_text(CUSP.replace("cusp_cache_folder", "cusp_cache_folder_make"))
+    m = bifurc.load_model(str(model))
+    assert m.numeric.raw("f")([1.0], [0.5, 1.0]).tolist() == [0.5]  # b1 + b2 x - x^3 at x = 1
+    assert any(p.name.endswith("_base.py") for p in d.iterdir())
+    shutil.rmtree(d)
+    d3 = m.numeric.raw("d3")  # not loaded yet: generated, and its folder made again
+    assert d3([1.0], [0.5, 1.0]).ravel().tolist() == [-6.0]  # d^3/dx^3 (-x^3)
+    assert any(p.name.endswith("_d3.py") for p in d.iterdir())
