@@ -361,11 +361,28 @@ class CurveProblem(ZeroProblem):
         return np.array([-(w @ (_defining_matrix_derivative(self.where, self.kind_name, A, D) @ v)) for D in dA])
 
     # -- the zero problem -------------------------------------------------------
-    def residual_jacobian(self, u, lam):
+    def _pieces(self, u, lam):
+        """``F (ns,), F_y (ns, ns), F_(p1, p2) (ns, 2), g, g_z (n + 1,)`` at ``(u, lam)``: what
+        :meth:`residual_jacobian` and :meth:`residual_jacobian_rows` assemble."""
         u = np.asarray(u, float)
         F, Fy, Fp, A, dA = self.points.evaluate(u[: self.ns], self._p(u, lam))
         v, w, g = self.borders.solve(self._matrix(A))
-        gz = self.defining_gradient(A, dA, v, w)
+        return F, Fy, Fp, g, self.defining_gradient(A, dA, v, w)
+
+    def residual_jacobian_rows(self, u, lam):
+        """:meth:`residual_jacobian`'s numbers as the rows corrector's lists, taken from the pieces
+        (the default fills the arrays, then converts them: ~a tenth of a curve's evaluation)."""
+        if type(self).residual_jacobian is not CurveProblem.residual_jacobian or "residual_jacobian" in vars(self):
+            return ZeroProblem.residual_jacobian_rows(self, u, lam)  # a residual of its own: its numbers
+        F, Fy, Fp, g, gz = self._pieces(u, lam)
+        rows = [fy + fp for fy, fp in zip(Fy.tolist(), Fp.tolist())]  # [F_y, F_p1 | F_p2] per state
+        rows.append(gz.tolist())  # [g_y, g_p1 | g_p2]
+        G = F.tolist()
+        G.append(g)
+        return G, rows
+
+    def residual_jacobian(self, u, lam):
+        F, Fy, Fp, g, gz = self._pieces(u, lam)
         ns, n = self.ns, self.n
         Ju = np.empty((n, n))
         Ju[:ns, :ns] = Fy

@@ -258,3 +258,25 @@ def test_a_curve_step_past_both_ranges_ends_on_the_bound_it_crosses_first():
     assert np.allclose(ends, [(-1.0, b2_end), (1.0, b2_end)], atol=1e-9, rtol=0)
     assert sorted([c.message, c.message_backward]) == ["reached the parameter bound b1 = -1",
                                                        "reached the parameter bound b1 = 1"]
+
+
+@pytest.mark.parametrize("name, kind, p1, p2, y", [("vesicle", "LP", "eta_in", "gamma", [0.33, 0.2]),
+                                                   ("vesicle", "HB", "eta_in", "gamma", [0.3, 0.1]),
+                                                   ("lorenz", "HB", "rho", "sigma", [7.0, 7.5, 23.0]),
+                                                   ("lorenz", "LP", "beta", "rho", [0.5, 0.4, 1.1])])
+def test_curve_residual_jacobian_rows_are_the_arrays_bit_for_bit(name, kind, p1, p2, y):
+    """The rows corrector's lists of a curve (assembled from its pieces) are residual_jacobian's
+    arrays entry for entry (ZeroProblem's default conversion of them), at several points."""
+    import bifurc
+    from bifurc.continuation.curves import CurveProblem, FlowPoints
+    from bifurc.continuation.problem import ZeroProblem
+    m = bifurc.load_model(name)
+    prob = CurveProblem(FlowPoints(m, m.param_index(p1), m.param_index(p2)), kind, p1, p2, None, y)
+    rng = np.random.default_rng(2)
+    for _ in range(5):
+        u = (prob.u0 * (1 + 0.01 * rng.standard_normal(prob.n))).tolist()
+        lam = prob.lam0 * (1 + 0.01 * rng.standard_normal())
+        G, rows = prob.residual_jacobian_rows(u, lam)
+        G_ref, rows_ref = ZeroProblem.residual_jacobian_rows(prob, u, lam)
+        assert G == G_ref and rows == rows_ref
+        assert all(type(v) is float for v in G) and all(type(r) is list and len(r) == prob.n + 1 for r in rows)
