@@ -134,8 +134,11 @@ def solve_det_rows(rows, b):
     continuation step's tangent solve gives the branch-point test this way at no extra cost
     (:meth:`bifurc.continuation.engine._Walker.tangent_rows`).
     """
-    if len(b) == 3:
+    n = len(b)
+    if n == 3:
         return _solve_det_rows3(rows, b)
+    if n == 4:
+        return _solve_det_rows4(rows, b)
     return _solve_det_rows_loops(rows, b)
 
 
@@ -243,6 +246,110 @@ def _solve_det_rows3(rows, b):
     x1 = (x1 - a12 * x2) / a11
     x0 = ((x0 - a01 * x1) - a02 * x2) / a00
     x = [x0, x1, x2]
+    if not all(map(math.isfinite, x)):
+        return None, det
+    return x, det
+
+
+def _solve_det_rows4(rows, b):
+    """:func:`solve_det_rows` for 4 x 4 (a two-state model's curve corrector), the loops unrolled
+    over columns on row lists (swapped by reference): their operations in their order, bit for bit."""
+    r0, r1, r2, r3 = [list(r) for r in rows]
+    x0, x1, x2, x3 = b
+    det = 1.0
+    # column 0: the first largest |a_i0|
+    p, big = 0, abs(r0[0])
+    v = abs(r1[0])
+    if v > big:
+        p, big = 1, v
+    v = abs(r2[0])
+    if v > big:
+        p, big = 2, v
+    v = abs(r3[0])
+    if v > big:
+        p, big = 3, v
+    if not big > 0.0:
+        return None, (0.0 if big == 0.0 else float("nan"))
+    if p == 1:
+        r0, r1, x0, x1, det = r1, r0, x1, x0, -det
+    elif p == 2:
+        r0, r2, x0, x2, det = r2, r0, x2, x0, -det
+    elif p == 3:
+        r0, r3, x0, x3, det = r3, r0, x3, x0, -det
+    piv = r0[0]
+    det *= piv
+    a1, a2, a3 = r0[1], r0[2], r0[3]
+    m = r1[0] / piv
+    if m != 0.0:
+        r1[1] -= m * a1
+        r1[2] -= m * a2
+        r1[3] -= m * a3
+        x1 -= m * x0
+    m = r2[0] / piv
+    if m != 0.0:
+        r2[1] -= m * a1
+        r2[2] -= m * a2
+        r2[3] -= m * a3
+        x2 -= m * x0
+    m = r3[0] / piv
+    if m != 0.0:
+        r3[1] -= m * a1
+        r3[2] -= m * a2
+        r3[3] -= m * a3
+        x3 -= m * x0
+    # column 1: rows 1..3
+    p, big = 1, abs(r1[1])
+    v = abs(r2[1])
+    if v > big:
+        p, big = 2, v
+    v = abs(r3[1])
+    if v > big:
+        p, big = 3, v
+    if not big > 0.0:
+        return None, (0.0 if big == 0.0 else float("nan"))
+    if p == 2:
+        r1, r2, x1, x2, det = r2, r1, x2, x1, -det
+    elif p == 3:
+        r1, r3, x1, x3, det = r3, r1, x3, x1, -det
+    piv = r1[1]
+    det *= piv
+    a2, a3 = r1[2], r1[3]
+    m = r2[1] / piv
+    if m != 0.0:
+        r2[2] -= m * a2
+        r2[3] -= m * a3
+        x2 -= m * x1
+    m = r3[1] / piv
+    if m != 0.0:
+        r3[2] -= m * a2
+        r3[3] -= m * a3
+        x3 -= m * x1
+    # column 2: rows 2..3
+    big = abs(r2[2])
+    v = abs(r3[2])
+    swap = v > big
+    if swap:
+        big = v
+    if not big > 0.0:
+        return None, (0.0 if big == 0.0 else float("nan"))
+    if swap:
+        r2, r3, x2, x3, det = r3, r2, x3, x2, -det
+    piv = r2[2]
+    det *= piv
+    m = r3[2] / piv
+    if m != 0.0:
+        r3[3] -= m * r2[3]
+        x3 -= m * x2
+    # column 3
+    big = abs(r3[3])
+    if not big > 0.0:
+        return None, (0.0 if big == 0.0 else float("nan"))
+    det *= r3[3]
+    x3 = x3 / r3[3]
+    x2 = (x2 - r2[3] * x3) / r2[2]
+    x1 = ((x1 - r1[2] * x2) - r1[3] * x3) / r1[1]
+    x0 = (((x0 - r0[1] * x1) - r0[2] * x2) - r0[3] * x3) / r0[0]
+    x = [x0, x1, x2, x3]
     if not all(map(math.isfinite, x)):
         return None, det
     return x, det

@@ -134,44 +134,46 @@ def _same(a, b) -> bool:
     return (math.isnan(a) and math.isnan(b)) or (a == b and math.copysign(1.0, a) == math.copysign(1.0, b))
 
 
-def test_solve_det_rows_3x3_is_the_loops_bit_for_bit():
-    """The unrolled 3 x 3 elimination against the general loops: the same solution and determinant
-    bit for bit, on random matrices and on the cases its branches handle (every pivot row, ties,
-    zero multipliers and -0.0 entries, singular and NaN pivots, overflow)."""
+@pytest.mark.parametrize("n", [3, 4])
+def test_solve_det_rows_unrolled_is_the_loops_bit_for_bit(n):
+    """The unrolled 3 x 3 and 4 x 4 eliminations against the general loops: the same solution and
+    determinant bit for bit, on random matrices and on the cases their branches handle (every pivot
+    row of every column, ties, zero multipliers and -0.0 entries, singular and NaN pivots, overflow)."""
     rng = np.random.default_rng(11)
     cases = []
-    for k in range(3000):
-        A = rng.standard_normal((3, 3))
-        b = rng.standard_normal(3)
+    for k in range(4000):
+        A = rng.standard_normal((n, n))
+        b = rng.standard_normal(n)
         kind = k % 10
         if kind == 1:
-            A[rng.integers(3), rng.integers(3)] = 0.0  # a zero multiplier or pivot
+            A[rng.integers(n), rng.integers(n)] = 0.0  # a zero multiplier or pivot
         elif kind == 2:
-            A[:, 0] = np.round(A[:, 0])  # ties between pivot candidates
-            A[:, 1] = np.round(A[:, 1])
+            A[:, :n - 1] = np.round(A[:, :n - 1])  # ties between pivot candidates
         elif kind == 3:
-            A[rng.integers(3)] = -0.0  # a zero row: singular
+            A[rng.integers(n)] = -0.0  # a zero row: singular
         elif kind == 4:
-            A[2] = A[0] + A[1]  # singular to rounding
+            A[n - 1] = A[0] + A[1]  # singular to rounding
         elif kind == 5:
-            A[rng.integers(3), rng.integers(3)] = float("nan")
+            A[rng.integers(n), rng.integers(n)] = float("nan")
         elif kind == 6:
-            A[rng.integers(3), rng.integers(3)] = float("inf")
+            A[rng.integers(n), rng.integers(n)] = float("inf")
         elif kind == 7:
             A *= 1e-300  # underflow in the elimination
             b *= 1e300
         elif kind == 8:
-            A = np.where(rng.random((3, 3)) < 0.5, -0.0, A)  # -0.0 entries and zero multipliers
-            b = np.where(rng.random(3) < 0.5, -0.0, b)
+            A = np.where(rng.random((n, n)) < 0.5, -0.0, A)  # -0.0 entries and zero multipliers
+            b = np.where(rng.random(n) < 0.5, -0.0, b)
         elif kind == 9:
             A = np.round(A * 2) / 2  # small integers: exact cancellations
         cases.append((A.tolist(), b.tolist()))
-    cases += [([[0.0, 2.0, 1.0], [4.0, 0.0, 1.0], [1.0, 1.0, 0.0]], [1.0, 2.0, 3.0]),
-              ([[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], [1.0, 1.0, 1.0]),
-              ([[1.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 1.0]], [1.0, 1.0, 1.0]),
-              ([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]], [1.0, 1.0, 1.0]),
-              ([[float("nan")] * 3] * 3, [1.0, 1.0, 1.0])]
-    swaps = set()
+    eye = np.eye(n)
+    for i in range(n):  # a zero pivot in each column in turn
+        A = eye.copy()
+        A[i, i] = 0.0
+        cases.append((A.tolist(), [1.0] * n))
+    cases += [(np.roll(eye, 1, axis=0).tolist(), list(map(float, range(1, n + 1)))),  # a swap in every column
+              ([[float("nan")] * n] * n, [1.0] * n)]
+    pivots = [set() for _ in range(n - 1)]
     for rows, b in cases:
         x, d = S.solve_det_rows(rows, b)
         x_ref, d_ref = S._solve_det_rows_loops(rows, b)
@@ -179,5 +181,12 @@ def test_solve_det_rows_3x3_is_the_loops_bit_for_bit():
         assert (x is None) == (x_ref is None), (rows, b)
         if x is not None:
             assert all(_same(u, v) for u, v in zip(x, x_ref)), (rows, b, x, x_ref)
-            swaps.add(max(range(3), key=lambda i: abs(rows[i][0])))
-    assert swaps == {0, 1, 2}  # every first pivot row was taken
+            # the pivot row of each column (the elimination, once more, by numpy's LU's order of swaps)
+            a = np.array(rows)
+            with np.errstate(all="ignore"):
+                for k in range(n - 1):
+                    p = k + int(np.argmax(np.abs(a[k:, k])))
+                    pivots[k].add(p - k)
+                    a[[k, p]] = a[[p, k]]
+                    a[k + 1:] -= np.outer(a[k + 1:, k] / a[k, k], a[k])
+    assert all(pv == set(range(n - k)) for k, pv in enumerate(pivots))  # every pivot row was taken
