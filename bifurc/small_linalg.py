@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-__all__ = ["solve", "eigvals", "eigvals_complex", "eig", "det", "solve_rows", "solve_det_rows"]
+__all__ = ["solve", "solve_stack", "eigvals", "eigvals_complex", "eig", "det", "solve_rows", "solve_det_rows"]
 
 try:  # private to numpy, stable since numpy 1.8: the public wrappers are the fallback
     from numpy.linalg import _umath_linalg as _U
@@ -69,6 +69,20 @@ def solve(A, b):
         if (all(map(math.isfinite, x.tolist())) if real and x.shape[0] <= 64 else np.isfinite(x).all()):
             return x
     return np.linalg.solve(A, b)  # singular (raises LinAlgError), non-finite, or not a plain case
+
+
+def solve_stack(A, b):
+    """``[solve(A[i], b[i]) for i]`` as one array (k, n), for real ``A`` (k, n, n) and ``b`` (k, n):
+    the same gufunc on each system (its loop over the stack in C), so the same numbers bit for bit,
+    for the overhead of one call. Where a system is singular or a solution not finite, the systems
+    go to :func:`solve` one by one (which raises its ``LinAlgError`` at the first singular one)."""
+    if _SOLVE1 is not None and type(A) is np.ndarray and type(b) is np.ndarray and A.dtype == _F8 \
+            and b.dtype == _F8 and A.ndim == 3 and b.ndim == 2 and A.shape[1] == A.shape[2] == b.shape[1] \
+            and A.shape[0] == b.shape[0]:
+        x = _quietly(_SOLVE1, A, b, signature="dd->d")
+        if all(map(math.isfinite, x.ravel().tolist())) if x.size <= 64 else np.isfinite(x).all():
+            return x
+    return np.array([solve(Ai, bi) for Ai, bi in zip(A, b)], float).reshape(np.shape(b))
 
 
 def eig(A):

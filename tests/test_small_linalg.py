@@ -190,3 +190,26 @@ def test_solve_det_rows_unrolled_is_the_loops_bit_for_bit(n):
                     a[[k, p]] = a[[p, k]]
                     a[k + 1:] -= np.outer(a[k + 1:, k] / a[k, k], a[k])
     assert all(pv == set(range(n - k)) for k, pv in enumerate(pivots))  # every pivot row was taken
+
+
+def test_solve_stack_is_solve_per_system_bit_for_bit():
+    """One gufunc call for a stack: each solution is solve's for its system, bit for bit (also for a
+    transposed matrix, the bordered solves' pair); a singular system raises solve's LinAlgError."""
+    rng = np.random.default_rng(23)
+    for n in (1, 2, 3, 4, 5, 9):
+        for k in (1, 2, 3):
+            for _ in range(40):
+                A, b = rng.standard_normal((k, n, n)), rng.standard_normal((k, n))
+                if k == 2:
+                    A[1] = A[0].T
+                x = S.solve_stack(A, b)
+                assert x.shape == (k, n)
+                for i in range(k):
+                    assert x[i].tolist() == S.solve(A[i], b[i]).tolist()
+    A = np.stack([np.eye(2), np.zeros((2, 2))])
+    with pytest.raises(np.linalg.LinAlgError):
+        S.solve_stack(A, np.ones((2, 2)))
+    A = np.stack([np.eye(2), np.array([[1e-300, 0.0], [0.0, 1.0]])])
+    b = np.array([[1.0, 1.0], [1e300, 1.0]])
+    x = S.solve_stack(A, b)  # a solution that overflows: solve's (numpy's) per system
+    assert x.tolist() == [S.solve(A[0], b[0]).tolist(), S.solve(A[1], b[1]).tolist()] == [[1.0, 1.0], [np.inf, 1.0]]

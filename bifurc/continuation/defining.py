@@ -163,14 +163,14 @@ def bordered_solve(M, b, c):
     g : float
     """
     m = M.shape[0]
-    A = np.zeros((m + 1, m + 1))
-    A[:m, :m] = M
-    A[:m, m] = b
-    A[m, :m] = c
-    rhs = np.zeros(m + 1)
-    rhs[m] = 1.0
-    vg = small_linalg.solve(A, rhs)
-    wg = small_linalg.solve(A.T, rhs)
+    A = np.zeros((2, m + 1, m + 1))  # the bordered matrix and its transpose: both solved in one call
+    A[0, :m, :m] = M
+    A[0, :m, m] = b
+    A[0, m, :m] = c
+    A[1] = A[0].T
+    rhs = np.zeros((2, m + 1))
+    rhs[:, m] = 1.0
+    vg, wg = small_linalg.solve_stack(A, rhs)
     return vg[:m], wg[:m], float(vg[m])
 
 

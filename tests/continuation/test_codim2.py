@@ -280,3 +280,23 @@ def test_curve_residual_jacobian_rows_are_the_arrays_bit_for_bit(name, kind, p1,
         G_ref, rows_ref = ZeroProblem.residual_jacobian_rows(prob, u, lam)
         assert G == G_ref and rows == rows_ref
         assert all(type(v) is float for v in G) and all(type(r) is list and len(r) == prob.n + 1 for r in rows)
+
+
+def test_bordered_solve_is_the_two_bordered_systems():
+    """v, w, g solve [[M, b], [c^T, 0]] [v; g] = e and its transpose: the two systems' own solutions
+    bit for bit (solve on each), and their defining equations to rounding."""
+    from bifurc import small_linalg
+    from bifurc.continuation.defining import bordered_solve
+    rng = np.random.default_rng(29)
+    for m in (1, 2, 3, 6):
+        for _ in range(20):
+            M, b, c = rng.standard_normal((m, m)), rng.standard_normal(m), rng.standard_normal(m)
+            v, w, g = bordered_solve(M, b, c)
+            A = np.block([[M, b[:, None]], [c[None, :], np.zeros((1, 1))]])
+            e = np.zeros(m + 1)
+            e[m] = 1.0
+            vg, wh = small_linalg.solve(A, e), small_linalg.solve(A.T, e)
+            assert v.tolist() == vg[:m].tolist() and w.tolist() == wh[:m].tolist() and g == vg[m]
+            scale = 1e-12 * np.linalg.cond(A)
+            assert np.allclose(M @ v, -g * b, atol=scale) and abs(c @ v - 1) < scale
+            assert np.allclose(M.T @ w, -g * c, atol=scale) and abs(b @ w - 1) < scale
