@@ -128,8 +128,8 @@ class EquilibriumProblem(spectrum.EigenvalueStability, ZeroProblem):
         why = basic_violation(u, lam, [(self._param, lam)])
         if why:
             return why
-        # u: the corrector's (n,) floats; the parameter vector built here: no shape checks per point
-        return self.model.domain_violation(np.asarray(u, float), np.asarray(self._p(lam), float), checked=True)
+        # u: the corrector's (n,) floats; the parameter list built here: no shape checks per point
+        return self.model.domain_violation(np.asarray(u, float), self._p(lam), checked=True)
 
     def closes(self, previous: PointData, point: PointData, start: PointData, step: float) -> bool:
         """The step crosses ``lam0`` the way the start left it, at the starting equilibrium modulo the angles.

@@ -514,9 +514,9 @@ class Model:
     def domain_violation(self, x, p, *, checked: bool = False) -> "str | None":
         """Description of the first violated domain constraint at ``x`` (p a vector), else None.
 
-        ``checked=True``: the caller passes float arrays of the model's shapes, validated once
-        where its problem was built (a continuation's corrector asks at every point), and
-        the shape checks are skipped.
+        ``checked=True``: the caller passes float arrays of the model's shapes, or lists of
+        their floats, validated once where its problem was built (a continuation's corrector
+        asks at every point), and the shape checks are skipped.
 
         Raises
         ------
@@ -533,11 +533,16 @@ class Model:
             if p.shape != (self.n_params,):
                 raise ParameterError(f"parameter vector has shape {p.shape}; expected ({self.n_params},) "
                                      f"for {', '.join(self.param_names)} (see Model.param_vector)")
-        xl = x.tolist()
-        if not (all(map(math.isfinite, xl)) if x.ndim == 1 else np.isfinite(x).all()):
-            return "state is not finite"
+        if type(x) is list:  # checked: the floats themselves (no array built to be converted back)
+            xl = x
+            if not all(map(math.isfinite, xl)):
+                return "state is not finite"
+        else:
+            xl = x.tolist()
+            if not (all(map(math.isfinite, xl)) if x.ndim == 1 else np.isfinite(x).all()):
+                return "state is not finite"
         if self._domain_desc:
-            g = self.numeric.raw("domain")(xl, p.tolist())
+            g = self.numeric.raw("domain")(xl, p if type(p) is list else p.tolist())
             for gi, d in zip(g, self._domain_desc):
                 if not gi > 0:
                     return f"left the domain {d}"

@@ -153,3 +153,21 @@ def test_residual_jacobian_rows_are_the_arrays_bit_for_bit(name, param, x):
     # (their own subexpressions: equal to rounding)
     J, Jp = prob.jacobian(np.array(x), lam)
     assert np.allclose(np.column_stack([J, Jp]), np.array(rows), rtol=1e-13, atol=1e-15)
+
+
+def test_domain_violation_of_lists_is_that_of_arrays():
+    """Model.domain_violation(checked=True) on the floats themselves (lists, what the equilibrium
+    problem passes now) says what it says on arrays: inside, outside the domain, not finite."""
+    m = bifurc.load_model("vesicle")
+    p = m.param_vector({"gamma": 0.5, "eta_in": 1.0})
+    states = [[0.3, 0.4], [0.36, 0.4], [-0.36, 0.1], [0.2, float("nan")], [float("inf"), 0.0], [0.0, 0.0]]
+    seen = set()
+    for x in states:
+        why = m.domain_violation(np.array(x), p, checked=True)
+        assert m.domain_violation(x, p.tolist(), checked=True) == why
+        assert m.domain_violation(x, p, checked=True) == why == m.domain_violation(np.array(x), p)
+        seen.add(why if why is None else why.split()[0])
+    assert seen == {None, "left", "state"}  # every kind of answer was checked
+    prob = EquilibriumProblem(m, "eta_in", {"gamma": 0.5, "eta_in": 1.0}, [0.3, 0.4])
+    assert prob.domain_violation(np.array([0.3, 0.4]), 1.5) is None
+    assert prob.domain_violation(np.array([0.36, 0.4]), 1.5).startswith("left the domain")
