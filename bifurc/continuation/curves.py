@@ -109,7 +109,7 @@ class _Points:
     def _local(self, x, pl):
         """f, J, f_(p1, p2), d2 (n, n, n), J_(p1, p2) (2, n, n) at one state."""
         n = self.ny
-        a = self._fused(np.asarray(x, float).tolist(), pl)
+        a = self._fused(x if type(x) is list else np.asarray(x, float).tolist(), pl)
         c1, c2, c3, c4 = self._cuts
         return (a[:c1], a[c1:c2].reshape(n, n), a[c2:c3].reshape(n, 2), a[c3:c4].reshape(n, n, n),
                 a[c4:].reshape(2, n, n))
@@ -123,7 +123,7 @@ class FlowPoints(_Points):
 
     def evaluate(self, y, p):
         """``F (n,), F_y (n, n), F_(p1,p2) (n, 2), A (n, n), A_z (n + 2, n, n)`` for z = (y, p1, p2)."""
-        f, J, Jp, d2, Jpp = self._local(y, np.asarray(p, float).tolist())
+        f, J, Jp, d2, Jpp = self._local(y, p if type(p) is list else np.asarray(p, float).tolist())
         dA = np.concatenate((d2.transpose(2, 0, 1), Jpp))
         return f, J, Jp, J, dA
 
@@ -364,8 +364,13 @@ class CurveProblem(ZeroProblem):
     def _pieces(self, u, lam):
         """``F (ns,), F_y (ns, ns), F_(p1, p2) (ns, 2), g, g_z (n + 1,)`` at ``(u, lam)``: what
         :meth:`residual_jacobian` and :meth:`residual_jacobian_rows` assemble."""
-        u = np.asarray(u, float)
-        F, Fy, Fp, A, dA = self.points.evaluate(u[: self.ns], self._p(u, lam))
+        if type(u) is list:  # the rows corrector's floats: the lists evaluate takes, no arrays between
+            y, p = u[: self.ns], self.p0.tolist()
+            p[self.i1], p[self.i2] = float(u[-1]), float(lam)
+        else:
+            u = np.asarray(u, float)
+            y, p = u[: self.ns], self._p(u, lam)
+        F, Fy, Fp, A, dA = self.points.evaluate(y, p)
         v, w, g = self.borders.solve(self._matrix(A))
         return F, Fy, Fp, g, self.defining_gradient(A, dA, v, w)
 
