@@ -484,7 +484,7 @@ class _Walker:
         n = self.p.n
         wl = self.wl
         rows = rows[:n]
-        rows.append([a * b for a, b in zip(wl, t_prev.tolist())])
+        rows.append(list(map(mul, wl, t_prev.tolist())))
         e = [0.0] * (n + 1)
         e[n] = 1.0
         t, det = small_linalg.solve_det_rows(rows, e)
@@ -492,7 +492,7 @@ class _Walker:
             return None
         c = 1.0 / math.sqrt(sum([(a * b) ** 2 for a, b in zip(wl, t)]))
         tn = [v * c for v in t]
-        return np.array(tn), det * sum([a * b for a, b in zip(tn, t)])
+        return np.array(tn), det * sum(map(mul, tn, t))
 
     def make_point(self, z, t_prev, res=None):
         n = self.p.n

@@ -133,9 +133,9 @@ def settle(model, x0, T: float, p, *, rtol: float = 1e-10, atol: float = 1e-12, 
         y_new = [v + h * (a71 * q1 + a73 * q3 + a74 * q4 + a75 * q5 + a76 * q6)
                  for v, q1, q3, q4, q5, q6 in zip(y, k1, k3, k4, k5, k6)]  # the 5th-order solution
         k7 = f(y_new, pl).tolist()
-        err = math.sqrt(sum((h * (e1 * q1 + e3 * q3 + e4 * q4 + e5 * q5 + e6 * q6 + e7 * q7)
-                             / (atol + rtol * max(abs(v), abs(w)))) ** 2
-                            for v, w, q1, q3, q4, q5, q6, q7 in zip(y, y_new, k1, k3, k4, k5, k6, k7)) / n)
+        err = math.sqrt(sum([(h * (e1 * q1 + e3 * q3 + e4 * q4 + e5 * q5 + e6 * q6 + e7 * q7)
+                              / (atol + rtol * max(abs(v), abs(w)))) ** 2
+                             for v, w, q1, q3, q4, q5, q6, q7 in zip(y, y_new, k1, k3, k4, k5, k6, k7)]) / n)
         if not math.isfinite(err):  # NaN from the field (outside its domain): a smaller step
             h *= 0.2
             if h < 1e-14 * max(1.0, t):
