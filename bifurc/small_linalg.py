@@ -72,10 +72,28 @@ def solve(A, b):
 
 
 def solve_stack(A, b):
-    """``[solve(A[i], b[i]) for i]`` as one array (k, n), for real ``A`` (k, n, n) and ``b`` (k, n):
-    the same gufunc on each system (its loop over the stack in C), so the same numbers bit for bit,
-    for the overhead of one call. Where a system is singular or a solution not finite, the systems
-    go to :func:`solve` one by one (which raises its ``LinAlgError`` at the first singular one)."""
+    """``[solve(A[i], b[i]) for i]`` as one array: a stack of systems in one call.
+
+    The same gufunc as :func:`solve` on each system (its loop over the stack runs in C), so the
+    same numbers bit for bit, for the overhead of one call (a curve's two bordered systems,
+    :func:`bifurc.continuation.defining.bordered_solve`).
+
+    Parameters
+    ----------
+    A : ndarray, shape (k, n, n)
+    b : ndarray, shape (k, n)
+
+    Returns
+    -------
+    ndarray, shape (k, n)
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        A singular system: where one is singular or a solution is not finite (or the input is not
+        a real stack of these shapes), the systems go to :func:`solve` one by one, which raises
+        at the first singular one as it would alone.
+    """
     if _SOLVE1 is not None and type(A) is np.ndarray and type(b) is np.ndarray and A.dtype == _F8 \
             and b.dtype == _F8 and A.ndim == 3 and b.ndim == 2 and A.shape[1] == A.shape[2] == b.shape[1] \
             and A.shape[0] == b.shape[0]:
