@@ -1,4 +1,6 @@
 """bifurc.small_linalg returns numpy.linalg's numbers bit for bit, and its errors."""
+import math
+
 import numpy as np
 import pytest
 
@@ -125,3 +127,89 @@ def test_eigvals_complex_is_eigvals_as_complex_bit_for_bit():
     bad = np.array([[np.nan, 0.0], [0.0, 1.0]])
     with pytest.raises(np.linalg.LinAlgError):  # as numpy's: a NaN named, no numbers from it
         S.eigvals_complex(bad)
+
+
+def _same(a, b) -> bool:
+    """Equal bit for bit: NaN to NaN, and the sign of a zero counts."""
+    return (math.isnan(a) and math.isnan(b)) or (a == b and math.copysign(1.0, a) == math.copysign(1.0, b))
+
+
+@pytest.mark.parametrize("n", [3, 4])
+def test_solve_det_rows_unrolled_is_the_loops_bit_for_bit(n):
+    """The unrolled 3 x 3 and 4 x 4 eliminations against the general loops: the same solution and
+    determinant bit for bit, on random matrices and on the cases their branches handle (every pivot
+    row of every column, ties, zero multipliers and -0.0 entries, singular and NaN pivots, overflow)."""
+    rng = np.random.default_rng(11)
+    cases = []
+    for k in range(4000):
+        A = rng.standard_normal((n, n))
+        b = rng.standard_normal(n)
+        kind = k % 10
+        if kind == 1:
+            A[rng.integers(n), rng.integers(n)] = 0.0  # a zero multiplier or pivot
+        elif kind == 2:
+            A[:, :n - 1] = np.round(A[:, :n - 1])  # ties between pivot candidates
+        elif kind == 3:
+            A[rng.integers(n)] = -0.0  # a zero row: singular
+        elif kind == 4:
+            A[n - 1] = A[0] + A[1]  # singular to rounding
+        elif kind == 5:
+            A[rng.integers(n), rng.integers(n)] = float("nan")
+        elif kind == 6:
+            A[rng.integers(n), rng.integers(n)] = float("inf")
+        elif kind == 7:
+            A *= 1e-300  # underflow in the elimination
+            b *= 1e300
+        elif kind == 8:
+            A = np.where(rng.random((n, n)) < 0.5, -0.0, A)  # -0.0 entries and zero multipliers
+            b = np.where(rng.random(n) < 0.5, -0.0, b)
+        elif kind == 9:
+            A = np.round(A * 2) / 2  # small integers: exact cancellations
+        cases.append((A.tolist(), b.tolist()))
+    eye = np.eye(n)
+    for i in range(n):  # a zero pivot in each column in turn
+        A = eye.copy()
+        A[i, i] = 0.0
+        cases.append((A.tolist(), [1.0] * n))
+    cases += [(np.roll(eye, 1, axis=0).tolist(), list(map(float, range(1, n + 1)))),  # a swap in every column
+              ([[float("nan")] * n] * n, [1.0] * n)]
+    pivots = [set() for _ in range(n - 1)]
+    for rows, b in cases:
+        x, d = S.solve_det_rows(rows, b)
+        x_ref, d_ref = S._solve_det_rows_loops(rows, b)
+        assert _same(d, d_ref), (rows, b, d, d_ref)
+        assert (x is None) == (x_ref is None), (rows, b)
+        if x is not None:
+            assert all(_same(u, v) for u, v in zip(x, x_ref)), (rows, b, x, x_ref)
+            # the pivot row of each column (the elimination, once more, by numpy's LU's order of swaps)
+            a = np.array(rows)
+            with np.errstate(all="ignore"):
+                for k in range(n - 1):
+                    p = k + int(np.argmax(np.abs(a[k:, k])))
+                    pivots[k].add(p - k)
+                    a[[k, p]] = a[[p, k]]
+                    a[k + 1:] -= np.outer(a[k + 1:, k] / a[k, k], a[k])
+    assert all(pv == set(range(n - k)) for k, pv in enumerate(pivots))  # every pivot row was taken
+
+
+def test_solve_stack_is_solve_per_system_bit_for_bit():
+    """One gufunc call for a stack: each solution is solve's for its system, bit for bit (also for a
+    transposed matrix, the bordered solves' pair); a singular system raises solve's LinAlgError."""
+    rng = np.random.default_rng(23)
+    for n in (1, 2, 3, 4, 5, 9):
+        for k in (1, 2, 3):
+            for _ in range(40):
+                A, b = rng.standard_normal((k, n, n)), rng.standard_normal((k, n))
+                if k == 2:
+                    A[1] = A[0].T
+                x = S.solve_stack(A, b)
+                assert x.shape == (k, n)
+                for i in range(k):
+                    assert x[i].tolist() == S.solve(A[i], b[i]).tolist()
+    A = np.stack([np.eye(2), np.zeros((2, 2))])
+    with pytest.raises(np.linalg.LinAlgError):
+        S.solve_stack(A, np.ones((2, 2)))
+    A = np.stack([np.eye(2), np.array([[1e-300, 0.0], [0.0, 1.0]])])
+    b = np.array([[1.0, 1.0], [1e300, 1.0]])
+    x = S.solve_stack(A, b)  # a solution that overflows: solve's (numpy's) per system
+    assert x.tolist() == [S.solve(A[0], b[0]).tolist(), S.solve(A[1], b[1]).tolist()] == [[1.0, 1.0], [np.inf, 1.0]]

@@ -109,7 +109,7 @@ class _Points:
     def _local(self, x, pl):
         """f, J, f_(p1, p2), d2 (n, n, n), J_(p1, p2) (2, n, n) at one state."""
         n = self.ny
-        a = self._fused(np.asarray(x, float).tolist(), pl)
+        a = self._fused(x if type(x) is list else np.asarray(x, float).tolist(), pl)
         c1, c2, c3, c4 = self._cuts
         return (a[:c1], a[c1:c2].reshape(n, n), a[c2:c3].reshape(n, 2), a[c3:c4].reshape(n, n, n),
                 a[c4:].reshape(2, n, n))
@@ -123,7 +123,7 @@ class FlowPoints(_Points):
 
     def evaluate(self, y, p):
         """``F (n,), F_y (n, n), F_(p1,p2) (n, 2), A (n, n), A_z (n + 2, n, n)`` for z = (y, p1, p2)."""
-        f, J, Jp, d2, Jpp = self._local(y, np.asarray(p, float).tolist())
+        f, J, Jp, d2, Jpp = self._local(y, p if type(p) is list else np.asarray(p, float).tolist())
         dA = np.concatenate((d2.transpose(2, 0, 1), Jpp))
         return f, J, Jp, J, dA
 
@@ -361,11 +361,33 @@ class CurveProblem(ZeroProblem):
         return np.array([-(w @ (_defining_matrix_derivative(self.where, self.kind_name, A, D) @ v)) for D in dA])
 
     # -- the zero problem -------------------------------------------------------
-    def residual_jacobian(self, u, lam):
-        u = np.asarray(u, float)
-        F, Fy, Fp, A, dA = self.points.evaluate(u[: self.ns], self._p(u, lam))
+    def _pieces(self, u, lam):
+        """``F (ns,), F_y (ns, ns), F_(p1, p2) (ns, 2), g, g_z (n + 1,)`` at ``(u, lam)``: what
+        :meth:`residual_jacobian` and :meth:`residual_jacobian_rows` assemble."""
+        if type(u) is list:  # the rows corrector's floats: the lists evaluate takes, no arrays between
+            y, p = u[: self.ns], self.p0.tolist()
+            p[self.i1], p[self.i2] = float(u[-1]), float(lam)
+        else:
+            u = np.asarray(u, float)
+            y, p = u[: self.ns], self._p(u, lam)
+        F, Fy, Fp, A, dA = self.points.evaluate(y, p)
         v, w, g = self.borders.solve(self._matrix(A))
-        gz = self.defining_gradient(A, dA, v, w)
+        return F, Fy, Fp, g, self.defining_gradient(A, dA, v, w)
+
+    def residual_jacobian_rows(self, u, lam):
+        """:meth:`residual_jacobian`'s numbers as the rows corrector's lists, taken from the pieces
+        (the default fills the arrays, then converts them: ~a tenth of a curve's evaluation)."""
+        if type(self).residual_jacobian is not CurveProblem.residual_jacobian or "residual_jacobian" in vars(self):
+            return ZeroProblem.residual_jacobian_rows(self, u, lam)  # a residual of its own: its numbers
+        F, Fy, Fp, g, gz = self._pieces(u, lam)
+        rows = [fy + fp for fy, fp in zip(Fy.tolist(), Fp.tolist())]  # [F_y, F_p1 | F_p2] per state
+        rows.append(gz.tolist())  # [g_y, g_p1 | g_p2]
+        G = F.tolist()
+        G.append(g)
+        return G, rows
+
+    def residual_jacobian(self, u, lam):
+        F, Fy, Fp, g, gz = self._pieces(u, lam)
         ns, n = self.ns, self.n
         Ju = np.empty((n, n))
         Ju[:ns, :ns] = Fy

@@ -53,6 +53,7 @@ from __future__ import annotations
 
 import math
 import os
+from operator import mul, sub
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -299,12 +300,22 @@ _BP_KEY = "engine_bp_test"
 def _corrector_options(o: ContinuationOptions) -> NewtonOptions:
     """The corrector's NewtonOptions: ``o.newton`` with ``o.corrector_halvings`` (built once per pair)."""
     k = o.corrector_halvings
-    if k is None or k == o.newton.max_halvings:
-        return o.newton
-    key = (o.newton, k)
+    newton_options = o.newton
+    if k is None or k == newton_options.max_halvings:
+        return newton_options
+    last = _LAST_CORRECTOR
+    if last and last[0] is newton_options and last[1] == k:  # the run's own options again
+        return last[2]
+    key = (newton_options, k)  # hashes every field of the frozen dataclass: once per run, not per correction
     if key not in _CORRECTOR:
-        _CORRECTOR[key] = replace(o.newton, max_halvings=k)
-    return _CORRECTOR[key]
+        _CORRECTOR[key] = replace(newton_options, max_halvings=k)
+    last[:] = newton_options, k, _CORRECTOR[key]
+    return last[2]
+
+
+#: The last (``o.newton``, halvings, options) of :func:`_corrector_options`, by identity: every
+#: correction of a run asks for the same, and the dictionary's key hashes all of NewtonOptions' fields.
+_LAST_CORRECTOR: list = []
 
 
 #: A located point is polished (``ContinuationOptions.polish_located``) to this fraction of the corrector's tolerance.
@@ -362,9 +373,9 @@ class _Walker:
         self.p = problem
         self.m = method
         self.o = options
-        self.w = np.ones(problem.n + 1)
-        self.w[-1] = method.lam_weight
-        self.wl = self.w.tolist()
+        # the weights [1, ..., 1, lam_weight] as floats first (np.ones, a store and tolist cost more)
+        self.wl = [1.0] * problem.n + [float(method.lam_weight)]
+        self.w = np.array(self.wl)
         self.cos_max_angle = math.cos(options.max_angle)
         self.names = ("LP", "BP")
         self.engine_tests = tuple(t for t in self.names if t in problem.engine_tests)
@@ -433,7 +444,7 @@ class _Walker:
 
         def fun_jac(z):  # [F; wt.(z - z_pred)] and its rows
             G, rows = rj(z[:-1], z[-1])
-            G.append(sum([a * (b - c) for a, b, c in zip(wl, z, zp)]))
+            G.append(sum(map(mul, wl, map(sub, z, zp))))  # the list comprehension's products, no frame
             rows.append(wl)
             return G, rows
 
@@ -473,7 +484,7 @@ class _Walker:
         n = self.p.n
         wl = self.wl
         rows = rows[:n]
-        rows.append([a * b for a, b in zip(wl, t_prev.tolist())])
+        rows.append(list(map(mul, wl, t_prev.tolist())))
         e = [0.0] * (n + 1)
         e[n] = 1.0
         t, det = small_linalg.solve_det_rows(rows, e)
@@ -481,7 +492,7 @@ class _Walker:
             return None
         c = 1.0 / math.sqrt(sum([(a * b) ** 2 for a, b in zip(wl, t)]))
         tn = [v * c for v in t]
-        return np.array(tn), det * sum([a * b for a, b in zip(tn, t)])
+        return np.array(tn), det * sum(map(mul, tn, t))
 
     def make_point(self, z, t_prev, res=None):
         n = self.p.n

@@ -173,6 +173,35 @@ def test_the_bialternate_form_contracts_to_the_bialternate_product():
     assert abs(np.sum(bialternate_form([2.0], [3.0], 2) * D) - 6.0 * np.trace(D)) < 1e-14
 
 
+def test_the_bialternate_forms_python_sums_are_np_add_at_bit_for_bit():
+    """Real borders of a few states take the sums on Python floats: the same K as np.add.at's,
+    bit for bit (signs of zeros too), for every n where they are taken, and against the product
+    itself for real w and v (the other test's v is complex: np.add.at's path)."""
+    import math
+    from bifurc.continuation.defining import _SMALL_TERMS, _bialternate_form_at, _bialternate_terms, \
+        bialternate, bialternate_form
+    rng = np.random.default_rng(17)
+    sizes = [n for n in range(2, 8) if len(_bialternate_terms(n)) <= _SMALL_TERMS]
+    assert sizes == [2, 3, 4]
+    for n in sizes:
+        m = n * (n - 1) // 2
+        for k in range(200):
+            w, v = rng.standard_normal(m), rng.standard_normal(m)
+            if k % 4 == 1:
+                w[rng.integers(m)] = -0.0
+            elif k % 4 == 2:
+                v = np.where(rng.random(m) < 0.5, -0.0, v)
+            elif k % 4 == 3:
+                w, v = np.round(w * 4) / 4, np.round(v * 4) / 4  # exact cancellations in the sums
+            K, K_at = bialternate_form(w, v, n), _bialternate_form_at(w, v, n)
+            assert K.dtype == K_at.dtype == float and K.shape == K_at.shape == (n, n)
+            assert [math.copysign(1.0, x) for x in K.ravel()] == [math.copysign(1.0, x) for x in K_at.ravel()]
+            assert K.tolist() == K_at.tolist()
+            D = rng.standard_normal((n, n))
+            ref = w @ bialternate(D) @ v
+            assert abs(np.sum(K * D) - ref) < 1e-12 * (1 + abs(ref))
+
+
 def test_the_runs_longer_default_curve_steps_still_find_the_codimension_two_points():
     """continue_equilibria's fold and Hopf curves step up to a quarter of the second range by default
     (run.equilibria.CURVE_DS_MAX): the cusp, Bogdanov-Takens and Bautin points of the normal forms
@@ -229,3 +258,45 @@ def test_a_curve_step_past_both_ranges_ends_on_the_bound_it_crosses_first():
     assert np.allclose(ends, [(-1.0, b2_end), (1.0, b2_end)], atol=1e-9, rtol=0)
     assert sorted([c.message, c.message_backward]) == ["reached the parameter bound b1 = -1",
                                                        "reached the parameter bound b1 = 1"]
+
+
+@pytest.mark.parametrize("name, kind, p1, p2, y", [("vesicle", "LP", "eta_in", "gamma", [0.33, 0.2]),
+                                                   ("vesicle", "HB", "eta_in", "gamma", [0.3, 0.1]),
+                                                   ("lorenz", "HB", "rho", "sigma", [7.0, 7.5, 23.0]),
+                                                   ("lorenz", "LP", "beta", "rho", [0.5, 0.4, 1.1])])
+def test_curve_residual_jacobian_rows_are_the_arrays_bit_for_bit(name, kind, p1, p2, y):
+    """The rows corrector's lists of a curve (assembled from its pieces) are residual_jacobian's
+    arrays entry for entry (ZeroProblem's default conversion of them), at several points."""
+    import bifurc
+    from bifurc.continuation.curves import CurveProblem, FlowPoints
+    from bifurc.continuation.problem import ZeroProblem
+    m = bifurc.load_model(name)
+    prob = CurveProblem(FlowPoints(m, m.param_index(p1), m.param_index(p2)), kind, p1, p2, None, y)
+    rng = np.random.default_rng(2)
+    for _ in range(5):
+        u = (prob.u0 * (1 + 0.01 * rng.standard_normal(prob.n))).tolist()
+        lam = prob.lam0 * (1 + 0.01 * rng.standard_normal())
+        G, rows = prob.residual_jacobian_rows(u, lam)
+        G_ref, rows_ref = ZeroProblem.residual_jacobian_rows(prob, u, lam)
+        assert G == G_ref and rows == rows_ref
+        assert all(type(v) is float for v in G) and all(type(r) is list and len(r) == prob.n + 1 for r in rows)
+
+
+def test_bordered_solve_is_the_two_bordered_systems():
+    """v, w, g solve [[M, b], [c^T, 0]] [v; g] = e and its transpose: the two systems' own solutions
+    bit for bit (solve on each), and their defining equations to rounding."""
+    from bifurc import small_linalg
+    from bifurc.continuation.defining import bordered_solve
+    rng = np.random.default_rng(29)
+    for m in (1, 2, 3, 6):
+        for _ in range(20):
+            M, b, c = rng.standard_normal((m, m)), rng.standard_normal(m), rng.standard_normal(m)
+            v, w, g = bordered_solve(M, b, c)
+            A = np.block([[M, b[:, None]], [c[None, :], np.zeros((1, 1))]])
+            e = np.zeros(m + 1)
+            e[m] = 1.0
+            vg, wh = small_linalg.solve(A, e), small_linalg.solve(A.T, e)
+            assert v.tolist() == vg[:m].tolist() and w.tolist() == wh[:m].tolist() and g == vg[m]
+            scale = 1e-12 * np.linalg.cond(A)
+            assert np.allclose(M @ v, -g * b, atol=scale) and abs(c @ v - 1) < scale
+            assert np.allclose(M.T @ w, -g * c, atol=scale) and abs(b @ w - 1) < scale

@@ -135,3 +135,39 @@ def test_linear_centre_hopf_is_degenerate_not_supercritical():
     assert len(hb) == 1 and abs(hb[0].lam) < 1e-10
     assert abs(hb[0].data["l1"]) < 1e-12
     assert hb[0].data["criticality"].startswith("degenerate")
+
+
+@pytest.mark.parametrize("name, param, x", [("vesicle", "eta_in", [0.34, 0.45]), ("vesicle", "gamma", [0.3, 0.2]),
+                                            ("lorenz", "rho", [1.5, -0.7, 20.0]), ("lorenz", "beta", [0.1, 2.0, 3.0])])
+def test_residual_jacobian_rows_are_the_arrays_bit_for_bit(name, param, x):
+    """The rows corrector's lists (f and [f_x, f_lam] picked out of the generated function's list)
+    are residual_jacobian's arrays entry for entry, for every continuation parameter's column."""
+    m = bifurc.load_model(name)
+    prob = EquilibriumProblem(m, param, None, x)
+    lam = 0.7 * float(prob.lam0) + 0.1
+    F, rows = prob.residual_jacobian_rows(list(x), lam)
+    F_a, Ju, Jl = prob.residual_jacobian(np.array(x), lam)
+    assert F == F_a.tolist() and all(type(r) is list for r in rows)
+    assert rows == np.column_stack([Ju, Jl]).tolist()
+    # and against the model's separate J and Jp, which know nothing of the fused function's layout
+    # (their own subexpressions: equal to rounding)
+    J, Jp = prob.jacobian(np.array(x), lam)
+    assert np.allclose(np.column_stack([J, Jp]), np.array(rows), rtol=1e-13, atol=1e-15)
+
+
+def test_domain_violation_of_lists_is_that_of_arrays():
+    """Model.domain_violation(checked=True) on the floats themselves (lists, what the equilibrium
+    problem passes now) says what it says on arrays: inside, outside the domain, not finite."""
+    m = bifurc.load_model("vesicle")
+    p = m.param_vector({"gamma": 0.5, "eta_in": 1.0})
+    states = [[0.3, 0.4], [0.36, 0.4], [-0.36, 0.1], [0.2, float("nan")], [float("inf"), 0.0], [0.0, 0.0]]
+    seen = set()
+    for x in states:
+        why = m.domain_violation(np.array(x), p, checked=True)
+        assert m.domain_violation(x, p.tolist(), checked=True) == why
+        assert m.domain_violation(x, p, checked=True) == why == m.domain_violation(np.array(x), p)
+        seen.add(why if why is None else why.split()[0])
+    assert seen == {None, "left", "state"}  # every kind of answer was checked
+    prob = EquilibriumProblem(m, "eta_in", {"gamma": 0.5, "eta_in": 1.0}, [0.3, 0.4])
+    assert prob.domain_violation(np.array([0.3, 0.4]), 1.5) is None
+    assert prob.domain_violation(np.array([0.36, 0.4]), 1.5).startswith("left the domain")
