@@ -61,6 +61,8 @@ class Status(str, enum.Enum):
     START_FAILED = "start_failed", "the starting point did not converge"
     CLOSED = "closed", "the branch closed on itself"
     HOMOCLINIC = "homoclinic", "the period diverges: the family ends on a homoclinic loop"
+    UNRESOLVED = "unresolved", ("the period kept growing while the parameter no longer changed in double "
+                                "precision")
     GRAZING = "grazing", "the orbit grazes the boundary of its coordinate chart (the winding switches)"
     HOPF = "hopf", "the cycles shrank onto an equilibrium at a Hopf point"
     USER_STOP = "user_stop", "reached the requested stop value"

@@ -59,6 +59,7 @@ from .floquet import multipliers as periodic_qr, orbit_factors
 from .last_eval import LastEvaluation
 from .locate import locate_zero_secant
 from .predictor import extrapolated_start, interpolated_start
+from .roundoff import parameter_resolution
 from .phase import MovingSectionState, move_section, phase_functional
 from .shooting import ShootingSystem
 
@@ -121,6 +122,7 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         self.phase = self.phase0
         self.moving_phase = bool(moving_phase)
         self._start_orbit = None  # (start point, samples of its orbit) for closes()
+        self._stall = None  # (lam, T, steps in a row that did not resolve lam, T where they began)
         self._last_eval = LastEvaluation()
         self._flows = {}  # (u, lam, base parameters) -> f at the mesh points (see flow_at_mesh)
 
@@ -128,6 +130,18 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
     #: Orbits whose flow directions :meth:`flow_at_mesh` keeps (a step reads its two ends and the two
     #: points before them).
     FLOWS_KEPT = 8
+    #: A walk ends (``UNRESOLVED``; :func:`finish_cycle_branch` then reads that end for a homoclinic
+    #: loop) after at least ``STALLED_STEPS`` steps in a row whose parameter change is below
+    #: :func:`parameter_resolution` while the period grows, once the period is ``STALLED_GROWTH``
+    #: times the one where that began. Near a saddle loop ``lam - lam* ~ exp(-lambda T)`` stops
+    #: changing in double precision, and the walk went on at one ``lam`` until its point budget (a
+    #: torqued pendulum's rotations: 507 of 599 points at ``lam*`` to 1e-12, 40 s, 97 false PD points
+    #: from T = 117 on, where the orbits pass the saddle within exp(-lambda T)). The longer orbits still
+    #: approach the loop in the state: the BT normal form's fixed-period homoclinic curve from the
+    #: last orbit is 5.8e-8 off at b2 = -0.3 ending after 5 such steps (T = 45.4), 6.3e-11 at 1.4x
+    #: (T = 60.9, 36 steps); false PD points began at 1.56x (T = 67.7).
+    STALLED_STEPS = 5
+    STALLED_GROWTH = 1.4
 
     def flow_at_mesh(self, u, lam) -> list:
         """``f(x_k)`` (n,) at every mesh point of ``u`` at ``lam``: N read-only arrays.
@@ -252,11 +266,11 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         (XP, TP), (XQ, TQ) = self.sys.unpack(np.asarray(previous.u, float)), self.sys.unpack(np.asarray(point.u, float))
         fP, fQ = self.flow_at_mesh(previous.u, previous.lam)[0], self.flow_at_mesh(point.u, point.lam)[0]
         if not fP @ fQ < 0:
-            return None
+            return self._stalled_end(previous, point)
         scale = 1.0 + max(np.max(np.abs(XP[0])), np.max(np.abs(XQ[0])))
         amplitude = min(np.linalg.norm(fP) * TP, np.linalg.norm(fQ) * TQ) / (2 * np.pi)  # ~ radius of a small orbit
         if amplitude > 0.2 * scale:
-            return None
+            return self._stalled_end(previous, point)
         hb = self._hopf_near(0.5 * (XP.mean(axis=0) + XQ.mean(axis=0)), previous.lam, point.lam)
         if hb is None:
             where = f"between {self.param_name} = {previous.lam:.10g} and {point.lam:.10g}"
@@ -266,6 +280,28 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         sp = SpecialPoint("HB", u, hb.lam, np.asarray(hb.state, float), np.asarray(hb.params, float), 0, data)
         state = ", ".join(f"{v:.10g}" for v in hb.state)
         return Status.HOPF, f"{Status.HOPF.message} {self.param_name} = {hb.lam:.10g} (equilibrium {state})", sp
+
+    def _stalled(self, lam_prev: float, T_prev: float, lam: float, T: float):
+        """``(steps, T0)``: the steps in a row up to ``(lam_prev, T_prev) -> (lam, T)`` in which ``lam``
+        did not resolve while the period grew, and the period where they began (``(lam_prev,
+        T_prev)`` the last accepted point)."""
+        if not (abs(lam - lam_prev) <= parameter_resolution(lam) and T > T_prev):
+            return 0, T
+        st = self._stall
+        if st is not None and st[0] == lam_prev and st[1] == T_prev and st[2] > 0:
+            return st[2] + 1, st[3]
+        return 1, T_prev
+
+    def _stalled_end(self, previous: PointData, point: PointData):
+        """``(UNRESOLVED, message, None)`` where the walk ends at ``previous`` (:attr:`STALLED_STEPS`,
+        :attr:`STALLED_GROWTH`); else None."""
+        T_prev = float(previous.u[-1])
+        n, T0 = self._stalled(previous.lam, T_prev, point.lam, float(point.u[-1]))
+        if n < self.STALLED_STEPS or T_prev < self.STALLED_GROWTH * T0:
+            return None
+        msg = (f"{Status.UNRESOLVED.message} ({self.param_name} = {previous.lam:.15g} over the last "
+               f"{n - 1} steps, the period from {T0:.6g} to {T_prev:.6g})")
+        return Status.UNRESOLVED, msg, None
 
     def _hopf_near(self, x, lam_a, lam_b):
         """The Hopf point of the equilibrium branch through ``x`` near ``lam`` in [lam_a, lam_b], or None."""
@@ -300,6 +336,20 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
     def reset(self):
         self.phase = self.phase0
         self._start_orbit = None
+        self._stall = None
+
+    def get_state(self) -> dict:
+        """The phase section and the stall count (:attr:`STALLED_STEPS`), for a checkpoint."""
+        state = super().get_state()
+        if self._stall is not None:
+            state["stall"] = np.array(self._stall, float)
+        return state
+
+    def set_state(self, state: dict) -> None:
+        """Put the phase section and the stall count where :meth:`get_state` found them."""
+        super().set_state(state)
+        st = state.get("stall") if state else None
+        self._stall = None if st is None else (float(st[0]), float(st[1]), int(st[2]), float(st[3]))
 
     def update(self, point: PointData):
         """Move the phase section through ``x_0`` of the accepted ``point``, normal to the flow there.
@@ -307,6 +357,9 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         The point stays a solution (it lies on its own section); only the
         phase row of its Jacobian changes, refreshed here in place.
         """
+        # counted on accepted points here (ends() also sees steps that are rejected afterwards)
+        lam, T, st = float(point.lam), float(point.u[-1]), self._stall
+        self._stall = (lam, T) + ((0, T) if st is None else self._stalled(st[0], st[1], lam, T))
         if not self.moving_phase:
             return False
         phase = move_section(self.sys, point, self._p(point.lam), self.n - 1,
@@ -451,9 +504,9 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
 
 
 #: End statuses that :func:`~bifurc.periodic.homoclinic.mark_homoclinic_ends` (minimum step, maximum
-#: number of points, domain) or :func:`~bifurc.periodic.grazing.mark_grazing_ends` (minimum step,
+#: number of points, domain, the parameter no longer resolving) or :func:`~bifurc.periodic.grazing.mark_grazing_ends` (minimum step,
 #: domain) look at; :func:`finish_cycle_branch` calls them only where an end has one.
-ENDS_CHECKED_AFTER = frozenset({Status.MIN_STEP, Status.MAX_POINTS, Status.DOMAIN})
+ENDS_CHECKED_AFTER = frozenset({Status.MIN_STEP, Status.MAX_POINTS, Status.DOMAIN, Status.UNRESOLVED})
 
 
 def finish_cycle_branch(branch: Branch, problem: "CycleContinuationProblem | None" = None) -> Branch:

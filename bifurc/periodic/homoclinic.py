@@ -41,6 +41,7 @@ import numpy as np
 
 from ..continuation.branch import BranchStatus
 from ..newton import NewtonOptions, newton
+from .roundoff import parameter_resolution
 
 __all__ = ["HomoclinicOptions", "HomoclinicEnd", "homoclinic_end", "mark_homoclinic_ends", "fit_period_law"]
 
@@ -271,9 +272,7 @@ def homoclinic_end(problem, branch, end: int = 1, options: HomoclinicOptions = H
     # the tail is read where it still resolves, the period of the very end kept for the report
     lam_all = np.asarray(branch.lam[order], float)
     last = len(order) - 1
-    # (resolves: above what the corrected orbits determine of the parameter there, ~1e-12: a re-mesh of
-    # the shooting segments alone moves it by 5e-12, which is no turn of the parameter)
-    res_tol = 1e5 * np.finfo(float).eps * (1 + abs(lam_all[-1]))
+    res_tol = parameter_resolution(lam_all[-1])
     while last >= k and abs(lam_all[last] - lam_all[last - 1]) <= res_tol:
         last -= 1
     idx = order[last - k + 1:last + 1]
@@ -348,8 +347,8 @@ def homoclinic_end(problem, branch, end: int = 1, options: HomoclinicOptions = H
 def mark_homoclinic_ends(problem, branch, options: HomoclinicOptions = HomoclinicOptions()):
     """End ``branch`` with status ``HOMOCLINIC`` where an end approaches a homoclinic loop.
 
-    Every end whose status is the minimum step, the maximum number of points
-    or the domain (how such families end today) is read by :func:`homoclinic_end`;
+    Every end whose status is the minimum step, the maximum number of points,
+    the domain or the parameter no longer resolving (how such families end today) is read by :func:`homoclinic_end`;
     where it finds a loop, that end's status becomes ``HOMOCLINIC``, its message
     :meth:`HomoclinicEnd.describe`, and a special point ``HOM`` is added at its last
     orbit with data ``lam_star``, ``kind``, ``law``, ``coefficient``,
@@ -362,7 +361,8 @@ def mark_homoclinic_ends(problem, branch, options: HomoclinicOptions = Homoclini
         ``branch``, changed in place.
     """
     for end, status, _ in branch.ends():
-        if status not in (BranchStatus.MIN_STEP, BranchStatus.MAX_POINTS, BranchStatus.DOMAIN):
+        if status not in (BranchStatus.MIN_STEP, BranchStatus.MAX_POINTS, BranchStatus.DOMAIN,
+                          BranchStatus.UNRESOLVED):
             continue
         h = homoclinic_end(problem, branch, end, options)
         if h is None:

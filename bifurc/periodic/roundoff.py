@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["flow_accuracy", "residual_noise"]
+__all__ = ["flow_accuracy", "residual_noise", "parameter_resolution"]
 
 # what the backends use when no tolerance is given (see their docstrings)
 _DEFAULTS = {"heyoka": ("tol", 1e-15), "scipy": ("rtol", 1e-10)}
@@ -71,3 +71,21 @@ def residual_noise(backend, integrator, mesh, period: float, factor: float = 10.
     if not (np.isfinite(size) and np.isfinite(period)):
         return 0.0
     return float(factor * flow_accuracy(backend, integrator) * (1.0 + size + abs(float(period))))
+
+
+def parameter_resolution(lam: float) -> float:
+    """The smallest change of a cycle branch's parameter near ``lam`` that counts as one.
+
+    Above what the corrected orbits determine of the parameter, ~1e-12: a re-mesh of the
+    shooting segments alone moves it by 5e-12, which is no turn of the parameter.
+
+    Parameters
+    ----------
+    lam : float
+
+    Returns
+    -------
+    float
+        ``1e5 eps (1 + |lam|)``.
+    """
+    return 1e5 * _EPS * (1 + abs(lam))

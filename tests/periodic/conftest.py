@@ -66,6 +66,25 @@ y = "-(b1 + b2*x + x**2 - x*y)"
 """
 
 
+# The damped pendulum with a constant torque: its rotating cycles (winding 1 in th) end on the saddle
+# loop at tau* ~ 0.5973832 (g = 0.5), where the period diverges.
+PENDULUM = """
+name = "torqued_pendulum_test"
+kind = "flow"
+[states]
+th = 0.0
+v = 4.0
+[parameters]
+tau = 2.0
+g = 0.5
+[angles]
+th = "2*pi"
+[equations]
+th = "v"
+v = "tau - sin(th) - g*v"
+"""
+
+
 def _toml_model(tmp_path_factory, name, text):
     path = tmp_path_factory.mktemp("models") / f"{name}.toml"
     path.write_text(text)
@@ -112,3 +131,8 @@ def bt(bt_toml):
 @pytest.fixture(scope="session")
 def btr(tmp_path_factory):
     return _toml_model(tmp_path_factory, "bt_reversed_test", BT_REVERSED)
+
+
+@pytest.fixture(scope="session")
+def pendulum(tmp_path_factory):
+    return _toml_model(tmp_path_factory, "torqued_pendulum_test", PENDULUM)

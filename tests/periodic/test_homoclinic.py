@@ -77,6 +77,39 @@ def test_adler_winding_orbits_end_on_a_saddle_node():
     assert hom.data["coefficient_fitted"] == pytest.approx(np.pi * np.sqrt(2 / K), rel=0.05)
 
 
+def _pendulum_loop(tau, g=0.5):
+    """Where the saddle's unstable manifold (upper branch) meets th = th_s + 2 pi: v there (> 0: it
+    passes over the next saddle), or minus the angle it falls short by."""
+    ths = np.pi - np.arcsin(tau)
+    lu = (-g + np.sqrt(g * g - 4 * np.cos(ths))) / 2
+    v = np.array([1.0, lu]) / np.hypot(1.0, lu)
+    turn = lambda t, z: z[1]
+    turn.terminal, turn.direction = True, -1
+    over = lambda t, z: z[0] - ths - 2 * np.pi
+    over.terminal = True
+    s = solve_ivp(lambda t, z: [z[1], tau - np.sin(z[0]) - g * z[1]], (0, 200), np.array([ths, 0.0]) + 1e-9 * v,
+                  events=(turn, over), rtol=1e-13, atol=1e-14, method="DOP853")
+    return s.y_events[1][0][1] if s.t_events[1].size else s.y[0, -1] - ths - 2 * np.pi
+
+
+def test_rotating_orbits_end_where_the_parameter_stops_resolving(pendulum):
+    # Near a saddle loop tau - tau* ~ exp(-lambda_u T): past T ~ 50 no double tells the orbits' tau
+    # apart. The walk went on there until its point budget (599 points, 507 of them at tau* to 1e-12,
+    # the period up to 163, 97 PD points from the multipliers of orbits that pass the saddle within
+    # exp(-lambda T): the nontrivial multiplier is exp(-g T) > 0, no PD is possible), 40 s; it ends
+    # once the parameter has stopped changing while the period grew by 40 %, then HOMOCLINIC.
+    pr = CycleProblem(pendulum, {"tau": 2.0, "g": 0.5}, {"th": 1})
+    o = solve_cycle(pr, CycleGuess(np.array([0.0, 4.0]), 1.57))
+    br = continue_cycle(pr, o, "tau", direction=-1, max_points=600, ds_max=0.5, lam_range=(0.5, 3.0))
+    assert br.status is BranchStatus.HOMOCLINIC, br.message
+    truth = brentq(_pendulum_loop, 0.59, 0.6, xtol=1e-14)
+    hom = br.special_points[-1]
+    assert hom.kind == "HOM" and hom.data["kind"] == "saddle"
+    assert abs(hom.data["lam_star"] - truth) < 1e-10
+    assert np.sum(np.abs(br.lam - truth) < 1e-12) <= 60
+    assert len(br) < 150 and not [s for s in br.special_points if s.kind == "PD"]
+
+
 def test_bounded_period_is_not_homoclinic():
     m = load_model("vanderpol")
     pr = CycleProblem(m, {"mu": 1.0})
