@@ -135,6 +135,14 @@ class Steps:
             else:
                 ds_max = max(width / 25, 1e-6)
         ds = self.ds if self.ds is not None else min(width / 200, ds_max)
+        # a step shorter than the spacing of doubles at the range's bounds need not move any number:
+        # the engine took such a walk, its points all equal, for a branch closed on itself (--ds 1e-18
+        # on a range 0.1:1.2: 'closed on itself after arclength 3.1e-17', exit 0)
+        spacing = float(np.spacing(max(abs(lo), abs(hi))))
+        if ds < spacing:
+            raise ValueError(f"ds = {ds!r} (--ds) is below the spacing of doubles at the range's bounds "
+                             f"[{lo!r}, {hi!r}] ({spacing:.3g}): a step that short moves nothing; expected "
+                             f"ds >= {spacing:.3g}")
         return ContinuationOptions(ds=ds, ds_max=max(ds_max, ds), ds_min=min(1e-8, ds), lam_min=lo, lam_max=hi,
                                    max_points=int(self.max_points), **kw)
 

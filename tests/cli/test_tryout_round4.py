@@ -1,0 +1,51 @@
+"""Defects found by trying bifurc as a new user, fourth round (one test per defect, each failing before
+its fix). The models are written here, with their closed forms."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from bifurc.cli.main import main
+
+#: Sel'kov's glycolysis model: equilibrium (b, b / (a + b^2)), Hopf points where the trace
+#: 2 b^2 / (a + b^2) - 1 - a - b^2 vanishes: b^2 = (1 - 2a +- sqrt(1 - 8a)) / 2, at a = 0.08
+#: b = sqrt(0.12) and sqrt(0.72), omega = sqrt(a + b^2).
+SELKOV = """
+name = "selkov"
+kind = "flow"
+[states]
+x = 0.5
+y = 0.5
+[parameters]
+a = 0.08
+b = 0.6
+[equations]
+x = "-x + a*y + x**2*y"
+y = "b - a*y - x**2*y"
+"""
+
+
+@pytest.fixture
+def selkov(tmp_path):
+    f = tmp_path / "selkov.toml"
+    f.write_text(SELKOV)
+    return str(f)
+
+
+def _run(selkov, *extra):
+    return main(["continue", selkov, "--vary", "b", "--range", "0.1:1.2", "--start", "0.6,1.36", "--no-progress",
+                 *extra])
+
+
+def test_step_below_the_spacing_of_doubles_is_bad_input(selkov, capsys):
+    """``--ds 1e-18`` (a step that moves no number at b = 0.6) gave 6 equal points and 'the branch closed on
+    itself after arclength 3.1e-17', exit 0, with neither Hopf point; it is refused (exit 2) naming the
+    value and the smallest step that can move the parameter."""
+    assert _run(selkov, "--ds", "1e-18") == 2
+    err = capsys.readouterr().err
+    assert "1e-18" in err and "--ds" in err and "Traceback" not in err, err
+    assert _run(selkov, "--ds", "1e-15", "--json") == 0  # a short step that moves is taken
+    doc = json.loads(capsys.readouterr().out)
+    hb = sorted(sp["params"]["b"] for sp in doc["special_points"] if sp["type"] == "HB")
+    assert hb == pytest.approx([0.12 ** 0.5, 0.72 ** 0.5], abs=1e-10)
