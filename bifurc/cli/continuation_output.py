@@ -49,6 +49,9 @@ def steps_of(args):
     flat = lambda lists: tuple(pair for lst in (lists or ()) for pair in lst)  # noqa: E731
     for flag, dest in (("--at", "at"), ("--stop-at", "stop_at")):
         for name, v in flat(getattr(args, dest, None)):
+            if name == "period" and not getattr(args, "cycle", False):  # equilibria have none
+                raise ValueError(f"{flag} {name}={v:g}: a branch of equilibria has no period; expected the "
+                                 f"varied parameter {args.vary!r} (or 'period', with --cycle)")
             if name not in (args.vary, "period"):  # any other parameter is constant along the branch
                 raise ValueError(f"{flag} {name}={v:g}: {name!r} does not change along the branch; expected the "
                                  f"varied parameter {args.vary!r} (or 'period', with --cycle)")

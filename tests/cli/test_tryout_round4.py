@@ -49,3 +49,12 @@ def test_step_below_the_spacing_of_doubles_is_bad_input(selkov, capsys):
     doc = json.loads(capsys.readouterr().out)
     hb = sorted(sp["params"]["b"] for sp in doc["special_points"] if sp["type"] == "HB")
     assert hb == pytest.approx([0.12 ** 0.5, 0.72 ** 0.5], abs=1e-10)
+
+
+@pytest.mark.parametrize("flag", ["--at", "--stop-at"])
+def test_period_of_equilibria_is_refused_naming_the_flag(selkov, capsys, flag):
+    """``--at period=3`` without ``--cycle`` gave 'user point name 'period': expected one of b, a': no flag
+    named, and 'a', which the same check refuses for ``--at a=1``, offered as valid."""
+    assert _run(selkov, flag, "period=3") == 2
+    err = capsys.readouterr().err
+    assert f"{flag} period=3" in err and "'b'" in err and "--cycle" in err and "one of b, a" not in err, err
