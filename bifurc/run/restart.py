@@ -125,7 +125,7 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
     ValueError
         No such label, a point of a kind that cannot be restarted from (yet), or bad ranges.
     """
-    from ..continuation import continuation, switch_branch
+    from ..continuation import switch_branch
     from ..continuation.equilibria import EquilibriumProblem
     from ..io import load_diagram
     model = model_of(model)
@@ -167,17 +167,21 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
         diagram.add_branch(branch, f"{sp.kind} curve in ({vary}, {second.name}) from label {label}")
         cols.append(None if col is None else branch.u.shape[1] - 2)  # cycles: (x.., T, p1), its own segments
     elif on_equilibria and sp.kind == "HB":
-        from ..periodic.continuation import CycleContinuationProblem, finish_cycle_branch, start_at_hopf
+        from ..periodic.continuation import CycleContinuationProblem, start_at_hopf
+        from ..periodic.segments import continue_cycle_adaptive
         from .cycles import add_orbit_profiles
         problem, orbit, phase, direction = start_at_hopf(model, params, vary, np.asarray(sp.state, float))
         prob = CycleContinuationProblem(problem, vary, orbit, phase)
         name = f"periodic orbit in {vary} from label {label}"
+        # as continue_cycles from a Hopf point: the shooting segments adapt along the branch and its ends
+        # are read (homoclinic loop, graze); one segment and no end checks stopped a family at the
+        # minimum step 1.2e-7 short of its loop (the BT normal form at b2 = -1)
         with watch(prob, progress, name):
-            branch = finish_cycle_branch(continuation(prob, options=steps.engine_options(
-                lo, hi, cycle=True, direction=direction)))
-        add_orbit_profiles(model, branch, prob.n - 1)
+            branch, prob = continue_cycle_adaptive(prob, options=steps.engine_options(
+                lo, hi, cycle=True, direction=direction))
+        add_orbit_profiles(model, branch, branch.u.shape[1] - 1)  # the period: u's last column
         diagram.add_branch(branch, name)
-        cols.append(prob.n - 1)
+        cols.append(branch.u.shape[1] - 1)
         start_orbit, winding = orbit, dict(problem.winding_map)
     elif on_equilibria and sp.kind == "BP":
         problem = EquilibriumProblem(model, vary, params, np.asarray(sp.state, float))
@@ -189,7 +193,7 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
     elif sp.kind == "PD" and model.kind == "flow" and "profile_x" in old.meta:
         # the doubled cycle (bifurc.periodic.switch_at_pd), on the branch's own winding
         from ..periodic import CycleProblem
-        from ..periodic.continuation import finish_cycle_branch, switch_at_pd
+        from ..periodic.continuation import switch_at_pd
         from .cycles import add_orbit_profiles
         w = {a: int(m) for a, m in dict(old.meta.get("winding") or {}).items()}
         problem = CycleProblem(model, params, w or None)

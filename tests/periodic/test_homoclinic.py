@@ -201,3 +201,20 @@ def test_homoclinic_curve_from_the_bt_point_of_a_fold_curve(tmp_path, capsys, bt
     j = int(np.argmin(np.abs(b2 + 0.4)))
     truth = brentq(_manifold_miss, 1.02 * b1[j], 0.98 * b1[j], args=(b2[j],), xtol=1e-15)
     assert abs(b1[j] - truth) <= 1e-7 * abs(truth)  # exp(-lambda T) at the held period (measured 1.0e-8)
+
+
+def test_restart_from_a_hopf_label_ends_on_the_loop(tmp_path, capsys, bt_toml):
+    """``--from DIR --label N`` from an HB point continued the cycles on one shooting segment and left its
+    ends unread: at b2 = -1 the family stopped with 'corrector failed at the minimum step' at
+    b1 = -0.2136020749 (464 points, exit 1), 1.2e-7 short of the loop, where ``--cycle --from-hopf``
+    ends HOMOCLINIC at b1* = -0.2136021984. The restart continues the cycles as --from-hopf does."""
+    out = tmp_path / "eq"
+    d = _run(["continue", str(bt_toml), "--set", "b1=-0.2,b2=-1", "--start=-0.183772234,0", "--vary", "b1",
+              "--range=-0.5:0.5", "--out", str(out)], capsys)
+    hb, = [s for s in d["special_points"] if s["type"] == "HB"]
+    d = _run(["continue", str(bt_toml), "--from", str(out), "--label", str(hb["label"]), "--vary", "b1",
+              "--range=-0.5:0.5"], capsys)
+    assert d["branches"][-1]["status"] == "HOMOCLINIC", d["failures"]
+    hom, = [s for s in d["special_points"] if s["type"] == "HOM"]
+    truth = brentq(_manifold_miss, -0.22, -0.21, args=(-1.0,), xtol=1e-14)
+    assert abs(hom["data"]["lam_star"] - truth) < 1e-9
