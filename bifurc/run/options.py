@@ -244,8 +244,13 @@ class CycleStart:
             raise ValueError("equilibrium (--start, --start-from-integration) starts the equilibrium branch "
                              "of from_hopf (--from-hopf); a cycle starts from a guess or an integration")
         _positive("from_integration", self.from_integration)
-        if not (isinstance(self.segments, (int, np.integer)) and self.segments >= 1):
-            raise ValueError(f"segments = {self.segments!r}: expected an integer >= 1")
+        # at most what the adaptive segments ever use: the shooting Jacobian is dense in N n + 1 unknowns,
+        # and --segments 1000000 ended in a 29 TiB allocation's traceback
+        from ..periodic.segments import SegmentPolicy
+        most = SegmentPolicy().max_segments
+        if not (isinstance(self.segments, (int, np.integer)) and 1 <= self.segments <= most):
+            raise ValueError(f"segments = {self.segments!r} (--segments): expected an integer from 1 to {most} "
+                             "(SegmentPolicy.max_segments)")
         object.__setattr__(self, "guess", _vector("guess", self.guess))
         object.__setattr__(self, "x0", _vector("x0", self.x0))
         if self.winding is not None:

@@ -58,3 +58,14 @@ def test_period_of_equilibria_is_refused_naming_the_flag(selkov, capsys, flag):
     assert _run(selkov, flag, "period=3") == 2
     err = capsys.readouterr().err
     assert f"{flag} period=3" in err and "'b'" in err and "--cycle" in err and "one of b, a" not in err, err
+
+
+@pytest.mark.parametrize("argv", [["continue", "brusselator", "--set", "A=1,B=1.5", "--vary", "B", "--range", "1.5:3",
+                                   "--cycle", "--from-hopf", "--no-progress"],
+                                  ["cycle", "vanderpol", "--guess", "2,0,6.6"]])
+def test_too_many_segments_is_bad_input(argv, capsys):
+    """``--segments 1000000`` ended in numpy's ArrayMemoryError traceback (a dense 2000001 x 2000001 shooting
+    Jacobian: 29 TiB), exit 1; it is refused (exit 2) naming the value and the most segments allowed."""
+    assert main(argv + ["--segments", "1000000"]) == 2
+    err = capsys.readouterr().err
+    assert "1000000" in err and "--segments" in err and "64" in err and "Traceback" not in err, err
