@@ -201,11 +201,14 @@ def _variational_set(model, vary):
 
 def add_orbit_profiles(model, branch, period_col: int, samples: int = 100):
     """Each point's orbit over one period, in ``branch.meta``: ``profile_phase (samples+1,)`` (t / T in
-    [0, 1]) and ``profile_x (k, samples+1, n_states)`` (lifts; NaN where an integration failed).
+    [0, 1]) and ``profile_x (k, samples+1, n_states)`` (NaN where an integration failed). Angles are
+    lifts shifted by whole turns: the first orbit starts reduced into ``[-P/2, P/2)`` (as the printed
+    state and :func:`orbit_profile`), each next one within half a turn of the one before.
 
     What AUTO and MatCont plot (max and min of a state over the orbit, its norm) is drawn from these;
     the state at the phase-section point moves with the section and says little.
     """
+    from ..angles import angle_periods, reduce_angles
     from ..errors import IntegrationError
     from ..integrate import integrate
     n = model.n_states
@@ -219,6 +222,19 @@ def add_orbit_profiles(model, branch, period_col: int, samples: int = 100):
             continue
         if len(tr.x) == samples + 1:
             X[i] = tr.x
+    # the branch's own lifts carry the turns of the integration it started from (the torqued
+    # pendulum's th ~ 395) and change by a turn where the shooting mesh is re-lifted: the plotted max
+    # and min of th jumped by 2 pi along a smooth family
+    P = angle_periods(model)
+    rows = np.flatnonzero(np.all(np.isfinite(X[:, 0]), axis=1))
+    if np.any(P > 0) and len(rows):
+        angle = P > 0
+        prev = reduce_angles(model, X[rows[0], 0])
+        for i in rows:
+            s = X[i, 0]
+            start = np.where(angle, s - P * np.round((s - prev) / np.where(angle, P, 1.0)), s)
+            X[i] -= s - start
+            prev = start
     branch.meta["profile_phase"] = phase
     branch.meta["profile_x"] = X
     return branch
