@@ -247,19 +247,21 @@ def _mark_failures(ax, run, y, cols):
             keyed = True
 
 
-def _unzoom_roundoff(ax, rel: float = 1e-9, tiny: float = 1e-12) -> None:
-    """A y axis whose data agree to ``rel`` (a constant, e.g. the period of a family of isochronous cycles)
-    spans 2% of their size instead, and data all below ``tiny`` (an equilibrium at 0 to Newton's accuracy)
-    span +-0.05 about 0: matplotlib would stretch the roundoff over the whole axis."""
-    y0, y1 = ax.dataLim.intervaly
-    scale = max(abs(y0), abs(y1))
+def _unzoom_roundoff(ax, rel: float = 1e-9, tiny: float = 1e-12, axis: str = "y") -> None:
+    """An axis (``"x"`` or ``"y"``) whose data agree to ``rel`` (a constant, e.g. the period of a family of
+    isochronous cycles) spans 2% of their size instead, and data all below ``tiny`` (an equilibrium at 0
+    to Newton's accuracy, a Hopf curve on b1 = 0) span +-0.05 about 0: matplotlib would stretch the
+    roundoff over the whole axis."""
+    v0, v1 = ax.dataLim.intervaly if axis == "y" else ax.dataLim.intervalx
+    set_lim = ax.set_ylim if axis == "y" else ax.set_xlim
+    scale = max(abs(v0), abs(v1))
     if not np.isfinite(scale) or scale == 0:
         return
     if scale < tiny:
-        ax.set_ylim(-0.05, 0.05)
-    elif y1 - y0 < rel * scale:
-        mid = 0.5 * (y0 + y1)
-        ax.set_ylim(mid - 1e-2 * scale, mid + 1e-2 * scale)
+        set_lim(-0.05, 0.05)
+    elif v1 - v0 < rel * scale:
+        mid = 0.5 * (v0 + v1)
+        set_lim(mid - 1e-2 * scale, mid + 1e-2 * scale)
 
 
 def continuation_axes(run, plot_state=None):
@@ -304,13 +306,22 @@ def plot_continuation(run, branch_png, curve_png=None, plot_state=None):
     ax, curves = continuation_axes(run, plot_state)
     save_figure(ax, branch_png)
     if curves and curve_png is not None:
-        _, ax = plt.subplots(figsize=(6, 4))
-        for j, (b, lab) in enumerate(curves):
-            plot_branch(b, x=run.vary, y=run.second.name, ax=ax, label=lab, color=f"C{j % 10}")
-        hopf = [b for b, _ in curves if "hopf" in b.meta]
-        other = [b for b, _ in curves if "hopf" not in b.meta and b.stable is not None]
-        style_legend(ax, hopf="mixed" if hopf and other else bool(hopf), key=bool(hopf or other))
-        save_figure(ax, curve_png)
+        save_figure(curve_axes(run, curves), curve_png)
+
+
+def curve_axes(run, curves):
+    """The axes of the two-parameter ``curves`` (``[(curve, label), ...]`` of :func:`continuation_axes`):
+    second against first parameter; an axis on which a curve's parameter is constant (a Hopf curve on
+    b1 = 0, to round-off) is not stretched over the round-off."""
+    _, ax = plt.subplots(figsize=(6, 4))
+    for j, (b, lab) in enumerate(curves):
+        plot_branch(b, x=run.vary, y=run.second.name, ax=ax, label=lab, color=f"C{j % 10}")
+    hopf = [b for b, _ in curves if "hopf" in b.meta]
+    other = [b for b, _ in curves if "hopf" not in b.meta and b.stable is not None]
+    style_legend(ax, hopf="mixed" if hopf and other else bool(hopf), key=bool(hopf or other))
+    _unzoom_roundoff(ax, axis="x")
+    _unzoom_roundoff(ax, axis="y")
+    return ax
 
 
 def plot_return_map(run, path):

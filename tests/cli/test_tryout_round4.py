@@ -69,3 +69,19 @@ def test_too_many_segments_is_bad_input(argv, capsys):
     assert main(argv + ["--segments", "1000000"]) == 2
     err = capsys.readouterr().err
     assert "1000000" in err and "--segments" in err and "64" in err and "Traceback" not in err, err
+
+
+def test_curve_on_a_constant_parameter_is_not_stretched_over_roundoff():
+    """The Stuart-Landau oscillator's Hopf curve in (mu, c) is mu = 0 (to 1e-16): curve.png stretched mu's
+    axis over the round-off (ticks from -1e-16 to 1e-16, the curve drawn as a slanted line); the axis now
+    spans +-0.05 about 0, as branch.png's y axis already did."""
+    from bifurc import run
+    from bifurc.plot import continuation_axes, curve_axes
+    r = run.continue_equilibria("stuart_landau", "mu", (-0.5, 0.5), params={"mu": -0.2},
+                                start=run.EquilibriumStart([0.0, 0.0]),
+                                second=run.SecondParameter("c", (-1.0, 1.0), "HB"))
+    curve = r.branches[-1]
+    assert abs(curve.param("mu")).max() < 1e-12 and curve.lam.min() == -1.0 and curve.lam.max() == 1.0
+    _, curves = continuation_axes(r)
+    lo, hi = curve_axes(r, curves).get_xlim()
+    assert hi - lo >= 0.05
