@@ -144,11 +144,16 @@ def main(argv=None) -> int:
     setup_process()
     parser = build_parser(_command_module(argv))
     argv = join_negative_values(argv, _valued_options(parser))
+    args = None
     try:
         args = parser.parse_args(argv)
         return int(args.func(args) or 0)
     except StartFailed as exc:  # a numerical failure, not bad input
         print(f"bifurc: error: {exc}", file=sys.stderr)
+        if getattr(args, "json", False):  # --json's reader gets the document with the failure, not nothing
+            import json
+            print(json.dumps({"model": getattr(args, "model", None), "branches": [], "special_points": [],
+                              "failures": [{"branch": 0, "message": str(exc)}]}, indent=1))
         return 1
     except (BifurcError, ValueError, argparse.ArgumentTypeError) as exc:
         print(f"bifurc: error: {exc}", file=sys.stderr)

@@ -85,3 +85,17 @@ def test_curve_on_a_constant_parameter_is_not_stretched_over_roundoff():
     _, curves = continuation_axes(r)
     lo, hi = curve_axes(r, curves).get_xlim()
     assert hi - lo >= 0.05
+
+
+def test_start_that_fails_still_prints_the_json_document(tmp_path, capsys):
+    """x' = a + x^2 has no equilibrium for a > 0: ``--json`` printed nothing on stdout (only the error on
+    stderr, exit 1), so ``... --json | jq`` met an empty document; it prints one with the failure in
+    ``"failures"``, as a branch that ends by failure does."""
+    f = tmp_path / "noeq.toml"
+    f.write_text('name = "noeq"\nkind = "flow"\n[states]\nx = 0.0\n[parameters]\na = 1.0\n'
+                 '[equations]\nx = "a + x**2"\n')
+    assert main(["continue", str(f), "--vary", "a", "--range", "0.5:2", "--no-progress", "--json"]) == 1
+    out = capsys.readouterr()
+    doc = json.loads(out.out)
+    assert doc["branches"] == [] and "starting point" in doc["failures"][0]["message"], doc
+    assert "starting point" in out.err
