@@ -152,7 +152,8 @@ def main(argv=None) -> int:
         print(f"bifurc: error: {exc}", file=sys.stderr)
         if getattr(args, "json", False):  # --json's reader gets the document with the failure, not nothing
             import json
-            print(json.dumps({"model": getattr(args, "model", None), "branches": [], "special_points": [],
+            print(json.dumps({"model": getattr(args, "model", None), "status": "start_failed", "message": str(exc),
+                              "branches": [], "special_points": [],
                               "failures": [{"branch": 0, "message": str(exc)}]}, indent=1))
         return 1
     except (BifurcError, ValueError, argparse.ArgumentTypeError) as exc:

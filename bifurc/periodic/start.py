@@ -187,8 +187,9 @@ def _returns_in(problem, model, be, tol, xa, t, transient, window, return_tol, m
     idx = np.arange(max(i_min, 1), len(d) - 2)
     cand = idx[(d[idx] <= d[idx - 1]) & (d[idx] <= d[idx + 1])]
     scale = np.max(d) if len(X) else 1.0
-    if scale < 1e-9:
-        raise ValueError("the trajectory does not move (an equilibrium?); no cycle to detect")
+    if scale < 1e-9:  # a start that found nothing (the CLI's exit 1), not bad input
+        from ..errors import StartFailed
+        raise StartFailed("the trajectory does not move (an equilibrium?); no cycle to detect")
     dist, s_ret = _closest_on_polyline(D, X, cand)
     good = np.flatnonzero(dist < return_tol)
     if not len(good):

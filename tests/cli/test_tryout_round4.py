@@ -99,3 +99,14 @@ def test_start_that_fails_still_prints_the_json_document(tmp_path, capsys):
     doc = json.loads(out.out)
     assert doc["branches"] == [] and "starting point" in doc["failures"][0]["message"], doc
     assert "starting point" in out.err
+
+
+@pytest.mark.parametrize("command", [["continue", "--vary", "b", "--range", "0.1:1.2", "--cycle"], ["cycle"]])
+def test_integration_onto_an_equilibrium_is_a_failed_start(selkov, capsys, command):
+    """Sel'kov at b = 0.2 (below its first Hopf point sqrt(0.12)) settles on its stable equilibrium: ``--cycle
+    --from-integration 200`` answered 'the trajectory does not move (an equilibrium?)' as bad input (exit 2)
+    and ``--json`` printed nothing; no cycle found is a failed start (exit 1) with the JSON document."""
+    argv = [command[0], selkov, *command[1:], "--set", "b=0.2", "--from-integration", "200", "--json"]
+    assert main(argv + (["--no-progress"] if command[0] == "continue" else [])) == 1
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["status"] == "start_failed" and "equilibrium" in doc["message"], doc
