@@ -51,7 +51,7 @@ from ..continuation import (PALC, Branch, ContinuationOptions, PointData, Specia
                             continuation, switch_branch)
 from ..continuation.problem import basic_violation
 from ..continuation.tests import start_crossing
-from ..errors import BifurcError, IntegrationError
+from ..errors import BifurcError, IntegrationError, StartFailed
 from ..results import Status
 from .corrector import chord_correct
 from .cycles import CycleProblem, PeriodicOrbit
@@ -696,8 +696,9 @@ def start_at_hopf(model, params, param: str, x_hopf, *, amplitude: float = 1e-3,
 
     Raises
     ------
-    ValueError
-        When the correction fails (not a Hopf point, amplitude too large).
+    StartFailed
+        (A ``ValueError``) when the correction fails (not a Hopf point, amplitude too large, a Hopf
+        point that the parameter does not cross).
     """
     from ..continuation import correct
     from ..newton import NewtonOptions
@@ -723,8 +724,8 @@ def start_at_hopf(model, params, param: str, x_hopf, *, amplitude: float = 1e-3,
     zs = []
     for eps in (amplitude * scale, 2 * amplitude * scale):
         res = correct(prob, z_h + eps * np.linalg.norm(np.concatenate((rq.reshape(-1), [0, 0]))) * t, t, nopt)
-        if not res.converged:
-            raise ValueError(f"no cycle near the Hopf point at amplitude {eps:g}: {res.message}")
+        if not res.converged:  # the cycles could not start (the CLI's exit 1), a ValueError still
+            raise StartFailed(f"no cycle near the Hopf point at amplitude {eps:g}: {res.message}")
         zs.append(res.x)
         lams.append(res.x[-1])
     z = zs[0]

@@ -218,3 +218,17 @@ def test_restart_from_a_hopf_label_ends_on_the_loop(tmp_path, capsys, bt_toml):
     hom, = [s for s in d["special_points"] if s["type"] == "HOM"]
     truth = brentq(_manifold_miss, -0.22, -0.21, args=(-1.0,), xtol=1e-14)
     assert abs(hom["data"]["lam_star"] - truth) < 1e-9
+
+
+def test_restart_from_a_hopf_label_in_a_parameter_it_does_not_cross_is_a_failed_start(tmp_path, capsys, bt_toml):
+    """At b1 = 0 the BT normal form's trace -x vanishes at x = 0 for every b2: varying b2 does not cross the
+    Hopf point and no cycle starts there. '--vary b2' from its HB label answered 'no cycle near the Hopf
+    point' as bad input (exit 2); it is a failed start (exit 1), as the README's exit statuses say."""
+    from bifurc.cli.main import main
+    out = tmp_path / "eq"
+    d = _run(["continue", str(bt_toml), "--set", "b1=-0.2,b2=-1", "--start=-0.183772234,0", "--vary", "b1",
+              "--range=-0.5:0.5", "--out", str(out)], capsys)
+    hb, = [s for s in d["special_points"] if s["type"] == "HB"]
+    assert main(["continue", str(bt_toml), "--from", str(out), "--label", str(hb["label"]), "--vary", "b2",
+                 "--range=-2:0", "--no-progress"]) == 1
+    assert "no cycle near the Hopf point" in capsys.readouterr().err
