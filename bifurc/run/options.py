@@ -147,6 +147,14 @@ class Steps:
             else:
                 ds_max = max(width / 25, 1e-6)
         ds = self.ds if self.ds is not None else min(width / 200, ds_max)
+        # a step shorter than the spacing of doubles at the range's bounds need not move any number:
+        # the engine took such a walk, its points all equal, for a branch closed on itself (--ds 1e-18
+        # on a range 0.1:1.2: 'closed on itself after arclength 3.1e-17', exit 0)
+        spacing = float(np.spacing(max(abs(lo), abs(hi))))
+        if ds < spacing:
+            raise ValueError(f"ds = {ds!r} (--ds) is below the spacing of doubles at the range's bounds "
+                             f"[{lo!r}, {hi!r}] ({spacing:.3g}): a step that short moves nothing; expected "
+                             f"ds >= {spacing:.3g}")
         return ContinuationOptions(ds=ds, ds_max=max(ds_max, ds), ds_min=min(1e-8, ds), lam_min=lo, lam_max=hi,
                                    max_points=int(self.max_points), **kw)
 
@@ -248,8 +256,13 @@ class CycleStart:
             raise ValueError("equilibrium (--start, --start-from-integration) starts the equilibrium branch "
                              "of from_hopf (--from-hopf); a cycle starts from a guess or an integration")
         _positive("from_integration", self.from_integration)
-        if not (isinstance(self.segments, (int, np.integer)) and self.segments >= 1):
-            raise ValueError(f"segments = {self.segments!r}: expected an integer >= 1")
+        # at most what the adaptive segments ever use: the shooting Jacobian is dense in N n + 1 unknowns,
+        # and --segments 1000000 ended in a 29 TiB allocation's traceback
+        from ..periodic.segments import SegmentPolicy
+        most = SegmentPolicy().max_segments
+        if not (isinstance(self.segments, (int, np.integer)) and 1 <= self.segments <= most):
+            raise ValueError(f"segments = {self.segments!r} (--segments): expected an integer from 1 to {most} "
+                             "(SegmentPolicy.max_segments)")
         object.__setattr__(self, "guess", _vector("guess", self.guess))
         object.__setattr__(self, "x0", _vector("x0", self.x0))
         if self.winding is not None:
