@@ -690,6 +690,44 @@ class _Walker:
             return None
         return sig, self.make_point(z, tP, res), True
 
+    def bounded(self):
+        """``[(k, lo, hi)]``: the bounded entries ``k`` of ``z = (u, lam)`` (``lam``'s range, and the
+        unknowns the problem bounds: a curve's first parameter) and their bounds."""
+        return [(self.p.n, self.o.lam_min, self.o.lam_max)] + [(i, lo, hi) for i, lo, hi, _ in self.p.unknown_bounds()]
+
+    def outside_bounds(self, pt) -> bool:
+        """Whether the point ``pt`` lies outside a bound (:meth:`bounded`)."""
+        z = pt.z
+        return any(not lo <= float(z[k]) <= hi for k, lo, hi in self.bounded())
+
+    def turns_outside_bounds(self, zP, tP, Q):
+        """Whether the step from ``(zP, tP)`` to ``Q`` (both inside the bounds) leaves them and comes
+        back: a bounded quantity (``lam``, or an unknown the problem bounds) whose tangent component
+        changes sign between P and Q, and whose extremum on the step's Hermite interpolant
+        (:meth:`hermite`) lies outside its bounds (a fold just past the bound: the step would turn
+        back inside and the fold be located outside the range)."""
+        tQ = Q.tangent
+        at = None
+        for k, lo, hi in self.bounded():
+            if not float(tP[k]) * float(tQ[k]) < 0:
+                continue
+            at = at or self.hermite(zP, tP)
+            if at is None:
+                return False
+            a, b = 0.0, 1.0  # the extremum: where the interpolant's derivative in z[k] changes sign
+            da = at(a)[1][k]
+            for _ in range(40):
+                m = 0.5 * (a + b)
+                dm = at(m)[1][k]
+                if (dm > 0) == (da > 0):
+                    a, da = m, dm
+                else:
+                    b = m
+            v = at(0.5 * (a + b))[0][k]
+            if not lo <= v <= hi:
+                return True
+        return False
+
     def polish(self, z_pred, tP, z, res):
         """``(z, res)``, a converged correction of ``z_pred`` with border ``tP``, corrected again from ``z``
         with :func:`_polish_options`; as it was where that does not converge."""
@@ -746,7 +784,14 @@ class _Walker:
             if ends is not None and i < self.n_builtin and not self.p.may_cross(name, *ends):
                 continue
             g = (lambda pt, i=i: self.test_value(pt, i))
-            sig, pt, ok = self.locate(zP, tP, h, g, TP[i], TQ[i])
+            hit = None
+            if i >= self.n_builtin and self.o.correct_on_bound and self.user[i - self.n_builtin].name == self.p.param_name:
+                # a value of lam (AUTO's UZR): the point corrected with lam held there, as an end on a
+                # bound (exactly on it; the root finder stopped within its tolerance, ~1e-12 off)
+                hit = self.end_on_bound(zP, tP, self.p.n, float(self.user[i - self.n_builtin].value))
+                if hit is not None and not hit[0] <= h * (1 + 1e-12):
+                    hit = None  # past the part of the step searched (a step that ends on a bound)
+            sig, pt, ok = hit if hit is not None else self.locate(zP, tP, h, g, TP[i], TQ[i])
             if pt is None:
                 self.warnings.append(f"{name} between {self.p.param_name} = {lams[0]:.10g} and {lams[1]:.10g} "
                                      "could not be located")
@@ -908,12 +953,27 @@ class _Walker:
             # out: (value of a point, the bound it crossed, its name): lam's bounds, or the
             # bounds of an unknown that the problem declares (a curve's first parameter)
             out = _first_bound_crossed(P, Q, o, p)
+            if out is None and h > o.ds_min * (1 + 1e-12) and self.turns_outside_bounds(zP, tP, Q):
+                # out past a bound and back inside within the step (a fold beyond the bound): a
+                # shorter step ends outside, on the bound, or turns inside the range
+                counters["rejected"] += 1
+                retried = True
+                h = max(h * 0.5, o.ds_min)
+                continue
             found = []
             n_warned = len(self.warnings)  # a rejected step takes back its warnings (it is tried again shorter)
             # a step that leaves the bounds: its special points are looked for once the end on the
             # bound is known, between P and that end (below); those past the bound are not wanted
             if o.detect and out is None:
                 found = self.find_specials(zP, tP, h, TP, TQ, (P.lam, Q.lam), before, (P, Q))
+                if h > o.ds_min * (1 + 1e-12) and any(self.outside_bounds(f[2]) for f in found):
+                    # a point located past a bound (a fold just beyond it, closer than the
+                    # interpolant's extremum tells): the branch left the range inside this step
+                    counters["rejected"] += 1
+                    retried = True
+                    h = max(h * 0.5, o.ds_min)
+                    del self.warnings[n_warned:]
+                    continue
                 if o.check_counts and not counts_ok and not self.explained(P, Q, found):
                     if h > o.ds_min * (1 + 1e-12):
                         counters["rejected"] += 1
