@@ -121,6 +121,11 @@ class Steps:
                 pts = tuple(UserPoint(str(n), float(v), field_name == "stop_at") for n, v in pairs)
             except (TypeError, ValueError) as exc:
                 raise ValueError(f"{field_name} = {pairs!r}: expected (name, finite value) pairs ({exc})") from None
+            for u in pts:  # a period is positive: a value at or below 0 is never reached
+                if u.name == "period" and not u.value > 0:
+                    flag = "--at" if field_name == "at" else "--stop-at"
+                    raise ValueError(f"{field_name} period = {u.value!r} ({flag} period={u.value:g}): expected a "
+                                     "period > 0")
             object.__setattr__(self, field_name, tuple((u.name, u.value) for u in pts))
 
     def user_points(self):

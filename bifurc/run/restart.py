@@ -134,6 +134,11 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
     diagram = load_diagram(folder)
     sp, bid = find_label(diagram, label)
     old = diagram.branches[bid]
+    if tuple(old.param_names) != tuple(model.param_names) or len(sp.state) != model.n_states:
+        # the folder keeps no model name: its parameters and state size tell another model's diagram
+        raise ValueError(f"--from {folder}: its diagram has parameters {', '.join(old.param_names)} and "
+                         f"{len(sp.state)} states; model {model.name!r} has {', '.join(model.param_names)} and "
+                         f"{model.n_states}: expected the model the diagram was computed for")
     params = dict(zip(old.param_names, np.asarray(sp.params, float).tolist()))
     if vary not in params:
         raise ValueError(f"--vary {vary!r}: expected a parameter of the diagram's model: {', '.join(params)}")

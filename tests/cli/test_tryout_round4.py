@@ -110,3 +110,25 @@ def test_integration_onto_an_equilibrium_is_a_failed_start(selkov, capsys, comma
     assert main(argv + (["--no-progress"] if command[0] == "continue" else [])) == 1
     doc = json.loads(capsys.readouterr().out)
     assert doc["status"] == "start_failed" and "equilibrium" in doc["message"], doc
+
+
+def test_a_period_value_at_or_below_zero_is_refused(capsys):
+    """--at period=-1 / --stop-at period=0 were accepted and never reached (a period is positive)."""
+    for flag in ("--at", "--stop-at"):
+        rc = main(["continue", "brusselator", "--cycle", "--from-hopf", "--set", "A=1,B=1.5", "--vary", "B",
+                   "--range", "1.5:2.5", flag, "period=-1", "--no-progress"])
+        err = capsys.readouterr().err
+        assert rc == 2 and f"{flag} period=-1" in err and "expected a period > 0" in err
+
+
+def test_a_restart_from_another_models_diagram_says_so(tmp_path, capsys):
+    """--from DIR with a model other than the diagram's: its parameters and state size named, not a
+    continuation of the wrong model from the labelled state."""
+    out = tmp_path / "v"
+    assert main(["continue", "brusselator", "--set", "A=1,B=1", "--vary", "B", "--range", "1:3", "--start", "1,1",
+                 "--out", str(out), "--no-progress"]) == 0
+    capsys.readouterr()
+    rc = main(["continue", "vanderpol", "--vary", "mu", "--range", "-1:1", "--from", str(out), "--label", "2",
+               "--no-progress"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "parameters A, B" in err and "model 'vanderpol' has mu" in err
