@@ -5,10 +5,8 @@ import numpy as np
 import pytest
 
 import bifurc
+from backends.test_flow_second import BACKENDS, TOL  # the backends and their tolerances (tests/conftest.py)
 from bifurc.backends import HAVE_HEYOKA, get_backend
-
-BACKENDS = ["heyoka", "scipy"] if HAVE_HEYOKA else ["scipy"]
-TOL = {"heyoka": {"tol": 1e-15}, "scipy": {"rtol": 1e-12, "atol": 1e-14}}
 
 # x' = a x - w y, y' = w x + a y: x(t) = e^{a t} R(w t) x0.
 LINEAR = """

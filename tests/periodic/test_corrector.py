@@ -11,6 +11,7 @@ from bifurc.periodic import CycleGuess, solve_cycle
 from bifurc.periodic.continuation import CycleContinuationProblem
 from bifurc.periodic.corrector import approximate_rows, chord_correct
 from bifurc.periodic.shooting import ShootingOptions
+from periodic.test_predictor import _branch  # the capsule's NS branch, eta_in in [5.7, 5.8] (tests/conftest.py)
 
 
 def _point(z, A):
@@ -76,12 +77,6 @@ class _Exact(_Counted):
 
 class _Chord(_Counted):
     variational = plain = 0
-
-
-def _branch(cls, pr, o):
-    prob = cls(pr, "eta_in", o)
-    return continuation(prob, options=ContinuationOptions(direction=1, ds=0.01, ds_max=0.05, lam_min=5.7,
-                                                          lam_max=5.8, max_points=100))
 
 
 def test_chord_steps_give_the_exact_newton_branch_with_fewer_variational_flows(capsule_orbit):
