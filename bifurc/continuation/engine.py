@@ -342,6 +342,13 @@ def _unknown_of(i: int):
     return value
 
 
+def _bounds(o, p):
+    """``[(k, lo, hi, name)]``: the bounded entries ``k`` of ``z = (u, lam)``, their bounds and names:
+    ``lam``'s range and the unknowns the problem bounds (:meth:`ZeroProblem.unknown_bounds`: a
+    curve's first parameter)."""
+    return [(p.n, o.lam_min, o.lam_max, p.param_name)] + [(i, lo, hi, name) for i, lo, hi, name in p.unknown_bounds()]
+
+
 def _first_bound_crossed(P, Q, o, p):
     """``(value, bound, name, k)`` of the bound that the step from ``P`` to ``Q`` crosses first, or None
     where ``Q`` is inside them all: ``lam``'s bounds and the problem's :meth:`unknown_bounds`
@@ -352,8 +359,8 @@ def _first_bound_crossed(P, Q, o, p):
     checked first: past the other the curve is already outside its range.
     """
     crossed = []  # (the fraction of the step where the line P -> Q meets the bound, value, bound, name, k)
-    for value, lo, hi, name, k in ((_lam_of, o.lam_min, o.lam_max, p.param_name, p.n),
-                                   *((_unknown_of(i), lo, hi, name, i) for i, lo, hi, name in p.unknown_bounds())):
+    for k, lo, hi, name in _bounds(o, p):
+        value = _lam_of if k == p.n else _unknown_of(k)
         q = value(Q)
         if lo <= q <= hi:
             continue
@@ -690,15 +697,10 @@ class _Walker:
             return None
         return sig, self.make_point(z, tP, res), True
 
-    def bounded(self):
-        """``[(k, lo, hi)]``: the bounded entries ``k`` of ``z = (u, lam)`` (``lam``'s range, and the
-        unknowns the problem bounds: a curve's first parameter) and their bounds."""
-        return [(self.p.n, self.o.lam_min, self.o.lam_max)] + [(i, lo, hi) for i, lo, hi, _ in self.p.unknown_bounds()]
-
     def outside_bounds(self, pt) -> bool:
-        """Whether the point ``pt`` lies outside a bound (:meth:`bounded`)."""
+        """Whether the point ``pt`` lies outside a bound (:func:`_bounds`)."""
         z = pt.z
-        return any(not lo <= float(z[k]) <= hi for k, lo, hi in self.bounded())
+        return any(not lo <= float(z[k]) <= hi for k, lo, hi, _ in _bounds(self.o, self.p))
 
     def turns_outside_bounds(self, zP, tP, Q):
         """Whether the step from ``(zP, tP)`` to ``Q`` (both inside the bounds) leaves them and comes
@@ -708,7 +710,7 @@ class _Walker:
         back inside and the fold be located outside the range)."""
         tQ = Q.tangent
         at = None
-        for k, lo, hi in self.bounded():
+        for k, lo, hi, _ in _bounds(self.o, self.p):
             if not float(tP[k]) * float(tQ[k]) < 0:
                 continue
             at = at or self.hermite(zP, tP)
