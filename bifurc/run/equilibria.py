@@ -78,6 +78,14 @@ def engine_options(steps: Steps, lo, hi, *, curve: bool = False, flow_branch: bo
     return o if steps.ds is not None else replace(o, ds=o.ds_max)
 
 
+def curve_engine_options(steps: Steps, lo, hi, *, flow: bool):
+    """:func:`engine_options` of a fold or Hopf curve of equilibria (``flow``) or of fixed points over
+    its second range ``[lo, hi]``: both ways, no user points, the undamped corrector; a flow's curves
+    step up to :data:`CURVE_DS_MAX` of the range. ``continue_equilibria``'s ``--second`` and a restart
+    from a label (:func:`bifurc.run.restart.continue_from`) follow the same curve."""
+    return engine_options(steps, lo, hi, curve=flow, user=False, direction=0, corrector_halvings=0)
+
+
 def equilibrium_guess(model, params, start: EquilibriumStart):
     """The starting guess: ``start.guess``, the end of an integration, or ``model.x0``."""
     if start.guess is not None:
@@ -175,9 +183,7 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     if second is not None:
         lo2, hi2 = second.range
         sp, curve = follow_point(problem, branch, second, lam_range,
-                                 engine_options(steps, lo2, hi2, curve=not is_map, user=False, direction=0,
-                                                corrector_halvings=0),
-                                 curves)
+                                 curve_engine_options(steps, lo2, hi2, flow=not is_map), curves)
         diagram.add_branch(curve, f"{_CURVE_NAMES.get(sp.kind, sp.kind)} curve in ({vary}, {second.name})")
         cols.append(None)
     turns = {}

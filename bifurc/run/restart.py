@@ -159,14 +159,12 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
         one = copy.copy(old)
         one.special_points = [sp]
         lo2, hi2 = second.range
-        # equilibria and fixed points: the step control of continue_equilibria's own curves (its
-        # engine_options: a flow's fold and Hopf curves step up to CURVE_DS_MAX of the range), so that a
-        # restart from a label follows the curve that --second follows
+        # the step control of the curves that --second follows, so that a restart from a label follows
+        # the same curve
         from .cycles import cycle_engine_options
-        from .equilibria import engine_options
+        from .equilibria import curve_engine_options
         opts = (cycle_engine_options(steps, lo2, hi2, curve=True, direction=0) if cycle
-                else engine_options(steps, lo2, hi2, curve=model.kind == "flow", user=False, direction=0,
-                                    corrector_halvings=0))
+                else curve_engine_options(steps, lo2, hi2, flow=model.kind == "flow"))
         _, branch = follow_point(problem, one, SecondParameter(second.name, second.range, sp.kind), lam_range,
                                  opts, kinds)
         diagram.add_branch(branch, f"{sp.kind} curve in ({vary}, {second.name}) from label {label}")
