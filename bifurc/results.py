@@ -63,6 +63,8 @@ class Status(str, enum.Enum):
     HOMOCLINIC = "homoclinic", "the period diverges: the family ends on a homoclinic loop"
     UNRESOLVED = "unresolved", ("the period kept growing while the parameter no longer changed in double "
                                 "precision")
+    VERTICAL = "vertical", ("the family is vertical: the parameter no longer changed in double precision "
+                            "while the orbits did, at an unchanged period")
     GRAZING = "grazing", "the orbit grazes the boundary of its coordinate chart (the winding switches)"
     HOPF = "hopf", "the cycles shrank onto an equilibrium at a Hopf point"
     USER_STOP = "user_stop", "reached the requested stop value"
@@ -91,4 +93,4 @@ class Status(str, enum.Enum):
 
 
 _OK = frozenset({Status.SUCCESS, Status.CONVERGED, Status.MAX_POINTS, Status.BOUNDARY, Status.CLOSED,
-                 Status.HOPF, Status.USER_STOP, Status.HOMOCLINIC, Status.GRAZING})
+                 Status.HOPF, Status.USER_STOP, Status.HOMOCLINIC, Status.GRAZING, Status.VERTICAL})

@@ -13,8 +13,9 @@ Cases: issue 14's T2 and T3 (capsule), the capsule's swinging orbit in ``k_e`` a
 orbit (a closed family between two folds of cycles), the Brusselator's cycles from its Hopf point,
 Rossler's period-1 orbit (a period doubling), AUTO-07p's demos tor (PD, NS, LPC and the Hopf end close
 together) and plp (two folds of cycles and a Hopf end), and FitzHugh-Nagumo's canard family (its
-period grows to ~70 between two Hopf points). Van der Pol's Hopf point at mu = 0 is left out: it is
-degenerate (a centre at mu = 0, the family is vertical there), at every step.
+period grows to ~70 between two Hopf points), and van der Pol's family from its degenerate Hopf point
+mu = 0 (a linear centre: the family is vertical there, and ends ``VERTICAL`` after a few steps; before,
+it ran to 2000 points with ~1300 false LPC points at every step).
 
 Usage: ``python analyses/bench/cycle_steps.py [--cases T2,T3,...] [--ds-max previous,default,0.4]``.
 """
@@ -42,6 +43,7 @@ CASES = {
     "plp": ("plp", "rho", (0.5, 6.0), {"rho": 2.021628},
             run.CycleStart(from_hopf=True, equilibrium=run.EquilibriumStart([45.55974, 177.7987]))),
     "fitzhugh-nagumo": ("fitzhugh_nagumo", "I", (0.2, 1.6), {"I": 0.2}, run.CycleStart(from_hopf=True)),
+    "vanderpol-centre": ("vanderpol", "mu", (-1.0, 3.0), {"mu": -1.0}, run.CycleStart(from_hopf=True)),
 }
 
 _COUNTS = {"flow": 0, "flow_jacobian": 0}

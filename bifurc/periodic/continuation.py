@@ -123,6 +123,7 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         self.moving_phase = bool(moving_phase)
         self._start_orbit = None  # (start point, samples of its orbit) for closes()
         self._stall = None  # (lam, T, steps in a row that did not resolve lam, T where they began)
+        self._vertical = None  # (lam, T, steps in a row that did not resolve lam, least and largest T over them)
         self._last_eval = LastEvaluation()
         self._flows = {}  # (u, lam, base parameters) -> f at the mesh points (see flow_at_mesh)
 
@@ -142,6 +143,19 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
     #: (T = 60.9, 36 steps); false PD points began at 1.56x (T = 67.7).
     STALLED_STEPS = 5
     STALLED_GROWTH = 1.4
+    #: A walk ends ``VERTICAL`` after ``VERTICAL_STEPS`` steps in a row whose parameter change is below
+    #: :func:`parameter_resolution` while the period stays within a relative ``VERTICAL_PERIOD`` (the
+    #: orbits move, the parameter and the period do not): a vertical family, such as the circles of a
+    #: linear centre (van der Pol's Hopf point at mu = 0, where every orbit of x'' + x = 0 is periodic
+    #: with period 2 pi). The walk went on along it to its point budget (2000 points, 5 s), at a
+    #: parameter that moved by 1e-17..1e-12 at random, and its LPC test (the tangent's parameter
+    #: component, rounding noise about 0) changed sign at most steps: ~1300 LPC points at mu ~ 1e-17.
+    #: The LPC points located inside that stretch are dropped (:func:`finish_cycle_branch`): a fold is a
+    #: turn of the parameter, and it did not move by more than the orbits determine it. A family near
+    #: a saddle loop stalls with a growing period (``UNRESOLVED``, above), by 1e-3 of it within 2 steps
+    #: of 0.2 at T = 60.
+    VERTICAL_STEPS = 5
+    VERTICAL_PERIOD = 1e-3
 
     def flow_at_mesh(self, u, lam) -> list:
         """``f(x_k)`` (n,) at every mesh point of ``u`` at ``lam``: N read-only arrays.
@@ -266,11 +280,11 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         (XP, TP), (XQ, TQ) = self.sys.unpack(np.asarray(previous.u, float)), self.sys.unpack(np.asarray(point.u, float))
         fP, fQ = self.flow_at_mesh(previous.u, previous.lam)[0], self.flow_at_mesh(point.u, point.lam)[0]
         if not fP @ fQ < 0:
-            return self._stalled_end(previous, point)
+            return self._stalled_end(previous, point) or self._vertical_end(previous, point)
         scale = 1.0 + max(np.max(np.abs(XP[0])), np.max(np.abs(XQ[0])))
         amplitude = min(np.linalg.norm(fP) * TP, np.linalg.norm(fQ) * TQ) / (2 * np.pi)  # ~ radius of a small orbit
         if amplitude > 0.2 * scale:
-            return self._stalled_end(previous, point)
+            return self._stalled_end(previous, point) or self._vertical_end(previous, point)
         hb = self._hopf_near(0.5 * (XP.mean(axis=0) + XQ.mean(axis=0)), previous.lam, point.lam)
         if hb is None:
             where = f"between {self.param_name} = {previous.lam:.10g} and {point.lam:.10g}"
@@ -302,6 +316,27 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         msg = (f"{Status.UNRESOLVED.message} ({self.param_name} = {previous.lam:.15g} over the last "
                f"{n - 1} steps, the period from {T0:.6g} to {T_prev:.6g})")
         return Status.UNRESOLVED, msg, None
+
+    def _vertical_steps(self, lam_prev: float, T_prev: float, lam: float, T: float):
+        """``(steps, T_lo, T_hi)``: the steps in a row up to ``(lam_prev, T_prev) -> (lam, T)`` in which
+        ``lam`` did not resolve, and the least and largest period over them."""
+        if not abs(lam - lam_prev) <= parameter_resolution(lam):
+            return 0, T, T
+        v = self._vertical
+        if v is not None and v[0] == lam_prev and v[1] == T_prev and v[2] > 0:
+            return v[2] + 1, min(v[3], T), max(v[4], T)
+        return 1, min(T_prev, T), max(T_prev, T)
+
+    def _vertical_end(self, previous: PointData, point: PointData):
+        """``(VERTICAL, message, None)`` where the walk ends at ``previous`` (:attr:`VERTICAL_STEPS`,
+        :attr:`VERTICAL_PERIOD`); else None."""
+        n, lo, hi = self._vertical_steps(previous.lam, float(previous.u[-1]), point.lam, float(point.u[-1]))
+        if n < self.VERTICAL_STEPS or not hi - lo <= self.VERTICAL_PERIOD * lo:
+            return None
+        msg = (f"{Status.VERTICAL.message} ({self.param_name} = {previous.lam:.10g}, to within "
+               f"{parameter_resolution(previous.lam):.1g}, over the last {n - 1} steps, the period "
+               f"{0.5 * (lo + hi):.10g}; a degenerate point, such as a centre where every orbit is periodic)")
+        return Status.VERTICAL, msg, None
 
     def _hopf_near(self, x, lam_a, lam_b):
         """The Hopf point of the equilibrium branch through ``x`` near ``lam`` in [lam_a, lam_b], or None."""
@@ -337,19 +372,25 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         self.phase = self.phase0
         self._start_orbit = None
         self._stall = None
+        self._vertical = None
 
     def get_state(self) -> dict:
-        """The phase section and the stall count (:attr:`STALLED_STEPS`), for a checkpoint."""
+        """The phase section and the stall counts (:attr:`STALLED_STEPS`, :attr:`VERTICAL_STEPS`), for a
+        checkpoint."""
         state = super().get_state()
         if self._stall is not None:
             state["stall"] = np.array(self._stall, float)
+        if self._vertical is not None:
+            state["vertical"] = np.array(self._vertical, float)
         return state
 
     def set_state(self, state: dict) -> None:
-        """Put the phase section and the stall count where :meth:`get_state` found them."""
+        """Put the phase section and the stall counts where :meth:`get_state` found them."""
         super().set_state(state)
         st = state.get("stall") if state else None
         self._stall = None if st is None else (float(st[0]), float(st[1]), int(st[2]), float(st[3]))
+        v = state.get("vertical") if state else None
+        self._vertical = None if v is None else (float(v[0]), float(v[1]), int(v[2]), float(v[3]), float(v[4]))
 
     def update(self, point: PointData):
         """Move the phase section through ``x_0`` of the accepted ``point``, normal to the flow there.
@@ -358,8 +399,9 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         phase row of its Jacobian changes, refreshed here in place.
         """
         # counted on accepted points here (ends() also sees steps that are rejected afterwards)
-        lam, T, st = float(point.lam), float(point.u[-1]), self._stall
+        lam, T, st, v = float(point.lam), float(point.u[-1]), self._stall, self._vertical
         self._stall = (lam, T) + ((0, T) if st is None else self._stalled(st[0], st[1], lam, T))
+        self._vertical = (lam, T) + ((0, T, T) if v is None else self._vertical_steps(v[0], v[1], lam, T))
         if not self.moving_phase:
             return False
         phase = move_section(self.sys, point, self._p(point.lam), self.n - 1,
@@ -509,6 +551,26 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
 ENDS_CHECKED_AFTER = frozenset({Status.MIN_STEP, Status.MAX_POINTS, Status.DOMAIN, Status.UNRESOLVED})
 
 
+def _drop_vertical_folds(branch: Branch) -> None:
+    """Drop the LPC points located in the steps of a ``VERTICAL`` end's stretch: the points from that
+    end inwards whose parameter is the end's to :func:`parameter_resolution` (see
+    :attr:`CycleContinuationProblem.VERTICAL_STEPS`; a fold is a turn of the parameter)."""
+    for end, status, _ in branch.ends():
+        lam = np.asarray(branch.lam, float) if status is Status.VERTICAL else ()
+        if not len(lam):
+            continue
+        i = branch.end_index(end)
+        flat = np.abs(lam - lam[i]) <= parameter_resolution(float(lam[i]))
+        k = i
+        while 0 <= k - end < len(lam) and flat[k - end]:
+            k -= end
+        # the steps between two of the rows k..i (forward end) or i..k (backward end): a special
+        # point's index is the lower row of its step (the backward walk's too, once merged)
+        lo, hi = (k, i) if end == 1 else (i, k - 1)
+        branch.special_points = [sp for sp in branch.special_points
+                                 if not (sp.kind == "LPC" and lo <= sp.index <= hi)]
+
+
 def finish_cycle_branch(branch: Branch, problem: "CycleContinuationProblem | None" = None) -> Branch:
     """A continuation's branch of a :class:`CycleContinuationProblem` as a cycle branch.
 
@@ -520,6 +582,7 @@ def finish_cycle_branch(branch: Branch, problem: "CycleContinuationProblem | Non
     Returns ``branch``.
     """
     branch.kind = "periodic orbit"
+    _drop_vertical_folds(branch)
     for sp in branch.special_points:  # the engine's EP/BP points: period and multipliers too
         sp.data.setdefault("period", float(sp.u[-1]))
         if sp.data.get("multipliers") is None and sp.data.get("eigenvalues") is not None:

@@ -33,6 +33,7 @@ def test_other_ends_are_left_alone_without_the_checks(monkeypatch, status):
 
     monkeypatch.setattr(homoclinic, "mark_homoclinic_ends", fail)
     monkeypatch.setattr(grazing, "mark_grazing_ends", fail)
-    branch = SimpleNamespace(special_points=[], ends=lambda: [(1, status, ""), (-1, Status.BOUNDARY, "")])
+    # (lam: a VERTICAL end reads it for the folds of its stretch, which has no points here)
+    branch = SimpleNamespace(special_points=[], lam=[], ends=lambda: [(1, status, ""), (-1, Status.BOUNDARY, "")])
     assert finish_cycle_branch(branch, problem=object()) is branch
     assert branch.kind == "periodic orbit"

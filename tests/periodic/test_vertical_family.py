@@ -1,0 +1,86 @@
+"""A vertical family of cycles ends ``VERTICAL``, without folds, where the parameter stops moving.
+
+Truth: van der Pol's x'' - mu (1 - x^2) x' + x = 0 is linear at mu = 0, a centre: every orbit of
+x'' + x = 0 is a circle of period 2 pi, so the family born at its Hopf point mu = 0 is vertical
+(mu = 0 for every amplitude). Before, the walk went on along it to its 2000-point budget with ~1300
+LPC points at mu ~ 1e-17 (the LPC test is the tangent's mu component, rounding noise about 0).
+"""
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from bifurc import run
+from bifurc.continuation import Branch, SpecialPoint
+from bifurc.periodic.continuation import CycleContinuationProblem, _drop_vertical_folds
+from bifurc.results import Status
+
+
+def _check_vertical(br):
+    assert not [sp for sp in br.special_points if sp.kind == "LPC"]
+    assert np.all(np.abs(br.lam) <= 1e-10)                    # mu = 0 all along
+    assert np.allclose(br.u[:, -1], 2 * np.pi, rtol=1e-9)     # the centre's period
+    radius = np.hypot(br.state[:, 0], br.state[:, 1])
+    assert np.ptp(radius) > 0.01                              # the orbits did move
+
+
+def test_family_from_a_centre_ends_vertical_without_folds():
+    res = run.continue_cycles("vanderpol", "mu", (-1.0, 3.0), params={"mu": -1.0},
+                              start=run.CycleStart(from_hopf=True), orbit_profiles=False)
+    br = res.branches[-1]
+    assert br.status == Status.VERTICAL and br.status.ok
+    assert "mu = " in br.message and "6.283185307" in br.message
+    # it ends after VERTICAL_STEPS steps, not at the point budget
+    assert len(br) <= CycleContinuationProblem.VERTICAL_STEPS + 2
+    _check_vertical(br)
+
+
+def test_both_ends_of_a_vertical_family_started_on_it():
+    # the circle of radius 1 at mu = 0, continued both ways: the family is vertical on either side
+    res = run.continue_cycles("vanderpol", "mu", (-1.0, 3.0), params={"mu": 0.0},
+                              start=run.CycleStart(guess=[1.0, 0.0, 2 * np.pi]), orbit_profiles=False)
+    br = res.branches[-1]
+    assert br.status == Status.VERTICAL and br.status_backward == Status.VERTICAL
+    _check_vertical(br)
+
+
+def _branch(lam, status, status_backward, lpc_at):
+    k = len(lam)
+    u = np.column_stack([np.arange(k, dtype=float), np.full(k, 2 * np.pi)])
+    sps = [SpecialPoint("LPC", u[i], float(lam[i]), u[i, :1], np.array([lam[i]]), i) for i in lpc_at]
+    sps.append(SpecialPoint("PD", u[1], float(lam[1]), u[1, :1], np.array([lam[1]]), 1))
+    return Branch(u, np.asarray(lam, float), np.arange(k, dtype=float), u[:, :1], np.asarray(lam, float)[:, None],
+                  ("p",), "p", None, None, sps, status, "", status_backward, "")
+
+
+@pytest.mark.parametrize("backward", [False, True])
+def test_only_the_folds_inside_the_vertical_stretch_are_dropped(backward):
+    # the parameter moves over the first four points, then stays at 0.3 to rounding (1e-14)
+    lam = np.array([0.0, 0.1, 0.2, 0.3, 0.3 + 1e-14, 0.3 - 1e-14, 0.3, 0.3 + 2e-14])
+    inside, outside = [3, 4, 5, 6], [1, 2]
+    if backward:  # the same branch read from its other end
+        lam = lam[::-1].copy()
+        inside, outside = [len(lam) - 2 - i for i in inside], [len(lam) - 2 - i for i in outside]
+        br = _branch(lam, Status.BOUNDARY, Status.VERTICAL, inside + outside)
+    else:
+        br = _branch(lam, Status.VERTICAL, Status.BOUNDARY, inside + outside)
+    _drop_vertical_folds(br)
+    assert sorted(sp.index for sp in br.special_points if sp.kind == "LPC") == sorted(outside)
+    assert [sp.kind for sp in br.special_points].count("PD") == 1   # other kinds stay
+
+
+def test_other_ends_keep_their_folds():
+    lam = np.full(6, 0.3)
+    br = _branch(lam, Status.BOUNDARY, Status.MAX_POINTS, [1, 2, 3])
+    _drop_vertical_folds(br)
+    assert len([sp for sp in br.special_points if sp.kind == "LPC"]) == 3
+
+
+def test_cli_reports_the_vertical_end():
+    out = subprocess.run([sys.executable, "-m", "bifurc", "continue", "vanderpol", "--cycle", "--from-hopf",
+                          "--vary", "mu", "--set", "mu=-1", "--range=-1:3", "--no-progress"],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert "the family is vertical" in out.stdout
+    assert "LPC" not in out.stdout
