@@ -67,7 +67,8 @@ def register(sub):
     p.add_argument("--from-integration", dest="from_integration", type=positive_float, default=None, metavar="T",
                    help="(--cycle) find the orbit after a transient T")
     p.add_argument("--from-hopf", dest="from_hopf", action="store_true",
-                   help="(--cycle) continue the equilibrium first and start at its first Hopf point")
+                   help="(--cycle) continue the equilibrium first (with its own default steps: --ds, --ds-max, "
+                        "--max-points, --at and --stop-at are the cycles') and start at its first Hopf point")
     p.add_argument("--winding", default=None, metavar="ANGLE=INT,...",
                    help="(--cycle) rotations of each angle per period; (maps) turns of each angle over "
                         "--period iterates")

@@ -1,8 +1,6 @@
 """Run: find one periodic orbit; continue cycles in one parameter, then a special point in two."""
 from __future__ import annotations
 
-import dataclasses
-
 import time
 from dataclasses import dataclass
 
@@ -158,9 +156,11 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
     # special points; the curve in two parameters asks for its own
     with _variational_set(model, vary):
         if start.from_hopf:
-            # the at/stop-at points are the cycles' (a stop value must not end the branch before its Hopf point)
+            # the step control is the cycles' (--ds, --ds-max, --max-points, --at, --stop-at): the equilibrium
+            # branch takes its own defaults (a --max-points 10 for the cycles cut it short of its Hopf
+            # point, 'no Hopf point on the equilibrium branch'; a stop value ended it before that point)
             eq = continue_equilibria(model, vary, lam_range, params=params, start=start.equilibrium,
-                                     steps=dataclasses.replace(steps, at=(), stop_at=()), progress=progress)
+                                     steps=Steps(), progress=progress)
             branch = eq.diagram.branches[0]
             hb = branch.points_of("HB")
             if not hb:

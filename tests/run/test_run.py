@@ -94,6 +94,18 @@ def test_cycles_from_hopf_from_python_equal_the_cli(capsys):
     assert [p["period"] for p in doc["branches"][1]["points"]] == T.tolist()
 
 
+def test_cycle_step_options_do_not_cut_the_equilibrium_branch_of_from_hopf():
+    # --max-points 5 (and a stop value) are the cycles': the equilibrium branch still reaches its Hopf
+    # point at B = 1 + A^2 = 2 (before: 'no Hopf point on the equilibrium branch')
+    res = run.continue_cycles("brusselator", "B", (1.5, 2.5), params={"A": 1, "B": 1.5},
+                              start=run.CycleStart(from_hopf=True),
+                              steps=run.Steps(max_points=5, stop_at=(("B", 1.6),)))
+    eq, cyc = res.branches
+    hb, = eq.points_of("HB")
+    assert abs(hb.lam - 2.0) < 1e-8
+    assert len(cyc) <= 5 and cyc.status.name == "MAX_POINTS"
+
+
 def test_find_cycle_equals_the_cli(capsys):
     found = run.find_cycle("stuart_landau", {"mu": 1, "omega": 1, "c": 0}, run.CycleStart(guess=[1.1, 0, 6]))
     assert found.orbit.period == pytest.approx(2 * np.pi, rel=1e-12)
