@@ -30,6 +30,14 @@ def angle_periods(model) -> np.ndarray:
     return np.where(model.angle_mask, model.periods, 0.0)
 
 
+def expected_angle(model) -> str:
+    """What an error about a name that is no angle state expected: ``"one of the angle states ['phi',
+    'theta'] of model 'capsule'"``, or ``"an angle state, and model 'vanderpol' has none"``."""
+    if not model.angles:
+        return f"an angle state, and model {model.name!r} has none"
+    return f"one of the angle states {sorted(model.angles)} of model {model.name!r}"
+
+
 def _as_int(m, name):
     try:
         mf = float(m)
@@ -83,8 +91,7 @@ class Winding:
         elif isinstance(winding, Mapping):
             for name, m in winding.items():
                 if name not in model.angles:
-                    raise ValueError(f"winding names {name!r}; expected one of the angle states "
-                                     f"{sorted(model.angles)} of model {model.name!r}")
+                    raise ValueError(f"winding names {name!r}; expected {expected_angle(model)}")
                 out[name] = _as_int(m, name)
         else:
             w = list(np.ravel(np.asarray(winding, dtype=object))) if not isinstance(winding, (list, tuple)) \

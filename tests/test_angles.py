@@ -35,6 +35,12 @@ def test_winding_errors_name_the_bad_value(m):
         Winding.of(m, {"theta": 0.5})
     with pytest.raises(ValueError, match="expected 3 integers"):
         Winding.of(m, [0, 1])
+    with pytest.raises(ValueError, match=r"expected one of the angle states \['phi', 'theta'\] of model 'torus'"):
+        Winding.of(m, {"x": 1})
+    flat = Model("flat", {"x": 0.0, "y": 0.0}, {"a": 1.0}, {"x": "y", "y": "-a*x"})
+    # a model without angles says so, not "expected one of the angle states []"
+    with pytest.raises(ValueError, match=r"winding names 'x'; expected an angle state, and model 'flat' has none$"):
+        Winding.of(flat, {"x": 1})
 
 
 def test_winding_from_lift(m):

@@ -53,6 +53,7 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
+from ..angles import expected_angle
 from ..errors import IntegrationError
 from ..model import load_model
 
@@ -187,10 +188,10 @@ def _check_angles(model, angles):
     angles = tuple(angles)
     for a in angles:
         if a not in model.angles:
-            raise ValueError(f"angle {a!r} is not an angle state of model {model.name!r}; expected one "
-                             f"of {sorted(model.angles)}")
+            raise ValueError(f"angle {a!r} is not an angle state of model {model.name!r}; expected "
+                             f"{expected_angle(model)}")
     if not angles:
-        raise ValueError(f"no angles given; expected some of {sorted(model.angles)}")
+        raise ValueError(f"no angles given; expected {expected_angle(model)}")
     return angles
 
 

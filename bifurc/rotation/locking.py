@@ -267,14 +267,14 @@ def rotation(model, params=None, x0=None, *, angles=None, sections=(), against=N
     RotationResult
     """
     model = load_model(model)
+    if not model.angles:
+        raise ValueError(f"model {model.name!r} has no angle states; rotation numbers need one")
     if angles is None:
         angles = tuple(model.angles)[:2]
     angles = tuple(angles)
     if not 1 <= len(angles) <= 2 or len(set(angles)) != len(angles):
         raise ValueError(f"angles = {list(angles)}; expected one or two different angle states of "
                          f"{sorted(model.angles)}")
-    if not model.angles:
-        raise ValueError(f"model {model.name!r} has no angle states; rotation numbers need one")
     sections = tuple(sections)
     second = None
     if against is not None:
