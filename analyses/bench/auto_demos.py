@@ -185,9 +185,11 @@ def plp_demo():
 
 def plp_run_layer():
     """The same curve as :func:`plp_demo` the way the CLI runs it (``run.continue_cycles`` from the Hopf
-    point, the run layer's steps). It stalled at the curve's cusp of cycles (rho ~ 5.679, s0 ~ 106.746)
-    until the point limit, 2071 points, before the section stopped moving where the phase shift
-    dominates the tangent (``CycleCurveProblem._phase_shift_dominates``)."""
+    point, the run layer's steps). It stalled at the curve's turn (rho ~ 5.679, s0 ~ 106.746) until the
+    point limit, 2071 points, before the section stopped moving where the phase shift dominates the
+    tangent (``CycleCurveProblem._phase_shift_dominates``); then it turned there and walked back over
+    itself to s0 = 100 (254 points). That turn is the equilibrium's Bautin point, where the curve's
+    cycles shrink onto it: the curve ends there (:mod:`bifurc.periodic.collapse`)."""
     from bifurc import run
     t0, c0 = time.perf_counter(), time.process_time()
     r = run.continue_cycles("plp", "rho", (0.5, 6.0), params={"rho": 2.021628},

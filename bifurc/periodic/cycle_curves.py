@@ -378,6 +378,12 @@ class CycleCurveProblem(ZeroProblem):
         vals = codim2_tests(self.kind_name, point.eigenvalues)
         return np.array([vals[name] for name in self.test_names])
 
+    def ends(self, previous: PointData, point: PointData):
+        """The curve's cycles collapse onto an equilibrium inside the step: end at the codimension-two
+        point of its Hopf curve (:func:`~bifurc.periodic.collapse.collapse_end`), else None."""
+        from .collapse import collapse_end
+        return collapse_end(self, previous, point)
+
     def accept_special(self, kind, point: PointData):
         mu = np.asarray(point.eigenvalues, complex)
         if kind in ("R1", "R2", "R3", "R4") and abs(codim2_tests(self.kind_name, mu)[kind]) > 1e-3:

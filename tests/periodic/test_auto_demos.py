@@ -5,8 +5,9 @@
   ``|phi_T(x0) - x0|`` and the monodromy from the variational equations with the Jacobian by
   central differences of the right-hand side, which must show
   the multiplier -1, a pair with ``mu_1 mu_2 = 1`` on the unit circle, a second multiplier 1;
-- the PD and LPC curves in ``(rn, be)`` end at the bounds of the ranges (not at the point limit)
-  within a point budget, their end rows PD / LPC points by the same scipy check.
+- the PD and LPC curves in ``(rn, be)`` end at the bounds of the ranges (the LPC curve one way; the
+  other at the origin's Bautin point) within a point budget, their end rows PD / LPC points by the
+  same scipy check; the NS curve ends at the origin's zero-Hopf point (closed form).
 """
 import numpy as np
 import pytest
@@ -61,17 +62,21 @@ def test_tor_branch_points(tor):
     assert np.all(np.abs(pair.imag) > 0.1) and np.allclose(np.abs(pair), 1.0, atol=1e-6)  # a torus pair
 
 
-@pytest.mark.parametrize("kind, budget, ends", [("PD", 400, ("be", "rn")), ("LPC", 200, ("be", "be"))])
+@pytest.mark.parametrize("kind, budget, ends", [("PD", 400, ("bound be =", "bound rn =")),
+                                                ("LPC", 80, ("bound be =", "GH point"))])
 def test_tor_curves_reach_their_ends(tor, kind, budget, ends):
+    """The LPC curve ends at the origin's Bautin point (tests/periodic/test_collapse.py: there its
+    cycles shrink onto the origin; before, it walked back over itself to be = 0 in 131 points)."""
     m, prob, branch = tor
     sp = branch.points_of(kind)[0]
     cb = continue_cycle_curve(prob, sp, "be", first_range=(-0.9, -0.4), second_range=(0.0, 2.0))
     assert len(cb) <= budget
-    assert cb.status.name == "BOUNDARY" and cb.status_backward.name == "BOUNDARY"
     msgs = (cb.message_backward, cb.message)
-    for name, msg in zip(ends, msgs):
-        assert f"bound {name} =" in msg, msgs
-    for i in (0, -1):
+    for what, msg in zip(ends, msgs):
+        assert what in msg, msgs
+    for i, st in ((0, cb.status_backward), (-1, cb.status)):
+        if st.name != "BOUNDARY":
+            continue
         ret, mu = scipy_monodromy(m, cb.u[i, :3], cb.u[i, 3], cb.params[i])
         assert ret < 1e-8
         assert multiplier_error(kind, mu) < (1e-6 if kind == "PD" else 1e-3), (kind, i, mu)
@@ -94,8 +99,15 @@ def test_curve_from_a_finer_mesh_uses_the_segments_its_point_needs(tor):
 
 
 def test_tor_ns_curve_ends_and_work(tor, monkeypatch):
-    """The torus curve reaches rn = -0.9 both ways, past its R1 points (where the pair turns real,
-    checked by scipy: both nontrivial multipliers near 1), within 120 points and 12 Jacobians a point."""
+    """The torus curve reaches rn = -0.9 one way, past its R1 point (where the pair turns real, checked
+    by scipy: both nontrivial multipliers near 1), and ends the other way where its cycles shrink onto
+    the origin at its zero-Hopf point, within 60 points and 12 Jacobians a point (it turned there at an
+    amplitude of 4e-3 and walked 31 points back to rn = -0.9 over itself).
+
+    Truth: at the origin J = [[-(be + rn)/r, be/r, 0], [be, -(be + ga), -1], [0, 1, 0]], whose
+    determinant is -(be + rn)/r and, where it is 0, whose other two eigenvalues solve
+    l^2 + (be + ga) l + 1 - be^2/r = 0: the zero-Hopf point is be = -ga = 0.6, rn = -0.6, with
+    omega = sqrt(1 - 0.36/0.6) = sqrt(0.4)."""
     from bifurc.periodic.cycle_curves import CycleCurveProblem
     m, prob, branch = tor
     calls = [0]
@@ -106,21 +118,28 @@ def test_tor_ns_curve_ends_and_work(tor, monkeypatch):
         return orig(self, u, lam)
     monkeypatch.setattr(CycleCurveProblem, "_residual_jacobian", counted)
     cb = continue_cycle_curve(prob, branch.points_of("NS")[0], "be", first_range=(-0.9, -0.4), second_range=(0.0, 2.0))
-    assert len(cb) <= 120 and calls[0] <= 12 * len(cb)
-    for msg in (cb.message, cb.message_backward):
-        assert "bound rn = -0.9" in msg
+    assert len(cb) <= 60 and calls[0] <= 12 * len(cb)
+    assert {cb.status.name, cb.status_backward.name} == {"HOPF", "BOUNDARY"}
+    bound = cb.message if cb.status.name == "BOUNDARY" else cb.message_backward
+    assert "bound rn = -0.9" in bound
+    zh, = [s for s in cb.special_points if s.kind == "ZH"]
+    assert abs(zh.lam - 0.6) < 1e-8 and abs(zh.u[-1] + 0.6) < 1e-8 and zh.data["located"]
+    assert np.max(np.abs(zh.state)) < 1e-8
+    assert abs(zh.data["omega"] - np.sqrt(0.4)) < 1e-8
     r1 = [s for s in cb.special_points if s.kind == "R1"]
-    assert 1 <= len(r1) <= 2  # the one at the curve's sharp turn (-0.6, 0.6) is missed by some steps
+    assert len(r1) == 1  # the 'second R1' at the curve's turn was its collapse onto the origin
     for s in r1:
         _, mu = scipy_monodromy(m, s.u[:3], s.u[3], s.params)
         rest = np.delete(mu, np.argmin(np.abs(mu - 1.0)))
         assert np.all(np.abs(rest - 1.0) < 2e-2), mu
 
 
-def test_plp_lpc_curve_through_its_cusp_from_the_run_layer():
+def test_plp_lpc_curve_from_the_run_layer():
     """AUTO's demo plp the way the CLI runs it: the cycles from the first Hopf point, their first fold
-    (scipy: a second multiplier 1), its curve in (rho, s0) reaching s0 = 100 both ways (it stalled at its
-    cusp of cycles, rho ~ 5.679, to the 2000-point limit) within 400 points."""
+    (scipy: a second multiplier 1), its curve in (rho, s0) reaching s0 = 100 one way and, the other,
+    the Bautin point at rho ~ 5.679 where its cycles shrink onto the equilibrium (at first it stalled
+    there to the 2000-point limit; then it turned there and walked back over itself to s0 = 100;
+    the Bautin point against an independent computation: tests/periodic/test_collapse.py)."""
     r = run.continue_cycles("plp", "rho", (0.5, 6.0), params={"rho": 2.021628},
                             start=run.CycleStart(from_hopf=True, equilibrium=run.EquilibriumStart([45.55974, 177.7987])),
                             second=run.SecondParameter("s0", (100.0, 120.0), "LPC"))
@@ -129,10 +148,10 @@ def test_plp_lpc_curve_through_its_cusp_from_the_run_layer():
     ret, mu = scipy_monodromy(m, lpc.u[:2], lpc.u[2], lpc.params)
     assert ret < 1e-8 and multiplier_error("LPC", mu) < 1e-3
     cb = r.branches[-1]
-    assert len(cb) <= 400
-    for msg in (cb.message, cb.message_backward):
-        assert "bound s0 = 100" in msg
-    assert cb.u[:, -1].max() > 5.6  # through the cusp's side of the curve
+    assert len(cb) <= 200
+    msgs = sorted((cb.message, cb.message_backward))
+    assert "bound s0 = 100" in msgs[0] and "GH point (rho, s0) = (5.679" in msgs[1], msgs
+    assert cb.u[:, -1].max() > 5.6  # the curve's side towards the Bautin point
 
 
 def test_tor_pd_curve_from_the_run_layer_within_a_point_budget():
