@@ -42,6 +42,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", ".."))
 
 from bifurc import load_model  # noqa: E402
+from bifurc.bench import flows  # noqa: E402
 from bifurc.continuation import PALC, ContinuationOptions, continuation  # noqa: E402
 from bifurc.newton import NewtonOptions, newton  # noqa: E402
 from bifurc.periodic import (CycleContinuationProblem, CycleProblem, MultipleShooting,  # noqa: E402
@@ -51,22 +52,6 @@ from bifurc.periodic.codim2 import CycleCurveProblem  # noqa: E402
 PARAMS = {"eta_in": 5.0, "gamma": 0.04, "k_e": 1.0}
 FLOOR_MS = 20.0  # issue 14
 GRADS = ("directional", "exact", "fd")
-
-_FLOWS = [0]
-
-
-def _count_flows():
-    """Count variational integrations of one segment (heyoka's flow_jacobian; an order-2 one,
-    flow_second, counts as 12, what it costs on the capsule)."""
-    from bifurc.backends.heyoka_backend import HeyokaBackend
-    for name, weight in (("flow_jacobian", 1), ("flow_second", 12)):
-        orig = getattr(HeyokaBackend, name)
-
-        def counted(self, *a, _orig=orig, _w=weight, **k):
-            _FLOWS[0] += _w
-            return _orig(self, *a, **k)
-        setattr(HeyokaBackend, name, counted)
-
 
 def log(*a):
     print(*a, flush=True)
@@ -106,11 +91,11 @@ def trace(pr, o, lpc, gradient, k_range, points, ds):
     prob = Counted(CycleContinuationProblem(pr, "gamma", o), lpc, "k_e", "LPC", gradient=gradient)
     opts = ContinuationOptions(direction=1, ds=ds, ds_max=ds, max_points=points, check_counts=False,
                                lam_min=k_range[0], lam_max=k_range[1])
-    _FLOWS[0] = 0
+    flows.reset()
     t0, c0 = time.perf_counter(), time.process_time()
     br = continuation(prob, PALC(), opts)
     dt, dc = time.perf_counter() - t0, time.process_time() - c0
-    prob.flows, prob.cpu = _FLOWS[0], dc
+    prob.flows, prob.cpu = flows.weighted(), dc
     return br, dt, prob
 
 
@@ -185,12 +170,12 @@ def other_curves(repeat):
                                          gradient=gradient)
                 opts = ContinuationOptions(direction=0, ds=0.005, ds_max=0.05, max_points=400,
                                            lam_min=rng[0], lam_max=rng[1])
-                _FLOWS[0] = 0
+                flows.reset()
                 t0, c0 = time.perf_counter(), time.process_time()
                 br = continuation(prob, PALC(), opts)
                 dt, dc = time.perf_counter() - t0, time.process_time() - c0
                 if rep and ((name, gradient) not in out or dc < out[(name, gradient)][2]):
-                    out[(name, gradient)] = (len(br), dt, dc, _FLOWS[0], br.status, br.status_backward)
+                    out[(name, gradient)] = (len(br), dt, dc, flows.weighted(), br.status, br.status_backward)
         for gradient in GRADS:
             npts, dt, dc, fl, st, stb = out[(name, gradient)]
             log(f"{name} {gradient:>11}: {npts} points, {1e3 * dt / npts:.1f} ms/point wall, "
@@ -210,7 +195,7 @@ def main(argv=None):
     points = a.points or (5 if a.quick else 25)
     a.repeat = a.repeat or (1 if a.quick else 3)
     k_range = (0.5, 1.5)
-    _count_flows()
+    flows.count_flows()
     m, pr, o, lpc = start(a.segments)
     log(f"LPC at gamma = {lpc.lam:.10f}, period {lpc.u[-1]:.6f}; tracing {points} points in (gamma, k_e), "
         f"ds = {a.ds}")

@@ -27,7 +27,7 @@ import time
 import numpy as np
 
 from bifurc import run
-from bifurc.backends.heyoka_backend import HeyokaBackend
+from bifurc.bench import flows
 
 CASES = {
     "T2": ("capsule", "eta_in", (5.5, 6.0), {"eta_in": 5.5, "gamma": 1.2, "k_e": 1},
@@ -46,37 +46,19 @@ CASES = {
     "vanderpol-centre": ("vanderpol", "mu", (-1.0, 3.0), {"mu": -1.0}, run.CycleStart(from_hopf=True)),
 }
 
-_COUNTS = {"flow": 0, "flow_jacobian": 0}
-
-
-def _count_flows():
-    """Count the heyoka backend's plain and variational flows in :data:`_COUNTS` (once)."""
-    for name in _COUNTS:
-        real = getattr(HeyokaBackend, name)
-        if getattr(real, "_counted", False):
-            continue
-
-        def counted(self, *a, _real=real, _name=name, **k):
-            _COUNTS[_name] += 1
-            return _real(self, *a, **k)
-        counted._counted = True
-        setattr(HeyokaBackend, name, counted)
-
-
 def run_case(case: str, ds_max) -> dict:
     """One case at one ``ds_max`` (None: the run layer's default; "previous": ``max(range / 25, 0.05)``):
     points, flows, statuses, special points."""
-    _count_flows()
+    flows.count_flows()
     model, vary, lam_range, params, start = CASES[case]
     if ds_max == "previous":
         ds_max = max((lam_range[1] - lam_range[0]) / 25, 0.05)
-    for k in _COUNTS:
-        _COUNTS[k] = 0
+    flows.reset()
     t0 = time.perf_counter()
     res = run.continue_cycles(model, vary, lam_range, params=params, start=start, steps=run.Steps(ds_max=ds_max))
     wall = time.perf_counter() - t0
     cycles = [b for b in res.branches if not b.kind.startswith("equilibrium")]
-    return {"points": sum(len(b) for b in cycles), "flows": dict(_COUNTS), "wall": wall,
+    return {"points": sum(len(b) for b in cycles), "flows": {k: flows.FLOWS[k] for k in ("flow", "flow_jacobian")}, "wall": wall,
             "status": [(b.status.name, getattr(b.status_backward, "name", None)) for b in cycles],
             "specials": [(sp.kind, float(sp.lam), float(sp.data.get("period", np.nan)))
                          for b in cycles for sp in b.special_points]}
