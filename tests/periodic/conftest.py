@@ -18,6 +18,22 @@ def pytest_collection_modifyitems(config, items):
 from bifurc import load_model
 
 
+@pytest.fixture(scope="module")
+def tor():
+    """AUTO's demo tor: ``(model, problem, branch)``, its cycle branch in rn over [-0.7, -0.4] from an
+    integration at rn = -0.6 (PD, NS, LPC and the Hopf end of the asymmetric cycles)."""
+    from bifurc import run
+    from bifurc.continuation import ContinuationOptions
+    from bifurc.periodic import CycleContinuationProblem
+    from bifurc.periodic.segments import continue_cycle_adaptive
+    m = load_model("tor")
+    found = run.find_cycle(m, {"rn": -0.6}, run.CycleStart(from_integration=1000, x0=[0.1, 0.1, 0.1]))
+    prob = CycleContinuationProblem(found.problem, "rn", found.orbit)
+    branch, prob = continue_cycle_adaptive(prob, options=ContinuationOptions(
+        lam_min=-0.7, lam_max=-0.4, direction=0, ds=0.005, ds_max=0.05, max_points=400))
+    return m, prob, branch
+
+
 
 # A circle of radius 1 around (a, 0), run at unit angular speed: period 2 pi, radial
 # multiplier exp(-2 * 2 pi) (r' = r (1 - r^2) has slope -2 at r = 1), for every a.

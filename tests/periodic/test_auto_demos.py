@@ -14,22 +14,9 @@ import pytest
 
 import bifurc
 from bifurc import run
-from bifurc.continuation import ContinuationOptions
-from bifurc.periodic import CycleContinuationProblem
 from bifurc.periodic.cycle_curves import continue_cycle_curve
-from bifurc.periodic.segments import continue_cycle_adaptive
 
 from analyses.bench.auto_demos import hopf_routh_hurwitz, multiplier_error, scipy_monodromy
-
-
-@pytest.fixture(scope="module")
-def tor():
-    m = bifurc.load_model("tor")
-    found = run.find_cycle(m, {"rn": -0.6}, run.CycleStart(from_integration=1000, x0=[0.1, 0.1, 0.1]))
-    prob = CycleContinuationProblem(found.problem, "rn", found.orbit)
-    branch, prob = continue_cycle_adaptive(prob, options=ContinuationOptions(
-        lam_min=-0.7, lam_max=-0.4, direction=0, ds=0.005, ds_max=0.05, max_points=400))
-    return m, prob, branch
 
 
 def test_tor_cubic_starts_at_zero():
@@ -85,7 +72,6 @@ def test_tor_curves_reach_their_ends(tor, kind, budget, ends):
 def test_curve_from_a_finer_mesh_uses_the_segments_its_point_needs(tor):
     """A PD point handed over on 4 shooting segments (as an adaptive branch does) is followed on the
     segments its orbit needs (fewer), to the same end as from single shooting."""
-    from bifurc.periodic import MultipleShooting, continue_cycle, solve_cycle
     from bifurc.periodic.segments import _problem_with
     m, prob, branch = tor
     sp = branch.points_of("PD")[0]

@@ -12,20 +12,14 @@ Before, each of these curves stepped past the collapse and walked back over itse
 131 points, both ends at (rn, be) = (-0.8448, 0); plp's: 254, both at (rho, s0) = (1.6849, 100);
 the Bautin curve: 42, both at (mu, c) = (-1, 2)).
 """
-import os
-
 import numpy as np
-import pytest
 import sympy as sp
 from scipy.optimize import fsolve
 
 import bifurc
 from bifurc import run
-from bifurc.continuation import ContinuationOptions
-from bifurc.periodic import CycleContinuationProblem
 from bifurc.periodic.collapse import collapse_end
 from bifurc.periodic.cycle_curves import continue_cycle_curve
-from bifurc.periodic.segments import continue_cycle_adaptive
 
 from tests.cli.test_tryout_round2 import BAUTIN
 
@@ -95,18 +89,8 @@ def test_bautin_fold_curve_ends_at_the_bautin_point(tmp_path):
     assert len(cb) <= 35 and cb.lam.min() >= -1e-8                # not past c = 0, not walked twice
 
 
-@pytest.fixture(scope="module")
-def tor_branch():
-    m = bifurc.load_model("tor")
-    found = run.find_cycle(m, {"rn": -0.6}, run.CycleStart(from_integration=1000, x0=[0.1, 0.1, 0.1]))
-    prob = CycleContinuationProblem(found.problem, "rn", found.orbit)
-    branch, prob = continue_cycle_adaptive(prob, options=ContinuationOptions(
-        lam_min=-0.7, lam_max=-0.4, direction=0, ds=0.005, ds_max=0.05, max_points=400))
-    return m, prob, branch
-
-
-def test_tor_fold_curve_ends_at_the_origins_bautin_point(tor_branch):
-    m, prob, branch = tor_branch
+def test_tor_fold_curve_ends_at_the_origins_bautin_point(tor):
+    m, prob, branch = tor
     cb = continue_cycle_curve(prob, branch.points_of("LPC")[0], "be", first_range=(-0.9, -0.4),
                               second_range=(0.0, 2.0))
     assert {cb.status.name, cb.status_backward.name} == {"HOPF", "BOUNDARY"}
