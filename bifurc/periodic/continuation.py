@@ -44,6 +44,8 @@ of the torus born there), PD ``multiplier`` (:mod:`bifurc.spectrum`'s keys).
 """
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from .. import spectrum
@@ -665,7 +667,7 @@ def distance_to_orbit(model, samples, x) -> float:
 
 def switch_at_pd(problem: CycleProblem, branch: Branch, sp: SpecialPoint, param: str, *, lam_range=None,
                  method: PALC = PALC(), options: ContinuationOptions | None = None, integrator=None,
-                 **option_kw) -> Branch:
+                 adapt: bool = False, policy=None, **option_kw) -> Branch:
     """Continue the period-doubled family born at a ``PD`` point of ``branch``.
 
     The orbit traversed twice (period ``2T``, winding doubled) solves the
@@ -675,12 +677,17 @@ def switch_at_pd(problem: CycleProblem, branch: Branch, sp: SpecialPoint, param:
     branch there, on one side: the two sides of that pitchfork are the same
     orbits shifted by ``T`` (walking both lists every orbit twice). The
     options are those of :func:`continue_cycle` (``lam_range``, ``options`` or
-    the engine's keywords).
+    the engine's keywords). With ``adapt`` the doubled family's shooting segments
+    adapt along it (:func:`~bifurc.periodic.segments.continue_cycle_adaptive`,
+    ``policy`` a :class:`~bifurc.periodic.segments.SegmentPolicy`): its orbits are
+    twice as long and grow more unstable on the way to the next doubling, where
+    one fixed mesh loses the digits of its Jacobian.
 
     Returns
     -------
     Branch
-        The doubled family (``u`` rows ``[x_0 .. x_{2N-1}, 2T]``).
+        The doubled family (``u`` rows ``[x_0 .. x_{2N-1}, 2T]``; with ``adapt``, on
+        the most segments the walk used, ``meta["segments"]`` each piece's).
     """
     if sp.kind != "PD":
         raise ValueError(f"special point kind {sp.kind!r}; expected 'PD'")
@@ -705,7 +712,15 @@ def switch_at_pd(problem: CycleProblem, branch: Branch, sp: SpecialPoint, param:
             kw["lam_min"], kw["lam_max"] = float(lam_range[0]), float(lam_range[1])
         kw.update(option_kw)
         options = ContinuationOptions(**kw)
-    br = finish_cycle_branch(switch_branch(prob2, sp2, method, options, one_side=True))
+    if adapt:
+        from ..continuation.engine import branch_point_directions
+        from .segments import SegmentPolicy, continue_cycle_adaptive
+        _, t_new = branch_point_directions(prob2, sp2)
+        # as switch_branch's one side: leave the branch point along +t_new
+        one_way = dataclasses.replace(options, direction=1 if t_new[-1] >= 0 else -1, checkpoint=None)
+        br, _ = continue_cycle_adaptive(prob2, method, one_way, policy or SegmentPolicy(), tangent=t_new)
+    else:
+        br = finish_cycle_branch(switch_branch(prob2, sp2, method, options, one_side=True))
     # Seen from the doubled family, the PD point is a pitchfork (the old orbit
     # traversed twice, a multiplier +1): the engine may report it as LPC/BP
     # where the two halves join. It is the PD itself, not a new point.

@@ -216,8 +216,9 @@ def _piece(prob, method, opts, spec, policy, n_min, ck, path):
     return state, new_n
 
 
-def _walk_one_way(prob, method, options, direction, policy):
-    """One direction, re-meshing as needed: list of (problem, Branch) pieces.
+def _walk_one_way(prob, method, options, direction, policy, tangent=None):
+    """One direction, re-meshing as needed: list of (problem, Branch) pieces. With ``tangent`` the walk
+    leaves the start (then taken as corrected) along it.
 
     With ``options.checkpoint`` (path ``P``) piece ``k`` of this direction is checkpointed in
     ``P.<d>k`` (``d`` is ``b`` or ``f``); a resumed run replays the finished pieces from their files
@@ -225,7 +226,7 @@ def _walk_one_way(prob, method, options, direction, policy):
     """
     from dataclasses import replace
     pieces = []
-    start_u, start_lam, t_start, corrected = prob.u0, prob.lam0, None, False
+    start_u, start_lam, t_start, corrected = prob.u0, prob.lam0, tangent, tangent is not None
     retries = policy.retries
     n_min = prob.N  # never fewer segments than the run started with
     budget = options.max_points
@@ -322,7 +323,7 @@ def _join(pieces, target):
 
 
 def continue_cycle_adaptive(prob, method: PALC = PALC(), options: ContinuationOptions = ContinuationOptions(),
-                            policy: SegmentPolicy = SegmentPolicy()):
+                            policy: SegmentPolicy = SegmentPolicy(), tangent=None):
     """Continue the cycles of ``prob``, choosing and adapting the number of shooting segments.
 
     Parameters
@@ -338,6 +339,11 @@ def continue_cycle_adaptive(prob, method: PALC = PALC(), options: ContinuationOp
         file beside it (``P.b0``, ``P.b1``, ..., ``P.f0``, ...); with ``checkpoint.resume`` a run
         that was killed goes on from those files and gives the same points.
     policy : SegmentPolicy
+    tangent : ndarray (n + 1,), optional
+        Leave the start (a solution: a branch point) along this tangent, one way
+        (``options.direction`` +1 or -1), on the start's own segments (they adapt from the
+        walk's points on): the other branch at a branch point
+        (:func:`~bifurc.periodic.continuation.switch_at_pd` with ``adapt``).
 
     Returns
     -------
@@ -348,14 +354,23 @@ def continue_cycle_adaptive(prob, method: PALC = PALC(), options: ContinuationOp
         rows and special points are unknowns (for example to continue a special
         point in two parameters).
     """
-    # the start's factors from its Jacobian, which the first walk's start then reuses (LastEvaluation)
-    g_fac = prob.sys.factors_from_jacobian(prob.residual_jacobian(prob.u0, prob.lam0)[1])
-    if segment_growth(g_fac).max() > policy.max_growth and prob.N < policy.max_segments:
-        prob = _problem_with(prob, prob.u0, prob.lam0, max(segments_for(g_fac, policy), prob.N + 1), prob.phase0)
+    if tangent is not None:
+        if options.direction not in (-1, 1):
+            raise ValueError(f"options.direction = {options.direction!r}: a start along a tangent walks one way, "
+                             "expected -1 or 1")
+        tangent = np.asarray(tangent, float)
+        if tangent.shape != (prob.n + 1,):
+            raise ValueError(f"tangent has shape {tangent.shape}; expected ({prob.n + 1},) for the start's "
+                             f"{prob.N} segment(s)")
+    else:
+        # the start's factors from its Jacobian, which the first walk's start then reuses (LastEvaluation)
+        g_fac = prob.sys.factors_from_jacobian(prob.residual_jacobian(prob.u0, prob.lam0)[1])
+        if segment_growth(g_fac).max() > policy.max_growth and prob.N < policy.max_segments:
+            prob = _problem_with(prob, prob.u0, prob.lam0, max(segments_for(g_fac, policy), prob.N + 1), prob.phase0)
     dirs = (-1, 1) if options.direction == 0 else (options.direction,)
     runs = []
     for d in dirs:
-        runs.append(_walk_one_way(prob, method, options, d, policy))
+        runs.append(_walk_one_way(prob, method, options, d, policy, tangent))
         if runs[-1][-1][1].status in (BranchStatus.CLOSED, BranchStatus.INTERRUPTED):
             break  # a loop closed by the backward walk is complete (as in the engine's two-way plan)
     N = max(p.N for r in runs for p, _ in r)

@@ -201,7 +201,9 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
         w = {a: int(m) for a, m in dict(old.meta.get("winding") or {}).items()}
         problem = CycleProblem(model, params, w or None)
         name = f"periodic orbit (period doubled) in {vary} from label {label}"
-        branch = switch_at_pd(problem, old, sp, vary, options=cycle_engine_options(steps, lo, hi, direction=0))
+        # its shooting segments adapt along it, as on every branch of cycles the run layer continues
+        branch = switch_at_pd(problem, old, sp, vary, options=cycle_engine_options(steps, lo, hi, direction=0),
+                              adapt=True)
         add_orbit_profiles(model, branch, branch.u.shape[1] - 1)
         diagram.add_branch(branch, name)
         cols.append(branch.u.shape[1] - 1)

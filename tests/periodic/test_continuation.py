@@ -97,6 +97,34 @@ def test_rossler_period_doubling_and_switch(rossler):
     assert abs(dbl.u[i, -1] - 2 * single_T) > 1e-2  # a new orbit, not the old one twice
 
 
+def test_doubled_family_adapts_its_segments(rossler):
+    """switch_at_pd(adapt=True): the doubled family's segments adapt along it (a policy that asks for
+    more than its two at growth 4 re-meshes it to four), and it has the same next doubling and end as
+    on its fixed mesh; its orbits close after 2T under scipy (independent of bifurc)."""
+    from scipy.integrate import solve_ivp
+
+    from bifurc.periodic.segments import SegmentPolicy
+    pr, o = _orbit(rossler, {"c": 2.5}, transient=300)
+    br = continue_cycle(pr, o, "c", lam_range=(2.5, 3.5), direction=1)
+    pd, = br.points_of("PD")
+    kw = dict(lam_min=2.5, lam_max=4.5, max_points=400)
+    fixed = switch_at_pd(pr, br, pd, "c", **kw)
+    moved = switch_at_pd(pr, br, pd, "c", adapt=True, policy=SegmentPolicy(max_growth=4.0, target_growth=3.0), **kw)
+    assert moved.meta["segments"][0] == 2 and max(moved.meta["segments"]) > 2
+    assert moved.u.shape[1] == 3 * max(moved.meta["segments"]) + 1
+    pd2, = fixed.points_of("PD")
+    qd2, = moved.points_of("PD")
+    assert abs(qd2.lam - pd2.lam) < 1e-10 and abs(qd2.u[-1] - pd2.u[-1]) < 1e-8
+    assert moved.lam.max() == pytest.approx(fixed.lam.max(), abs=1e-9)
+    # the default policy keeps the two segments of the doubled mesh here, and the fixed mesh's points
+    same = switch_at_pd(pr, br, pd, "c", adapt=True, **kw)
+    assert same.meta["segments"] == [2] and np.allclose(same.lam, fixed.lam, atol=1e-9)
+    p = rossler.param_vector(dict(zip(rossler.param_names, moved.params[-1])))
+    x0, T = moved.u[-1, :3], moved.u[-1, -1]
+    sol = solve_ivp(lambda t, y: rossler.rhs(y, p), (0, T), x0, method="DOP853", rtol=1e-12, atol=1e-12)
+    assert np.max(np.abs(sol.y[:, -1] - x0)) < 1e-7
+
+
 def test_brusselator_family_from_hopf():
     m = load_model("brusselator")
     pr, o, phase, d = start_at_hopf(m, {"A": 1.0, "B": 2.0}, "B", [1.0, 2.0])
