@@ -76,7 +76,10 @@ def collapse_end(curve, previous, point):
         return None
     small, x_small, T_small = (previous, xP, TP) if aP <= aQ else (point, xQ, TQ)
     p_small = curve.params(small.u, small.lam)
-    eq = _equilibrium(curve.model, 0.5 * (xP + xQ), p_small)
+    # the equilibrium the orbit circles: Newton from the orbit's mean. Near a zero-Hopf point there are
+    # others close by (tor: the pair born at the fold of its symmetric equilibria, 0.01 from the origin,
+    # which Newton from the mean of the two x_0 found), with Hopf pairs of the same period.
+    eq = _equilibrium(curve.model, _orbit_mean(curve, small), p_small)
     if eq is None:
         return None
     w = _hopf_frequency(curve.model, eq, p_small)
@@ -99,6 +102,15 @@ def collapse_end(curve, previous, point):
     msg = (f"the cycles shrank onto the equilibrium ({state}) at its {kind} point ({names[0]}, {names[1]}) = "
            f"({p1:.10g}, {p2:.10g})")
     return Status.HOPF, msg, sp
+
+
+def _orbit_mean(curve, point, samples: int = 64):
+    """The mean of ``point``'s orbit over its period (``samples`` equally spaced times, one integration)."""
+    b = curve.base.sys
+    X, T = b.unpack(np.asarray(point.u[:b.size], float))
+    ts = np.linspace(0.0, float(T), samples, endpoint=False)
+    tr = b.backend.trajectory(X[0], (0.0, float(T)), curve.params(point.u, point.lam), t_eval=ts, **b.tol)
+    return np.asarray(tr.x, float).mean(axis=0)
 
 
 def _equilibrium(model, x0, p, tol=1e-12, max_iter=30):

@@ -115,6 +115,21 @@ def test_plp_fold_curve_ends_at_its_bautin_point():
     assert abs(gh.u[-1] - rho) < 1e-7 and abs(gh.lam - s0) < 1e-6 * (1 + abs(s0)), (gh.u[-1], gh.lam, rho, s0)
 
 
+def test_tor_torus_curve_from_the_run_layer_ends_at_the_zero_hopf_point():
+    """The CLI's NS curve of tor (its steps and ranges): near the zero-Hopf point (rn, be) = (-0.6, 0.6)
+    (closed form: tests/periodic/test_auto_demos.py) two more equilibria sit 0.01 from the origin (the
+    fold of the symmetric ones), with Hopf pairs of the same period; the curve must end at the origin's
+    point, not walk back to rn = -0.7 (which it did when Newton started from the mean of two x_0)."""
+    r = run.continue_cycles("tor", "rn", (-0.7, -0.4), params={"rn": -0.6},
+                            start=run.CycleStart(from_integration=1000, x0=[0.1, 0.1, 0.1]),
+                            second=run.SecondParameter("be", (0.0, 2.0), "NS"), orbit_profiles=False)
+    cb = r.branches[-1]
+    assert {cb.status.name, cb.status_backward.name} == {"HOPF", "BOUNDARY"}
+    zh, = cb.points_of("ZH")
+    assert abs(zh.u[-1] + 0.6) < 1e-8 and abs(zh.lam - 0.6) < 1e-8 and np.max(np.abs(zh.state)) < 1e-8
+    assert len(cb) <= 45
+
+
 def test_a_pd_curve_never_ends_at_a_collapse():
     class Curve:  # collapse_end reads nothing else of a PD curve
         kind_name = "PD"
