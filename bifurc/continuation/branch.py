@@ -7,10 +7,37 @@ import numpy as np
 
 from ..results import Status
 
-__all__ = ["Branch", "SpecialPoint", "BranchStatus"]
+__all__ = ["Branch", "SpecialPoint", "BranchStatus", "not_interrupted"]
 
 
 BranchStatus = Status  # why a branch ended: the one status enum of bifurc.results
+
+
+def not_interrupted(branch):
+    """``branch``, unless the engine stopped one of its walks on a KeyboardInterrupt: then raise it again.
+
+    The engine keeps a walk's points when Ctrl-C lands inside it and ends the walk ``INTERRUPTED``
+    instead of letting the exception through; a caller that goes on to other work after a branch
+    (the next boundary, plateau or edge) would otherwise carry on as if nothing had been asked.
+
+    Parameters
+    ----------
+    branch : Branch or branch-like
+        Anything with ``status`` (and optionally ``status_backward``).
+
+    Returns
+    -------
+    branch
+        The same object, when neither end is ``INTERRUPTED``.
+
+    Raises
+    ------
+    KeyboardInterrupt
+        When either end is ``INTERRUPTED``.
+    """
+    if Status.INTERRUPTED in (getattr(branch, "status", None), getattr(branch, "status_backward", None)):
+        raise KeyboardInterrupt("the continuation was interrupted")
+    return branch
 
 
 @dataclass

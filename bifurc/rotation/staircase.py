@@ -530,17 +530,24 @@ def locate_edges(model, res: RotationResult, name: str, value_range, cont: dict 
         then the special points themselves (for two-parameter continuation). For a
         flow's cycle, a side with no fold gets its nearest torus bifurcation
         (``kind`` ``"NS"``): there the locked orbit loses stability to a torus.
+
+    Raises
+    ------
+    KeyboardInterrupt
+        When Ctrl-C stopped one of the continuations (the engine ends the walk
+        instead of raising): a fold missing from half a branch is no edge.
     """
+    from ..continuation.branch import not_interrupted
     cont = dict(cont or {})
     v0 = float(res.params[name])
     lo, hi = value_range
     kinds_lp = "LP"
     if model.kind == "map":
-        branch = _map_branch(model, res, name, lo, hi, cont)
+        branch = not_interrupted(_map_branch(model, res, name, lo, hi, cont))
     elif len(res.angles) == 1:
         from ..continuation import continue_equilibrium
-        branch = continue_equilibrium(model, name, res.params, np.asarray(res.orbit["state"], float),
-                                      lam_range=(lo, hi), **{"max_points": 300, **cont})
+        branch = not_interrupted(continue_equilibrium(model, name, res.params, np.asarray(res.orbit["state"], float),
+                                                      lam_range=(lo, hi), **{"max_points": 300, **cont}))
     else:
         from ..periodic import CycleProblem, continue_cycle
         kinds_lp = "LPC"
@@ -548,11 +555,11 @@ def locate_edges(model, res: RotationResult, name: str, value_range, cont: dict 
         kw = {"ds_max": 0.5, "max_points": 200, **cont}
         # Up first: a tongue's family is a loop (node orbits, a fold, saddle orbits, the other fold) that
         # the walk closes, finding both edges; down only for the fold it did not reach.
-        branch = continue_cycle(pr, res.orbit, name, lam_range=(lo, hi), direction=1, **kw)
+        branch = not_interrupted(continue_cycle(pr, res.orbit, name, lam_range=(lo, hi), direction=1, **kw))
         sps = list(branch.points_of(kinds_lp))
         ns = list(branch.points_of("NS"))
         if not [sp for sp in sps if sp.lam < v0]:
-            down = continue_cycle(pr, res.orbit, name, lam_range=(lo, hi), direction=-1, **kw)
+            down = not_interrupted(continue_cycle(pr, res.orbit, name, lam_range=(lo, hi), direction=-1, **kw))
             sps += down.points_of(kinds_lp)
             ns += down.points_of("NS")
         b, a = _nearest(sps, v0, kinds_lp), None

@@ -39,6 +39,7 @@ import os
 import numpy as np
 
 from .grid import disagreeing_edges
+from ..continuation.branch import not_interrupted
 
 __all__ = ["boundaries", "continue_two", "locate_on_edge", "distance_to_polyline", "register_tracer",
            "TRACERS", "CYCLE_KINDS", "NoFormulation"]
@@ -89,19 +90,11 @@ def continue_two(problem, sp, second: str, *, first_range, second_range, ds: flo
                                checkpoint=ck)
     from ..continuation import CheckpointMismatch
     try:
-        return _not_interrupted(_continue_two(problem, sp, second, opts, first_range, second_range))
+        return not_interrupted(_continue_two(problem, sp, second, opts, first_range, second_range))
     except CheckpointMismatch:
         # a checkpoint of another computation (e.g. written by another version): the curve starts afresh
         os.remove(ck.path)
-        return _not_interrupted(_continue_two(problem, sp, second, opts, first_range, second_range))
-
-
-def _not_interrupted(branch):
-    """``branch``, unless the engine stopped it on a KeyboardInterrupt: then raise it again."""
-    from ..continuation import BranchStatus
-    if BranchStatus.INTERRUPTED in (getattr(branch, "status", None), getattr(branch, "status_backward", None)):
-        raise KeyboardInterrupt("the continuation was interrupted")
-    return branch
+        return not_interrupted(_continue_two(problem, sp, second, opts, first_range, second_range))
 
 
 def _homoclinic_curve(problem, sp, second, *, first_range, second_range, options):
@@ -246,7 +239,7 @@ def locate_on_edge(model, base, pname, lo, hi, ra, rb):
         prob = EquilibriumProblem(model, pname, p, np.asarray(att["state"], float))
         opts = ContinuationOptions(direction=0, lam_min=lo - 0.5 * span, lam_max=hi + 0.5 * span,
                                    ds=span / 20, ds_max=span / 4, max_points=200)
-        br = _not_interrupted(continuation(prob, options=opts))
+        br = not_interrupted(continuation(prob, options=opts))
         sp = _nearest_inside(br.special_points, ("LP", "HB"), lo, hi)
         if sp is not None:
             return prob, sp
@@ -261,7 +254,7 @@ def locate_on_edge(model, base, pname, lo, hi, ra, rb):
         if not orb.converged:
             why.append(f"the orbit at {side['params']} did not converge again ({orb.message})")
             continue
-        br = _not_interrupted(continue_cycle(pr, orb, pname, lam_range=(lo - 0.5 * span, hi + 0.5 * span),
+        br = not_interrupted(continue_cycle(pr, orb, pname, lam_range=(lo - 0.5 * span, hi + 0.5 * span),
                                              ds=span / 20, ds_max=span / 4, max_points=120))
         sp = _nearest_inside(br.special_points, CYCLE_KINDS, lo, hi)
         if sp is not None:

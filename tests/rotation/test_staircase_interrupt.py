@@ -59,3 +59,49 @@ def test_interrupted_while_locating_keeps_the_located_plateaus(monkeypatch):
     assert (pl.p, pl.q) == (0, 1) and pl.lo_end == pl.hi_end == "fold"
     assert pl.lo == pytest.approx(-K / (2 * np.pi), abs=1e-9) and pl.hi == pytest.approx(K / (2 * np.pi), abs=1e-9)
     assert len(st.samples) >= 8
+
+
+def _interrupt_inside_the_engine(monkeypatch, branch_fn, k_branch, k_eval=8):
+    """Ctrl-C as it really lands: inside a continuation's walk, where the engine catches it and ends
+    the walk INTERRUPTED instead of raising. From the ``k_branch``-th call of ``sc.<branch_fn>`` on,
+    the map problem's ``residual_jacobian`` raises KeyboardInterrupt at its ``k_eval``-th call."""
+    from bifurc.maps import MapFixedPointProblem
+    inner, calls = getattr(sc, branch_fn), []
+    rj = MapFixedPointProblem.residual_jacobian
+
+    def wrapped(*a, **kw):
+        calls.append(1)
+        if len(calls) == k_branch:
+            evals = []
+
+            def cut(self, u, lam):
+                evals.append(1)
+                if len(evals) == k_eval:
+                    raise KeyboardInterrupt
+                return rj(self, u, lam)
+            monkeypatch.setattr(MapFixedPointProblem, "residual_jacobian", cut)
+        return inner(*a, **kw)
+    monkeypatch.setattr(sc, branch_fn, wrapped)
+    return calls
+
+
+def test_ctrl_c_inside_a_fold_continuation_stops_the_staircase(monkeypatch, tmp_path, capsys):
+    """``timeout -s INT 6 bifurc staircase capsule ... --max-q 2`` (the README's run, 8 s) printed
+    '60 samples, 5 plateaus' and exited 0 about 2 s after the Ctrl-C: the signal landed in a plateau's
+    fold continuation, whose engine ends the walk INTERRUPTED and returns, and the staircase went on
+    with the next plateaus as if nothing had been asked. Truth: the circle map's 0/1 edges
+    +-K/(2 pi) for the plateau located before the Ctrl-C; the cut plateau must not be reported."""
+    K = 0.9
+    calls = _interrupt_inside_the_engine(monkeypatch, "_map_branch", 2)  # the 2nd plateau's walk is cut
+    out = tmp_path / "st"
+    rc = main(["staircase", "circle_map", "--set", f"K={K}", "--vary", "Omega", "--range", "-0.2:0.6",
+               "--max-q", "3", "--T", "600", "--transient", "100", "--samples", "8", "--max-samples", "40",
+               "--no-follow", "--no-progress", "--out", str(out), "--json"])
+    assert rc == 130
+    assert len(calls) == 2  # nothing was located after the Ctrl-C
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["status"] == "interrupted" and "interrupted" in doc["message"]
+    assert json.loads((out / "staircase.json").read_text())["status"] == "interrupted"
+    (pl,) = doc["plateaus"]
+    assert (pl["p"], pl["q"]) == (0, 1) and pl["lo_end"] == pl["hi_end"] == "fold"
+    assert pl["lo"] == pytest.approx(-K / (2 * np.pi), abs=1e-9) and pl["hi"] == pytest.approx(K / (2 * np.pi), abs=1e-9)
