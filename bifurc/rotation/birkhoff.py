@@ -56,6 +56,7 @@ import numpy as np
 from ..angles import expected_angle
 from ..errors import IntegrationError
 from ..model import load_model
+from ..results import Status
 
 __all__ = ["AverageOptions", "Frequencies", "frequencies", "weight", "weight_integral",
            "weighted_average", "mean_frequencies", "section_name", "crossing_times", "ESTIMATORS"]
@@ -216,6 +217,12 @@ def frequencies(model, params=None, x0=None, *, angles=None, sections=(),
     Returns
     -------
     Frequencies
+
+    Raises
+    ------
+    KeyboardInterrupt
+        Ctrl-C during a map's iterations (which :func:`~bifurc.maps.iterate_map` reports as a status
+        instead of raising): no average is taken from part of the window.
     """
     model = load_model(model)
     angles = _check_angles(model, angles)
@@ -237,6 +244,10 @@ def _map_frequencies(model, p, x, angles, opt):
     t0 = _time.perf_counter()
     orb = iterate_map(model, x, N, p, transient=int(opt.transient))
     secs = _time.perf_counter() - t0
+    if orb.status == Status.INTERRUPTED:
+        # iterate_map keeps a Ctrl-C's iterates and says so; an average needs the whole window, and the
+        # caller (a staircase, a tongue map) must stop rather than take the next sample
+        raise KeyboardInterrupt(orb.message)
     if not orb.ok or len(orb.x) < N + 1:
         return Frequencies({}, {}, opt.estimator, N, opt.transient, orb.x[-1], float("nan"), "failed",
                            orb.message, secs)

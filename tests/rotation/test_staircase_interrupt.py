@@ -105,3 +105,36 @@ def test_ctrl_c_inside_a_fold_continuation_stops_the_staircase(monkeypatch, tmp_
     (pl,) = doc["plateaus"]
     assert (pl["p"], pl["q"]) == (0, 1) and pl["lo_end"] == pl["hi_end"] == "fold"
     assert pl["lo"] == pytest.approx(-K / (2 * np.pi), abs=1e-9) and pl["hi"] == pytest.approx(K / (2 * np.pi), abs=1e-9)
+
+
+def test_ctrl_c_in_a_map_iteration_stops_the_staircase(monkeypatch, tmp_path, capsys):
+    """``timeout -s INT 3 bifurc tongues circle_map --set K=0.8 ... --max-q 8 --T 400000`` ran on for
+    156 s after the signal: iterate_map catches the KeyboardInterrupt (keeping the iterates, status
+    'interrupted'), the average called that sample 'failed' and the staircase took the next one. Here
+    the Ctrl-C lands inside the third sample's iterations (the domain check of one iterate). Truth:
+    the kept samples' rotation numbers against a plain iteration of the circle map written here."""
+    from bifurc.model.model import Model
+    inner, calls = Model.domain_violation, []
+
+    def cut(self, *a, **kw):
+        calls.append(1)
+        if len(calls) == 2 * 701 + 300:  # 1 + 100 + 600 checks per sample (x0, transient, window)
+            raise KeyboardInterrupt
+        return inner(self, *a, **kw)
+    monkeypatch.setattr(Model, "domain_violation", cut)
+    K, out = 0.9, tmp_path / "st"
+    rc = main(["staircase", "circle_map", "--set", f"K={K}", "--vary", "Omega", "--range", "-0.2:0.6",
+               "--T", "600", "--transient", "100", "--samples", "8", "--no-follow", "--no-progress",
+               "--out", str(out), "--json"])
+    assert rc == 130
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["status"] == "interrupted" and doc["plateaus"] == []
+    assert [s["value"] for s in doc["samples"]] == pytest.approx(list(np.linspace(-0.2, 0.6, 8)[:2]))
+    for s in doc["samples"]:
+        x = 0.0
+        for _ in range(20000):
+            x += s["value"] - K / (2 * np.pi) * np.sin(2 * np.pi * x)
+        x1 = x
+        for _ in range(20000):
+            x1 += s["value"] - K / (2 * np.pi) * np.sin(2 * np.pi * x1)
+        assert s["frequencies"]["x"] == pytest.approx((x1 - x) / 20000, abs=2e-4)
