@@ -72,14 +72,18 @@ def run(args):
         from ..rotation.plots import plot_tongues
         plot_tongues(tm, out / "tongues.png")
         (out / "tongues.json").write_text(json.dumps(_clean(doc), indent=1))
+    # Ctrl-C: the tongues traced before it are written and printed as usual, exit 130 as staircase
+    rc = 130 if tm.status == "interrupted" else 0
     if args.json:
         print_json(doc)
-        return 0
+        return rc
     print(f"model {model.name}: {len(tm.tongues)} tongue{'s' * (len(tm.tongues) != 1)} in ({args.x}, {args.y}), "
           f"staircase at {args.x} = {', '.join(f'{v:g}' for v in at)} ({tm.seconds:.1f} s)")
+    if rc:
+        print(f"  {tm.message}")
     for t in tm.tongues:
         print(f"  {t.p}:{t.q}  edges of {', '.join(str(len(e.points)) for e in t.edges)} points")
         for e in t.ends:
             at = "" if e["at"] is None else f" at ({e['at'][0]:.6g}, {e['at'][1]:.6g})"
             print(f"      {e['edge']} edge, {e['direction']}: {e['type']}{at}: {e['message']}")
-    return 0
+    return rc

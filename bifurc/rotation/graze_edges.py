@@ -102,8 +102,11 @@ def graze_edge(model, params, x: str, x_range, y: str, y_range, seed: GrazeSeed,
     ------
     ValueError
         The seed's orbit does not converge, or its continuation in ``y`` ends other than at a graze.
+    KeyboardInterrupt
+        Ctrl-C in either continuation (whose engine ends the walk instead of raising).
     """
     from ..continuation import BranchStatus, ContinuationOptions
+    from ..continuation.branch import not_interrupted
     from ..periodic import CycleGuess, CycleProblem, cycle_from_integration, solve_cycle
     from ..periodic.continuation import CycleContinuationProblem
     from ..periodic.segments import continue_cycle_adaptive
@@ -126,6 +129,7 @@ def graze_edge(model, params, x: str, x_range, y: str, y_range, seed: GrazeSeed,
     prob, opts = CycleContinuationProblem(pr, y, orb), ContinuationOptions(
         direction=seed.toward, lam_min=lam[0], lam_max=lam[1], ds=0.01, ds_max=0.05, max_points=300)
     br, prob = continue_cycle_adaptive(prob, options=opts)
+    not_interrupted(br)  # Ctrl-C: stop the map (tongues() keeps what finished), not 'ended INTERRUPTED'
     gr = [s for s in br.special_points if s.kind == "GR"]
     if br.status is not BranchStatus.GRAZING or not gr:
         raise ValueError(f"GR seed at ({x}, {y}) = ({seed.x:g}, {seed.y:g}): the {orb.winding} orbit continued "
@@ -134,8 +138,8 @@ def graze_edge(model, params, x: str, x_range, y: str, y_range, seed: GrazeSeed,
     found = {"at": [float(seed.x), float(sp.data["lam_star"])], "before": ratio_of(sp.data["winding_before"], angles),
              "after": ratio_of(sp.data["winding_after"], angles), "minimum": float(sp.data["minimum"]),
              "cpu_seconds": time.process_time() - c0}
-    cur = continue_grazing_curve(prob, sp, x, eps=eps, first_range=y_range,
-                                 second_range=x_range, max_points=max_points, ds=ds, ds_max=ds_max)
+    cur = not_interrupted(continue_grazing_curve(prob, sp, x, eps=eps, first_range=y_range,
+                                                 second_range=x_range, max_points=max_points, ds=ds, ds_max=ds_max))
     e = _as_edge(cur, x, y, found)
     e.seconds, e.cpu_seconds = time.perf_counter() - w0, time.process_time() - c0
     return e, found

@@ -190,6 +190,10 @@ class TongueMap:
     #: edges that are no folds: ``{"edge": FoldCurve (kind "GR"), "seed": graze found}`` per
     #: :class:`~bifurc.rotation.graze_edges.GrazeSeed` (:func:`~bifurc.rotation.graze_edges.graze_edge`)
     grazes: list = field(default_factory=list)
+    #: ``"ok"``, or ``"interrupted"`` (Ctrl-C): then ``tongues`` holds only those whose both edges were
+    #: traced, and ``message`` says where the run stopped
+    status: str = "ok"
+    message: str = ""
 
     def to_dict(self) -> dict:
         """The JSON document of ``bifurc tongues --json``."""
@@ -204,7 +208,7 @@ class TongueMap:
                 "grazes": [{**g["edge"].to_dict(), "between": [list(g["seed"]["before"]), list(g["seed"]["after"])],
                             "seed": {k: (list(v) if isinstance(v, tuple) else v) for k, v in g["seed"].items()}}
                            for g in self.grazes],
-                "seconds": self.seconds}
+                "status": self.status, "message": self.message, "seconds": self.seconds}
 
 
 def tongues(model, params, x: str, x_range, y: str, y_range, *, at=None, angles=None, starts=None,
@@ -240,6 +244,9 @@ def tongues(model, params, x: str, x_range, y: str, y_range, *, at=None, angles=
     Returns
     -------
     TongueMap
+        ``status`` ``"ok"``, or ``"interrupted"`` after a KeyboardInterrupt (Ctrl-C, in a
+        staircase or in an edge's continuation): then the tongues whose edges were traced
+        before it (the one being traced is dropped), and the staircases so far.
     """
     t0 = time.perf_counter()
     model = load_model(model)
@@ -256,12 +263,43 @@ def tongues(model, params, x: str, x_range, y: str, y_range, *, at=None, angles=
             raise ValueError(f"x-range {x_range[0]:g}:{x_range[1]:g} does not contain the sample {x} = {v:g} "
                              "where the staircase is taken")
     max_q = options.staircase.rotation.max_q
-    out, stairs, tree = [], [], None
+    out, stairs, tree, gr = [], [], None, []
+    try:
+        tree = _trace_seeds(model, pd, x, x_range, y, y_range, seeds, angles, starts, options, progress,
+                            out, stairs)
+        if grazes:
+            _trace_grazes(model, pd, x, x_range, y, y_range, grazes, angles, graze_steps, out, stairs, gr)
+        status, msg = "ok", f"{len(out)} tongue{'s' * (len(out) != 1)}"
+    except KeyboardInterrupt:
+        # Ctrl-C (the staircase and the engine stop and report; this ends the map there): keep the tongues
+        # whose edges were traced; the one in progress and the seeds and grazes after it are not done
+        status, done = "interrupted", sum(st.status != "interrupted" for st in stairs)
+        msg = (f"interrupted (KeyboardInterrupt) with {len(out)} tongue{'s' * (len(out) != 1)} traced and "
+               f"{done} of {len(seeds)} staircase{'s' * (len(seeds) != 1)} finished: only the tongues whose "
+               "edges were traced before it")
+    out.sort(key=lambda t: (t.depth, t.p / t.q if t.q else math.inf, t.at))
+    if not stairs:  # interrupted before the first staircase returned: an empty one stands for it
+        from .staircase import Staircase
+        stairs.append(Staircase(y, y_range, tuple(angles or ()), [], [], [], [], pd, "interrupted", msg, 0.0,
+                                model.kind))
+    if tree is None:
+        tree = _tree_for(model, stairs[0], max_q)
+    return TongueMap(x, y, x_range, y_range, seeds[0], out, tree, stairs[0], time.perf_counter() - t0,
+                     tuple(seeds), stairs, gr, status, msg)
+
+
+def _trace_seeds(model, pd, x, x_range, y, y_range, seeds, angles, starts, options, progress, out, stairs):
+    """The staircase at each seed and the edges of its plateaus, appended to ``out`` and ``stairs`` as
+    each is finished (so that a KeyboardInterrupt leaves the finished ones); returns the Farey tree."""
+    max_q = options.staircase.rotation.max_q
+    tree = None
     for v in seeds:
         pd[x] = v
         st = staircase(model, pd, y, y_range, angles=angles, starts=starts, options=options.staircase,
                        progress=progress)
         stairs.append(st)
+        if st.status == "interrupted":  # the staircase caught the Ctrl-C and kept its part: stop here
+            raise KeyboardInterrupt(st.message)
         tree = _tree_for(model, st, max_q) if tree is None else tree
         for pl in st.plateaus:
             node = (pl.p, pl.q)
@@ -277,22 +315,23 @@ def tongues(model, params, x: str, x_range, y: str, y_range, *, at=None, angles=
                 continue  # both edges known from an earlier seed
             scale = (x_range[1] - x_range[0], y_range[1] - y_range[0])
             out.append(Tongue(pl.p, pl.q, edges, _ends(edges, pl, options, scale), depth, pl, v))
-    out.sort(key=lambda t: (t.depth, t.p / t.q if t.q else math.inf, t.at))
-    gr = []
-    if grazes:
-        from .graze_edges import graze_edge
-        ang = tuple(angles) if angles is not None else tuple(stairs[0].angles)
-        for g in grazes:
-            try:
-                e, found = graze_edge(model, {**pd, x: g.x}, x, x_range, y, y_range, g, angles=ang,
-                                      **(graze_steps or {}))
-            except ValueError as exc:
-                e = FoldCurve(np.zeros((0, 2)), [end_doc("gr", "both", "no curve", None, str(exc))], "none", kind="GR")
-                found = {"at": [g.x, g.y], "before": None, "after": None}
-            meet_fold_edges(e, out, (x_range[1] - x_range[0], y_range[1] - y_range[0]))
-            gr.append({"edge": e, "seed": found})
-    return TongueMap(x, y, x_range, y_range, seeds[0], out, tree, stairs[0], time.perf_counter() - t0,
-                     tuple(seeds), stairs, gr)
+    return tree
+
+
+def _trace_grazes(model, pd, x, x_range, y, y_range, grazes, angles, graze_steps, out, stairs, gr):
+    """The ``GR`` edge of each seed of ``grazes``, appended to ``gr``, each end named by the fold edge
+    of ``out`` it meets."""
+    from .graze_edges import graze_edge
+    ang = tuple(angles) if angles is not None else tuple(stairs[0].angles)
+    for g in grazes:
+        try:
+            e, found = graze_edge(model, {**pd, x: g.x}, x, x_range, y, y_range, g, angles=ang,
+                                  **(graze_steps or {}))
+        except ValueError as exc:
+            e = FoldCurve(np.zeros((0, 2)), [end_doc("gr", "both", "no curve", None, str(exc))], "none", kind="GR")
+            found = {"at": [g.x, g.y], "before": None, "after": None}
+        meet_fold_edges(e, out, (x_range[1] - x_range[0], y_range[1] - y_range[0]))
+        gr.append({"edge": e, "seed": found})
 
 
 def meet_fold_edges(edge: FoldCurve, tongue_list, scale, tol: float = 5 * 2e-3) -> None:
@@ -444,6 +483,8 @@ def split_curve(model, br, side, x, y, method, singular=False) -> FoldCurve:
         Points in arclength order, oriented so that ``x`` increases from the first to the last;
         ``beyond``: the pieces of the traced curve past the cuts (the other branch of a cusp).
     """
+    from ..continuation.branch import not_interrupted
+    not_interrupted(br)  # Ctrl-C in the curve's walk: no edge from half a curve (tongues() stops there)
     order = np.argsort(br.s, kind="stable")
     s = np.asarray(br.s, float)[order]
     xy = np.column_stack([br.param(x)[order], br.param(y)[order]])

@@ -138,3 +138,55 @@ def test_ctrl_c_in_a_map_iteration_stops_the_staircase(monkeypatch, tmp_path, ca
         for _ in range(20000):
             x1 += s["value"] - K / (2 * np.pi) * np.sin(2 * np.pi * x1)
         assert s["frequencies"]["x"] == pytest.approx((x1 - x) / 20000, abs=2e-4)
+
+
+TONGUES = ["tongues", "circle_map", "--set", "K=0.8", "--x", "K", "--x-range", "0:1", "--y", "Omega",
+           "--y-range", "-0.2:0.6", "--max-q", "3", "--T", "600", "--transient", "100", "--samples", "8",
+           "--max-samples", "40", "--no-follow", "--no-progress", "--json"]
+
+
+def test_ctrl_c_in_an_edge_curve_stops_the_tongues(monkeypatch, tmp_path, capsys):
+    """``bifurc tongues`` had no interrupted state: a Ctrl-C inside an edge's fold-curve continuation
+    (the engine ends that walk INTERRUPTED and returns) left a half curve as the edge, and the run went
+    on with the next tongues and exited 0. Now the tongue being traced is dropped, the ones before are
+    kept, written and printed, and the exit status is 130. The Ctrl-C is raised in the engine's walk of
+    the second tongue's first edge; truth: the kept 0:1 tongue's edges Omega = +-K/(2 pi)."""
+    import bifurc.rotation.tongues as tg
+    from bifurc.continuation import engine
+    inner, calls = tg.map_fold_curve, []
+    advance = engine._Walker.advance
+
+    def wrapped(*a, **kw):
+        calls.append(1)
+        if len(calls) == 3:  # the 0:1 tongue's two edges done: Ctrl-C in the next walk
+
+            def cut(self, *b, **kwb):
+                raise KeyboardInterrupt
+            monkeypatch.setattr(engine._Walker, "advance", cut)
+        try:
+            return inner(*a, **kw)
+        finally:
+            monkeypatch.setattr(engine._Walker, "advance", advance)
+    monkeypatch.setattr(tg, "map_fold_curve", wrapped)
+    out = tmp_path / "tg"
+    assert main(TONGUES + ["--out", str(out)]) == 130
+    assert len(calls) == 3  # no edge traced after the Ctrl-C
+    doc = json.loads(capsys.readouterr().out)
+    assert json.loads((out / "tongues.json").read_text())["status"] == doc["status"] == "interrupted"
+    assert "interrupted" in doc["message"] and (out / "tongues.png").exists()
+    (t,) = doc["tongues"]
+    assert (t["p"], t["q"]) == (0, 1)
+    lo, hi = (np.asarray(e) for e in t["edges"])
+    assert len(lo) > 5 and len(hi) > 5
+    assert lo[:, 1] == pytest.approx(-lo[:, 0] / (2 * np.pi), abs=1e-10)
+    assert hi[:, 1] == pytest.approx(hi[:, 0] / (2 * np.pi), abs=1e-10)
+
+
+def test_ctrl_c_in_the_staircase_of_tongues_exits_130(monkeypatch, capsys):
+    """The staircase under ``bifurc tongues`` kept its samples on Ctrl-C and said 'interrupted', but
+    tongues printed '0 tongues' and exited 0 as if the plane had none."""
+    _interrupt_at(monkeypatch, "rotation", 3)
+    assert main(TONGUES) == 130
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["status"] == "interrupted" and doc["tongues"] == []
+    assert "0 of 1 staircase" in doc["message"]
