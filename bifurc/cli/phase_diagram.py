@@ -5,7 +5,7 @@ import argparse
 import json
 from pathlib import Path
 
-from ..run import load_model
+from ..run import check_out, load_model
 from .common import (_clean, add_model_args, check_param, parse_assignments, parse_floats, parse_range, positive_float,
                      positive_int, print_json)
 
@@ -53,6 +53,7 @@ def run(args):
     from ..scan.figure import plot_phase_diagram
     from ..scan.phase_diagram import PhaseDiagramOptions, phase_diagram
     model = load_model(args.model)
+    check_out(args.out)  # before computing: an existing file or an unwritable place is bad input (exit 2)
     for flag, name in (("--x", args.x), ("--y", args.y)):
         check_param(model, flag, name)
     if args.coarse < 2 or args.coarse > args.resolution:
