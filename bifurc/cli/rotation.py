@@ -52,10 +52,18 @@ def against_section(model, angles, sections):
     return sections[0] if sections and n == 1 and model.kind != "map" else None
 
 
-def rotation_options(args, default_max_q=50) -> RotationOptions:
+def rotation_options(args, model, default_max_q=50) -> RotationOptions:
+    """The averaging and naming options of the flags; a map's window and transient must be counts."""
     max_q = default_max_q if args.max_q is None else args.max_q
     if max_q < 1:
         raise argparse.ArgumentTypeError(f"--max-q {max_q}: expected an integer >= 1")
+    if model.kind == "map":
+        # a map's T and transient are iterations: 10.5 would be averaged over 10 and a transient of 0.5
+        # printed as such but discard nothing
+        for flag, v, low in (("--T", args.T, 2), ("--transient", args.transient, 0)):
+            if v != int(v) or v < low:
+                raise argparse.ArgumentTypeError(f"{flag} {v:g}: model {model.name!r} is a map, whose {flag[2:]} "
+                                                 f"is a number of iterations; expected an integer >= {low}")
     return RotationOptions(average=AverageOptions(T=args.T, transient=args.transient, estimator=args.estimator),
                            max_q=max_q)
 
@@ -81,7 +89,7 @@ def run(args):
         raise ValueError("--section is for flows; a map's oscillations are its iterates")
     x0 = None if args.x0 is None else state_vector(model, parse_floats(args.x0, "--x0"), "--x0")
     res = rotation(model, params, x0, angles=angles, sections=tuple(args.section),
-                   against=against_section(model, angles, args.section), options=rotation_options(args))
+                   against=against_section(model, angles, args.section), options=rotation_options(args, model))
     doc = res.to_dict(model)
     doc["model"] = model.name
     if args.json:

@@ -36,14 +36,18 @@ def start_states(model, args) -> list:
     return out
 
 
-def staircase_options(args) -> StaircaseOptions:
+def staircase_options(args, model) -> StaircaseOptions:
+    """The sampling options of the flags (shared with ``bifurc tongues``), each checked against the others."""
     if args.bisections < 0:
         raise argparse.ArgumentTypeError(f"--bisections {args.bisections}: expected an integer >= 0")
     if args.samples < 2:
         raise argparse.ArgumentTypeError(f"--samples {args.samples}: expected an integer >= 2")
-    return StaircaseOptions(rotation=rotation_options(args, default_max_q=8), samples=args.samples,
-                            max_samples=max(args.max_samples, args.samples), bisections=args.bisections,
-                            follow=args.follow)
+    if args.max_samples < args.samples:  # the budget includes the uniform samples: it was raised to them
+        raise argparse.ArgumentTypeError(f"--max-samples {args.max_samples}: the budget includes the "
+                                         f"--samples {args.samples} uniform samples; expected at least "
+                                         f"{args.samples}")
+    return StaircaseOptions(rotation=rotation_options(args, model, default_max_q=8), samples=args.samples,
+                            max_samples=args.max_samples, bisections=args.bisections, follow=args.follow)
 
 
 def register(sub):
@@ -82,7 +86,7 @@ def run(args):
         raise argparse.ArgumentTypeError(f"--section {args.section[0]!r}: a section is the second frequency of "
                                          "one angle; with two angles compared, give --angles with one")
     starts = start_states(model, args)
-    opts = staircase_options(args)
+    opts = staircase_options(args, model)
     with ProgressBar("staircase samples", unit="sample", total=opts.max_samples, enabled=args.progress) as bar:
         st = staircase(model, params, args.vary, (lo, hi), angles=angles, starts=starts, options=opts,
                        against=against, progress=bar)

@@ -59,7 +59,7 @@ def run(args):
     if not model.angles:
         raise ValueError(f"model {model.name!r} has no angle states; tongues need one")
     starts = start_states(model, args)
-    opts = TongueOptions(staircase=staircase_options(args), max_points=args.max_points)
+    opts = TongueOptions(staircase=staircase_options(args, model), max_points=args.max_points)
     with ProgressBar("staircase samples", unit="sample", total=opts.staircase.max_samples * len(at),
                      enabled=args.progress) as bar:
         tm = tongues(model, params, args.x, args.x_range, args.y, args.y_range, at=at, angles=angles,
