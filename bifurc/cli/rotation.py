@@ -8,7 +8,7 @@ from ..run.common import state_vector
 from ..rotation.birkhoff import ESTIMATORS, AverageOptions
 from ..rotation.locking import RotationOptions, rotation
 from .common import add_model_args, nonnegative_float, parse_assignments, parse_floats, positive_float, \
-    positive_int, print_json
+    print_json
 
 
 def add_rotation_args(p: argparse.ArgumentParser, sections: bool = True):

@@ -32,7 +32,7 @@ from ..continuation.problem import PointData, ZeroProblem
 from ..continuation.tests import refine_bp, refined_data, step_passes_start
 from ..model import load_model
 from ..newton import NewtonOptions, NewtonResult, newton
-from ..angles import Winding, same_point, torus_distance
+from ..angles import Winding, same_point
 from ..results import Status
 from .iterate import _check_map, map_jacobian_product
 

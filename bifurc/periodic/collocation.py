@@ -341,7 +341,7 @@ def continue_cycle_collocation(prob: CollocationCycleProblem, method: PALC = PAL
         One way (``options.direction`` +1 or -1; 0 runs both, the backward piece first); special
         points: the engine's ``LP`` named ``LPC`` (folds of the family).
     """
-    from ..newton import NewtonOptions, newton
+    from ..newton import newton
     dirs = (-1, 1) if options.direction == 0 else (options.direction,)
     rows, lams, meshes, piece_of, sps, status, message = [], [], [], [], [], None, ""
     for d in dirs:

@@ -278,7 +278,7 @@ def _null(A):
 def _join(pieces, target):
     """One Branch from consecutive one-way pieces, rows re-meshed to the segments of ``target``."""
     N = target.N
-    us, lams, ss, sts, prs, evs, stbs, tans, sps, warns = [], [], [], [], [], [], [], [], [], []
+    us, lams, ss, sts, prs, evs, stbs, sps, warns = [], [], [], [], [], [], [], [], []
     s0 = 0.0
     off = 0
     last = pieces[-1][1]

@@ -49,7 +49,7 @@ from __future__ import annotations
 
 import functools
 import time as _time
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 
 import numpy as np
 

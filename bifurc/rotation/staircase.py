@@ -562,7 +562,7 @@ def locate_edges(model, res: RotationResult, name: str, value_range, cont: dict 
             down = not_interrupted(continue_cycle(pr, res.orbit, name, lam_range=(lo, hi), direction=-1, **kw))
             sps += down.points_of(kinds_lp)
             ns += down.points_of("NS")
-        b, a = _nearest(sps, v0, kinds_lp), None
+        b = _nearest(sps, v0, kinds_lp)
         # A side with no fold: the locked orbit may lose its stability in a torus bifurcation instead (a
         # forced oscillator's strongly forced 1:1 tongue: the response's free oscillation comes back with
         # a complex pair of multipliers crossing the unit circle). With no fold on that side, the nearest

@@ -305,7 +305,6 @@ def _checkpoint_file(folder, pair, edge):
 
 
 def _trace(model, base, pdg, edge, recs, checkpoint=None):
-    lat = pdg.lattice
     ka, kb = edge
     ra, rb = recs[ka], recs[kb]
     along_x = ka[0] != kb[0]

@@ -31,7 +31,7 @@ capsule's TT, TB, SW, ...) are in :mod:`.modes`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 

@@ -9,15 +9,12 @@ continuation where they are bifurcation curves (:mod:`.boundaries`).
 """
 from __future__ import annotations
 
-import math
 import signal
 import sys
 import threading
 import time
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
-
-import numpy as np
 
 from ..model import load_model
 from .classify import ClassifyOptions, classify

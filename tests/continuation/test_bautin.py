@@ -6,7 +6,6 @@ l1 = 2 b2 and, at b2 = 0, l2 = Re(c2)/omega = -4 s (omega = 1). l1 and l2 at a G
 change under a near-identity change of coordinates x = y + Q(y) (the linear part, q and omega
 stay), which brings every derivative order into the field.
 """
-import numpy as np
 import pytest
 import sympy as sp
 

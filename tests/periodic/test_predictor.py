@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from bifurc.continuation import PointData
-from bifurc.periodic import CycleGuess, continue_cycle, solve_cycle
+from bifurc.periodic import CycleGuess, solve_cycle
 from bifurc.periodic.continuation import CycleContinuationProblem
 from bifurc.periodic.predictor import extrapolated_start, interpolated_start
 

@@ -7,7 +7,6 @@ branch x = 0 and, through the pitchfork at lam = 0, the branch x^2 = lam.
 import json
 
 import numpy as np
-import pytest
 
 from bifurc.cli.main import main
 
