@@ -104,6 +104,13 @@ class NewtonResult:
         return f"{self.status.message} after {self.iterations} iterations, residual {self.residual:.3e}"
 
 
+#: Errors of a residual evaluation that make its point unusable rather than end the solve: an
+#: integration that failed, or a linear system of the residual itself that is singular there (a
+#: bordered defining system at a point of higher codimension: a Hopf curve's step that lands exactly
+#: on a double-Hopf point, where the bialternate product has a two-dimensional kernel). At the start
+#: they end the solve (DOMAIN, SINGULAR); in the line search they halve the step.
+_UNDEFINED = (IntegrationError, np.linalg.LinAlgError)
+
 #: Arrays up to this size are checked and normed as Python floats: for the few entries of a
 #: continuation point of a small model numpy's per-call overhead (~1.5 us per isfinite().all()
 #: or abs().max()) is most of a Newton iteration; larger ones (shooting) stay in numpy.
@@ -170,6 +177,8 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
         F, J = fun_jac(x)
     except IntegrationError:
         return NewtonResult(x, NewtonStatus.DOMAIN, np.inf, 0, None, hist)
+    except np.linalg.LinAlgError:  # the residual's own linear system is singular there (see _UNDEFINED)
+        return NewtonResult(x, NewtonStatus.SINGULAR, np.inf, 0, None, hist)
     F = np.asarray(F, float)
     r = None  # ||F||_inf once F is known to be finite (an accepted step's residual carries over)
     for it in range(options.max_iter + 1):
@@ -195,7 +204,7 @@ def newton(fun: Callable, jac: Callable | None, x0, options: NewtonOptions = New
                 F_new, J_new = fun_jac(x_new)
                 F_new = np.asarray(F_new, float)
                 ok = isfinite(F_new)
-            except IntegrationError:
+            except _UNDEFINED:
                 ok = False
             if ok and not options.damping:
                 break
@@ -276,6 +285,8 @@ def newton_rows(fun_jac: Callable, x0, options: NewtonOptions = NewtonOptions())
         F, J = fun_jac(x)
     except IntegrationError:
         return done(x, NewtonStatus.DOMAIN, np.inf, 0, None, hist)
+    except np.linalg.LinAlgError:
+        return done(x, NewtonStatus.SINGULAR, np.inf, 0, None, hist)
     r = None
     for it in range(options.max_iter + 1):
         if not ((r is not None or all(map(isfinite, F))) and finite_rows(J)):
@@ -296,7 +307,7 @@ def newton_rows(fun_jac: Callable, x0, options: NewtonOptions = NewtonOptions())
             try:
                 F_new, J_new = fun_jac(x_new)
                 ok = all(map(isfinite, F_new))
-            except IntegrationError:
+            except _UNDEFINED:
                 ok = False
             if ok and not damping:
                 break

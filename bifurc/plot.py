@@ -15,7 +15,7 @@ import numpy as np  # noqa: E402
 __all__ = ["plot_branch", "plot_diagram", "save_figure", "plot_continuation", "plot_return_map", "plot_orbit_profile", "style_legend",
            "return_map_axes", "continuation_axes"]
 
-_MARKERS = {"LP": "o", "HB": "s", "BP": "^", "EP": "x", "CP": "D", "BT": "P", "GH": "*", "ZH": "h"}
+_MARKERS = {"LP": "o", "HB": "s", "BP": "^", "EP": "x", "CP": "D", "BT": "P", "GH": "*", "ZH": "h", "HH": "H"}
 
 
 def _values(branch, what, state_names):

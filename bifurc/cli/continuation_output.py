@@ -32,7 +32,7 @@ CYCLE_KINDS = ("LPC", "PD", "NS")
 #: data printed in the table, under names no model parameter or state can have ("nf.a": the fold's
 #: normal-form coefficient, which a model with a parameter ``a`` would read as its own; "ns.theta": the
 #: rotation angle of the NS multipliers exp(+-i theta), "ns.turns" = theta / 2 pi)
-PRINTED_DATA = (("omega", "omega"), ("l1", "l1"), ("l2", "l2"), ("criticality", "criticality"), ("a", "nf.a"),
+PRINTED_DATA = (("omega", "omega"), ("omega2", "omega2"), ("l1", "l1"), ("l2", "l2"), ("criticality", "criticality"), ("a", "nf.a"),
                 ("fold", "pitchfork"), ("fold_a", "nf.a"), ("l1_curve", "l1_curve"),
                 ("theta", "ns.theta"), ("angle", "ns.theta"), ("rotation_number", "ns.turns"))
 

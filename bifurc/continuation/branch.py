@@ -48,7 +48,7 @@ class SpecialPoint:
     ----------
     kind : str
         ``"LP"`` (fold), ``"HB"`` (Hopf), ``"BP"`` (branch point), ``"EP"``
-        (end point), codim-2 labels (``"CP"``, ``"BT"``, ``"GH"``, ``"ZH"``),
+        (end point), codim-2 labels (``"CP"``, ``"BT"``, ``"GH"``, ``"ZH"``, ``"HH"``),
         or whatever a problem names its test functions.
     u : ndarray, shape (n,)
         Unknowns of the problem at the point.

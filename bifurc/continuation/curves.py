@@ -14,7 +14,7 @@ MatContM):
 point     ``M``                  codimension-two points on the curve
 ========  =====================  ==================================================
 flow LP   ``A``                  CP, BT, ZH (n >= 3)
-flow HB   ``2 A (.) I``          GH (``l1``; data ``l2``), BT, ZH (n >= 3)
+flow HB   ``2 A (.) I``          GH (``l1``; data ``l2``), BT, ZH (n >= 3), HH (n >= 4)
 map LP    ``A - I``              CP, R1, LPPD, LPNS (n >= 3)
 map PD    ``A + I``              GPD, R2, LPPD, PDNS (n >= 3)
 map NS    ``A (.) A - I``        R1, R2, R3, R4, CH, LPNS, PDNS (n >= 3)
@@ -42,7 +42,11 @@ the multipliers, "rest" the values other than the critical ones):
 - R1-R4 on NS curves: ``t - 2, t + 2, t + 1, t`` with ``t = mu_1 + mu_2 =
   2 cos theta`` of the critical pair;
 - LPPD, LPNS, PDNS: the fold / flip / NS tests of :mod:`bifurc.spectrum` on
-  the rest.
+  the rest;
+- HH (double Hopf) on Hopf curves: the Hopf test ``prod_{i<j} (lambda_i +
+  lambda_j)`` of the rest, which also vanishes at a neutral saddle of the
+  rest (a real pair ``lambda' = -lambda``): such zeros are not reported. The
+  located point carries ``omega2``, the second pair's frequency.
 
 Each problem also reports stability counts of the non-critical values (the
 critical ones are left out by identity), so the engine's count check guards
@@ -248,13 +252,15 @@ def _defining_matrix_derivative(where, kind, A, dA):
 # names and number of values crossing the boundary at each codimension-two point
 _CODIM2 = {
     ("flow", "LP"): (("CP", 0), ("BT", 1), ("ZH", 2)),
-    ("flow", "HB"): (("GH", 0), ("BT", 0), ("ZH", 1)),
+    ("flow", "HB"): (("GH", 0), ("BT", 0), ("ZH", 1), ("HH", 2)),
     ("map", "LP"): (("CP", 0), ("R1", 1), ("LPPD", 1), ("LPNS", 2)),
     ("map", "PD"): (("GPD", 0), ("R2", 1), ("LPPD", 1), ("PDNS", 2)),
     ("map", "NS"): (("R1", 0), ("R2", 0), ("R3", 0), ("R4", 0), ("CH", 0), ("LPNS", 1), ("PDNS", 1)),
 }
 # tests that need n >= 3 (another pair besides the critical value(s))
 _NEEDS3 = {"ZH", "LPNS", "PDNS"}
+# tests that need n >= 4 (a second pair besides the critical one)
+_NEEDS4 = {"HH"}
 
 
 class CurveProblem(ZeroProblem):
@@ -309,7 +315,8 @@ class CurveProblem(ZeroProblem):
         self.lam0 = float(self.p0[self.i2])
         self.first_range = None if first_range is None else (float(first_range[0]), float(first_range[1]))
         self._params = (model.parameters[self.i1], model.parameters[self.i2])
-        tests = [(name, c) for name, c in _CODIM2[(self.where, kind)] if self.ns >= 3 or name not in _NEEDS3]
+        tests = [(name, c) for name, c in _CODIM2[(self.where, kind)]
+                 if (self.ns >= 3 or name not in _NEEDS3) and (self.ns >= 4 or name not in _NEEDS4)]
         self.test_names = tuple(name for name, _ in tests)
         self.crossings = dict(tests)
         A = points.evaluate(self.u0[:-1], self.p0)[3]
@@ -479,6 +486,8 @@ class CurveProblem(ZeroProblem):
             out["GH"] = self.l1_at(x, p, kappa, A)
             if "ZH" in names:
                 out["ZH"] = float(np.linalg.det(A))
+            if "HH" in names:
+                out["HH"] = spectrum.hopf_test(rest)
         elif self.where == "flow":
             if "ZH" in names:
                 out["ZH"] = spectrum.hopf_test(rest)
@@ -503,6 +512,8 @@ class CurveProblem(ZeroProblem):
                                                      omega=data["omega"])
                     except np.linalg.LinAlgError:
                         data["l2"] = float("nan")
+            if kind == "HH":
+                data["omega2"] = spectrum.hopf_data(self._rest(ev))["omega"]
         elif self.kind_name == "NS":
             nd = spectrum.ns_data(ev)
             if nd:
@@ -562,10 +573,10 @@ def multiplier_tests(kind, mu, names=None) -> dict:
 
 def pair_event(where, curve, kind) -> bool:
     """Whether ``kind`` on a ``curve`` curve is a second pair reaching the boundary (ZH on folds
-    of flows, LPNS on folds and PDNS on flips of maps and cycles), whose test also vanishes at
-    a neutral saddle of the other values."""
+    and HH on Hopf curves of flows, LPNS on folds and PDNS on flips of maps and cycles), whose test
+    also vanishes at a neutral saddle of the other values."""
     if where == "flow":
-        return curve == "LP" and kind == "ZH"
+        return (curve == "LP" and kind == "ZH") or (curve == "HB" and kind == "HH")
     return (curve in ("LP", "LPC") and kind == "LPNS") or (curve == "PD" and kind == "PDNS")
 
 
@@ -644,7 +655,7 @@ class FoldCurveProblem(CurveProblem):
 
 
 class HopfCurveProblem(CurveProblem):
-    """Hopf curve of equilibria in ``(p1, p2)``; tests GH, BT (and ZH for n >= 3).
+    """Hopf curve of equilibria in ``(p1, p2)``; tests GH, BT (and ZH for n >= 3, HH for n >= 4).
 
     Same parameters as :class:`FoldCurveProblem`. Past a BT point the curve
     continues as a neutral-saddle curve (``kappa < 0``, no ``l1``).
