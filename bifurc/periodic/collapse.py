@@ -2,7 +2,7 @@
 
 A curve of folds (LPC) or torus points (NS) of cycles is born where its cycles shrink to zero
 amplitude at a codimension-two point of an equilibrium's Hopf curve: the Bautin point ``GH``
-(LPC curves), the zero-Hopf point ``ZH`` and the double-Hopf point (NS curves); Kuznetsov,
+(LPC curves), the zero-Hopf point ``ZH`` and the double-Hopf point ``HH`` (NS curves); Kuznetsov,
 *Elements of Applied Bifurcation Theory* (3rd ed., 2004), secs. 8.3, 8.5 and 8.6. Continued
 there, a curve of cycles steps past the collapse (its orbits are not defined at zero amplitude)
 and comes back over the same parameters: AUTO's demo tor's NS curve turned at its zero-Hopf
@@ -13,7 +13,7 @@ rn = -0.9 along itself (on the mirror orbits of the model's symmetry).
 parameters (or come out on the other side of the equilibrium) and circle an equilibrium at the
 period of its Hopf pair, the curve ends there, at the codimension-two point of that
 equilibrium's Hopf curve (continued by :func:`bifurc.continuation.curves.continue_curve` in a
-window about the step; its ``GH`` or ``ZH`` point nearest the step), status ``HOPF``.
+window about the step; its ``GH``, ``ZH`` or ``HH`` point nearest the step), status ``HOPF``.
 """
 from __future__ import annotations
 
@@ -34,7 +34,7 @@ COLLAPSE_AMPLITUDE = 0.2
 #: relative tolerance (tor: T = 9.9326 at the turn, 2 pi / sqrt(0.4) = 9.9346 at the zero-Hopf point).
 HOPF_PERIOD_TOL = 0.05
 #: The codimension-two points of a Hopf curve that each kind of cycle curve ends at.
-ENDS_AT = {"LPC": ("GH",), "NS": ("ZH",)}
+ENDS_AT = {"LPC": ("GH",), "NS": ("ZH", "HH")}
 
 
 def _radius(curve, point):
@@ -59,7 +59,7 @@ def collapse_end(curve, previous, point):
     -------
     tuple or None
         The special point has the kind of the Hopf curve's point (``GH`` for an LPC curve, ``ZH``
-        for an NS curve), ``u`` the equilibrium on every mesh point with the Hopf period and ``p1``,
+        or ``HH`` for an NS curve), ``u`` the equilibrium on every mesh point with the Hopf period and ``p1``,
         ``lam`` its ``p2``; data ``equilibrium``, ``omega``, ``period``, ``reason``, ``located``.
         None where the step does not collapse, or the Hopf curve holds no such point near it.
     """
@@ -82,10 +82,10 @@ def collapse_end(curve, previous, point):
     eq = _equilibrium(curve.model, _orbit_mean(curve, small), p_small)
     if eq is None:
         return None
-    w = _hopf_frequency(curve.model, eq, p_small)
+    w = _hopf_frequency(curve.model, eq, p_small, T_small)
     if w is None or not abs(2 * np.pi / w - T_small) <= HOPF_PERIOD_TOL * T_small:
         return None
-    sp = _codim2_on_hopf_curve(curve, previous, point, eq, ENDS_AT[curve.kind_name])
+    sp = _codim2_on_hopf_curve(curve, previous, point, eq, ENDS_AT[curve.kind_name], T_small)
     if sp is None:  # no such point near: a turn of the curve with small orbits (it goes on)
         return None
     names = (curve.first_name, curve.param_name)
@@ -129,17 +129,18 @@ def _equilibrium(model, x0, p, tol=1e-12, max_iter=30):
     return x if np.max(np.abs(model.rhs(x, p))) <= 1e-9 * (1 + np.max(np.abs(x))) else None
 
 
-def _hopf_frequency(model, x, p):
-    """``omega`` of the eigenvalue pair of ``J(x, p)`` nearest the imaginary axis with ``omega > 0``,
-    or None (no complex pair)."""
+def _hopf_frequency(model, x, p, period):
+    """``omega > 0`` of the complex eigenvalue of ``J(x, p)`` whose ``2 pi / omega`` is nearest
+    ``period``, or None (no complex pair). Near a double-Hopf point both pairs are near the
+    imaginary axis: the cycles' own is the one at their period."""
     ev = np.linalg.eigvals(model.jacobian(x, p))
     cx = ev[ev.imag > 1e-9 * (1 + np.abs(ev))]
     if not len(cx):
         return None
-    return float(cx[np.argmin(np.abs(cx.real))].imag)
+    return float(cx[np.argmin(np.abs(2 * np.pi / cx.imag - period))].imag)
 
 
-def _codim2_on_hopf_curve(curve, previous, point, x_eq, kinds):
+def _codim2_on_hopf_curve(curve, previous, point, x_eq, kinds, period):
     """The point of ``kinds`` on the equilibrium's Hopf curve nearest the step ``previous -> point``:
     ``(p1, p2, x, omega, kind, True)``, or None. The Hopf curve starts at the equilibrium's Hopf point
     in ``p1`` at the smaller orbit's ``p2`` and is followed in a window about the step, widened tenfold
@@ -178,7 +179,7 @@ def _codim2_on_hopf_curve(curve, previous, point, x_eq, kinds):
         if found:
             s = min(found, key=lambda s: float(np.hypot(*((np.array([s.u[-1], s.lam]) - mid) / (pad + 1e-300)))))
             x = np.asarray(s.state, float)
-            omega = _hopf_frequency(model, x, np.asarray(s.params, float))
+            omega = _hopf_frequency(model, x, np.asarray(s.params, float), period)
             if omega is None:
                 continue
             return float(s.u[-1]), float(s.lam), x, float(omega), s.kind, True

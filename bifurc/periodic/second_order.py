@@ -287,28 +287,30 @@ def curve_gradient(kind, d: SegmentDerivatives, p, v, w, jac, param_jac, f=None)
 
 def _completion(v, dvs):
     """The orthogonal completion ``Q`` of :func:`bifurc.periodic.floquet._complete` (first column
-    ``v/|v|``) and its derivatives along the columns of ``dvs`` (n, q), shape (q, n, n).
+    ``v/|v|``, the others those of the Householder reflection taking ``e_0`` to ``-s v/|v|``) and its
+    derivatives along the columns of ``dvs`` (n, q), shape (q, n, n).
 
-    ``Q R = [v/|v|, I]`` (Householder QR; ``Q`` is that of the first ``n`` columns), so
-    ``Q^T dY R^{-1} = Q^T dQ + dR R^{-1}``: the strictly lower part of the left side is that of
-    the skew matrix ``Omega = Q^T dQ`` (the square-QR derivative).
+    With ``u = v/|v| + s e_0`` (``s`` the sign of ``v_0``; ``|u| >= 1``) the reflection is
+    ``I - 2 u u^T / (u . u)``, smooth in ``v`` for a fixed ``s``: its derivative along ``du`` is
+    ``-2 [(du u^T + u du^T) / (u . u) - 2 (u . du) u u^T / (u . u)^2]``. (A QR of ``[v/|v|, I]``
+    gives another completion, but its triangular factor is singular where ``v``'s last component
+    vanishes: an orbit in a coordinate plane, as the double-Hopf normal form's cycles.)
     """
     n = len(v)
-    nv = np.linalg.norm(v)
+    nv = float(np.linalg.norm(v))
     vh = v / nv
-    Qf, Rf = np.linalg.qr(np.column_stack([vh, np.eye(n)]))
-    Qf = Qf[:, :n]
-    Rinv = np.linalg.inv(Rf[:, :n])
-    sign = np.ones(n)
-    if Qf[:, 0] @ vh < 0:
-        sign[0] = -1.0
-    dvh = (dvs - np.outer(vh, vh @ dvs)) / nv
-    dQ = np.empty((dvs.shape[1], n, n))
-    for q in range(dvs.shape[1]):
-        X = np.outer(Qf.T @ dvh[:, q], Rinv[0])  # Q^T dY R^{-1}, dY nonzero in column 0 only
-        L = np.tril(X, -1)
-        dQ[q] = (Qf @ (L - L.T)) * sign
-    return Qf * sign, dQ
+    sgn = 1.0 if vh[0] >= 0 else -1.0
+    u = vh.copy()
+    u[0] += sgn
+    uu = float(u @ u)
+    Q = np.eye(n) - (2.0 / uu) * np.outer(u, u)
+    Q[:, 0] = vh
+    dvh = (dvs - np.outer(vh, vh @ dvs)) / nv      # (n, q): d(v/|v|), and du = d(v/|v|)
+    ud = u @ dvh                                    # (q,)
+    dQ = -2.0 * ((np.einsum("iq,j->qij", dvh, u) + np.einsum("i,jq->qij", u, dvh)) / uu
+                 - (2.0 / uu ** 2) * ud[:, None, None] * np.outer(u, u)[None])
+    dQ[:, :, 0] = dvh.T
+    return Q, dQ
 
 
 def ns_gradient(d, X, p, jac, param_jac, f, along=None):

@@ -3,6 +3,9 @@
 Truth:
 - the Bautin normal form (tests/cli/test_tryout_round2.BAUTIN): cycles r^2 = (c +- sqrt(c^2 + 4 mu))/2,
   their fold curve mu = -c^2/4 with r^2 = c/2, born at the Bautin point (mu, c) = (0, 0);
+- the double-Hopf normal form (tests/continuation/test_double_hopf.py): the cycles r1^2 = mu1 (r2 = 0)
+  have the second pair's multipliers exp((mu2 - 2 r1^2) T +- i sqrt(2) T), so their torus curve is
+  mu2 = 2 mu1, born at the HH point (0, 0);
 - the Bautin (GH) points of AUTO's demos tor (the origin) and plp, computed here without bifurc: the
   equilibrium, the Hopf condition on the characteristic polynomial and the first Lyapunov
   coefficient l1 = Re(<p, C(q,q,qb)> - 2 <p, B(q, A^-1 B(q,qb))> + <p, B(qb, (2 i w - A)^-1 B(q,q))>)
@@ -22,6 +25,7 @@ from bifurc.periodic.collapse import collapse_end
 from bifurc.periodic.cycle_curves import continue_cycle_curve
 
 from tests.cli.test_tryout_round2 import BAUTIN
+from tests.continuation.test_double_hopf import double_hopf
 
 
 def _gh_point(model, p1, p2, guess, params):
@@ -87,6 +91,26 @@ def test_bautin_fold_curve_ends_at_the_bautin_point(tmp_path):
     assert "GH point (mu, c)" in (cb.message if cb.status.name == "HOPF" else cb.message_backward)
     assert np.abs(cb.u[:, -1] + cb.lam ** 2 / 4).max() < 1e-8  # every row on mu = -c^2/4
     assert len(cb) <= 35 and cb.lam.min() >= -1e-8                # not past c = 0, not walked twice
+
+
+def test_torus_curve_ends_at_the_double_hopf_point():
+    """The cycles lie in the plane (x2, y2) = 0, where the NS curve's gradient (its completion of the
+    flow direction, from a QR of [f/|f|, I]) was singular there: the curve did not start (a singular
+    matrix). Both of the HH point's pairs are near the imaginary axis as the cycles collapse: the
+    cycles' own is the one at their period."""
+    m = double_hopf("double_hopf_ns", transformed=False)
+    r = run.continue_cycles(m, "mu1", (-0.5, 0.5), params={"mu1": -0.1, "mu2": 0.2},
+                            start=run.CycleStart(from_hopf=True, equilibrium=run.EquilibriumStart([0, 0, 0, 0])),
+                            second=run.SecondParameter("mu2", (-0.5, 0.5), "NS"))
+    ns, = r.branches[-2].points_of("NS")
+    assert abs(ns.lam - 0.1) < 1e-8                               # mu1 = mu2 / 2 at mu2 = 0.2
+    cb = r.branches[-1]
+    assert {cb.status.name, cb.status_backward.name} == {"HOPF", "BOUNDARY"}
+    assert np.abs(cb.lam - 2 * cb.u[:, -1]).max() < 1e-9          # every row on mu2 = 2 mu1
+    hh, = cb.points_of("HH")
+    assert abs(hh.u[-1]) < 1e-8 and abs(hh.lam) < 1e-8 and np.max(np.abs(hh.state)) < 1e-8
+    assert abs(hh.data["omega"] - 1.0) < 1e-8                      # the cycles' pair, not sqrt(2)
+    assert len(cb) <= 25 and cb.lam.min() >= -1e-8
 
 
 def test_tor_fold_curve_ends_at_the_origins_bautin_point(tor):

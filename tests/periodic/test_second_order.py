@@ -144,3 +144,22 @@ def test_capsule_lpc_curve_exact_matches_fd():
     for i in common:
         j = int(np.argmin(np.abs(eta_f - ex.param("eta_in")[i])))
         assert ex.param("gamma")[i] == pytest.approx(gam_f[j], abs=1e-9)
+
+
+@pytest.mark.parametrize("v", [[0.3, -1.2, 0.7, 2.0], [1.0, 0.5, 0.0, 0.0], [-0.4, 0.0, 1.1, 0.0]])
+def test_completion_is_floquets_and_its_derivative_the_differences(v):
+    """``_completion`` returns :func:`floquet._complete`'s matrix and its derivative: against central
+    differences of ``_complete`` along each column of a random ``dvs``. The last two flow directions
+    lie in coordinate planes (an orbit with x_n = 0: the double-Hopf normal form's cycles), where
+    the completion from a QR of [v/|v|, I] had a singular triangular factor."""
+    from bifurc.periodic.floquet import _complete
+    from bifurc.periodic.second_order import _completion
+    v = np.array(v)
+    dvs = np.random.default_rng(3).normal(size=(4, 3))
+    Q, dQ = _completion(v, dvs)
+    assert np.allclose(Q, _complete(v, 4), atol=1e-15, rtol=0)
+    assert np.allclose(Q.T @ Q, np.eye(4), atol=1e-14)
+    h = 1e-6
+    for q in range(3):
+        fd = (_complete(v + h * dvs[:, q], 4) - _complete(v - h * dvs[:, q], 4)) / (2 * h)
+        assert np.abs(dQ[q] - fd).max() < 1e-8, q
