@@ -54,6 +54,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..continuation.defining import compound2, compound2_derivative
 
 __all__ = ["SegmentDerivatives", "segment_derivatives", "DirectionalDerivatives", "directional_derivatives",
            "along_direction", "border_vectors", "curve_gradient", "ns_gradient", "GRADIENTS"]
@@ -313,6 +314,18 @@ def _completion(v, dvs):
     return Q, dQ
 
 
+def _adjugate(A):
+    """``adj(A)`` (``det(A) A^-1`` where ``A`` is invertible), from the singular value decomposition
+    ``A = U S V^T``: ``det(U) det(V) V diag(prod_{j != i} s_j) U^T``, finite and smooth where ``A``
+    is singular (on an NS curve, ``det(C2(P) - I) = 0`` by definition)."""
+    A = np.asarray(A, float)
+    if A.shape == (1, 1):
+        return np.ones((1, 1))
+    U, sv, Vt = np.linalg.svd(A)
+    c = np.array([np.prod(np.delete(sv, i)) for i in range(len(sv))])
+    return np.linalg.det(U) * np.linalg.det(Vt) * (Vt.T * c) @ U.T
+
+
 def ns_gradient(d, X, p, jac, param_jac, f, along=None):
     """Exact gradient of the NS defining function in ``(x_0 .. x_{N-1}, T, p_params)``.
 
@@ -321,8 +334,9 @@ def ns_gradient(d, X, p, jac, param_jac, f, along=None):
     direction ``f(x_k)``, ``Q_N = Q_0``), as :func:`bifurc.periodic.floquet.multipliers`
     computes them. ``dB_k`` has the terms of ``dPhi_k`` (second-order variational
     equations) and of ``dQ_k`` (the derivative of the completion, through ``J(x_k)`` and
-    ``f_p(x_k)``); ``dmu_i = l_i dP r_i`` for simple eigenvalues (left and right
-    eigenvectors of the product ``P``).
+    ``f_p(x_k)``); ``dg = tr(adj(C2(P) - I) dC2(P))`` with ``C2`` the second compound matrix
+    (``g = det(C2(P) - I)``), which needs no eigenvectors (they are not differentiable at a
+    double multiplier).
 
     The second derivatives enter through ``T_s(M) = dg(L_s Q_{s+1}^T M Q_s R_s)``, linear in
     ``M``: ``T_s(M) = sum H_s * M`` with ``H_s`` (n, n) of rank ``<= n - 1``. With its singular
@@ -370,21 +384,13 @@ def ns_gradient(d, X, p, jac, param_jac, f, along=None):
         return M
     Ls, Rs = [left(s) for s in range(N)], [right(s) for s in range(N)]
     P = Ls[0] @ B[0]
-    mu, Rv = np.linalg.eig(P)
-    Lv = np.linalg.inv(Rv)
+    # g = prod_{i<j} (mu_i mu_j - 1) = det(C2(P) - I) (C2 the second compound matrix, eigenvalues
+    # mu_i mu_j): dg = tr(adj(C2(P) - I) dC2), smooth where the multipliers are not (a double
+    # multiplier, as at a 1:1 resonance R1, where eigenvector derivatives blow up)
+    adjC = _adjugate(compound2(P) - np.eye(len(P) * (len(P) - 1) // 2)).T
 
     def dg(dP):
-        dmu = np.einsum("ij,jk,ki->i", Lv, dP, Rv)
-        out = 0.0 + 0j
-        for i in range(len(mu)):
-            for j in range(i + 1, len(mu)):
-                rest = 1.0 + 0j
-                for a in range(len(mu)):
-                    for b in range(a + 1, len(mu)):
-                        if (a, b) != (i, j):
-                            rest *= mu[a] * mu[b] - 1.0
-                out += (dmu[i] * mu[j] + mu[i] * dmu[j]) * rest
-        return float(out.real)
+        return float(np.sum(adjC * compound2_derivative(P, dP)))
 
     def dP_of(dBs):  # dBs: {segment: dB}
         return sum(Ls[s] @ dB @ Rs[s] for s, dB in dBs.items())
