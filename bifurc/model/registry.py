@@ -25,7 +25,7 @@ import os
 from pathlib import Path
 
 from .._sha256 import sha256  # not hashlib: see bifurc._sha256
-from ..errors import ModelError
+from ..errors import ModelError, ParseError
 from .model import CODEGEN_VERSION, Model
 
 __all__ = ["load_model", "available_models", "models_dir"]
@@ -59,10 +59,32 @@ def _exec_file(path: Path, name: str):
     return mod
 
 
+def _file_error(path: Path, exc: Exception, what: str) -> ParseError:
+    """A :class:`ParseError` naming ``path``, the line of it where ``exc`` was raised and the exception:
+    a Python model file that fails (a syntax error, an exception at its top or in ``build_model()``)."""
+    line = getattr(exc, "lineno", None) if isinstance(exc, SyntaxError) and exc.filename == str(path) else None
+    if line is None:
+        import traceback
+        frames = [f for f in traceback.extract_tb(exc.__traceback__) if f.filename == str(path)]
+        line = frames[-1].lineno if frames else None
+    text = exc.msg if isinstance(exc, SyntaxError) and exc.msg else exc  # (its str repeats file and line)
+    return ParseError(f"{what} raised {type(exc).__name__}: {text}", path=path, line=line)
+
+
 def _load_py(path: Path) -> Model:
-    mod = _exec_file(path, f"_bifurc_model_{path.stem}")
+    try:
+        mod = _exec_file(path, f"_bifurc_model_{path.stem}")
+    except Exception as exc:  # the file's own error, not bifurc's: named, no traceback (exit status 2)
+        if isinstance(exc, ModelError):
+            raise
+        raise _file_error(path, exc, "running the model file") from None
     if hasattr(mod, "build_model"):
-        m = mod.build_model()
+        try:
+            m = mod.build_model()
+        except Exception as exc:
+            if isinstance(exc, ModelError):
+                raise
+            raise _file_error(path, exc, "build_model()") from None
     elif hasattr(mod, "model"):
         m = mod.model
     else:
