@@ -158,6 +158,13 @@ class Model:
         for pname, p in parameters.items():
             params.append(p if isinstance(p, Parameter) else Parameter(pname, float(p)))
         self._params = tuple(params)
+        for prm in self._params:  # a default outside its own bounds failed only when used, as if given
+            if math.isfinite(prm.default):  # (NaN: a value that must be supplied)
+                try:
+                    prm.check(prm.default)
+                except ParameterError as exc:
+                    raise ModelError(f"model {name!r}: the default {prm.name} = {prm.default:g} is outside the "
+                                     f"parameter's bounds; {str(exc).split('; ', 1)[-1]}") from None
         self._pindex = {p.name: i for i, p in enumerate(self._params)}
         self.constants = {str(k): float(v) for k, v in (constants or {}).items()}
         dup = set(self._states) & set(self._pindex) | (set(self._states) | set(self._pindex)) & set(self.constants)
