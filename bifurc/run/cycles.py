@@ -1,6 +1,7 @@
 """Run: find one periodic orbit; continue cycles in one parameter, then a special point in two."""
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass
 
@@ -87,13 +88,61 @@ def find_cycle(model, params=None, start: CycleStart = CycleStart(), *, floquet_
         x0, T = _guess(model, start)
         problem = CycleProblem(model, params, winding)
         orbit = solve_cycle(problem, CycleGuess(x0, T), method, options)
+        problem, orbit = _once_round(problem, orbit, method, options)
         return CycleRun(model, params, problem, orbit, None, time.perf_counter() - t0)
     T_tr = 1000.0 if start.from_integration is None else float(start.from_integration)
     x_start = None if start.x0 is None else state_vector(model, start.x0, "--x0")
     probe = CycleProblem(model, params, None)
     orbit, guess = cycle_from_integration(probe, x_start, T_tr, method, options, winding=winding)
-    return CycleRun(model, params, CycleProblem(model, params, guess.winding), orbit, guess.winding,
+    problem, orbit = _once_round(CycleProblem(model, params, guess.winding), orbit, method, options)
+    return CycleRun(model, params, problem, orbit, dict(problem.winding_map) if guess.winding is not None else None,
                     time.perf_counter() - t0)
+
+
+#: The most times round one orbit that :func:`find_cycle` looks for in a converged solution.
+MAX_TRAVERSALS = 12
+
+
+def traversals(model, orbit, max_k: int = MAX_TRAVERSALS) -> int:
+    """How many times the converged ``orbit`` goes round one closed orbit: the largest ``k <= max_k`` with
+    ``x(T / k) = x(0)`` (modulo the angles' periods, :func:`~bifurc.angles.same_point`), else 1.
+
+    Shooting converges from a guess of twice the period (or a winding that is a multiple of the
+    orbit's own) onto the orbit traversed twice: a solution of the same equations, with the period
+    and winding doubled and the multipliers squared. No other orbit comes back to its start before
+    its period (the flow is unique), so a return at ``T / k`` is the orbit's own period.
+    """
+    from ..angles import same_point
+    from ..errors import IntegrationError
+    from ..integrate import integrate
+    T, x0 = float(orbit.period), np.asarray(orbit.x0, float)
+    ks = list(range(max_k, 1, -1))
+    try:
+        tr = integrate(model, x0, T / 2, orbit.params, t_eval=np.array([T / k for k in ks]))
+    except (IntegrationError, ValueError):
+        return 1
+    return next((k for k, x in zip(ks, tr.x) if same_point(model, x, x0)), 1)
+
+
+def _once_round(problem, orbit, method, options):
+    """``(problem, orbit)`` of the orbit once round, where the converged ``orbit`` is one traversed ``k > 1``
+    times (:func:`traversals`): solved again from its own point with the period ``T / k`` and the winding
+    divided by ``k``, and the message saying so; else as they are."""
+    from ..periodic import CycleGuess, CycleProblem, solve_cycle
+    if not orbit.converged:
+        return problem, orbit
+    k = traversals(problem.model, orbit)
+    winding = dict(problem.winding_map)
+    if k == 1 or any(w % k for w in winding.values()):
+        return problem, orbit
+    once = CycleProblem(problem.model, problem.p, {a: w // k for a, w in winding.items()}, problem.backend)
+    single = solve_cycle(once, CycleGuess(orbit.x0, orbit.period / k), method, options)
+    if not single.converged:
+        return problem, orbit
+    w = ", ".join(f"{a}={v}" for a, v in winding.items())
+    note = (f"; the solution found (period {orbit.period:.10g}" + (f", winding {w}" if w else "")
+            + f") is this orbit traversed {k} times")
+    return once, dataclasses.replace(single, message=single.message + note)
 
 
 #: A step of a cycle branch or curve over its range's bound ends on it at the orbit corrected with

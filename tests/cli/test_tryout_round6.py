@@ -46,3 +46,74 @@ def test_a_default_on_its_bound_loads(tmp_path, capsys):
     import json
     doc = json.loads(capsys.readouterr().out)
     assert doc["final_state"]["x"] == pytest.approx(math.exp(-1), rel=1e-12)
+
+
+#: van der Pol's limit cycle at mu = 1: period 6.663286859323130 (a closed form does not exist; the value
+#: of the literature, e.g. Grimshaw, Nonlinear ODEs, and any tight integration)
+VDP_PERIOD = 6.66328685932313
+
+
+def _pendulum(tmp_path):
+    f = tmp_path / "pendulum.toml"
+    f.write_text('name = "pendulum"\n[states]\nth = 0.0\nv = 0.0\n[parameters]\nb = 0.5\nI = 1.5\n'
+                 '[angles]\nth = "2*pi"\n[equations]\nth = "v"\nv = "I - b*v - sin(th)"\n')
+    return f
+
+
+def _pendulum_period(b=0.5, I=1.5):
+    """The rotating pendulum's period by scipy (an independent integrator): from the state with th = 0 on
+    the attracting rotation, the time th takes to gain 2 pi."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+    f = lambda t, s: [s[1], I - b * s[1] - np.sin(s[0])]  # noqa: E731
+    settle = solve_ivp(f, (0, 200), [0.0, 0.0], rtol=1e-12, atol=1e-12)
+    x = settle.y[:, -1]
+    x[0] = x[0] % (2 * np.pi)
+    ev = lambda t, s: s[0] - x[0] - 2 * np.pi  # noqa: E731
+    ev.terminal = True
+    return solve_ivp(f, (0, 50), x, events=ev, rtol=1e-12, atol=1e-12).t_events[0][0]
+
+
+@pytest.mark.parametrize("times", [2, 3])
+def test_a_guess_of_a_multiple_of_the_period_gives_the_orbit_once_round(times, capsys):
+    """``bifurc cycle vanderpol --set mu=1 --guess 2,0,13.3`` printed 'period T = 13.3265737186463' and
+    the multiplier squared: shooting converged onto the orbit traversed twice. The orbit is given once
+    round, period 6.6633, and the message says what the solve found."""
+    import json
+    assert main(["cycle", "vanderpol", "--set", "mu=1", "--guess", f"2,0,{times * 6.66}", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["period"] == pytest.approx(VDP_PERIOD, rel=1e-10)
+    assert f"traversed {times} times" in doc["message"]
+    # the one multiplier, from Liouville's formula: exp of the integral of div f = mu (1 - x^2) over one period
+    import numpy as np
+    from scipy.integrate import solve_ivp
+    f = lambda t, s: [s[1], (1 - s[0] ** 2) * s[1] - s[0], 1 - s[0] ** 2]  # noqa: E731
+    r = solve_ivp(f, (0, VDP_PERIOD), [*doc["state"], 0.0], rtol=1e-12, atol=1e-12)
+    (re, im), = doc["multipliers"]
+    assert re == pytest.approx(np.exp(r.y[2, -1]), rel=1e-6) and im == 0
+
+
+def test_a_winding_that_is_a_multiple_of_the_orbits_gives_the_orbit_once_round(tmp_path, capsys):
+    """``bifurc cycle pendulum.toml --winding th=2`` (a torqued pendulum rotating once per period)
+    printed period 4.2144, winding th=2: the rotation traversed twice. Now period 2.1072 (scipy's), winding
+    th=1 and the multiplier exp(-b T) (Liouville: the divergence is -b)."""
+    import json
+    import math
+    assert main(["cycle", str(_pendulum(tmp_path)), "--winding", "th=2", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    T = _pendulum_period()
+    assert doc["period"] == pytest.approx(T, rel=1e-9) and doc["winding"] == {"th": 1}
+    assert doc["multipliers"][0][0] == pytest.approx(math.exp(-0.5 * T), rel=1e-8)
+    assert "traversed 2 times" in doc["message"]
+
+
+def test_a_guess_of_the_period_is_left_as_it_is(capsys):
+    """The check leaves an orbit found once round alone (no note) and a period-doubled orbit (the
+    Rossler flow past its first flip, c = 3.5: minimal period about twice the primary's, ~11.7)."""
+    import json
+    assert main(["cycle", "vanderpol", "--set", "mu=1", "--guess", "2,0,6.6", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["period"] == pytest.approx(VDP_PERIOD, rel=1e-10) and "traversed" not in doc["message"]
+    assert main(["cycle", "rossler", "--set", "a=0.2,b=0.2,c=3.5", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert "traversed" not in doc["message"] and 11 < doc["period"] < 12.5
