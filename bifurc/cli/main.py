@@ -61,10 +61,18 @@ class HelpFormatter(argparse.HelpFormatter):
 
 
 class ArgumentParser(argparse.ArgumentParser):
-    """:class:`argparse.ArgumentParser` with :class:`HelpFormatter` by default (the CLI's parsers)."""
+    """:class:`argparse.ArgumentParser` with :class:`HelpFormatter` by default (the CLI's parsers).
+
+    Options may be abbreviated (``--sec`` for ``--second``), except ``--help``: ``--h`` is ``bifurc
+    integrate``'s RK4 step, and given to a subcommand without it (``return-map --method rk4 --h 0.01``)
+    it printed the help and exited 0 without running anything; it is an unrecognized argument (exit 2).
+    """
 
     def __init__(self, *args, formatter_class=HelpFormatter, **kwargs):
         super().__init__(*args, formatter_class=formatter_class, **kwargs)
+
+    def _get_option_tuples(self, option_string):
+        return [t for t in super()._get_option_tuples(option_string) if t[0].dest != "help"]
 
 
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:

@@ -117,3 +117,30 @@ def test_a_guess_of_the_period_is_left_as_it_is(capsys):
     assert main(["cycle", "rossler", "--set", "a=0.2,b=0.2,c=3.5", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert "traversed" not in doc["message"] and 11 < doc["period"] < 12.5
+
+
+@pytest.mark.parametrize("argv", [["return-map", "henon", "--coord", "x", "--h", "0.01"],
+                                  ["cycle", "vanderpol", "--h", "0.01"],
+                                  ["continue", "brusselator", "--vary", "B", "--range", "0.5:3", "--he"]])
+def test_an_abbreviation_of_help_is_an_unknown_flag(argv, capsys):
+    """``bifurc return-map ... --method rk4 --h 0.01`` (integrate's RK4 step, which return-map has not)
+    printed return-map's help and exited 0 without computing: argparse read ``--h`` as ``--help``."""
+    with pytest.raises(SystemExit) as e:  # argparse's own error
+        main(argv)
+    cap = capsys.readouterr()
+    assert e.value.code == 2 and "unrecognized arguments: --h" in cap.err and "options:" not in cap.out
+
+
+def test_other_abbreviations_and_the_help_still_work(capsys):
+    """``--sec``/``--no-prog`` still abbreviate ``--second``/``--no-progress``: the Brusselator's Hopf
+    curve B = 1 + A^2 from its Hopf point at (A, B) = (1, 2); ``-h`` and ``--help`` print the help."""
+    import json
+    assert main(["continue", "brusselator", "--set", "A=1,B=1", "--vary", "B", "--range", "0.5:3", "--start", "1,1",
+                 "--sec", "A", "--range", "0.5:2", "--no-prog", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    curve = doc["branches"][1]["points"]
+    assert len(curve) > 3 and all(abs(p["params"]["B"] - 1 - p["params"]["A"] ** 2) < 1e-8 for p in curve)
+    for flag in ("-h", "--help"):
+        with pytest.raises(SystemExit) as e:
+            main(["cycle", flag])
+        assert e.value.code == 0 and "--guess" in capsys.readouterr().out
