@@ -9,7 +9,7 @@ import numpy as np
 
 __all__ = ["parse_assignments", "parse_floats", "parse_range", "parse_winding", "parse_user_points", "add_model_args", "add_out_arg",
            "format_state",
-           "print_json",
+           "print_json", "write_files", "write_cut",
            "finite_float", "positive_float", "nonnegative_float", "positive_int", "nonnegative_int"]
 
 
@@ -187,6 +187,29 @@ def add_model_args(p: argparse.ArgumentParser):
     p.add_argument("model", help="built-in model name (see 'bifurc models') or a .toml/.py file")
     p.add_argument("--set", dest="set", default="", metavar="NAME=VALUE,...", action=_JoinSet,
                    help="parameter values, e.g. eta_in=5,gamma=0.05 (repeatable)")
+
+
+def write_files(save, *args):
+    """``(files, None)``: what ``save(*args)`` (a ``bifurc.run`` save function) returns; ``(files written,
+    message)`` where Ctrl-C came while it wrote them (:class:`~bifurc.run.save.WriteInterrupted`): the
+    caller prints the run's results, then the message, and exits 130."""
+    from ..run.save import WriteInterrupted
+    try:
+        return save(*args), None
+    except WriteInterrupted as exc:
+        kept = ", ".join(exc.written) or "none"
+        return exc.written, (f"interrupted while writing the files in {exc.folder}; the results are printed; "
+                             f"files written: {kept}; not written: {', '.join(exc.missing) or 'none'}")
+
+
+def write_cut(cut) -> int:
+    """0, or 130 after printing ``cut`` (:func:`write_files`'s message) on stderr: Ctrl-C came while the
+    files were written."""
+    if cut:
+        import sys
+        print(f"bifurc: {cut}", file=sys.stderr)
+        return 130
+    return 0
 
 
 def _clean(o):

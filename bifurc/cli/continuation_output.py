@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import run as runs
-from .common import print_json
+from .common import print_json, write_cut, write_files
 
 __all__ = ["split_ranges", "prepare", "run_doc", "finish", "special_point_doc", "branch_doc", "complex_pairs",
            "cycle_special_point_doc", "cycle_branch_doc", "print_special_points", "print_branches", "emit"]
@@ -132,8 +132,9 @@ def finish(result, args):
     branch ended by failure (the corrector at its minimum step, a start that did not converge), 130 when one
     was interrupted (Ctrl-C), else 0."""
     doc = run_doc(result)
+    cut = None
     if args.out:
-        doc["files"] = runs.save_continuation(result, args.out, getattr(args, "plot_state", None))
+        doc["files"], cut = write_files(runs.save_continuation, result, args.out, getattr(args, "plot_state", None))
     params = result.params
     header = [f"model {result.model.name}  " + "  ".join(f"{k}={v:g}" for k, v in params.items())]
     details = []
@@ -148,6 +149,8 @@ def finish(result, args):
     emit(doc, args, header, result.diagram, result.wall_s, details)
     for f in doc["failures"]:
         print(f"bifurc: branch {f['branch']} ended by failure: {f['message']}", file=sys.stderr)
+    if cut:  # Ctrl-C while the files were written: the points are all computed and printed
+        return write_cut(cut)
     if any("interrupted" in (b.status, b.status_backward) for b in result.diagram.branches):  # a str Status
         # Ctrl-C: the points so far are printed and written, but the run is not complete (as main's 130)
         print("bifurc: interrupted; the points computed so far are kept", file=sys.stderr)

@@ -5,7 +5,7 @@ import sys
 
 from .. import run as runs
 from .common import add_model_args, add_out_arg, format_state, parse_assignments, parse_floats, parse_winding, positive_float, \
-    positive_int, print_json
+    positive_int, print_json, write_files, write_cut
 
 
 def register(sub):
@@ -44,15 +44,16 @@ def run(args):
         doc["state_reduced"] = runs.reduced_state(model, orbit.x0).tolist()
     if found.detected_winding is not None:
         doc["detected_winding"] = found.detected_winding
+    cut = None
     if args.out:
-        doc["files"] = runs.save_cycle(found, args.out, doc)
+        doc["files"], cut = write_files(runs.save_cycle, found, args.out, doc)
     if args.json:
         print_json(doc)
-        return 0 if orbit.converged else 1
+        return write_cut(cut) or (0 if orbit.converged else 1)
     print(f"model {model.name}  " + "  ".join(f"{k}={v:g}" for k, v in params.items()))
     if not orbit.converged:
         print(f"no cycle: {orbit.status}: {orbit.message}", file=sys.stderr)
-        return 1
+        return write_cut(cut) or 1
     w = ", ".join(f"{k}={v}" for k, v in orbit.winding.items()) or "none (closed orbit)"
     print(f"{orbit.method}: {orbit.message}")
     print(f"period T = {orbit.period:.15g}")
@@ -67,4 +68,4 @@ def run(args):
     for f in doc.get("files", []):
         print(f"wrote {f}")
     print("stable" if orbit.stable else "unstable")
-    return 0
+    return write_cut(cut)

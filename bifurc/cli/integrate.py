@@ -2,7 +2,8 @@
 from __future__ import annotations
 
 from .. import run as runs
-from .common import add_model_args, add_out_arg, format_state, nonnegative_float, parse_assignments, parse_floats, positive_float, print_json
+from .common import add_model_args, add_out_arg, format_state, nonnegative_float, parse_assignments, parse_floats, positive_float, print_json, \
+    write_files, write_cut
 
 
 def register(sub):
@@ -35,11 +36,12 @@ def run(args):
            "frequencies": freqs, "steps": tr.nsteps, "wall_s": res.wall_s}
     if model.angles:  # the angles reduced into [-P/2, P/2) (final_state keeps the lifts)
         doc["final_state_reduced"] = runs.reduced_state(model, tr.x[-1]).tolist()
+    cut = None
     if args.out:
-        doc["files"] = runs.save_integration(res, args.out, doc)
+        doc["files"], cut = write_files(runs.save_integration, res, args.out, doc)
     if args.json:
         print_json(doc)
-        return 0
+        return write_cut(cut)
     print(f"model {model.name}  " + "  ".join(f"{k}={v:g}" for k, v in params.items()))
     print(f"integrated to T = {args.T:g} with {tr.method} in {res.wall_s:.3f} s ({tr.nsteps} steps)")
     print("final state: " + format_state(model, tr.x[-1], doc.get("final_state_reduced", tr.x[-1]), digits=12))
@@ -49,4 +51,4 @@ def run(args):
             print(f"  f_{k} = {abs(v):.8f}   ({'decreasing' if v < 0 else 'increasing'})")
     for f in doc.get("files", []):
         print(f"wrote {f}")
-    return 0
+    return write_cut(cut)

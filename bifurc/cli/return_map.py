@@ -14,13 +14,14 @@ pairs and the diagonal ``u_{n+1} = u_n``).
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 import numpy as np
 
 from .. import run as runs
 from ..run.return_map import minimal_period
 from .common import (add_model_args, add_out_arg, finite_float, nonnegative_float, nonnegative_int, parse_assignments,
-                     parse_floats, positive_float, positive_int, print_json)
+                     parse_floats, positive_float, positive_int, print_json, write_cut, write_files)
 
 
 def register(sub):
@@ -77,12 +78,16 @@ def run(args):
                                       workers=args.workers, lo=args.lo, integrator=integ,
                                       fixed_points=args.fixed_points, period=args.period, progress=bar.advance)
     doc = _doc(res, args)
+    cut = None
     if args.out:
-        doc["files"] = runs.save_return_map(res, args.out)
+        files, cut = write_files(runs.save_return_map, res, args.out)
+        doc["files"] = files if isinstance(files, dict) else {Path(f).suffix[1:]: f for f in files}
     if args.json:
         print_json(doc)
     else:
         _print_text(doc)
+    if cut:  # Ctrl-C while the files were written
+        return write_cut(cut)
     # interrupted (Ctrl-C): the crossings so far are printed and written, exit 130 as the other subcommands
     return 0 if doc["status"] == "success" else 130 if doc["status"] == "interrupted" else 1
 

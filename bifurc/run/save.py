@@ -12,7 +12,7 @@ import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["MANIFEST", "check_out", "OutputFolder", "save_continuation", "check_plot_state"]
+__all__ = ["MANIFEST", "check_out", "OutputFolder", "WriteInterrupted", "save_continuation", "check_plot_state"]
 
 MANIFEST = "bifurc-files.json"
 
@@ -38,6 +38,15 @@ def check_out(folder) -> Path:
     except OSError as exc:
         raise ValueError(f"--out {folder}: cannot write in {probe} ({exc.strerror or exc})") from None
     return out
+
+
+class WriteInterrupted(KeyboardInterrupt):
+    """Ctrl-C while an :class:`OutputFolder`'s files were written: ``written``, the paths of those that were
+    (the manifest lists them), and ``missing``, the names of those that were not."""
+
+    def __init__(self, folder, written, missing):
+        super().__init__(f"interrupted while writing the files in {folder}")
+        self.folder, self.written, self.missing = str(folder), list(written), list(missing)
 
 
 class OutputFolder:
@@ -76,9 +85,16 @@ class OutputFolder:
     def paths(self) -> list:
         return [str(self.folder / n) for n in sorted(self.files)]
 
-    def __exit__(self, *exc):
+    def __exit__(self, exc_type, exc, tb):
+        cut = isinstance(exc, KeyboardInterrupt) and not isinstance(exc, WriteInterrupted)
+        missing = []
+        if cut:  # Ctrl-C: the manifest lists the files written, not those named before their writing
+            missing = [n for n in self.files if not (self.folder / n).is_file()]
+            self.files = [n for n in self.files if n not in missing]
         (self.folder / MANIFEST).write_text(json.dumps({"format": "bifurc-files", "files": sorted(self.files)},
                                                        indent=1))
+        if cut:
+            raise WriteInterrupted(self.folder, self.paths(), missing) from exc
         return False
 
 

@@ -144,3 +144,52 @@ def test_other_abbreviations_and_the_help_still_work(capsys):
         with pytest.raises(SystemExit) as e:
             main(["cycle", flag])
         assert e.value.code == 0 and "--guess" in capsys.readouterr().out
+
+
+def _ctrl_c(*args, **kwargs):
+    raise KeyboardInterrupt
+
+
+def test_ctrl_c_while_the_files_are_written_keeps_the_results(tmp_path, capsys, monkeypatch):
+    """``timeout -s INT 4 bifurc continue ... --out DIR --json`` (Ctrl-C in the second the plot takes)
+    printed only 'bifurc: interrupted': no JSON document, though every point was computed, and the
+    manifest listed a branch.png that was never written. Now the document is printed, stderr names the
+    files written and not written, the manifest lists only those written, and the exit status is 130."""
+    import json
+
+    import bifurc
+    import bifurc.plot
+    monkeypatch.setattr(bifurc.plot, "plot_continuation", _ctrl_c)
+    out = tmp_path / "br"
+    rc = main(["continue", "brusselator", "--set", "A=1,B=1", "--vary", "B", "--range", "0.5:3", "--start", "1,1",
+               "--out", str(out), "--json", "--no-progress"])
+    cap = capsys.readouterr()
+    assert rc == 130
+    doc = json.loads(cap.out)
+    hb, = [sp for sp in doc["special_points"] if sp["type"] == "HB"]
+    assert hb["params"]["B"] == pytest.approx(2.0, abs=1e-9)  # B = 1 + A^2
+    assert "interrupted while writing the files" in cap.err and "not written: branch.png" in cap.err
+    listed = json.loads((out / "bifurc-files.json").read_text())["files"]
+    assert "branch.png" not in listed and all((out / f).is_file() for f in listed)
+    assert sorted(doc["files"]) == sorted(str(out / f) for f in listed)
+    d = bifurc.load_diagram(out)  # what was written reloads
+    assert [sp.kind for sp in d.branches[0].special_points if sp.kind == "HB"] == ["HB"]
+
+
+@pytest.mark.parametrize("cmd, plot", [(["integrate", "vanderpol", "--T", "10"], "plot_orbit_profile"),
+                                       (["cycle", "vanderpol", "--guess", "2,0,6.6"], "plot_orbit_profile"),
+                                       (["return-map", "henon", "--coord", "x", "--n", "50", "--no-progress"],
+                                        "plot_return_map")])
+def test_ctrl_c_while_writing_is_130_for_each_subcommand(cmd, plot, tmp_path, capsys, monkeypatch):
+    """``bifurc integrate|cycle|return-map ... --out DIR`` interrupted while plotting: exit 130 with the
+    results printed (not 'bifurc: interrupted' alone) and the files written so far listed."""
+    import json
+
+    import bifurc.plot
+    monkeypatch.setattr(bifurc.plot, plot, _ctrl_c)
+    out = tmp_path / "o"
+    assert main(cmd + ["--out", str(out)]) == 130
+    cap = capsys.readouterr()
+    assert cap.out.startswith("model ") and "interrupted while writing the files" in cap.err
+    listed = json.loads((out / "bifurc-files.json").read_text())["files"]
+    assert listed and not any(f.endswith(".png") for f in listed) and all((out / f).is_file() for f in listed)
