@@ -221,7 +221,9 @@ def _cycle_values(branch, col, what, state_names):
     prof = branch.meta.get("profile_x")
     if prof is None:
         return [("", what)]
-    with np.errstate(all="ignore"):
+    import warnings
+    with warnings.catch_warnings():  # an orbit without a profile (NaN row) is NaN, without numpy's warning
+        warnings.simplefilter("ignore", RuntimeWarning)
         hi, lo = np.nanmax(prof[:, :, i], axis=1), np.nanmin(prof[:, :, i], axis=1)
     return [(f"max {what}", lambda b: hi), (f"min {what}", lambda b: lo)]
 

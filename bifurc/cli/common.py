@@ -190,8 +190,8 @@ def add_model_args(p: argparse.ArgumentParser):
 
 
 def write_files(save, *args):
-    """``(files, None)``: what ``save(*args)`` (a ``bifurc.run`` save function) returns; ``(files written,
-    message)`` where Ctrl-C came while it wrote them (:class:`~bifurc.run.save.WriteInterrupted`): the
+    """``(files, None)``: what ``save(*args)`` (a ``bifurc.run`` save function of a run and its folder)
+    returns; ``(files written, message)`` where Ctrl-C came while it wrote them (:class:`~bifurc.run.save.WriteInterrupted`): the
     caller prints the run's results, then the message, and exits 130."""
     from ..run.save import WriteInterrupted
     try:
@@ -200,6 +200,8 @@ def write_files(save, *args):
         kept = ", ".join(exc.written) or "none"
         return exc.written, (f"interrupted while writing the files in {exc.folder}; the results are printed; "
                              f"files written: {kept}; not written: {', '.join(exc.missing) or 'none'}")
+    except KeyboardInterrupt:  # before the folder was opened (importing the plotting): nothing written there
+        return [], f"interrupted before the files in {args[1]} were written; the results are printed; none written"
 
 
 def write_cut(cut) -> int:

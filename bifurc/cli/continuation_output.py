@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import run as runs
+from ..run.result import PROFILES_INTERRUPTED
 from .common import print_json, write_cut, write_files
 
 __all__ = ["split_ranges", "prepare", "run_doc", "finish", "special_point_doc", "branch_doc", "complex_pairs",
@@ -151,7 +152,8 @@ def finish(result, args):
         print(f"bifurc: branch {f['branch']} ended by failure: {f['message']}", file=sys.stderr)
     if cut:  # Ctrl-C while the files were written: the points are all computed and printed
         return write_cut(cut)
-    if any("interrupted" in (b.status, b.status_backward) for b in result.diagram.branches):  # a str Status
+    if any("interrupted" in (b.status, b.status_backward) or b.meta.get(PROFILES_INTERRUPTED)
+           for b in result.diagram.branches):  # a str Status; Ctrl-C while the cycles' profiles were computed
         # Ctrl-C: the points so far are printed and written, but the run is not complete (as main's 130)
         print("bifurc: interrupted; the points computed so far are kept", file=sys.stderr)
         return 130

@@ -14,7 +14,7 @@ from .curves import follow_point
 from .equilibria import continue_equilibria
 from .options import CYCLE_CURVES, CycleStart, Steps, check_range
 from .progress import watch
-from .result import ContinuationRun
+from .result import PROFILES_INTERRUPTED, ContinuationRun
 
 __all__ = ["CycleRun", "find_cycle", "continue_cycles", "shooting_method", "orbit_profile", "add_orbit_profiles", "save_cycle"]
 
@@ -246,7 +246,7 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
         branch.meta["winding"] = dict(problem.winding_map)  # for a restart from its points (run.continue_from)
         diagram.add_branch(branch, label)
         cols.append(branch.u.shape[1] - 1)
-    if second is not None:
+    if second is not None and not branch.meta.get(PROFILES_INTERRUPTED):  # (Ctrl-C: no curve after it)
         lo2, hi2 = second.range
         sp, curve = follow_point(prob, branch, second, lam_range,
                                  cycle_engine_options(steps, lo2, hi2, curve=True, direction=0),
@@ -274,7 +274,9 @@ def add_orbit_profiles(model, branch, period_col: int, samples: int = 100):
     state and :func:`orbit_profile`), each next one within half a turn of the one before.
 
     What AUTO and MatCont plot (max and min of a state over the orbit, its norm) is drawn from these;
-    the state at the phase-section point moves with the section and says little.
+    the state at the phase-section point moves with the section and says little. Ctrl-C stops the
+    integrations: the profiles so far are kept (the others NaN), with a warning and
+    ``meta[PROFILES_INTERRUPTED]``.
     """
     from ..angles import angle_periods, reduce_angles
     from ..errors import IntegrationError
@@ -282,14 +284,21 @@ def add_orbit_profiles(model, branch, period_col: int, samples: int = 100):
     n = model.n_states
     phase = np.linspace(0.0, 1.0, samples + 1)
     X = np.full((len(branch), samples + 1, n), np.nan)
-    for i in range(len(branch)):
-        T = float(branch.u[i, period_col])
-        try:
-            tr = integrate(model, branch.u[i, :n], T, model.param_dict(branch.params[i]), t_eval=phase * T)
-        except (IntegrationError, ValueError):
-            continue
-        if len(tr.x) == samples + 1:
-            X[i] = tr.x
+    done = 0  # the points whose integration finished
+    try:
+        for i in range(len(branch)):
+            done = i
+            T = float(branch.u[i, period_col])
+            try:
+                tr = integrate(model, branch.u[i, :n], T, model.param_dict(branch.params[i]), t_eval=phase * T)
+            except (IntegrationError, ValueError):
+                continue
+            if len(tr.x) == samples + 1:
+                X[i] = tr.x
+    except KeyboardInterrupt:  # Ctrl-C after the branch was computed: it is kept, with the profiles so far
+        branch.meta[PROFILES_INTERRUPTED] = True
+        branch.warnings.append(f"interrupted (Ctrl-C) while computing the orbits' profiles: {done} of "
+                               f"{len(branch)} computed (the plots draw those)")
     # the branch's own lifts carry the turns of the integration it started from (the torqued
     # pendulum's th ~ 395) and change by a turn where the shooting mesh is re-lifted: the plotted max
     # and min of th jumped by 2 pi along a smooth family

@@ -5,11 +5,15 @@ from dataclasses import dataclass, field
 
 from ..continuation.branch import BranchStatus
 
-__all__ = ["ContinuationRun", "FAILED"]
+__all__ = ["ContinuationRun", "FAILED", "PROFILES_INTERRUPTED"]
 
 #: How a branch ends by failure (exit status 1 of the CLI); bounds, CLOSED, the maximum number of points
 #: and the edge of the model's domain are ordinary ends.
 FAILED = (BranchStatus.MIN_STEP, BranchStatus.START_FAILED)
+
+#: ``branch.meta`` key set (True) where Ctrl-C stopped :func:`~bifurc.run.cycles.add_orbit_profiles`: the
+#: run was interrupted after its branch was complete (the CLI's exit status 130).
+PROFILES_INTERRUPTED = "profiles_interrupted"
 
 
 @dataclass

@@ -87,10 +87,10 @@ class OutputFolder:
 
     def __exit__(self, exc_type, exc, tb):
         cut = isinstance(exc, KeyboardInterrupt) and not isinstance(exc, WriteInterrupted)
-        missing = []
-        if cut:  # Ctrl-C: the manifest lists the files written, not those named before their writing
-            missing = [n for n in self.files if not (self.folder / n).is_file()]
-            self.files = [n for n in self.files if n not in missing]
+        # the manifest lists the files written, not those named before a writing that did not come (Ctrl-C,
+        # a curve.png with no curve to draw)
+        missing = [n for n in self.files if not (self.folder / n).is_file()]
+        self.files = [n for n in self.files if n not in missing]
         (self.folder / MANIFEST).write_text(json.dumps({"format": "bifurc-files", "files": sorted(self.files)},
                                                        indent=1))
         if cut:
@@ -113,11 +113,11 @@ def save_continuation(run, folder, plot_state=None) -> list:
     from ..io import save_diagram
     from ..plot import plot_continuation
     with OutputFolder(folder) as out:
-        save_diagram(run.diagram, out.folder)
-        out.path("diagram.json")
+        out.path("diagram.json")  # named before they are written: a Ctrl-C inside leaves none unlisted
         for i in range(len(run.diagram.branches)):
             out.path(f"branch_{i}.json")
             out.path(f"branch_{i}.npz")
+        save_diagram(run.diagram, out.folder)
         plot_continuation(run, out.path("branch.png"), out.path("curve.png") if run.second else None,
                           plot_state)
     return out.paths()

@@ -193,3 +193,69 @@ def test_ctrl_c_while_writing_is_130_for_each_subcommand(cmd, plot, tmp_path, ca
     assert cap.out.startswith("model ") and "interrupted while writing the files" in cap.err
     listed = json.loads((out / "bifurc-files.json").read_text())["files"]
     assert listed and not any(f.endswith(".png") for f in listed) and all((out / f).is_file() for f in listed)
+
+
+def test_ctrl_c_while_the_orbit_profiles_are_computed_keeps_the_branch(tmp_path, capsys, monkeypatch):
+    """``timeout -s INT 1.9 bifurc continue pendulum.toml --cycle ... --out DIR`` (the signal after the
+    branch was complete, while each orbit's profile for the plot was integrated) printed only 'bifurc:
+    interrupted': the whole branch was lost. Now the branch is printed and written with the profiles
+    computed so far (the others NaN), a warning says so, and the exit status is 130."""
+    import json
+    import math
+    import sys
+
+    import numpy as np
+    mod = sys.modules["bifurc.integrate"]
+    real, calls = mod.integrate, []
+
+    def integrate(*args, t_eval=None, **kw):
+        if t_eval is not None and len(t_eval) == 101:  # add_orbit_profiles' 100 steps over one period
+            calls.append(1)
+            if len(calls) > 4:
+                raise KeyboardInterrupt
+        return real(*args, t_eval=t_eval, **kw)
+    monkeypatch.setattr(mod, "integrate", integrate)
+    out = tmp_path / "br"
+    rc = main(["continue", "brusselator", "--cycle", "--set", "A=1,B=1.5", "--vary", "B", "--range", "1.5:2.3",
+               "--start", "1,1.5", "--from-hopf", "--out", str(out), "--json", "--no-progress"])
+    cap = capsys.readouterr()
+    assert rc == 130 and "interrupted" in cap.err and "RuntimeWarning" not in cap.err
+    doc = json.loads(cap.out)
+    cyc = doc["branches"][1]
+    assert cyc["status"] == "BOUNDARY" and any("orbits' profiles: 4 of" in w for w in cyc["warnings"])
+    # the first orbit, at the Hopf point B = 1 + A^2 = 2, has the period 2 pi / omega, omega = A = 1
+    assert cyc["points"][0]["params"]["B"] == pytest.approx(2.0, abs=1e-4)
+    assert cyc["points"][0]["period"] == pytest.approx(2 * math.pi, rel=1e-3)
+    z = np.load(out / "branch_1.npz")
+    prof = z["meta__profile_x"]
+    assert np.all(np.isfinite(prof[:4])) and np.all(np.isnan(prof[4:])) and len(prof) == len(cyc["points"])
+
+
+def test_ctrl_c_before_or_inside_the_diagram_files(tmp_path, capsys, monkeypatch):
+    """Ctrl-C while the plotting was imported (before the folder is opened) or inside the writing of
+    diagram.json and the branch files: 'bifurc: interrupted' only, and branch files written but not in the
+    manifest (left beside the next run's). Now the results are printed, exit 130, and the manifest
+    lists exactly the files on disk."""
+    import json
+
+    import bifurc.io
+    import bifurc.run
+    argv = ["continue", "brusselator", "--set", "A=1,B=1", "--vary", "B", "--range", "0.5:3", "--start", "1,1",
+            "--no-progress"]
+    real = bifurc.io.save_branch
+
+    def half(branch, path, *a, **kw):  # the first branch file is written, then Ctrl-C
+        real(branch, path, *a, **kw)
+        raise KeyboardInterrupt
+    monkeypatch.setattr(bifurc.io, "save_branch", half)
+    out = tmp_path / "a"
+    assert main(argv + ["--out", str(out)]) == 130
+    cap = capsys.readouterr()
+    assert "HB" in cap.out and "not written: " in cap.err
+    listed = json.loads((out / "bifurc-files.json").read_text())["files"]
+    on_disk = sorted(p.name for p in out.iterdir() if p.name != "bifurc-files.json")
+    assert listed == on_disk and listed
+    monkeypatch.setattr(bifurc.run, "save_continuation", _ctrl_c)
+    assert main(argv + ["--out", str(tmp_path / "b")]) == 130
+    cap = capsys.readouterr()
+    assert "HB" in cap.out and "none written" in cap.err
