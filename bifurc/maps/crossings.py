@@ -151,8 +151,11 @@ def section_crossings(model, section, x0=None, params=None,
                                      t0=t, n=int(options.n), policy=options.chunks, max_time=options.max_time,
                                      max_gap=options.max_gap, tol=opts.get("tol", 1e-15),
                                      max_steps=opts.get("max_steps", 10**7))
-        msg = r.message or (f"{len(r.t)} crossings of {B} trajectories in t = {np.max(r.t_end) - t:g} "
-                            f"each, after a transient of {options.transient:g}")
+        # the time to the last crossing kept (the integration runs on to its chunk's end: 2 crossings
+        # 'in t = 100' read as one crossing in 50 time units)
+        span = (np.max(r.t) if len(r.t) else np.max(r.t_end)) - t
+        msg = r.message or (f"{len(r.t)} crossings of {B} trajectories within t = {span:g} of their starts, "
+                            f"after a transient of {options.transient:g}")
         if r.failed and r.status == Status.SUCCESS:
             msg += "; " + "; ".join(m for _, m in r.failed)
         work = be.work_since(before)
@@ -176,8 +179,9 @@ def section_crossings(model, section, x0=None, params=None,
     traj = np.concatenate([np.full(len(r[0]), j, int) for j, r in enumerate(parts)])
     bad = [(st, m) for st, m in statuses if st != Status.SUCCESS]
     status, message = bad[0] if bad else (Status.SUCCESS, "")
-    if not message:
-        message = (f"{len(ts)} crossings in t = {parts[0][4] - t:g} after a transient of {options.transient:g}"
+    if not message:  # the time to the last crossing kept, not the end of the last chunk integrated
+        span = (np.max(ts) if len(ts) else parts[0][4]) - t
+        message = (f"{len(ts)} crossings in t = {span:g} after a transient of {options.transient:g}"
                    + (f" ({B} trajectories)" if B > 1 else ""))
     t_ends = np.array([r[4] for r in parts])
     x_ends = np.array([r[5] for r in parts])

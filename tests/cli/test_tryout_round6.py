@@ -259,3 +259,20 @@ def test_ctrl_c_before_or_inside_the_diagram_files(tmp_path, capsys, monkeypatch
     assert main(argv + ["--out", str(tmp_path / "b")]) == 130
     cap = capsys.readouterr()
     assert "HB" in cap.out and "none written" in cap.err
+
+
+@pytest.mark.parametrize("extra", [[], ["--trajectories", "2"]])
+def test_the_crossings_time_is_that_of_the_last_crossing(extra, tmp_path, capsys):
+    """``bifurc return-map pendulum.toml --section th=0 --coord v --n 20 --transient 50`` said '20 crossings
+    in t = 100' (the end of the integrated chunk; the crossings after the 20th are dropped): read as one
+    crossing per 5 time units, where the rotation crosses once per period T = 2.107 (scipy). Now the
+    time is the last kept crossing's: between 19 T and 20 T of the start (per trajectory: 10 each)."""
+    import json
+    import re
+    f = _pendulum(tmp_path)
+    assert main(["return-map", str(f), "--section", "th=0", "--coord", "v", "--n", "20", "--transient", "50",
+                 "--json", "--no-progress", "--fixed-points", "0"] + extra) == 0
+    doc = json.loads(capsys.readouterr().out)
+    span = float(re.search(r" t = ([0-9.e+-]+)", doc["message"]).group(1))
+    T, per = _pendulum_period(), 20 // (2 if extra else 1)
+    assert (per - 1) * T <= span <= per * T
