@@ -15,7 +15,7 @@ import numpy as np
 from ..backends.options import IntegratorOptions
 from ..backends.search import ChunkPolicy
 
-__all__ = ["IntegratorOptions", "ReturnMapOptions", "PoincareOptions"]
+__all__ = ["IntegratorOptions", "ReturnMapOptions", "PoincareOptions", "MAX_TRAJECTORIES"]
 
 
 def _locating(integrator, what) -> IntegratorOptions:
@@ -25,6 +25,10 @@ def _locating(integrator, what) -> IntegratorOptions:
         raise ValueError(f"{what}: method 'rk4' (fixed-step RK4) does not locate section crossings; expected "
                          "method 'taylor' or a scipy method such as 'dop853'")
     return integ
+
+
+#: The most trajectories of one ensemble (``ReturnMapOptions.trajectories``, ``--trajectories``).
+MAX_TRAJECTORIES = 64
 
 
 @dataclass(frozen=True)
@@ -76,9 +80,9 @@ class ReturnMapOptions:
     integrator: IntegratorOptions = field(default_factory=IntegratorOptions)
 
     def __post_init__(self):
-        if not (isinstance(self.trajectories, (int, np.integer)) and 1 <= self.trajectories <= 64):
+        if not (isinstance(self.trajectories, (int, np.integer)) and 1 <= self.trajectories <= MAX_TRAJECTORIES):
             raise ValueError(f"ReturnMapOptions.trajectories = {self.trajectories!r}; expected an integer "
-                             "from 1 to 64")
+                             f"from 1 to {MAX_TRAJECTORIES}")
         if not (isinstance(self.workers, (int, np.integer)) and 1 <= self.workers <= self.trajectories):
             raise ValueError(f"ReturnMapOptions.workers = {self.workers!r}; expected an integer from 1 to "
                              f"trajectories = {self.trajectories}")

@@ -130,7 +130,13 @@ def compute_return_map(model, coord: str, *, params=None, section=None, x0=None,
         if not section:
             raise ValueError(f"model {model.name!r} is a flow: --section is required "
                              "(e.g. --section \"theta=0,alpha>0.2\")")
+        from ..maps.options import MAX_TRAJECTORIES
         from .integrate import check_integrator
+        if not 1 <= trajectories <= MAX_TRAJECTORIES:  # (ReturnMapOptions' own message names its fields)
+            raise ValueError(f"--trajectories {trajectories}: expected an integer from 1 to {MAX_TRAJECTORIES}")
+        if not 1 <= workers <= trajectories:
+            raise ValueError(f"--workers {workers}: expected at most --trajectories {trajectories} (each "
+                             "process integrates a share of the trajectories)")
         check_integrator(**{"method": "taylor", **dict(integrator or {})}, allow_rk4=False)
         integ = IntegratorOptions(**dict(integrator or {}))
         opts = ReturnMapOptions(n=n, transient=transient, integrator=integ, trajectories=trajectories,

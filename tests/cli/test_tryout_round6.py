@@ -276,3 +276,16 @@ def test_the_crossings_time_is_that_of_the_last_crossing(extra, tmp_path, capsys
     span = float(re.search(r" t = ([0-9.e+-]+)", doc["message"]).group(1))
     T, per = _pendulum_period(), 20 // (2 if extra else 1)
     assert (per - 1) * T <= span <= per * T
+
+
+@pytest.mark.parametrize("flags, named", [(["--workers", "2"], "--workers 2: expected at most --trajectories 1"),
+                                          (["--trajectories", "4", "--workers", "5"], "--workers 5"),
+                                          (["--trajectories", "65"], "--trajectories 65: expected an integer from 1 to 64")])
+def test_ensemble_flags_out_of_range_name_the_flag(flags, named, tmp_path, capsys):
+    """``bifurc return-map pendulum.toml --section th=0 --coord v --workers 2`` said
+    'ReturnMapOptions.workers = 2; expected an integer from 1 to trajectories = 1' (a field of a class the
+    user never wrote); the message names the flags."""
+    assert main(["return-map", str(_pendulum(tmp_path)), "--section", "th=0", "--coord", "v", "--no-progress"]
+                + flags) == 2
+    err = capsys.readouterr().err
+    assert named in err and "ReturnMapOptions" not in err
