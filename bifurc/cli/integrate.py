@@ -33,7 +33,7 @@ def run(args):
     model, tr, params, freqs = res.model, res.trajectory, res.params, res.frequencies
     doc = {"model": model.name, "params": params, "T": args.T, "method": tr.method,
            "final_state": dict(zip(model.state_names, tr.x[-1].tolist())),
-           "frequencies": freqs, "steps": tr.nsteps, "wall_s": res.wall_s}
+           "frequencies": freqs, "transient": res.transient, "steps": tr.nsteps, "wall_s": res.wall_s}
     if model.angles:  # the angles reduced into [-P/2, P/2) (final_state keeps the lifts)
         doc["final_state_reduced"] = runs.reduced_state(model, tr.x[-1]).tolist()
     cut = None

@@ -289,3 +289,25 @@ def test_ensemble_flags_out_of_range_name_the_flag(flags, named, tmp_path, capsy
                 + flags) == 2
     err = capsys.readouterr().err
     assert named in err and "ReturnMapOptions" not in err
+
+
+def test_integrate_json_says_after_what_time_the_frequencies_were_measured(tmp_path, capsys):
+    """``bifurc integrate pendulum.toml --T 200 --json`` (and integrate.json) gave the frequencies without
+    the time they were measured after (the text said 'after t = 50'): a reader could not tell the window.
+    Now ``"transient"`` (default T/4, or --transient); with it the frequency is the lift's mean rate over
+    the window, checked against scipy's th(200) - th(50)."""
+    import json
+    import math
+
+    from scipy.integrate import solve_ivp
+    f = _pendulum(tmp_path)
+    assert main(["integrate", str(f), "--T", "200", "--json", "--out", str(tmp_path / "o")]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    saved = json.loads((tmp_path / "o" / "integrate.json").read_text())
+    assert doc["transient"] == saved["transient"] == 50.0
+    r = solve_ivp(lambda t, s: [s[1], 1.5 - 0.5 * s[1] - math.sin(s[0])], (0, 200), [0, 0], t_eval=[50, 200],
+                  rtol=1e-12, atol=1e-12, method="DOP853")
+    # the mean rate from the first sample at or after t = 50 (a step of the integrator, < 0.3 later)
+    assert doc["frequencies"]["th"] == pytest.approx((r.y[0, 1] - r.y[0, 0]) / (2 * math.pi * 150), rel=3e-3)
+    assert main(["integrate", str(f), "--T", "200", "--transient", "20", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["transient"] == 20.0
