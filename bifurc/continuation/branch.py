@@ -170,6 +170,22 @@ class Branch:
         setattr(self, msg, message)
         return sp
 
+    def drop_doubling_points(self, kinds, lam: float) -> int:
+        """Remove the points of ``kinds`` at ``lam`` (to 1e-6 relative) from the doubled family born at a
+        period doubling there, with a warning; return how many.
+
+        Seen from the doubled family (a cycle traversed twice, the fixed points of ``f^2k``), the flip
+        at ``lam`` is a pitchfork: the old solution doubled, a multiplier +1, where the family's two
+        halves join and turn (LPC/LP, BP). It is the doubling itself, not a new point.
+        """
+        tol = 1e-6 * (1.0 + abs(lam))
+        dup = [q for q in self.special_points if q.kind in kinds and abs(q.lam - lam) < tol]
+        if dup:
+            self.special_points = [q for q in self.special_points if not any(q is d for d in dup)]
+            self.warnings.append(f"{len(dup)} {'/'.join(kinds)} point(s) at the period doubling itself "
+                                 f"({self.param_name} = {lam:.10g}) removed: the pitchfork of the doubled family")
+        return len(dup)
+
     def points_of(self, kind: str) -> list:
         """Special points of one kind, in branch order."""
         return [sp for sp in self.special_points if sp.kind == kind]

@@ -724,12 +724,7 @@ def switch_at_pd(problem: CycleProblem, branch: Branch, sp: SpecialPoint, param:
     # Seen from the doubled family, the PD point is a pitchfork (the old orbit
     # traversed twice, a multiplier +1): the engine may report it as LPC/BP
     # where the two halves join. It is the PD itself, not a new point.
-    tol = 1e-6 * (1.0 + abs(sp.lam))
-    dup = [q for q in br.special_points if q.kind in ("LPC", "BP") and abs(q.lam - sp.lam) < tol]
-    if dup:
-        br.special_points = [q for q in br.special_points if not any(q is d for d in dup)]
-        br.warnings.append(f"{len(dup)} LPC/BP point(s) at the PD point itself ({param} = {sp.lam:.10g}) "
-                           "removed: the pitchfork of the doubled family")
+    br.drop_doubling_points(("LPC", "BP"), float(sp.lam))
     return br
 
 

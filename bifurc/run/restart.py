@@ -221,8 +221,11 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
         bp = SpecialPoint("BP", np.asarray(sp.u, float), float(sp.lam), np.asarray(sp.state, float),
                           np.asarray(sp.params, float), 0, {"tangent": t / np.linalg.norm(t)})
         name = f"map fixed point (period {2 * k}) in {vary} from label {label}"
+        # one side, as the doubled cycle (switch_at_pd): the other half is the same orbit, its points
+        # swapped (each of its points listed twice), and the flip is no LP or BP of the doubled family
         with watch(problem, progress, name):
-            branch = switch_branch(problem, bp, options=steps.engine_options(lo, hi, direction=0))
+            branch = switch_branch(problem, bp, options=steps.engine_options(lo, hi, direction=0), one_side=True)
+        branch.drop_doubling_points(("LP", "BP"), float(sp.lam))
         branch.meta.update(period=2 * k, winding=w2)
         diagram.add_branch(branch, name)
         cols.append(None)

@@ -311,3 +311,38 @@ def test_integrate_json_says_after_what_time_the_frequencies_were_measured(tmp_p
     assert doc["frequencies"]["th"] == pytest.approx((r.y[0, 1] - r.y[0, 0]) / (2 * math.pi * 150), rel=3e-3)
     assert main(["integrate", str(f), "--T", "200", "--transient", "20", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["transient"] == 20.0
+
+
+def test_a_maps_restart_from_pd_walks_the_doubled_orbit_once(tmp_path, capsys):
+    """``bifurc continue logistic.toml --from DIR --label 2 --vary r --range 2.9:3.5`` (from the flip at
+    r = 3 of x -> r x (1 - x)) walked the period-2 branch both ways from the flip: each orbit twice
+    (its two points swapped), two PD rows for the one next doubling, and BP, BP, LP at r = 3, the flip
+    itself. Now one side, as the doubled cycle: one PD at r = 1 + sqrt(6) on the period-2 orbit
+    x = ((r + 1) +- sqrt((r + 1)(r - 3))) / (2 r), nothing at r = 3, a warning saying why."""
+    import json
+    import math
+    f = tmp_path / "logistic.toml"
+    f.write_text('name = "logistic"\nkind = "map"\n[states]\nx = 0.5\n[parameters]\nr = 2.5\n'
+                 '[equations]\nx = "r*x*(1-x)"\n')
+    out = tmp_path / "lg"
+    assert main(["continue", str(f), "--vary", "r", "--range", "2:3.3", "--start", "0.6", "--out", str(out),
+                 "--no-progress", "--json"]) == 0
+    pd, = [sp for sp in json.loads(capsys.readouterr().out)["special_points"] if sp["type"] == "PD"]
+    assert pd["params"]["r"] == pytest.approx(3.0, abs=1e-10)
+    assert main(["continue", str(f), "--from", str(out), "--label", str(pd["label"]), "--vary", "r",
+                 "--range", "2.9:3.5", "--out", str(out), "--no-progress", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    new = [sp for sp in doc["special_points"] if sp["branch"] == 1 and sp["type"] != "EP"]
+    assert [sp["type"] for sp in new] == ["PD"]
+    r = 1 + math.sqrt(6)
+    xs = [((r + 1) + s * math.sqrt((r + 1) * (r - 3))) / (2 * r) for s in (1, -1)]
+    assert new[0]["params"]["r"] == pytest.approx(r, abs=1e-9)
+    assert min(abs(new[0]["state"][0] - x) for x in xs) < 1e-8
+    pts = doc["branches"][1]["points"]
+    rs = [p["params"]["r"] for p in pts]
+    assert all(b > a for a, b in zip(rs, rs[1:]))  # one walk from the flip: every orbit once
+    # each point is a period-2 point: the closed form at its r
+    for p in pts[1:]:
+        rr, x = p["params"]["r"], p["state"][0]
+        assert min(abs(x - ((rr + 1) + s * math.sqrt((rr + 1) * (rr - 3))) / (2 * rr)) for s in (1, -1)) < 1e-8
+    assert any("period doubling itself" in w for w in doc["branches"][1]["warnings"])
