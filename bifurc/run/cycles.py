@@ -1,6 +1,7 @@
 """Run: find one periodic orbit; continue cycles in one parameter, then a special point in two."""
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass
 
@@ -13,7 +14,7 @@ from .curves import follow_point
 from .equilibria import continue_equilibria
 from .options import CYCLE_CURVES, CycleStart, Steps, check_range
 from .progress import watch
-from .result import ContinuationRun
+from .result import PROFILES_INTERRUPTED, ContinuationRun
 
 __all__ = ["CycleRun", "find_cycle", "continue_cycles", "shooting_method", "orbit_profile", "add_orbit_profiles", "save_cycle"]
 
@@ -87,13 +88,61 @@ def find_cycle(model, params=None, start: CycleStart = CycleStart(), *, floquet_
         x0, T = _guess(model, start)
         problem = CycleProblem(model, params, winding)
         orbit = solve_cycle(problem, CycleGuess(x0, T), method, options)
+        problem, orbit = _once_round(problem, orbit, method, options)
         return CycleRun(model, params, problem, orbit, None, time.perf_counter() - t0)
     T_tr = 1000.0 if start.from_integration is None else float(start.from_integration)
     x_start = None if start.x0 is None else state_vector(model, start.x0, "--x0")
     probe = CycleProblem(model, params, None)
     orbit, guess = cycle_from_integration(probe, x_start, T_tr, method, options, winding=winding)
-    return CycleRun(model, params, CycleProblem(model, params, guess.winding), orbit, guess.winding,
+    problem, orbit = _once_round(CycleProblem(model, params, guess.winding), orbit, method, options)
+    return CycleRun(model, params, problem, orbit, dict(problem.winding_map) if guess.winding is not None else None,
                     time.perf_counter() - t0)
+
+
+#: The most times round one orbit that :func:`find_cycle` looks for in a converged solution.
+MAX_TRAVERSALS = 12
+
+
+def traversals(model, orbit, max_k: int = MAX_TRAVERSALS) -> int:
+    """How many times the converged ``orbit`` goes round one closed orbit: the largest ``k <= max_k`` with
+    ``x(T / k) = x(0)`` (modulo the angles' periods, :func:`~bifurc.angles.same_point`), else 1.
+
+    Shooting converges from a guess of twice the period (or a winding that is a multiple of the
+    orbit's own) onto the orbit traversed twice: a solution of the same equations, with the period
+    and winding doubled and the multipliers squared. No other orbit comes back to its start before
+    its period (the flow is unique), so a return at ``T / k`` is the orbit's own period.
+    """
+    from ..angles import same_point
+    from ..errors import IntegrationError
+    from ..integrate import integrate
+    T, x0 = float(orbit.period), np.asarray(orbit.x0, float)
+    ks = list(range(max_k, 1, -1))
+    try:
+        tr = integrate(model, x0, T / 2, orbit.params, t_eval=np.array([T / k for k in ks]))
+    except (IntegrationError, ValueError):
+        return 1
+    return next((k for k, x in zip(ks, tr.x) if same_point(model, x, x0)), 1)
+
+
+def _once_round(problem, orbit, method, options):
+    """``(problem, orbit)`` of the orbit once round, where the converged ``orbit`` is one traversed ``k > 1``
+    times (:func:`traversals`): solved again from its own point with the period ``T / k`` and the winding
+    divided by ``k``, and the message saying so; else as they are."""
+    from ..periodic import CycleGuess, CycleProblem, solve_cycle
+    if not orbit.converged:
+        return problem, orbit
+    k = traversals(problem.model, orbit)
+    winding = dict(problem.winding_map)
+    if k == 1 or any(w % k for w in winding.values()):
+        return problem, orbit
+    once = CycleProblem(problem.model, problem.p, {a: w // k for a, w in winding.items()}, problem.backend)
+    single = solve_cycle(once, CycleGuess(orbit.x0, orbit.period / k), method, options)
+    if not single.converged:
+        return problem, orbit
+    w = ", ".join(f"{a}={v}" for a, v in winding.items())
+    note = (f"; the solution found (period {orbit.period:.10g}" + (f", winding {w}" if w else "")
+            + f") is this orbit traversed {k} times")
+    return once, dataclasses.replace(single, message=single.message + note)
 
 
 #: A step of a cycle branch or curve over its range's bound ends on it at the orbit corrected with
@@ -197,7 +246,7 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
         branch.meta["winding"] = dict(problem.winding_map)  # for a restart from its points (run.continue_from)
         diagram.add_branch(branch, label)
         cols.append(branch.u.shape[1] - 1)
-    if second is not None:
+    if second is not None and not branch.meta.get(PROFILES_INTERRUPTED):  # (Ctrl-C: no curve after it)
         lo2, hi2 = second.range
         sp, curve = follow_point(prob, branch, second, lam_range,
                                  cycle_engine_options(steps, lo2, hi2, curve=True, direction=0),
@@ -225,7 +274,9 @@ def add_orbit_profiles(model, branch, period_col: int, samples: int = 100):
     state and :func:`orbit_profile`), each next one within half a turn of the one before.
 
     What AUTO and MatCont plot (max and min of a state over the orbit, its norm) is drawn from these;
-    the state at the phase-section point moves with the section and says little.
+    the state at the phase-section point moves with the section and says little. Ctrl-C stops the
+    integrations: the profiles so far are kept (the others NaN), with a warning and
+    ``meta[PROFILES_INTERRUPTED]``.
     """
     from ..angles import angle_periods, reduce_angles
     from ..errors import IntegrationError
@@ -233,14 +284,21 @@ def add_orbit_profiles(model, branch, period_col: int, samples: int = 100):
     n = model.n_states
     phase = np.linspace(0.0, 1.0, samples + 1)
     X = np.full((len(branch), samples + 1, n), np.nan)
-    for i in range(len(branch)):
-        T = float(branch.u[i, period_col])
-        try:
-            tr = integrate(model, branch.u[i, :n], T, model.param_dict(branch.params[i]), t_eval=phase * T)
-        except (IntegrationError, ValueError):
-            continue
-        if len(tr.x) == samples + 1:
-            X[i] = tr.x
+    done = 0  # the points whose integration finished
+    try:
+        for i in range(len(branch)):
+            done = i
+            T = float(branch.u[i, period_col])
+            try:
+                tr = integrate(model, branch.u[i, :n], T, model.param_dict(branch.params[i]), t_eval=phase * T)
+            except (IntegrationError, ValueError):
+                continue
+            if len(tr.x) == samples + 1:
+                X[i] = tr.x
+    except KeyboardInterrupt:  # Ctrl-C after the branch was computed: it is kept, with the profiles so far
+        branch.meta[PROFILES_INTERRUPTED] = True
+        branch.warnings.append(f"interrupted (Ctrl-C) while computing the orbits' profiles: {done} of "
+                               f"{len(branch)} computed (the plots draw those)")
     # the branch's own lifts carry the turns of the integration it started from (the torqued
     # pendulum's th ~ 395) and change by a turn where the shooting mesh is re-lifted: the plotted max
     # and min of th jumped by 2 pi along a smooth family
