@@ -98,3 +98,27 @@ def test_newton_rows_statuses():
     assert newton_rows(lambda x: ([float("nan")], [[1.0]]), [0.0]).status is NewtonStatus.NOT_FINITE
     r = newton_rows(lambda x: ([x[0] - 1.0], [[1.0]]), [1.0])
     assert r.converged and r.iterations == 0 and isinstance(r.x, np.ndarray) and r.jacobian.shape == (1, 1)
+
+
+def test_a_residual_whose_own_linear_system_is_singular():
+    """A residual that raises LinAlgError (a bordered defining system at a point of higher
+    codimension) ends the solve as SINGULAR at the start and halves the step in the line search:
+    x^2 = 4 from x = 1, its residual undefined at x = 2.5, where the full Newton step lands."""
+    from bifurc.newton import newton_rows
+
+    def fj(x):
+        if abs(x[0] - 2.5) < 1e-12:
+            raise np.linalg.LinAlgError("Singular matrix")
+        return np.array([x[0] ** 2 - 4.0]), np.array([[2.0 * x[0]]])
+
+    r = newton(None, None, [1.0], fun_jac=fj)
+    assert r.converged and abs(r.x[0] - 2.0) < 1e-12
+    r = newton(None, None, [2.5], fun_jac=fj)
+    assert r.status is NewtonStatus.SINGULAR and r.residual == np.inf
+
+    def fj_rows(x):
+        F, J = fj(x)
+        return F.tolist(), J.tolist()
+    r = newton_rows(fj_rows, [1.0])
+    assert r.converged and abs(r.x[0] - 2.0) < 1e-12
+    assert newton_rows(fj_rows, [2.5]).status is NewtonStatus.SINGULAR
