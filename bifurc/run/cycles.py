@@ -89,7 +89,7 @@ def find_cycle(model, params=None, start: CycleStart = CycleStart(), *, floquet_
         problem = CycleProblem(model, params, winding)
         orbit = solve_cycle(problem, CycleGuess(x0, T), method, options)
         problem, orbit = _once_round(problem, orbit, method, options)
-        return CycleRun(model, params, problem, orbit, None, time.perf_counter() - t0)
+        return CycleRun(model, params, problem, _winding_hint(problem, orbit, x0, T), None, time.perf_counter() - t0)
     T_tr = 1000.0 if start.from_integration is None else float(start.from_integration)
     x_start = None if start.x0 is None else state_vector(model, start.x0, "--x0")
     probe = CycleProblem(model, params, None)
@@ -97,6 +97,36 @@ def find_cycle(model, params=None, start: CycleStart = CycleStart(), *, floquet_
     problem, orbit = _once_round(CycleProblem(model, params, guess.winding), orbit, method, options)
     return CycleRun(model, params, problem, orbit, dict(problem.winding_map) if guess.winding is not None else None,
                     time.perf_counter() - t0)
+
+
+def _winding_hint(problem, orbit, x0, T):
+    """``orbit`` with a hint in its message where a solve from a guess failed on a model with angles and
+    no winding was given: the turns of each angle over ``T`` along the guess's own flow (a rotation
+    sought as an orbit that does not wind collapses onto an equilibrium or does not converge)."""
+    model = problem.model
+    if orbit.converged or not model.angles or any(problem.winding_map.values()):
+        return orbit
+    from ..errors import IntegrationError
+    from ..integrate import integrate
+    names = list(model.angles)
+    hint = (f"; model {model.name!r} has the angle state{'s' * (len(names) > 1)} {', '.join(names)} and no "
+            "winding was given")
+    try:
+        xT = np.asarray(integrate(model, x0, T, problem.p).x[-1], float)
+    except (IntegrationError, ValueError):
+        xT = None
+    if xT is not None and np.all(np.isfinite(xT)):
+        states = list(model.state_names)
+        turns = {a: (xT[states.index(a)] - x0[states.index(a)]) / model.angles[a] for a in names}
+        wind = {a: int(round(t)) for a, t in turns.items() if round(t) != 0}
+        if wind:
+            told = ", ".join(f"{a} {t:.3g} times" for a, t in turns.items())
+            try_ = ",".join(f"{a}={k}" for a, k in wind.items())
+            return dataclasses.replace(orbit, message=orbit.message + hint + f": over T = {T:g} the guess's flow "
+                                       f"turns {told}; try the winding {try_} (--winding {try_})")
+    return dataclasses.replace(orbit, message=orbit.message + hint + f": an orbit that winds round "
+                               f"{'them' if len(names) > 1 else 'it'} needs one (--winding NAME=K; "
+                               "--from-integration detects it)")
 
 
 #: The most times round one orbit that :func:`find_cycle` looks for in a converged solution.
