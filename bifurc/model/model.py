@@ -195,6 +195,10 @@ class Model:
         self.domain = tuple(DomainConstraint(self._realify(self._expr(d.expr, known, "domain"), known, "domain"),
                                              d.description)
                             for d in domain)
+        clash = sorted(set(outputs or {}) & set(known))
+        if clash:  # an expression naming it (a section, an event, --plot-state) would read the state or parameter
+            raise ModelError(f"model {name!r}: outputs named like a state, parameter or constant: {clash}; "
+                             "expected names of their own")
         self.outputs = {k: self._realify(self._expr(v, known, f"output {k}"), known, f"output {k}")
                         for k, v in (outputs or {}).items()}
         self.parameter_checks = tuple(parameter_checks)

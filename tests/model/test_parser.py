@@ -133,6 +133,14 @@ def test_structural_errors(tmp_path):
         bifurc.load_model(str(tmp_path / "missing.toml"))
 
 
+@pytest.mark.parametrize("name", ["x", "A"])
+def test_an_output_named_like_a_state_or_parameter_is_refused(tmp_path, name):
+    """An output ``x`` beside the state ``x`` loaded, and every expression naming ``x`` (a section, an
+    event) read the state: the output could not be reached by its name."""
+    with pytest.raises(ModelError, match=rf"outputs named like a state, parameter or constant: \['{name}'\]"):
+        bifurc.load_model(write(tmp_path, BRUSSELATOR + f'[outputs]\n{name} = "x*y"\n'))
+
+
 def test_builtin_models_all_load():
     names = bifurc.available_models()
     for n in ["capsule", "vesicle", "fixed_shape", "lorenz", "brusselator", "vanderpol",
