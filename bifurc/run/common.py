@@ -5,7 +5,8 @@ import numpy as np
 
 from ..model import load_model
 
-__all__ = ["model_of", "params_of", "check_choices", "check_curve", "state_vector", "reduced_state", "a_an"]
+__all__ = ["model_of", "params_of", "check_choices", "check_curve", "state_vector", "reduced_state", "a_an",
+           "within_bounds", "ranges_within_bounds"]
 
 
 def a_an(word):
@@ -61,6 +62,40 @@ def check_curve(model, curve, cycle=False):
         extra = "; HOM starts from a BT point of a saved diagram: --from DIR --label N" if curve == "HOM" else ""
         raise ValueError(f"--curve {curve!r}: expected {hint}{extra}")
     return curve
+
+
+def within_bounds(model, name, rng, flag="--range"):
+    """``rng = (lo, hi)`` of parameter ``name`` cut to the parameter's own closed bounds, so that a branch
+    reaches such a bound and ends on it (a range past it ended 1e-9 short, the corrector's trial points
+    out of bounds: status DOMAIN). A strict bound (``lo < value``) cannot be reached: the range stays.
+
+    Raises
+    ------
+    ValueError
+        ``rng`` lies wholly outside the parameter's bounds.
+    """
+    prm = model.parameters[model.param_index(name)]
+    lo, hi = rng
+    (blo, bhi), (slo, shi) = prm.bounds, prm.strict
+    if (blo is not None and (hi < blo or (slo and hi == blo))) or (bhi is not None and (lo > bhi or (shi and lo == bhi))):
+        raise ValueError(f"{flag} {lo:g}:{hi:g} of {name}: outside the parameter's bounds "
+                         f"[{'-inf' if blo is None else f'{blo:g}'}, {'inf' if bhi is None else f'{bhi:g}'}]")
+    if blo is not None and not slo and lo < blo:
+        lo = float(blo)
+    if bhi is not None and not shi and hi > bhi:
+        hi = float(bhi)
+    return (lo, hi) if lo < hi else rng
+
+
+def ranges_within_bounds(model, vary, lam_range, second):
+    """``(lam_range, second)``: the range of ``vary`` and ``second``'s (a :class:`SecondParameter` or None)
+    each cut by :func:`within_bounds`."""
+    import dataclasses
+    lam_range = within_bounds(model, vary, lam_range)
+    if second is not None:
+        second = dataclasses.replace(second, range=within_bounds(model, second.name, second.range,
+                                                                 f"the range of {second.name}"))
+    return lam_range, second
 
 
 def check_choices(model, params, vary, lam_range, second, cycle=False):

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..diagram import BifurcationDiagram
 from ..errors import StartFailed
-from .common import check_choices, model_of, params_of, state_vector
+from .common import check_choices, model_of, params_of, state_vector, ranges_within_bounds
 from .curves import follow_point
 from .equilibria import continue_equilibria
 from .options import CYCLE_CURVES, CycleStart, Steps, check_range
@@ -227,6 +227,7 @@ def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleSta
     if model.kind != "flow":
         raise ValueError(f"model {model.name!r} is a {model.kind}; --cycle needs a flow")
     check_choices(model, params, vary, lam_range, second, cycle=True)
+    lam_range, second = ranges_within_bounds(model, vary, lam_range, second)
     lo, hi = lam_range
     t0 = time.perf_counter()
     diagram, cols = BifurcationDiagram(), []

@@ -6,7 +6,7 @@ from dataclasses import replace
 
 from ..diagram import BifurcationDiagram
 from ..errors import StartFailed
-from .common import check_choices, model_of, params_of, state_vector
+from .common import check_choices, model_of, params_of, state_vector, ranges_within_bounds
 from .curves import follow_point
 from .progress import watch
 from .options import EQUILIBRIUM_CURVES, MAP_CURVES, EquilibriumStart, Steps, check_range
@@ -151,6 +151,7 @@ def continue_equilibria(model, vary: str, lam_range, *, params=None, start: Equi
     is_map = model.kind == "map"
     curves = MAP_CURVES if is_map else EQUILIBRIUM_CURVES
     check_choices(model, params, vary, lam_range, second)
+    lam_range, second = ranges_within_bounds(model, vary, lam_range, second)
     if not is_map and (period != 1 or winding):
         raise ValueError("--period and --winding set a map's periodic point; "
                          f"model {model.name!r} is a flow (for cycles use --cycle)")

@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 
-from .common import a_an, model_of
+from .common import a_an, model_of, ranges_within_bounds
 from .options import EQUILIBRIUM_CURVES, SecondParameter, Steps, check_range
 from .progress import watch
 from .result import ContinuationRun
@@ -144,6 +144,10 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
         raise ValueError(f"--vary {vary!r}: expected a parameter of the diagram's model: {', '.join(params)}")
     if not lo <= params[vary] <= hi:
         raise ValueError(f"{vary} = {params[vary]:g} at label {label} is outside --range {lo:g}:{hi:g}")
+    if second is not None:
+        model.param_index(second.name)
+    lam_range, second = ranges_within_bounds(model, vary, lam_range, second)
+    lo, hi = lam_range
     cols = [_period_column(b) for b in diagram.branches]
     on_equilibria = old.kind == "equilibrium" and model.kind == "flow"
     t0 = time.perf_counter()
