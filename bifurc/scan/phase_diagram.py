@@ -280,7 +280,7 @@ def phase_diagram(model, params, x: str, x_range, y: str, y_range, *,
             # every point is computed; the boundaries finished so far (and the curve being traced, up to
             # its last point) are in the store
             pdg.status = "interrupted"
-            pdg.message = (f"interrupted ({exc or 'Ctrl-C'}) while tracing the boundaries; "
+            pdg.message = (f"interrupted ({str(exc) or 'Ctrl-C'}) while tracing the boundaries; "
                            + (f"the points, the finished curves and the curve being traced are kept in {out}: "
                               "resume with resume=True (--resume)" if out else "nothing was saved"))
         else:

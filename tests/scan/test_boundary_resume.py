@@ -116,3 +116,18 @@ def test_sigkill_while_tracing_resumes_the_curve(tmp_path):
     again = phase_diagram(*CASE, options=options(), executor=SerialExecutor(), out=out, resume=True)
     assert again.status == "complete" and again.computed == 0
     assert _curves(again) == _curves(ref)
+
+
+def test_ctrl_c_while_tracing_names_it(tmp_path, monkeypatch):
+    """Ctrl-C raises ``KeyboardInterrupt()`` with no text: the message said 'interrupted () while tracing
+    the boundaries'; it says what stopped the run, as the sampling's message does."""
+    import bifurc.scan.boundaries as boundaries
+
+    def ctrl_c(*args, **kwargs):
+        raise KeyboardInterrupt()
+
+    monkeypatch.setattr(boundaries, "boundaries", ctrl_c)
+    cut = phase_diagram(*CASE, options=options(resolution=3), executor=SerialExecutor(), out=tmp_path / "run")
+    assert cut.status == "interrupted"
+    assert cut.message.startswith("interrupted (Ctrl-C) while tracing the boundaries; ")
+    assert "()" not in cut.message
