@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..continuation import PALC, Branch, ContinuationOptions, PointData, SpecialPoint, ZeroProblem, continuation
+from ..continuation import PALC, Branch, BranchStatus, ContinuationOptions, PointData, SpecialPoint, ZeroProblem, continuation
 from ..continuation.problem import basic_violation
 from ..errors import IntegrationError
 from .grazing import chart_boundary, minimum_of
@@ -309,15 +309,28 @@ def continue_grazing_curve(problem, sp: SpecialPoint, second: str, *, eps: float
 
 def finish_grazing_curve(gp: GrazingCurveProblem, br: Branch, eps_graze: float = 1e-8) -> Branch:
     """Kind and meta of a branch of ``gp``: each row carried to the graze (:meth:`GrazingCurveProblem.at_graze`;
-    NaN where that failed, with a warning)."""
+    NaN where that failed, with a warning).
+
+    Ctrl-C (during the walk, or here: the carrying takes longer than the walk) stops the carrying: the
+    rows so far are kept, the others NaN with a warning, and the branch ends ``INTERRUPTED``."""
     br.kind = "grazing curve"
     first, period = np.full(len(br), np.nan), np.full(len(br), np.nan)
     failed = 0
-    for i in range(len(br)):
-        try:
-            first[i], period[i] = gp.at_graze(br.u[i], br.lam[i], eps_graze)
-        except (ValueError, IntegrationError, np.linalg.LinAlgError):
-            failed += 1
+    interrupted = BranchStatus.INTERRUPTED in (br.status, br.status_backward)
+    done = 0  # the rows whose carrying finished
+    try:
+        for i in range(0 if interrupted else len(br)):
+            try:
+                first[i], period[i] = gp.at_graze(br.u[i], br.lam[i], eps_graze)
+            except (ValueError, IntegrationError, np.linalg.LinAlgError):
+                failed += 1
+            done = i + 1
+    except KeyboardInterrupt:
+        interrupted = True
+        br.status, br.message = BranchStatus.INTERRUPTED, "interrupted; points so far kept"
+    if interrupted:
+        br.warnings.append(f"interrupted (Ctrl-C) while the rows were carried to the graze: {done} of {len(br)} "
+                           "carried (the others' graze_first NaN, their parameters those of the held minimum)")
     if failed:
         br.warnings.append(f"{failed} of {len(br)} rows could not be carried to the graze (graze_first NaN)")
     ok = np.isfinite(first)

@@ -111,3 +111,55 @@ def test_cli_curve_gr_from_a_labelled_gr_point(tmp_path, capsys):
     assert b["kind"] == "grazing curve" and len(d["branches"]) == 2  # it joined the saved diagram
     at1 = min(b["points"], key=lambda p: abs(p["params"]["gamma"] - 1.0))
     assert at1["params"]["eta_in"] == pytest.approx(gr["data"]["lam_star"], abs=3e-8)
+
+
+def test_ctrl_c_while_rows_are_carried_to_the_graze_keeps_the_curve(monkeypatch):
+    """Ctrl-C while the curve's rows were carried to the graze (~0.2 s a row: most of a GR curve's time)
+    lost the whole curve ('bifurc continue vesicle --cycle ... --curve GR' printed only 'bifurc:
+    interrupted'), and Ctrl-C during the walk still carried every row before stopping. Now the rows
+    carried so far are kept (the same numbers as an uninterrupted run's), the others NaN, the curve
+    ``INTERRUPTED``; after a walk interrupted nothing is carried."""
+    import bifurc.continuation.engine as engine
+    from bifurc.periodic.grazing_curve import GrazingCurveProblem
+    m = load_model("vesicle")
+    br, fin = _graze_end(m, 1.0, 5.8)
+    gr = br.special_points[-1]
+    kw = dict(second_range=(0.8, 1.25), max_points=3, ds=0.3, ds_max=0.3)
+    ref = continue_grazing_curve(fin, gr, "gamma", **kw)
+    assert ref.status is not BranchStatus.INTERRUPTED and np.all(np.isfinite(ref.meta["graze_first"]))
+    i0 = int(np.argmin(np.abs(ref.lam - 1.0)))
+    stop = i0 + 2  # the row at gamma = 1 is carried before Ctrl-C
+    assert stop < len(ref)
+    real = GrazingCurveProblem.at_graze
+    calls = []
+
+    def at_graze(self, *a, **k):
+        calls.append(1)
+        if len(calls) == stop + 1:
+            raise KeyboardInterrupt()
+        return real(self, *a, **k)
+
+    monkeypatch.setattr(GrazingCurveProblem, "at_graze", at_graze)
+    cut = continue_grazing_curve(fin, gr, "gamma", **kw)
+    assert cut.status is BranchStatus.INTERRUPTED and len(cut) == len(ref)
+    e = cut.meta["graze_first"]
+    assert np.array_equal(e[:stop], ref.meta["graze_first"][:stop]) and np.all(np.isnan(e[stop:]))
+    # the kept row at gamma = 1 is the one-parameter graze of the branch
+    assert e[i0] == pytest.approx(gr.data["lam_star"], abs=3e-8)
+    assert any(f"{stop} of {len(cut)} carried" in w for w in cut.warnings), cut.warnings
+
+    # Ctrl-C in the walk: the points so far, none carried
+    calls.clear()
+    advance = engine._Walker.advance
+    steps = []
+
+    def advance_cut(self, walk, counters):
+        steps.append(1)
+        if len(steps) == 2:
+            raise KeyboardInterrupt()
+        return advance(self, walk, counters)
+
+    monkeypatch.setattr(engine._Walker, "advance", advance_cut)
+    walk_cut = continue_grazing_curve(fin, gr, "gamma", **kw)
+    assert BranchStatus.INTERRUPTED in (walk_cut.status, walk_cut.status_backward)
+    assert not calls and np.all(np.isnan(walk_cut.meta["graze_first"]))
