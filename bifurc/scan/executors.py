@@ -13,9 +13,16 @@ finishes, in whatever order. The scan's result does not depend on that order
 - :class:`DaskExecutor`: a ``distributed.LocalCluster`` of ``workers``
   processes, or an existing cluster at ``scheduler`` (``tcp://host:port``).
   A worker that dies has its tasks rescheduled by dask on the others.
+
+Ctrl-C at a terminal reaches the workers of a local pool or cluster too (one
+process group): it is this process's to handle (it stops the run and keeps
+what finished), so an idle pool worker and a local dask worker ignore it
+instead of dying with a traceback on stderr; a pool worker inside a task
+still stops it at once.
 """
 from __future__ import annotations
 
+import logging
 import os
 
 __all__ = ["Executor", "SerialExecutor", "ProcessExecutor", "DaskExecutor", "make_executor", "EXECUTORS"]
@@ -52,6 +59,40 @@ class SerialExecutor(Executor):
             yield t, fn(t)
 
 
+_BUSY = False  # a pool worker: inside a task (Ctrl-C stops it) or idle (Ctrl-C is the parent's)
+
+
+def _sigint_in_pool_worker(signum, frame):
+    if _BUSY:
+        raise KeyboardInterrupt
+
+
+def _pool_worker_init():
+    import signal
+    signal.signal(signal.SIGINT, _sigint_in_pool_worker)
+
+
+def _pool_call(fn, task):
+    global _BUSY
+    _BUSY = True
+    try:
+        return fn(task)
+    finally:
+        _BUSY = False
+
+
+def dask_setup(worker):
+    """The preload of the local cluster's workers (``preload=["bifurc.scan.executors"]``): SIGINT ignored.
+
+    Their tasks run in a thread, which a signal does not interrupt; the
+    worker's event loop stopped by Ctrl-C only kills the worker (a traceback
+    per worker and dask's "Worker process died unexpectedly" on stderr)."""
+    import signal
+    import threading
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 class ProcessExecutor(Executor):
     """A local process pool (``concurrent.futures``, ``spawn`` start method).
 
@@ -73,7 +114,8 @@ class ProcessExecutor(Executor):
         if not (isinstance(n, int) and n >= 1):
             raise ValueError(f"workers = {workers!r}; expected an integer >= 1")
         self.workers = n
-        self._pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn"))
+        self._pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn"),
+                                            initializer=_pool_worker_init)
 
     def close(self):
         # cancel what has not started: an interrupted run keeps only finished points
@@ -81,7 +123,7 @@ class ProcessExecutor(Executor):
 
     def run(self, fn, tasks):
         import concurrent.futures as cf
-        futs = {self._pool.submit(fn, t): t for t in tasks}
+        futs = {self._pool.submit(_pool_call, fn, t): t for t in tasks}
         for f in cf.as_completed(futs):
             yield futs[f], f.result()
 
@@ -119,7 +161,10 @@ class DaskExecutor(Executor):
             if not (isinstance(n, int) and n >= 1):
                 raise ValueError(f"workers = {workers!r}; expected an integer >= 1")
             self._cluster = LocalCluster(n_workers=n if processes else 1, threads_per_worker=1,
-                                         processes=processes, dashboard_address=None)
+                                         processes=processes, dashboard_address=None,
+                                         # the warnings of the tasks cancelled on Ctrl-C are no news
+                                         silence_logs=logging.ERROR,
+                                         **({"preload": [__name__]} if processes else {}))
             self.client = Client(self._cluster)
 
     def close(self):
