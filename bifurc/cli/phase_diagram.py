@@ -72,7 +72,14 @@ def run(args):
     if args.serial:
         ex = make_executor("serial")
     elif args.workers is not None or args.scheduler is not None:
-        ex = make_executor("dask", workers=args.workers, scheduler=args.scheduler)
+        try:
+            ex = make_executor("dask", workers=args.workers, scheduler=args.scheduler)
+        except ValueError as exc:
+            if args.scheduler is None:
+                raise
+            msg, own = str(exc), f"scheduler = {args.scheduler!r}"
+            msg = msg[len(own):].lstrip(":; ") if msg.startswith(own) else msg
+            raise argparse.ArgumentTypeError(f"--scheduler {args.scheduler}: {msg}") from None
     else:
         ex = make_executor("process")
     with ex:

@@ -155,7 +155,10 @@ class DaskExecutor(Executor):
         if scheduler is not None:
             if not isinstance(scheduler, str) or "://" not in scheduler:
                 raise ValueError(f"scheduler = {scheduler!r}; expected an address like tcp://host:8786")
-            self.client = Client(scheduler)
+            try:
+                self.client = Client(scheduler)
+            except OSError as exc:  # nothing answers there (dask's connect timeout): the address is wrong
+                raise ValueError(f"scheduler = {scheduler!r}: no dask scheduler answered there ({exc})") from None
         else:
             n = 1 if workers is None else workers
             if not (isinstance(n, int) and n >= 1):

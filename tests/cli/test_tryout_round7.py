@@ -36,3 +36,21 @@ def test_readme_forced_oscillator_command_runs_as_written(tmp_path, monkeypatch,
     doc = json.loads(capsys.readouterr().out)
     assert doc["locked"] and doc["ratio"] == [1, 1] and doc["crossings"] == 1
     assert doc["orbit"]["period"] == pytest.approx(2 * np.pi, rel=1e-10)
+
+
+@pytest.mark.parametrize("address, expected", [
+    ("tcp://127.0.0.1:1", "--scheduler tcp://127.0.0.1:1: no dask scheduler answered there (Timed out trying to connect"),
+    ("localhost:1234", "--scheduler localhost:1234: expected an address like tcp://host:8786")])
+def test_phase_diagram_scheduler_that_does_not_answer_is_bad_input(address, expected, tmp_path, capsys):
+    """``bifurc phase-diagram vesicle ... --scheduler tcp://127.0.0.1:1`` (no scheduler there) ended after
+    dask's connect timeout with distributed's traceback ('OSError: Timed out trying to connect') and exit 1;
+    the address is bad input: exit 2 naming the flag, nothing written."""
+    dask = pytest.importorskip("dask")
+    pytest.importorskip("distributed")
+    out = tmp_path / "pd"
+    with dask.config.set({"distributed.comm.timeouts.connect": "1s"}):
+        rc = main(["phase-diagram", "vesicle", "--x", "eta_in", "--x-range", "4:8", "--y", "gamma", "--y-range",
+                   "0.1:2", "--out", str(out), "--scheduler", address, "--no-progress"])
+    err = capsys.readouterr().err
+    assert rc == 2 and expected in err and "Traceback" not in err, err
+    assert not out.exists() or not any(out.iterdir())
