@@ -204,5 +204,8 @@ class PeriodicOrbit:
                 "multipliers": [[float(m.real), float(m.imag)] for m in self.multipliers],
                 "trivial_multiplier": [float(np.real(self.trivial_multiplier)),
                                        float(np.imag(self.trivial_multiplier))],
-                "stable": self.stable, "status": self.status, "message": self.message, "method": self.method,
+                # the status's text: a Status is a str enum, which json.dumps writes as "converged" and the
+                # files' encoder (bifurc.io.to_jsonable) as its name, "CONVERGED"
+                "stable": self.stable, "status": str.__str__(self.status), "message": self.message,
+                "method": self.method,
                 "iterations": int(self.iterations), "params": dict(self.params)}

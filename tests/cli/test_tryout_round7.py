@@ -54,3 +54,14 @@ def test_phase_diagram_scheduler_that_does_not_answer_is_bad_input(address, expe
     err = capsys.readouterr().err
     assert rc == 2 and expected in err and "Traceback" not in err, err
     assert not out.exists() or not any(out.iterdir())
+
+
+def test_cycle_json_file_is_the_printed_document(tmp_path, capsys):
+    """``bifurc cycle vanderpol --guess 2,0,6.6 --out DIR --json`` printed ``"status": "converged"`` but wrote
+    ``"status": "CONVERGED"`` into DIR/cycle.json (the orbit's document held the Status enum, which the
+    files' encoder writes by name): the file is now the printed document, status as README's
+    ``Status.CONVERGED == "converged"``."""
+    assert main(["cycle", "vanderpol", "--guess", "2,0,6.6", "--out", str(tmp_path / "c"), "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    saved = json.loads((tmp_path / "c" / "cycle.json").read_text())
+    assert printed["status"] == "converged" and saved == printed
