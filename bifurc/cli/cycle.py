@@ -38,12 +38,7 @@ def run(args):
                             winding=parse_winding(args.winding), segments=args.segments)
     found = runs.find_cycle(model, parse_assignments(args.set), start)
     orbit, params = found.orbit, found.params
-    doc = orbit.to_dict(model)
-    doc["model"] = model.name
-    if model.angles and orbit.x0 is not None:  # the angles reduced into [-P/2, P/2), beside the lifts
-        doc["state_reduced"] = runs.reduced_state(model, orbit.x0).tolist()
-    if found.detected_winding is not None:
-        doc["detected_winding"] = found.detected_winding
+    doc = runs.cycle_doc(found)
     cut = None
     if args.out:
         doc["files"], cut = write_files(runs.save_cycle, found, args.out, doc)

@@ -31,11 +31,7 @@ def run(args):
                                transient=args.transient, method=args.method, tol=args.tol, rtol=args.rtol,
                                atol=args.atol, h=args.h)
     model, tr, params, freqs = res.model, res.trajectory, res.params, res.frequencies
-    doc = {"model": model.name, "params": params, "T": args.T, "method": tr.method,
-           "final_state": dict(zip(model.state_names, tr.x[-1].tolist())),
-           "frequencies": freqs, "transient": res.transient, "steps": tr.nsteps, "wall_s": res.wall_s}
-    if model.angles:  # the angles reduced into [-P/2, P/2) (final_state keeps the lifts)
-        doc["final_state_reduced"] = runs.reduced_state(model, tr.x[-1]).tolist()
+    doc = runs.integration_doc(res)
     cut = None
     if args.out:
         doc["files"], cut = write_files(runs.save_integration, res, args.out, doc)

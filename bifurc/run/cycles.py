@@ -9,7 +9,7 @@ import numpy as np
 
 from ..diagram import BifurcationDiagram
 from ..errors import StartFailed
-from .common import check_choices, model_of, params_of, state_vector
+from .common import check_choices, model_of, params_of, reduced_state, state_vector
 from .curves import follow_point
 from .equilibria import continue_equilibria
 from .options import CYCLE_CURVES, CycleStart, Steps, check_range
@@ -332,15 +332,30 @@ def orbit_profile(model, params, orbit, n: int = 400):
     return np.asarray(tr.t, float), np.asarray(tr.x, float) - (x0 - reduce_angles(model, x0))
 
 
-def save_cycle(found: CycleRun, folder, doc) -> list:
-    """``cycle.json`` (``doc``), ``cycle.npz`` (``t``, ``x`` over one period, ``state_names``, ``period``,
-    ``multipliers``) and ``cycle.png`` (each state against t) in ``folder``; returns the paths written.
-    A cycle that did not converge gets only its JSON."""
+def cycle_doc(found: CycleRun) -> dict:
+    """The JSON document of ``found`` (``bifurc cycle --json``, ``cycle.json``): the orbit's
+    ``to_dict`` with ``model``, ``state_reduced`` (angles reduced into [-P/2, P/2); ``state`` keeps the
+    lifts) and ``detected_winding`` (integration starts)."""
+    model, orbit = found.model, found.orbit
+    doc = orbit.to_dict(model)
+    doc["model"] = model.name
+    if model.angles and orbit.x0 is not None:
+        doc["state_reduced"] = reduced_state(model, orbit.x0).tolist()
+    if found.detected_winding is not None:
+        doc["detected_winding"] = found.detected_winding
+    return doc
+
+
+def save_cycle(found: CycleRun, folder, doc=None) -> list:
+    """``cycle.json`` (``doc``, default :func:`cycle_doc`), ``cycle.npz`` (``t``, ``x`` over one period,
+    ``state_names``, ``period``, ``multipliers``) and ``cycle.png`` (each state against t) in ``folder``;
+    returns the paths written. A cycle that did not converge gets only its JSON."""
     import json
 
     from ..io import to_jsonable
     from ..plot import plot_orbit_profile
     from .save import OutputFolder
+    doc = cycle_doc(found) if doc is None else doc
     with OutputFolder(folder) as out:
         if found.orbit.converged:
             t, x = orbit_profile(found.model, found.params, found.orbit)

@@ -71,9 +71,24 @@ def integrate_model(model, T: float = 4000.0, *, params=None, x0=None, transient
     return IntegrationRun(model, params, tr, transient, freqs, wall)
 
 
-def save_integration(res: IntegrationRun, folder, doc) -> list:
-    """``integrate.json`` (``doc``), ``integrate.npz`` (``t``, ``x``, ``state_names``) and ``integrate.png``
-    (each state against t) in ``folder``, as one set; returns the paths written."""
+def integration_doc(res: IntegrationRun) -> dict:
+    """The JSON document of ``res`` (``bifurc integrate --json``, ``integrate.json``): ``model``, ``params``,
+    ``T``, ``method``, ``final_state`` (lifts; ``final_state_reduced`` with angles), ``frequencies`` after
+    ``transient``, ``steps``, ``wall_s``."""
+    from .common import reduced_state
+    model, tr = res.model, res.trajectory
+    doc = {"model": model.name, "params": res.params, "T": float(tr.t[-1]), "method": tr.method,
+           "final_state": dict(zip(model.state_names, tr.x[-1].tolist())),
+           "frequencies": res.frequencies, "transient": res.transient, "steps": tr.nsteps, "wall_s": res.wall_s}
+    if model.angles:  # the angles reduced into [-P/2, P/2) (final_state keeps the lifts)
+        doc["final_state_reduced"] = reduced_state(model, tr.x[-1]).tolist()
+    return doc
+
+
+def save_integration(res: IntegrationRun, folder, doc=None) -> list:
+    """``integrate.json`` (``doc``, default :func:`integration_doc`), ``integrate.npz`` (``t``, ``x``,
+    ``state_names``) and ``integrate.png`` (each state against t) in ``folder``, as one set; returns the
+    paths written."""
     import json
 
     import numpy as np
@@ -81,6 +96,7 @@ def save_integration(res: IntegrationRun, folder, doc) -> list:
     from ..io import to_jsonable
     from ..plot import plot_orbit_profile
     from .save import OutputFolder
+    doc = integration_doc(res) if doc is None else doc
     tr = res.trajectory
     with OutputFolder(folder) as out:
         np.savez(out.path("integrate.npz"), t=tr.t, x=tr.x, state_names=np.array(list(res.model.state_names)))

@@ -65,3 +65,33 @@ def test_cycle_json_file_is_the_printed_document(tmp_path, capsys):
     printed = json.loads(capsys.readouterr().out)
     saved = json.loads((tmp_path / "c" / "cycle.json").read_text())
     assert printed["status"] == "converged" and saved == printed
+def test_save_cycle_and_save_integration_need_no_document(tmp_path, capsys):
+    """``run.save_cycle(found, DIR)`` and ``run.save_integration(res, DIR)`` (README: 'a run's files as one
+    set') raised "TypeError: missing 1 required positional argument: 'doc'": the JSON document was built
+    by the CLI alone. Now the run layer builds it (``cycle_doc``, ``integration_doc``), the CLI prints the
+    same. Truth: van der Pol's period at mu = 1, 6.6632868593 (the literature's), and its trajectory by
+    scipy's DOP853 on the equations typed in here."""
+    from scipy.integrate import solve_ivp
+
+    from bifurc import run
+    found = run.find_cycle("vanderpol", {"mu": 1.0}, run.CycleStart(guess=[2.0, 0.0, 6.6]))
+    files = run.save_cycle(found, tmp_path / "cyc")
+    assert sorted(Path(f).name for f in files) == ["cycle.json", "cycle.npz", "cycle.png"]
+    doc = json.loads((tmp_path / "cyc" / "cycle.json").read_text())
+    assert doc["model"] == "vanderpol" and doc["period"] == pytest.approx(6.6632868593, abs=1e-9)
+    assert doc["status"] == "converged" and len(doc["multipliers"]) == 1
+    res = run.integrate_model("vanderpol", 20.0, params={"mu": 1.0}, x0=[2.0, 0.0])
+    run.save_integration(res, tmp_path / "int")
+    idoc = json.loads((tmp_path / "int" / "integrate.json").read_text())
+    ref = solve_ivp(lambda t, z: [z[1], (1 - z[0] ** 2) * z[1] - z[0]], (0, 20.0), [2.0, 0.0], method="DOP853",
+                    rtol=1e-12, atol=1e-12)
+    assert idoc["T"] == 20.0 and np.allclose([idoc["final_state"]["x"], idoc["final_state"]["y"]], ref.y[:, -1],
+                                             atol=1e-8)
+    # the CLI's documents are these
+    assert main(["integrate", "vanderpol", "--T", "20", "--x0", "2,0", "--json"]) == 0
+    cli = json.loads(capsys.readouterr().out)
+    assert {k: v for k, v in cli.items() if k != "wall_s"} == {k: v for k, v in idoc.items()
+                                                               if k not in ("wall_s", "files")}
+    assert main(["cycle", "vanderpol", "--guess", "2,0,6.6", "--json"]) == 0
+    cli = json.loads(capsys.readouterr().out)
+    assert cli == {k: v for k, v in doc.items() if k != "files"}
