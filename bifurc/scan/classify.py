@@ -118,6 +118,20 @@ class ClassifyOptions:
             raise ValueError(f"ClassifyOptions.reuse = {self.reuse!r}; expected True or False")
         if self.lyapunov not in ("auto", "always", "never"):
             raise ValueError(f"ClassifyOptions.lyapunov = {self.lyapunov!r}; expected 'auto', 'always' or 'never'")
+        try:  # here, not at the first point that needs the exponents (in a worker, hours into a scan)
+            self.lyapunov_options()
+        except ValueError as exc:
+            msg = str(exc)
+            for a, b in (("LyapunovOptions.T ", "ClassifyOptions.lyapunov_T "),
+                         ("LyapunovOptions.dt ", "ClassifyOptions.lyapunov_dt "),
+                         ("LyapunovOptions.spread ", "ClassifyOptions.lyapunov_spread "), ("T/4", "lyapunov_T/4")):
+                msg = msg.replace(a, b)
+            raise ValueError(msg) from None
+
+    def lyapunov_options(self) -> LyapunovOptions:
+        """The options of the exponents' computation (:func:`~bifurc.scan.lyapunov.lyapunov_spectrum`)."""
+        return LyapunovOptions(T=self.lyapunov_T, dt=self.lyapunov_dt, spread=self.lyapunov_spread,
+                               tol=max(self.tol, 1e-12))
 
     @classmethod
     def from_dict(cls, d: dict) -> "ClassifyOptions":
@@ -230,9 +244,7 @@ def _cycle(model, p, x, options, winding=None):
 
 
 def _lyapunov(model, p, x, options):
-    res = lyapunov_spectrum(model, p, x, LyapunovOptions(T=options.lyapunov_T, dt=options.lyapunov_dt,
-                                                         spread=options.lyapunov_spread,
-                                                         tol=max(options.tol, 1e-12)))
+    res = lyapunov_spectrum(model, p, x, options.lyapunov_options())
     if not res.ok:
         return None, res.message
     return res, ""

@@ -121,3 +121,18 @@ def test_capsule_modes_at_the_papers_points(params, label):
     assert c.label == label
     a = c.attractors[0]
     assert {"f_theta", "f_phi", "f_psi"} <= set(a.evidence)
+
+
+@pytest.mark.parametrize("kw, named", [({"lyapunov_spread": -1.0}, "ClassifyOptions.lyapunov_spread = -1.0"),
+                                       ({"lyapunov_spread": float("nan")}, "ClassifyOptions.lyapunov_spread = nan"),
+                                       ({"lyapunov_dt": 0.0}, "ClassifyOptions.lyapunov_dt = 0.0"),
+                                       ({"lyapunov_T": 0.0}, "ClassifyOptions.lyapunov_T = 0.0"),
+                                       ({"lyapunov_T": 1.0}, "expected at most lyapunov_T/4 = 0.25")])
+def test_bad_lyapunov_options_are_refused_when_made(kw, named):
+    """``ClassifyOptions(lyapunov_spread=-1)`` (or ``lyapunov_dt=0``, ``lyapunov_T=0``) was accepted, and the
+    first point whose motion needed the exponents raised 'LyapunovOptions.spread = -1.0; expected a finite
+    number >= 1' (a class the caller never made; in a phase diagram inside a worker, after the points before
+    it). The frozen options refuse them when made, naming their own fields."""
+    with pytest.raises(ValueError) as exc:
+        ClassifyOptions(**kw)
+    assert named in str(exc.value) and "LyapunovOptions" not in str(exc.value)
