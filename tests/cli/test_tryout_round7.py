@@ -95,3 +95,28 @@ def test_save_cycle_and_save_integration_need_no_document(tmp_path, capsys):
     assert main(["cycle", "vanderpol", "--guess", "2,0,6.6", "--json"]) == 0
     cli = json.loads(capsys.readouterr().out)
     assert cli == {k: v for k, v in doc.items() if k != "files"}
+
+
+def test_readme_step_function_api_is_where_it_says():
+    """README's Checkpoints named the engine's step function ``bifurc.continuation.start / step / result``:
+    ``from bifurc.continuation import start`` raised ImportError (they are ``bifurc.continuation.engine``'s).
+    The README's calls run as written, one pickled round trip in between, and give the branch of
+    ``continuation()``. Truth: the Brusselator's Hopf point at B = 1 + A^2 = 2."""
+    import pickle
+
+    import bifurc
+    from bifurc.continuation import PALC, ContinuationOptions, EquilibriumProblem, continuation
+    para = README.split("## Checkpoints", 1)[1].split("##", 1)[0]
+    mod = re.search(r"`(bifurc\.continuation\.engine)`: `state = start\(problem, method, options\)`, then "
+                    r"`step\(problem, state\)` until\s+`state\.done`, then `result\(problem, state\)`", para)
+    assert mod, para
+    engine = __import__(mod.group(1), fromlist=["start"])
+    problem = EquilibriumProblem(bifurc.load_model("brusselator"), "B", {"A": 1.0, "B": 1.0}, [1.0, 1.0])
+    method, options = PALC(), ContinuationOptions(lam_min=0.5, lam_max=3.0, ds=0.05, ds_max=0.1, direction=0)
+    state = engine.start(problem, method, options)
+    while not state.done:
+        state = pickle.loads(pickle.dumps(engine.step(problem, state)))
+    branch = engine.result(problem, state)
+    hb = [sp for sp in branch.special_points if sp.kind == "HB"]
+    assert len(hb) == 1 and abs(hb[0].lam - 2.0) < 1e-9
+    assert np.array_equal(branch.lam, continuation(problem, method, options).lam)
