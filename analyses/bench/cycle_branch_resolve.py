@@ -57,8 +57,20 @@ def run_task(name: str) -> dict:
     return json.loads(out.getvalue())
 
 
+#: the cycle tasks of vs_auto.py this script re-solves
+CYCLE_TASKS = ("T2", "T3")
+
+
 def main(argv=None):
-    names = (argv if argv is not None else sys.argv[1:]) or ["T2", "T3"]
+    import argparse
+    parser = argparse.ArgumentParser(description="Re-solve each printed point of vs_auto.py's cycle tasks at its "
+                                                 "own printed parameters (reference and this checkout).")
+    parser.add_argument("tasks", nargs="*", metavar="TASK", help=f"one of {', '.join(CYCLE_TASKS)} (default: all)")
+    args = parser.parse_args(argv)
+    bad = [t for t in args.tasks if t not in CYCLE_TASKS]
+    if bad:
+        parser.error(f"unknown task(s) {', '.join(bad)}: expected some of {', '.join(CYCLE_TASKS)}")
+    names = args.tasks or list(CYCLE_TASKS)
     ref = json.loads(REFERENCE.read_text())
     for name in names:
         for label, doc in (("reference", ref[name]), ("this checkout", run_task(name))):

@@ -48,3 +48,15 @@ def test_a_state_moved_along_its_orbit_is_on_it_and_one_moved_off_it_is_not(vs_a
     assert ok and "same orbit" in line
     line, ok = vs_auto.describe_values(_doc(along + 1e-6 * normal, params, T), ref)
     assert not ok
+
+
+def test_cycle_branch_resolve_refuses_an_unknown_task(capsys):
+    """``python analyses/bench/cycle_branch_resolve.py --quick`` (the other scripts' smoke flag) ended with
+    'KeyError: --quick' and a traceback (any argument was taken as a task name); now argparse's usage and
+    exit 2, an unknown task named with the valid ones, T2 and T3 (the cycle tasks of vs_auto.py)."""
+    import subprocess
+    script = str(BENCH / "cycle_branch_resolve.py")
+    for argv, said in ((["--quick"], "unrecognized arguments: --quick"),
+                       (["T4"], "unknown task(s) T4: expected some of T2, T3")):
+        r = subprocess.run([sys.executable, script, *argv], capture_output=True, text=True, timeout=60)
+        assert r.returncode == 2 and said in r.stderr and "Traceback" not in r.stderr, r.stderr
