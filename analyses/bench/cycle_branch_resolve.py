@@ -23,7 +23,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-from vs_auto import REFERENCE, TASKS  # noqa: E402
+from vs_auto import CYCLE_TASKS, REFERENCE, TASKS  # noqa: E402
 
 
 def resolve_errors(doc: dict):
@@ -55,10 +55,6 @@ def run_task(name: str) -> dict:
     with redirect_stdout(io.StringIO()) as out:
         main(shlex.split(TASKS[name]))
     return json.loads(out.getvalue())
-
-
-#: the cycle tasks of vs_auto.py this script re-solves
-CYCLE_TASKS = ("T2", "T3")
 
 
 def main(argv=None):

@@ -24,7 +24,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-from vs_auto import TASKS, strip_timings  # noqa: E402
+from vs_auto import CYCLE_TASKS, TASKS, strip_timings  # noqa: E402
 
 
 def _values(obj, out):
@@ -42,9 +42,13 @@ def _values(obj, out):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("tasks", nargs="*", default=["T2", "T3"])
+    ap.add_argument("tasks", nargs="*", default=list(CYCLE_TASKS), metavar="TASK",
+                    help=f"some of {', '.join(CYCLE_TASKS)} (default: all)")
     ap.add_argument("--repeat", type=int, default=9)
     args = ap.parse_args(argv)
+    bad = [t for t in args.tasks if t not in CYCLE_TASKS]
+    if bad:
+        ap.error(f"unknown task(s) {', '.join(bad)}: expected some of {', '.join(CYCLE_TASKS)}")
     from bifurc.backends.heyoka_backend import HeyokaBackend
     from bifurc.cli.main import main as cli
     from bifurc.periodic.continuation import CycleContinuationProblem as C

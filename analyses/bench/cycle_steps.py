@@ -79,7 +79,12 @@ def main(argv=None):
     ap.add_argument("--ds-max", default="previous,default",
                     help="comma-separated values, 'default' or 'previous' (the default before CYCLE_DS_MAX_MIN)")
     a = ap.parse_args(argv)
-    values = [None if v == "default" else v if v == "previous" else float(v) for v in a.ds_max.split(",")]
+    values = []
+    for v in a.ds_max.split(","):
+        try:
+            values.append(None if v == "default" else v if v == "previous" else float(v))
+        except ValueError:
+            ap.error(f"--ds-max {v}: expected a number, 'default' or 'previous'")
     cases = a.cases.split(",")
     bad = [c for c in cases if c not in CASES]
     if bad:

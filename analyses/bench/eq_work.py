@@ -24,7 +24,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from vs_auto import TASKS  # noqa: E402  (the task commands, one definition)
+from vs_auto import EQUILIBRIUM_TASKS, TASKS  # noqa: E402  (the task commands, one definition)
 
 #: One run in a fresh process: the work counters and the times, as JSON on the last line.
 CHILD = r"""
@@ -85,9 +85,13 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", help="another checkout, timed in the same rounds")
     ap.add_argument("--rounds", type=int, default=7)
-    ap.add_argument("--tasks", default="T1,T1'")
+    ap.add_argument("--tasks", default=",".join(EQUILIBRIUM_TASKS),
+                    help=f"comma-separated, of {', '.join(EQUILIBRIUM_TASKS)}")
     a = ap.parse_args(argv)
     tasks = a.tasks.split(",")
+    bad = [t for t in tasks if t not in EQUILIBRIUM_TASKS]
+    if bad:
+        ap.error(f"--tasks {', '.join(bad)}: expected some of {', '.join(EQUILIBRIUM_TASKS)}")
     trees = {"this": ROOT} if a.baseline is None else {"baseline": Path(a.baseline).resolve(), "this": ROOT}
     tmp = Path(tempfile.mkdtemp(prefix="eq_work_"))
     rows = {}

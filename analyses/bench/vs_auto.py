@@ -71,6 +71,9 @@ TASKS = {
     "T3": "continue capsule --cycle --set eta_in=5,gamma=0.1,k_e=1 --vary gamma --range 0.05:0.1 "
           "--from-integration 3000 --json",
 }
+#: the tasks of cycles (T2, T3) and of equilibria (T1, T1'), for the scripts that take task names
+CYCLE_TASKS = tuple(k for k, v in TASKS.items() if "--cycle" in v.split())
+EQUILIBRIUM_TASKS = tuple(k for k in TASKS if k not in CYCLE_TASKS)
 #: AUTO-07p on the same tasks (issue 14): process wall (s), own time (s), points.
 AUTO = {"T1": (0.35, 0.020, "461 + 49"), "T1'": (0.34, 0.018, "355 + 57"),
         "T2": (0.25, 0.044, "37"), "T3": (0.65, 0.098, "113")}

@@ -50,13 +50,18 @@ def test_a_state_moved_along_its_orbit_is_on_it_and_one_moved_off_it_is_not(vs_a
     assert not ok
 
 
-def test_cycle_branch_resolve_refuses_an_unknown_task(capsys):
+@pytest.mark.parametrize("script, argv, said", [
+    ("cycle_branch_resolve.py", ["--quick"], "unrecognized arguments: --quick"),
+    ("cycle_branch_resolve.py", ["T4"], "unknown task(s) T4: expected some of T2, T3"),
+    ("cycle_corrector.py", ["T9"], "unknown task(s) T9: expected some of T2, T3"),
+    ("eq_work.py", ["--tasks", "bogus"], "--tasks bogus: expected some of T1, T1'"),
+    ("cycle_steps.py", ["--ds-max", "bogus"], "--ds-max bogus: expected a number, 'default' or 'previous'")])
+def test_bench_scripts_refuse_unknown_tasks(script, argv, said):
     """``python analyses/bench/cycle_branch_resolve.py --quick`` (the other scripts' smoke flag) ended with
-    'KeyError: --quick' and a traceback (any argument was taken as a task name); now argparse's usage and
-    exit 2, an unknown task named with the valid ones, T2 and T3 (the cycle tasks of vs_auto.py)."""
+    'KeyError: --quick' and a traceback (any argument was taken as a task name); ``cycle_corrector.py T9``
+    and ``eq_work.py --tasks bogus`` the same ('KeyError'), ``cycle_steps.py --ds-max bogus`` 'ValueError:
+    could not convert string to float'. Now argparse's usage and exit 2, the valid names given: the cycle
+    tasks of vs_auto.py (T2, T3: '--cycle' in their commands) or its equilibrium tasks (T1, T1')."""
     import subprocess
-    script = str(BENCH / "cycle_branch_resolve.py")
-    for argv, said in ((["--quick"], "unrecognized arguments: --quick"),
-                       (["T4"], "unknown task(s) T4: expected some of T2, T3")):
-        r = subprocess.run([sys.executable, script, *argv], capture_output=True, text=True, timeout=60)
-        assert r.returncode == 2 and said in r.stderr and "Traceback" not in r.stderr, r.stderr
+    r = subprocess.run([sys.executable, str(BENCH / script), *argv], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and said in r.stderr and "Traceback" not in r.stderr, r.stderr
