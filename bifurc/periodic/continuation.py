@@ -278,10 +278,17 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         point is then located on the equilibrium branch through the mean of
         the two orbits (:class:`~bifurc.continuation.equilibria.EquilibriumProblem`,
         the same location as the equilibrium branch's HB).
+
+        Through zero amplitude ``lam`` turns (``lam - lam_H ~ r^2``): the
+        tangents' ``lam`` components differ in sign. Without that turn a
+        reversed flow at ``x_0`` is the moving phase section taking ``x_0`` to
+        another point of a growing orbit (the vesicle's small SW orbits near
+        gamma = 0.85, where ``l1 ~ -150``): the walk goes on.
         """
         (XP, TP), (XQ, TQ) = self.sys.unpack(np.asarray(previous.u, float)), self.sys.unpack(np.asarray(point.u, float))
         fP, fQ = self.flow_at_mesh(previous.u, previous.lam)[0], self.flow_at_mesh(point.u, point.lam)[0]
-        if not fP @ fQ < 0:
+        turns = float(previous.tangent[-1]) * float(point.tangent[-1]) < 0
+        if not (fP @ fQ < 0 and turns):
             return self._stalled_end(previous, point) or self._vertical_end(previous, point)
         scale = 1.0 + max(np.max(np.abs(XP[0])), np.max(np.abs(XQ[0])))
         amplitude = min(np.linalg.norm(fP) * TP, np.linalg.norm(fQ) * TQ) / (2 * np.pi)  # ~ radius of a small orbit
