@@ -527,9 +527,44 @@ def _settled(model, p, x, sections, options):
         evidence["message"] = (f"{why}; Lyapunov exponents {ex[0]:.2g}, {ex[1]:.2g} ~ 0 and the rest negative "
                                "(an attracting 2-torus)")
         return Attractor("quasi-periodic", evidence, lr.x_end)
+    slow = _slow_equilibrium(model, p, lr.x_end, options)
+    if slow is not None:
+        slow.evidence.update(lyapunov=[float(v) for v in ex], lyapunov_error=[float(v) for v in er])
+        return slow
     evidence["message"] = (f"{why}; largest Lyapunov exponent {lam:.3g} +- {err:.2g} is not clearly positive "
                            "(regular motion not shown to be an orbit or a torus)")
     return Attractor("undecided", evidence, lr.x_end)
+
+
+def _slow_equilibrium(model, p, x, options):
+    """The stable equilibrium that the motion from ``x`` approaches too slowly for the other tests, or None.
+
+    Next to a Hopf point its exponents, ``Re(eigenvalue) ~ -1e-4``, are below their error bars and the
+    orbit it spirals on is no periodic orbit. Newton from ``x`` must converge to an equilibrium with no
+    eigenvalue of non-negative real part, and the distance to it (angles modulo their periods) must
+    shrink over a further window ``T``: its largest value over each tenth below that over the tenth
+    before, and over the last below 0.9 of that over the first. (A stable orbit around an unstable
+    equilibrium fails the first test; a motion that stays away, or comes and goes, the second.)"""
+    from ..angles import torus_distance
+    eq = _equilibrium(model, p, x, options, gate=False)
+    if eq is None or eq.kind != "equilibrium":
+        return None
+    re = max(e[0] for e in eq.evidence["eigenvalues"])
+    if not re < 0:
+        return None
+    try:
+        tr = get_backend(model).trajectory(np.asarray(x, float), (0.0, options.T), p,
+                                           t_eval=np.linspace(0.0, options.T, 201), tol=options.tol)
+    except IntegrationError:
+        return None
+    d = torus_distance(model, tr.x, eq.x)
+    env = np.array([np.max(w) for w in np.array_split(d, 10)])  # the largest distance in each tenth
+    d0, d1 = float(env[0]), float(env[-1])
+    if not (np.all(np.diff(env) < 0) and d1 < 0.9 * d0):  # shrinking all along (not by chance, as chaos may)
+        return None
+    eq.evidence["message"] += (f"; slowly attracting: the distance to it falls from {d0:.3g} to {d1:.3g} over "
+                               f"t = {options.T:g} (max Re(eigenvalue) = {re:.3g})")
+    return eq
 
 
 def _same(model, a: Attractor, b: Attractor) -> bool:

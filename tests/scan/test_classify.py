@@ -136,3 +136,30 @@ def test_bad_lyapunov_options_are_refused_when_made(kw, named):
     with pytest.raises(ValueError) as exc:
         ClassifyOptions(**kw)
     assert named in str(exc.value) and "LyapunovOptions" not in str(exc.value)
+
+
+def test_slowly_attracting_focus_next_to_a_hopf_point_is_an_equilibrium():
+    """``bifurc phase-diagram vesicle --x eta_in --x-range 4:8 --y gamma --y-range 0.1:2 --resolution 17``
+    labelled five points left of the Hopf curve 'undecided' ('the motion looks aperiodic ... largest Lyapunov
+    exponent -8.56e-05 +- 0.0031 is not clearly positive'), with two sampled boundaries beside the traced
+    ones: at (eta_in, gamma) = (5.75, 1.525), 0.0016 before the Hopf point, the equilibrium attracts at
+    Re(eigenvalue) = -2.5e-4, too slowly for the averages, the orbit search and the exponents. Now it is
+    the equilibrium, with that evidence. Truth: scipy's fsolve on the raw field and the eigenvalues of its
+    central-difference Jacobian (a stable focus: negative real part, ~ -2.47e-4)."""
+    from scipy.optimize import fsolve
+    m = bifurc.load_model("vesicle")
+    pv = m.param_vector({"eta_in": 5.75, "gamma": 1.525})
+    f, pl = m.numeric.raw("f"), pv.tolist()
+    x = fsolve(lambda z: f(z.tolist(), pl), [0.2925, -0.068], xtol=1e-14)
+    h = 1e-6
+    J = np.array([(np.asarray(f((x + h * e).tolist(), pl)) - np.asarray(f((x - h * e).tolist(), pl))) / (2 * h)
+                  for e in np.eye(2)]).T
+    ev = np.linalg.eigvals(J)
+    assert -3e-4 < ev.real.max() < -2e-4 and abs(ev.imag).max() > 0.1  # a weakly stable focus
+    r = classify("vesicle", {"eta_in": 5.75, "gamma": 1.525})
+    assert [a.kind for a in r.attractors] == ["equilibrium"], [a.evidence.get("message") for a in r.attractors]
+    a = r.attractors[0]
+    assert np.allclose(a.x, x, atol=1e-9) and "slowly attracting" in a.evidence["message"]
+    # past the Hopf point (supercritical) the small orbit is still found
+    past = classify("vesicle", {"eta_in": 5.8, "gamma": 1.525})
+    assert [b.kind for b in past.attractors] == ["periodic"]
