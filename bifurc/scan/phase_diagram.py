@@ -125,6 +125,23 @@ class PhaseDiagram:
                 "boundaries": [dict(b) for b in self.boundaries]}
 
 
+def _lattice_hint(out, lat: Lattice, options) -> str:
+    """The saved and asked lattices in the options' terms (``resolution``, ``coarse``), where they differ:
+    the store names its own keys (``levels``, the halvings of the coarse spacing)."""
+    import json
+    from pathlib import Path
+    try:
+        saved = json.loads((Path(out) / "run.json").read_text())
+        was = Lattice(lat.x_range, lat.y_range, int(saved["coarse"]), int(saved["levels"]))
+    except (OSError, ValueError, KeyError, TypeError):
+        return ""
+    if (was.coarse, was.levels) == (lat.coarse, lat.levels):
+        return ""
+    return (f" (the lattice: saved resolution {was.n + 1}, coarse {was.coarse} (--resolution, --coarse); "
+            f"asked resolution {options.resolution}, coarse {options.coarse}"
+            + (f", a {lat.n + 1} x {lat.n + 1} lattice" if lat.n + 1 != options.resolution else "") + ")")
+
+
 def _namer(model, names):
     if names == "auto":
         return "capsule" if model.name in ("capsule", "vesicle") else "generic"
@@ -207,7 +224,7 @@ def phase_diagram(model, params, x: str, x_range, y: str, y_range, *,
         stopped the sampling; what finished is in the result and in ``out``.
     """
     from .executors import ProcessExecutor, SerialExecutor
-    from .store import Store
+    from .store import RunMismatch, Store
     given = model
     model = load_model(model)
     for name in (x, y):
@@ -224,7 +241,10 @@ def phase_diagram(model, params, x: str, x_range, y: str, y_range, *,
     spec = {"model": model.name, "x": x, "y": y, "x_range": list(lat.x_range), "y_range": list(lat.y_range),
             "coarse": lat.coarse, "levels": lat.levels, "fixed": fixed, "names": names,
             "starts": None if options.starts is None else [list(s) for s in options.starts], "classify": copts}
-    store = Store(out, spec, resume=resume) if out is not None else None
+    try:
+        store = Store(out, spec, resume=resume) if out is not None else None
+    except RunMismatch as exc:
+        raise RunMismatch(f"{exc}{_lattice_hint(out, lat, options)}") from None
     records = store.load() if store is not None and resume else {}
     labels = {k: r["label"] for k, r in records.items()}
     ref = _model_ref(model, given)

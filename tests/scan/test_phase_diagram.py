@@ -162,3 +162,18 @@ def test_a_killed_dask_worker_loses_nothing(tmp_path, reference):
     assert killed, "the run finished before a worker could be killed"
     assert pd.status == "complete"
     assert _cells(pd) == _cells(reference)
+
+
+def test_resume_with_another_resolution_names_the_resolutions(tmp_path):
+    """``bifurc phase-diagram vesicle ... --resolution 17 --out DIR --resume`` on a run made with
+    ``--resolution 9`` said only 'differences: levels: saved 1, asked 2' (``levels``: no flag, no option
+    of PhaseDiagramOptions); the message now gives both lattices as resolution and coarse. Truth: the
+    saved run's lattice, 3 x 3 points (every one computed: its cells file holds 9)."""
+    out = tmp_path / "run"
+    first = phase_diagram(*CASE, options=options(resolution=3), executor=SerialExecutor(), out=out)
+    assert first.status == "complete" and len((out / "cells.jsonl").read_text().splitlines()) == 3 * 3
+    with pytest.raises(RunMismatch) as exc:
+        phase_diagram(*CASE, options=options(resolution=5), executor=SerialExecutor(), out=out, resume=True)
+    msg = str(exc.value)
+    assert "levels: saved 0, asked 1" in msg
+    assert "(the lattice: saved resolution 3, coarse 3 (--resolution, --coarse); asked resolution 5, coarse 3)" in msg
