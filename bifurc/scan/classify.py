@@ -118,6 +118,20 @@ class ClassifyOptions:
             raise ValueError(f"ClassifyOptions.reuse = {self.reuse!r}; expected True or False")
         if self.lyapunov not in ("auto", "always", "never"):
             raise ValueError(f"ClassifyOptions.lyapunov = {self.lyapunov!r}; expected 'auto', 'always' or 'never'")
+        try:  # here, not at the first point that needs the exponents (in a worker, hours into a scan)
+            self.lyapunov_options()
+        except ValueError as exc:
+            msg = str(exc)
+            for a, b in (("LyapunovOptions.T ", "ClassifyOptions.lyapunov_T "),
+                         ("LyapunovOptions.dt ", "ClassifyOptions.lyapunov_dt "),
+                         ("LyapunovOptions.spread ", "ClassifyOptions.lyapunov_spread "), ("T/4", "lyapunov_T/4")):
+                msg = msg.replace(a, b)
+            raise ValueError(msg) from None
+
+    def lyapunov_options(self) -> LyapunovOptions:
+        """The options of the exponents' computation (:func:`~bifurc.scan.lyapunov.lyapunov_spectrum`)."""
+        return LyapunovOptions(T=self.lyapunov_T, dt=self.lyapunov_dt, spread=self.lyapunov_spread,
+                               tol=max(self.tol, 1e-12))
 
     @classmethod
     def from_dict(cls, d: dict) -> "ClassifyOptions":
@@ -230,9 +244,7 @@ def _cycle(model, p, x, options, winding=None):
 
 
 def _lyapunov(model, p, x, options):
-    res = lyapunov_spectrum(model, p, x, LyapunovOptions(T=options.lyapunov_T, dt=options.lyapunov_dt,
-                                                         spread=options.lyapunov_spread,
-                                                         tol=max(options.tol, 1e-12)))
+    res = lyapunov_spectrum(model, p, x, options.lyapunov_options())
     if not res.ok:
         return None, res.message
     return res, ""
@@ -515,9 +527,44 @@ def _settled(model, p, x, sections, options):
         evidence["message"] = (f"{why}; Lyapunov exponents {ex[0]:.2g}, {ex[1]:.2g} ~ 0 and the rest negative "
                                "(an attracting 2-torus)")
         return Attractor("quasi-periodic", evidence, lr.x_end)
+    slow = _slow_equilibrium(model, p, lr.x_end, options)
+    if slow is not None:
+        slow.evidence.update(lyapunov=[float(v) for v in ex], lyapunov_error=[float(v) for v in er])
+        return slow
     evidence["message"] = (f"{why}; largest Lyapunov exponent {lam:.3g} +- {err:.2g} is not clearly positive "
                            "(regular motion not shown to be an orbit or a torus)")
     return Attractor("undecided", evidence, lr.x_end)
+
+
+def _slow_equilibrium(model, p, x, options):
+    """The stable equilibrium that the motion from ``x`` approaches too slowly for the other tests, or None.
+
+    Next to a Hopf point its exponents, ``Re(eigenvalue) ~ -1e-4``, are below their error bars and the
+    orbit it spirals on is no periodic orbit. Newton from ``x`` must converge to an equilibrium with no
+    eigenvalue of non-negative real part, and the distance to it (angles modulo their periods) must
+    shrink over a further window ``T``: its largest value over each tenth below that over the tenth
+    before, and over the last below 0.9 of that over the first. (A stable orbit around an unstable
+    equilibrium fails the first test; a motion that stays away, or comes and goes, the second.)"""
+    from ..angles import torus_distance
+    eq = _equilibrium(model, p, x, options, gate=False)
+    if eq is None or eq.kind != "equilibrium":
+        return None
+    re = max(e[0] for e in eq.evidence["eigenvalues"])
+    if not re < 0:
+        return None
+    try:
+        tr = get_backend(model).trajectory(np.asarray(x, float), (0.0, options.T), p,
+                                           t_eval=np.linspace(0.0, options.T, 201), tol=options.tol)
+    except IntegrationError:
+        return None
+    d = torus_distance(model, tr.x, eq.x)
+    env = np.array([np.max(w) for w in np.array_split(d, 10)])  # the largest distance in each tenth
+    d0, d1 = float(env[0]), float(env[-1])
+    if not (np.all(np.diff(env) < 0) and d1 < 0.9 * d0):  # shrinking all along (not by chance, as chaos may)
+        return None
+    eq.evidence["message"] += (f"; slowly attracting: the distance to it falls from {d0:.3g} to {d1:.3g} over "
+                               f"t = {options.T:g} (max Re(eigenvalue) = {re:.3g})")
+    return eq
 
 
 def _same(model, a: Attractor, b: Attractor) -> bool:
