@@ -1,22 +1,7 @@
 """The figure scripts' helpers (analyses/_paper.py) on cases whose answer is known by construction."""
-import sys
-from pathlib import Path
 from types import SimpleNamespace as NS
 
 import numpy as np
-import pytest
-
-ANALYSES = Path(__file__).resolve().parents[2] / "analyses"
-
-
-@pytest.fixture(scope="module")
-def helpers():
-    sys.path.insert(0, str(ANALYSES))
-    try:
-        import _paper
-        yield _paper
-    finally:
-        sys.path.remove(str(ANALYSES))
 
 
 def branch(lam, stable, sps):

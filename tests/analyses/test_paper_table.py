@@ -4,28 +4,14 @@ analyses/paper.py --readme keeps every script's records in analyses/results.json
 README's table from them; these tests rebuild the table from that JSON and compare it with the
 README character by character, and check the JSON covers every figure script of a full run.
 """
-import importlib.util
 import json
 import math
 import re
-import sys
 from pathlib import Path
 
 import pytest
 
 ANALYSES = Path(__file__).resolve().parents[2] / "analyses"
-
-
-@pytest.fixture(scope="module")
-def paper():
-    sys.path.insert(0, str(ANALYSES))
-    try:
-        spec = importlib.util.spec_from_file_location("paper_driver", ANALYSES / "paper.py")
-        mod = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(mod)
-        yield mod
-    finally:
-        sys.path.remove(str(ANALYSES))
 
 
 @pytest.fixture(scope="module")

@@ -13,16 +13,6 @@ from bifurc.periodic import CycleProblem, guess_from_integration, solve_cycle
 BENCH = Path(__file__).resolve().parents[2] / "analyses" / "bench"
 
 
-@pytest.fixture(scope="module")
-def vs_auto():
-    sys.path.insert(0, str(BENCH))
-    try:
-        import vs_auto
-        yield vs_auto
-    finally:
-        sys.path.remove(str(BENCH))
-
-
 def _doc(state, params, period):
     sp = {"type": "NS", "params": params, "state": [float(v) for v in state], "data": {"period": period}}
     return {"model": "brusselator", "cycle": True, "special_points": [sp]}
