@@ -1,6 +1,8 @@
 """What every run function does first: the model, its parameters, the checks of the choices."""
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from ..model import load_model
@@ -90,7 +92,6 @@ def within_bounds(model, name, rng, flag="--range"):
 def ranges_within_bounds(model, vary, lam_range, second):
     """``(lam_range, second)``: the range of ``vary`` and ``second``'s (a :class:`SecondParameter` or None)
     each cut by :func:`within_bounds`."""
-    import dataclasses
     lam_range = within_bounds(model, vary, lam_range)
     if second is not None:
         second = dataclasses.replace(second, range=within_bounds(model, second.name, second.range,

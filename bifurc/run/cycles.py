@@ -116,8 +116,7 @@ def _winding_hint(problem, orbit, x0, T):
     except (IntegrationError, ValueError):
         xT = None
     if xT is not None and np.all(np.isfinite(xT)):
-        states = list(model.state_names)
-        turns = {a: (xT[states.index(a)] - x0[states.index(a)]) / model.angles[a] for a in names}
+        turns = {a: (xT[model.state_index(a)] - x0[model.state_index(a)]) / model.angles[a] for a in names}
         wind = {a: int(round(t)) for a, t in turns.items() if round(t) != 0}
         if wind:
             told = ", ".join(f"{a} {t:.3g} times" for a, t in turns.items())

@@ -144,9 +144,7 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
         raise ValueError(f"--vary {vary!r}: expected a parameter of the diagram's model: {', '.join(params)}")
     if not lo <= params[vary] <= hi:
         raise ValueError(f"{vary} = {params[vary]:g} at label {label} is outside --range {lo:g}:{hi:g}")
-    if second is not None:
-        model.param_index(second.name)
-    lam_range, second = ranges_within_bounds(model, vary, lam_range, second)
+    lam_range, second = ranges_within_bounds(model, vary, lam_range, second)  # names second's parameter if unknown
     lo, hi = lam_range
     cols = [_period_column(b) for b in diagram.branches]
     on_equilibria = old.kind == "equilibrium" and model.kind == "flow"
