@@ -17,7 +17,12 @@ period grows to ~70 between two Hopf points), and van der Pol's family from its 
 mu = 0 (a linear centre: the family is vertical there, and ends ``VERTICAL`` after a few steps; before,
 it ran to 2000 points with ~1300 false LPC points at every step).
 
-Usage: ``python analyses/bench/cycle_steps.py [--cases T2,T3,...] [--ds-max previous,default,0.4]``.
+With ``--control previous`` each value is also run under the step control of cycle branches before
+their turning control (a first step of a 200th of the range, growth by 1.5, no ``target_turn`` and no
+``bound_overshoot``; :data:`bifurc.run.cycles.CYCLE_TARGET_TURN`), and its special points compared.
+
+Usage: ``python analyses/bench/cycle_steps.py [--cases T2,T3,...] [--ds-max previous,default,0.4]
+[--control default,previous]``.
 """
 from __future__ import annotations
 
@@ -46,9 +51,25 @@ CASES = {
     "vanderpol-centre": ("vanderpol", "mu", (-1.0, 3.0), {"mu": -1.0}, run.CycleStart(from_hopf=True)),
 }
 
-def run_case(case: str, ds_max) -> dict:
-    """One case at one ``ds_max`` (None: the run layer's default; "previous": ``max(range / 25, 0.05)``):
-    points, flows, statuses, special points."""
+#: The run layer's step control of cycle branches before their turning control (``--control previous``).
+PREVIOUS_CONTROL = {"CYCLE_FIRST_STEP": None, "CYCLE_GROW": None, "CYCLE_TARGET_TURN": None,
+                    "CYCLE_BOUND_OVERSHOOT": None}
+
+
+def run_case(case: str, ds_max, control: str = "default") -> dict:
+    """One case at one ``ds_max`` (None: the run layer's default; "previous": ``max(range / 25, 0.05)``)
+    under ``control`` ("default", or "previous": :data:`PREVIOUS_CONTROL`): points, flows, statuses,
+    special points."""
+    from bifurc.run import cycles as run_cycles
+    if control == "previous":
+        saved = {k: getattr(run_cycles, k) for k in PREVIOUS_CONTROL}
+        for k, v in PREVIOUS_CONTROL.items():
+            setattr(run_cycles, k, v)
+        try:
+            return run_case(case, ds_max)
+        finally:
+            for k, v in saved.items():
+                setattr(run_cycles, k, v)
     flows.count_flows()
     model, vary, lam_range, params, start = CASES[case]
     if ds_max == "previous":
@@ -78,6 +99,8 @@ def main(argv=None):
     ap.add_argument("--cases", default=",".join(CASES), help=f"comma-separated, of {', '.join(CASES)}")
     ap.add_argument("--ds-max", default="previous,default",
                     help="comma-separated values, 'default' or 'previous' (the default before CYCLE_DS_MAX_MIN)")
+    ap.add_argument("--control", default="default",
+                    help="comma-separated, of 'default' and 'previous' (the step control before CYCLE_TARGET_TURN)")
     a = ap.parse_args(argv)
     values = []
     for v in a.ds_max.split(","):
@@ -85,23 +108,27 @@ def main(argv=None):
             values.append(None if v == "default" else v if v == "previous" else float(v))
         except ValueError:
             ap.error(f"--ds-max {v}: expected a number, 'default' or 'previous'")
+    controls = a.control.split(",")
+    bad = [c for c in controls if c not in ("default", "previous")]
+    if bad:
+        ap.error(f"--control {', '.join(bad)}: expected 'default' or 'previous'")
     cases = a.cases.split(",")
     bad = [c for c in cases if c not in CASES]
     if bad:
         ap.error(f"--cases {', '.join(bad)}: expected some of {', '.join(CASES)}")
-    print("| case | ds_max | points | plain + variational flows | wall s | statuses | special points |")
-    print("|---|---|---|---|---|---|---|")
+    print("| case | ds_max | control | points | plain + variational flows | wall s | statuses | special points |")
+    print("|---|---|---|---|---|---|---|---|")
     for case in cases:
         first = None
-        for v in values:
-            r = run_case(case, v)
+        for v, control in [(v, c) for v in values for c in controls]:
+            r = run_case(case, v, control)
             first = first or r
             mark = "" if same_specials(r["specials"], first["specials"]) else " DIFFERS"
             sp = ", ".join(f"{k} {lam:.10g}" for k, lam, _ in r["specials"][:8])
             if len(r["specials"]) > 8:
                 sp += f", ... ({len(r['specials'])})"
             st = "; ".join(f"{f}/{b}" if b else f for f, b in r["status"])
-            print(f"| {case} | {'default' if v is None else v} | {r['points']} | {r['flows']['flow']} + "
+            print(f"| {case} | {'default' if v is None else v} | {control} | {r['points']} | {r['flows']['flow']} + "
                   f"{r['flows']['flow_jacobian']} | {r['wall']:.2f} | {st} | {sp}{mark} |", flush=True)
 
 

@@ -245,6 +245,8 @@ class ContinuationOptions:
     interpolate_inside: bool = False
     polish_located: bool = False
     correct_on_bound: bool = False
+    target_turn: float | None = None
+    bound_overshoot: float | None = None
 
     def __post_init__(self):
         for name in ("interpolate_inside", "polish_located", "correct_on_bound"):
@@ -272,6 +274,16 @@ class ContinuationOptions:
         if not (self.lam_min < self.lam_max) or np.isnan(self.lam_min) or np.isnan(self.lam_max):
             raise ValueError(f"ContinuationOptions: lam_min = {self.lam_min!r}, lam_max = {self.lam_max!r}; "
                              "expected lam_min < lam_max")
+        if self.target_turn is not None and not (isinstance(self.target_turn, (int, float))
+                                                 and not isinstance(self.target_turn, bool)
+                                                 and 0 < self.target_turn <= math.pi):
+            raise ValueError(f"ContinuationOptions.target_turn = {self.target_turn!r}; expected None or an "
+                             "angle in (0, pi] (radians)")
+        if self.bound_overshoot is not None and not (isinstance(self.bound_overshoot, (int, float))
+                                                     and not isinstance(self.bound_overshoot, bool)
+                                                     and 1 < self.bound_overshoot < np.inf):
+            raise ValueError(f"ContinuationOptions.bound_overshoot = {self.bound_overshoot!r}; expected None "
+                             "or a finite number > 1")
         if not (self.grow >= 1 and np.isfinite(self.grow)):
             raise ValueError(f"ContinuationOptions.grow = {self.grow!r}; expected a finite number >= 1")
         if not (0 < self.shrink < 1):
@@ -560,6 +572,24 @@ class _Walker:
         cP = sum([a * b * v for a, b, v in zip(wl, P.tangent.tolist(), d)])
         cQ = sum([a * b * v for a, b, v in zip(wl, Q.tangent.tolist(), d)])
         return min(cP, cQ) / nd < self.cos_max_angle
+
+    def short_of_bound(self, lam, t_lam, h):
+        """``h``, at most ``bound_overshoot`` times the arclength to the bound of ``lam`` that the
+        tangent's ``t_lam`` (per unit arclength) heads for (and at least ``ds_min``)."""
+        o = self.o
+        bound = o.lam_max if t_lam > 0 else o.lam_min if t_lam < 0 else None
+        if bound is None or not np.isfinite(bound):
+            return h
+        to_bound = (bound - lam) / t_lam
+        if not to_bound >= 0:  # outside already (a start on the bound's far side): the step ends it
+            return h
+        return max(min(h, o.bound_overshoot * to_bound), o.ds_min)
+
+    def turn(self, P, Q):
+        """The angle (radians) between the unit tangents (weighted norm) at P and Q."""
+        wl = self.wl
+        c = sum([a * a * b * v for a, b, v in zip(wl, P.tangent.tolist(), Q.tangent.tolist())])
+        return math.acos(max(-1.0, min(1.0, c)))
 
     def valid(self, z):
         return self.p.domain_violation(z[:-1], z[-1])
@@ -908,6 +938,8 @@ class _Walker:
         P, TP, h, counts_ok = walk.points[-1], walk.TP, walk.h, walk.counts_ok
         before = walk.points[-2] if len(walk.points) > 1 else None  # see find_specials
         zP, tP = P.z, P.tangent
+        if o.bound_overshoot is not None:
+            h = self.short_of_bound(P.lam, float(tP[-1]), h)
         n_rec = len(walk.points)
         s = walk.s[-1]
         failed = False
@@ -940,7 +972,12 @@ class _Walker:
             if h > o.ds_min * (1 + 1e-12) and self.too_sharp(P, Q):
                 counters["rejected"] += 1
                 retried = True
-                h = max(h * 0.5, o.ds_min)
+                f = 0.5
+                if o.target_turn is not None:  # the length this step's own turning allows
+                    turn = self.turn(P, Q)
+                    if turn > 0:
+                        f = min(0.5, max(0.125, o.target_turn / turn))
+                h = max(h * f, o.ds_min)
                 continue
             if self.own_ends:
                 end = p.ends(P, Q)
@@ -1051,13 +1088,18 @@ class _Walker:
             walk.specials[:] = first + [sp for sp in walk.specials if sp.index >= n_rec - 1 and not any(
                 sp.kind == f.kind and abs(sp.lam - f.lam) <= 1e-8 * (1 + abs(f.lam)) for f in first)]
             return walk.end(BranchStatus.CLOSED, BranchStatus.CLOSED.message + f" after arclength {s:.6g}")
+        # the step's turning, on the footing both tangents were computed on (before adapt moves it)
+        turn = self.turn(P, Q) if o.target_turn is not None else 0.0
         if self.adapt(Q) and o.detect:
             TQ = self.tests(Q)  # borders/sections changed: test values on the new footing
         walk.TP = TQ
+        h_done = h
         if res.iterations <= o.easy_iterations and not (retried and o.hold_after_retry):
             h = min(h * o.grow, o.ds_max)
         elif res.iterations >= o.newton.max_iter - 2:
             h = max(h * o.shrink, o.ds_min)
+        if turn > 0:  # (target_turn) at most the length over which the branch turns by target_turn
+            h = max(min(h, max(o.target_turn / turn, 0.125) * h_done), o.ds_min)
         walk.h = h
         self.check_length(walk)
 

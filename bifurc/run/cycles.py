@@ -183,15 +183,45 @@ def _once_round(problem, orbit, method, options):
 CORRECT_ON_BOUND = True
 
 
+#: The step control of a branch of cycles (not of their curves in two parameters): the first step
+#: is :data:`CYCLE_FIRST_STEP` of ``ds_max`` (before: a 200th of the range, and eleven steps growing
+#: by 1.5 to reach ``ds_max`` on T2), steps grow by :data:`CYCLE_GROW` after an easy correction but
+#: at most to the length over which the last step's tangents turned by :data:`CYCLE_TARGET_TURN`
+#: radians (:class:`~bifurc.continuation.ContinuationOptions` ``target_turn``: near T3's fold the
+#: walk alternated between a step rejected as too sharp and the half that passed), and a step
+#: heading out of the range is at most :data:`CYCLE_BOUND_OVERSHOOT` of the arclength the tangent
+#: predicts to the bound (``bound_overshoot``: a long step out of T3's range converged to an orbit
+#: at gamma = 3.6, rejected only by the turning test). Measured on the ten branches of
+#: ``analyses/bench/cycle_steps.py`` (points, plain + variational flows): T2 17 -> 9 (60 + 32 ->
+#: 44 + 24), T3 24 -> 19 (128 + 45 -> 83 + 51), capsule k_e 22 -> 11, the 1:1 locked family 61 ->
+#: 52, tor 42 -> 24 (200 + 207 -> 151 + 169), Brusselator, Rossler, plp, FitzHugh-Nagumo's canard
+#: and van der Pol's centre within a few points of before; every special point the same to 1e-10.
+CYCLE_FIRST_STEP = 0.5
+CYCLE_GROW = 2.0
+CYCLE_TARGET_TURN = 0.2
+CYCLE_BOUND_OVERSHOOT = 1.25
+
+
 def cycle_engine_options(steps: Steps, lo, hi, *, curve: bool = False, **kw):
     """``steps.engine_options(lo, hi, cycle=True, **kw)`` with the step control of cycles: a step over
-    the range's bound ends on it (:data:`CORRECT_ON_BOUND`); ``curve``: a curve of cycles in two
-    parameters (its own default steps, no user points, no eigenvalue-count check)."""
+    the range's bound ends on it (:data:`CORRECT_ON_BOUND`); a branch's steps start at
+    :data:`CYCLE_FIRST_STEP` of ``ds_max`` unless ``steps.ds`` is given, and grow and shrink with the
+    branch's turning (:data:`CYCLE_GROW`, :data:`CYCLE_TARGET_TURN`, :data:`CYCLE_BOUND_OVERSHOOT`);
+    ``curve``: a curve of cycles in two parameters (its own default steps, no user points, no
+    eigenvalue-count check)."""
     kw.setdefault("correct_on_bound", CORRECT_ON_BOUND)
     if curve:
         kw.setdefault("user", False)
         kw.setdefault("check_counts", False)
-    return steps.engine_options(lo, hi, cycle=True, curve=curve, **kw)
+        return steps.engine_options(lo, hi, cycle=True, curve=curve, **kw)
+    if CYCLE_GROW is not None:  # (None, here and below: the engine's or Steps' own default)
+        kw.setdefault("grow", CYCLE_GROW)
+    kw.setdefault("target_turn", CYCLE_TARGET_TURN)
+    kw.setdefault("bound_overshoot", CYCLE_BOUND_OVERSHOOT)
+    o = steps.engine_options(lo, hi, cycle=True, **kw)
+    if steps.ds is not None or CYCLE_FIRST_STEP is None:
+        return o
+    return dataclasses.replace(o, ds=max(o.ds_max * CYCLE_FIRST_STEP, o.ds_min))
 
 
 def continue_cycles(model, vary: str, lam_range, *, params=None, start: CycleStart = CycleStart(),

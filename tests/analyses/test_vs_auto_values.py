@@ -45,7 +45,8 @@ def test_a_state_moved_along_its_orbit_is_on_it_and_one_moved_off_it_is_not(vs_a
     ("cycle_branch_resolve.py", ["T4"], "unknown task(s) T4: expected some of T2, T3"),
     ("cycle_corrector.py", ["T9"], "unknown task(s) T9: expected some of T2, T3"),
     ("eq_work.py", ["--tasks", "bogus"], "--tasks bogus: expected some of T1, T1'"),
-    ("cycle_steps.py", ["--ds-max", "bogus"], "--ds-max bogus: expected a number, 'default' or 'previous'")])
+    ("cycle_steps.py", ["--ds-max", "bogus"], "--ds-max bogus: expected a number, 'default' or 'previous'"),
+    ("cycle_steps.py", ["--control", "bogus"], "--control bogus: expected 'default' or 'previous'")])
 def test_bench_scripts_refuse_unknown_tasks(script, argv, said):
     """``python analyses/bench/cycle_branch_resolve.py --quick`` (the other scripts' smoke flag) ended with
     'KeyError: --quick' and a traceback (any argument was taken as a task name); ``cycle_corrector.py T9``

@@ -42,7 +42,8 @@ def test_subset_columns_equal_all_and_central_differences(system):
 @pytest.mark.skipif(not HAVE_HEYOKA, reason="heyoka not installed")
 def test_a_cycle_continuation_asks_one_variational_system(monkeypatch):
     """Every variational flow of the run (the start's Newton, the branch, its multipliers and special
-    points) is asked of the integrator with d/d eta_in only (index 0 of the capsule)."""
+    points: its NS point at eta_in = 5.748) is asked of the integrator with d/d eta_in only (index 0 of
+    the capsule)."""
     from bifurc.backends.heyoka_backend import HeyokaBackend
     from bifurc.run.cycles import continue_cycles
     from bifurc.run.options import CycleStart
@@ -53,7 +54,7 @@ def test_a_cycle_continuation_asks_one_variational_system(monkeypatch):
         asked.append(variational)
         return real(self, tol, events, variational)
     monkeypatch.setattr(HeyokaBackend, "_integrator", spy)
-    run = continue_cycles("capsule", "eta_in", (5.5, 5.6), params=P, start=CycleStart(from_integration=500))
+    run = continue_cycles("capsule", "eta_in", (5.5, 5.8), params=P, start=CycleStart(from_integration=500))
     assert len(run.diagram.branches[0]) > 2
     variational = {v for v in asked if v is not None}
     assert variational == {("params", (0,))}, variational

@@ -6,6 +6,8 @@ arclength, before, stopped 6e-15 to 4e-13 from it on these runs), and branches s
 Truth: the orbit solved alone at the bound's parameter value (single shooting from the end's orbit);
 FitzHugh-Nagumo's Hopf point in closed form; tor's special points at short steps.
 """
+import pytest
+
 from bifurc import run
 from bifurc.run import cycles as run_cycles
 
@@ -72,15 +74,28 @@ def test_the_canard_family_reaches_its_second_hopf_point_with_the_default_steps(
     assert len(br) < 1000
 
 
+def _tor_cycles(steps):
+    return run.continue_cycles("tor", "rn", (-0.7, -0.4), params={"rn": -0.6}, steps=steps, orbit_profiles=False,
+                               start=run.CycleStart(from_integration=1000, x0=[0.1, 0.1, 0.1])).branches[-1]
+
+
 def test_the_tor_demos_special_points_at_the_default_steps_are_those_of_short_steps():
     """AUTO's demo tor: PD, NS, LPC and the Hopf end within 0.03 of each other in rn; at the default
-    steps (CYCLE_DS_MAX_MIN) the same points to 1e-9 as at a fixed 0.05, in fewer points."""
-    def cycles(steps):
-        return run.continue_cycles("tor", "rn", (-0.7, -0.4), params={"rn": -0.6}, steps=steps,
-                                   start=run.CycleStart(from_integration=1000, x0=[0.1, 0.1, 0.1])).branches[-1]
-    short, default = cycles(run.Steps(ds_max=0.05)), cycles(run.Steps())
+    steps (CYCLE_DS_MAX_MIN) the same points to 1e-9 as at a fixed ds_max 0.04, in fewer points (at
+    0.05, see the next test)."""
+    cycles = _tor_cycles
+    short, default = cycles(run.Steps(ds_max=0.04)), cycles(run.Steps())
     kinds = sorted((sp.kind, sp.lam) for sp in short.special_points)
     got = sorted((sp.kind, sp.lam) for sp in default.special_points)
     assert [k for k, _ in got] == [k for k, _ in kinds] and {"PD", "NS", "LPC", "HB"} <= {k for k, _ in got}
     assert all(abs(a - b) < 1e-9 for (_, a), (_, b) in zip(got, kinds))
     assert len(default) < 0.7 * len(short)
+
+
+@pytest.mark.xfail(strict=True, reason="tor's family has a singular point of its shooting system at rn = -0.58703 "
+                   "(BP with a fold of the walk): some step sequences (ds_max 0.02 and 0.05 here, 0.03 before the "
+                   "turning control) reach it in short steps and walk the family back the way it came")
+def test_the_tor_family_is_not_walked_back_at_its_singular_point():
+    br = _tor_cycles(run.Steps(ds_max=0.05))
+    kinds = [sp.kind for sp in br.special_points]
+    assert "HB" in kinds and "BP" not in kinds, kinds
