@@ -41,9 +41,9 @@ def register(sub):
                         "--from a BT point (the homoclinic curve) (default: the first one found)")
     add_out_arg(p, "folder for the branch files (diagram.json, branch_<i>.json/.npz) and the PNGs")
     p.add_argument("--json", action="store_true", help="print one JSON document")
-    p.add_argument("--ds", type=positive_float, default=None, help="initial step (default: range/200; equilibria, fixed points and their curves: the largest step, shortened where its correction fails)")
+    p.add_argument("--ds", type=positive_float, default=None, help="initial step (default: range/200; equilibria, fixed points and their curves: the largest step, shortened where its correction fails; branches of cycles: half the largest step)")
     p.add_argument("--ds-max", dest="ds_max", type=positive_float, default=None,
-                   help="largest step (default: range/25; equilibria of a flow: range/10, their fold and Hopf curves (--second): a quarter of the second range; cycles: at least 0.2; curves of cycles: up to a quarter of the second range, at most 0.5)")
+                   help="largest step (default: range/25; equilibria of a flow: range/10, their fold and Hopf curves (--second): a quarter of the second range; cycles: at least 0.4; curves of cycles: up to a quarter of the second range, at most 0.5)")
     p.add_argument("--max-points", dest="max_points", type=positive_int, default=2000,
                    help="points per direction (default 2000)")
     p.add_argument("--at", action="append", type=parse_user_points, default=None, metavar="NAME=V1,V2,...",

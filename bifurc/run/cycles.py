@@ -192,7 +192,8 @@ CORRECT_ON_BOUND = True
 #: heading out of the range is at most :data:`CYCLE_BOUND_OVERSHOOT` of the arclength the tangent
 #: predicts to the bound (``bound_overshoot``: a long step out of T3's range converged to an orbit
 #: at gamma = 3.6, rejected only by the turning test). Measured on the ten branches of
-#: ``analyses/bench/cycle_steps.py`` (points, plain + variational flows): T2 17 -> 9 (60 + 32 ->
+#: ``analyses/bench/cycle_steps.py --control default,previous`` at ``ds_max`` 0.2 (points, plain +
+#: variational flows; at 0.4, :data:`~bifurc.run.options.CYCLE_DS_MAX_MIN`, fewer): T2 17 -> 9 (60 + 32 ->
 #: 44 + 24), T3 24 -> 19 (128 + 45 -> 83 + 51), capsule k_e 22 -> 11, the 1:1 locked family 61 ->
 #: 52, tor 42 -> 24 (200 + 207 -> 151 + 169), Brusselator, Rossler, plp, FitzHugh-Nagumo's canard
 #: and van der Pol's centre within a few points of before; every special point the same to 1e-10.

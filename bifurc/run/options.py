@@ -70,7 +70,12 @@ def _vector(name, v):
 #: the parameter) in 17 instead of 31 points (T2), 22 / 34, 61 / 152, 25 / 42, 42 / 75, and
 #: FitzHugh-Nagumo's canard branch reaches its second Hopf point in 858 points (at 0.05 it stopped
 #: at 2000, short of it); plp and Rossler (their range / 25 is 0.22 and 0.14) unchanged or fewer.
-CYCLE_DS_MAX_MIN = 0.2
+#: Under the turning control of cycle branches (:data:`bifurc.run.cycles.CYCLE_TARGET_TURN`, which
+#: shortens the steps where a branch bends) 0.4 instead of 0.2: the same special points in 6 instead
+#: of 9 points (T2), 19 / 19 (T3), 7 / 11, 40 / 52, 17 / 26, 19 / 34 (Rossler), 18 / 24 (tor), 127 /
+#: 218 (plp), 469 / 865 (FitzHugh-Nagumo, 23336 / 32510 flows); at 0.5 T2's and tor's variational
+#: flows grow (22 -> 29, 182 -> 295), and at 0.6 van der Pol's centre reports a BP it did not.
+CYCLE_DS_MAX_MIN = 0.4
 
 
 @dataclass(frozen=True)
@@ -82,7 +87,8 @@ class Steps:
     ds : float, optional
         Initial step (default ``(hi - lo) / 200``; equilibria, fixed points and their curves start
         at ``ds_max``, shortened where its correction fails,
-        :func:`bifurc.run.equilibria.engine_options`).
+        :func:`bifurc.run.equilibria.engine_options`; branches of cycles at half of it,
+        :func:`bifurc.run.cycles.cycle_engine_options`).
     ds_max : float, optional
         Largest step (default ``(hi - lo) / 25``; for branches of cycles at least
         :data:`CYCLE_DS_MAX_MIN`, since their arclength is dominated by the period and the states
