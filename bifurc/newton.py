@@ -17,6 +17,7 @@ import numpy as np
 from . import small_linalg
 from .errors import IntegrationError
 from .results import Status
+from ._checks import is_integer
 
 __all__ = ["newton", "newton_rows", "NewtonOptions", "NewtonResult", "NewtonStatus"]
 
@@ -64,9 +65,9 @@ class NewtonOptions:
             v = getattr(self, name)
             if not (v > 0 and np.isfinite(v)):
                 raise ValueError(f"NewtonOptions.{name} = {v!r}; expected a positive finite number")
-        if not (isinstance(self.max_iter, int) and self.max_iter >= 1):
+        if not (is_integer(self.max_iter) and self.max_iter >= 1):
             raise ValueError(f"NewtonOptions.max_iter = {self.max_iter!r}; expected an integer >= 1")
-        if not (isinstance(self.max_halvings, int) and self.max_halvings >= 0):
+        if not (is_integer(self.max_halvings) and self.max_halvings >= 0):
             raise ValueError(f"NewtonOptions.max_halvings = {self.max_halvings!r}; expected an integer >= 0")
 
 

@@ -26,6 +26,7 @@ import numpy as np
 
 from ..errors import IntegrationError
 from ..results import Status
+from .._checks import is_integer
 
 __all__ = ["Backend", "Event", "Trajectory", "EventRecord", "FlowSecond", "time_span",
            "SECOND_ORDER_BACKENDS"]
@@ -382,7 +383,7 @@ class Backend:
                     raise ValueError(f"params = {params!r}: {i!r} is not a parameter of model "
                                      f"{self.model.name!r}; expected one of {', '.join(names)}")
                 i = names.index(i)
-            elif not (isinstance(i, (int, np.integer)) and not isinstance(i, bool) and 0 <= i < m):
+            elif not (is_integer(i) and 0 <= i < m):
                 raise ValueError(f"params = {params!r}: {i!r} is no parameter index of model "
                                  f"{self.model.name!r}; expected indices in 0..{m - 1} or names")
             idx.append(int(i))

@@ -23,6 +23,7 @@ import numpy as np
 from .heyoka_backend import HAVE_HEYOKA
 from .registry import get_backend
 from .scipy_backend import SCIPY_METHODS
+from .._checks import is_integer
 
 __all__ = ["IntegratorOptions", "resolve_method"]
 
@@ -130,7 +131,7 @@ class IntegratorOptions:
             if v is not None and not (isinstance(v, (int, float, np.integer, np.floating))
                                       and not isinstance(v, bool) and v > 0 and math.isfinite(v)):
                 raise ValueError(f"IntegratorOptions.{name} = {v!r}; expected a positive finite number or None")
-        if self.max_steps is not None and not (isinstance(self.max_steps, (int, np.integer))
+        if self.max_steps is not None and not (is_integer(self.max_steps)
                                                and not isinstance(self.max_steps, bool) and self.max_steps >= 1):
             raise ValueError(f"IntegratorOptions.max_steps = {self.max_steps!r}; expected an integer >= 1 or None")
         if self.method is not None and not isinstance(self.method, str):

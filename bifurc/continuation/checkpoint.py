@@ -55,6 +55,7 @@ import numpy as np
 
 from ..errors import BifurcError
 from .state import ContinuationState, plain, state_from_data, state_to_data
+from .._checks import is_integer
 
 __all__ = ["CheckpointOptions", "CheckpointMismatch", "FORMAT_VERSION", "fingerprint", "save_checkpoint",
            "load_checkpoint"]
@@ -86,7 +87,7 @@ class CheckpointOptions:
         if not isinstance(self.path, (str, os.PathLike)) or not str(self.path):
             raise ValueError(f"CheckpointOptions.path = {self.path!r}; expected a file path")
         object.__setattr__(self, "path", str(self.path))
-        if not (isinstance(self.every, int) and not isinstance(self.every, bool) and self.every >= 1):
+        if not (is_integer(self.every) and self.every >= 1):
             raise ValueError(f"CheckpointOptions.every = {self.every!r}; expected an integer >= 1")
         if not isinstance(self.resume, bool):
             raise ValueError(f"CheckpointOptions.resume = {self.resume!r}; expected True or False")

@@ -67,6 +67,7 @@ from .problem import PointData, ZeroProblem
 from .range_end import point_on_range_end
 from .state import ContinuationState, Walk
 from .tests import bp_test, counts_explained, locate_zero, lp_test
+from .._checks import is_integer, is_real
 
 __all__ = ["continuation", "start", "step", "result", "PALC", "ContinuationOptions", "CheckpointOptions", "UserPoint",
            "correct", "branch_point_directions", "switch_branch", "start_walk", "merge_branches"]
@@ -254,7 +255,7 @@ class ContinuationOptions:
                 raise ValueError(f"ContinuationOptions.{name} = {getattr(self, name)!r}; expected True or False")
         if not isinstance(self.hold_after_retry, bool):
             raise ValueError(f"ContinuationOptions.hold_after_retry = {self.hold_after_retry!r}; expected True or False")
-        if not (self.corrector_halvings is None or (isinstance(self.corrector_halvings, int)
+        if not (self.corrector_halvings is None or (is_integer(self.corrector_halvings)
                                                     and self.corrector_halvings >= 0)):
             raise ValueError(f"ContinuationOptions.corrector_halvings = {self.corrector_halvings!r}; "
                              "expected None or an integer >= 0")
@@ -262,24 +263,24 @@ class ContinuationOptions:
             raise ValueError(f"ContinuationOptions.user_points = {self.user_points!r}; expected a tuple of UserPoint")
         for name in ("ds", "ds_min", "ds_max", "locate_tol", "max_angle"):
             v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and v > 0 and np.isfinite(v)):
+            if not (is_real(v) and v > 0 and np.isfinite(v)):
                 raise ValueError(f"ContinuationOptions.{name} = {v!r}; expected a positive finite number")
         if not self.ds_min <= self.ds <= self.ds_max:
             raise ValueError(f"ContinuationOptions: ds = {self.ds!r} must lie in "
                              f"[ds_min, ds_max] = [{self.ds_min!r}, {self.ds_max!r}]")
-        if not (isinstance(self.max_points, int) and self.max_points >= 1):
+        if not (is_integer(self.max_points) and self.max_points >= 1):
             raise ValueError(f"ContinuationOptions.max_points = {self.max_points!r}; expected an integer >= 1")
         if self.direction not in (1, -1, 0):
             raise ValueError(f"ContinuationOptions.direction = {self.direction!r}; expected 1, -1 or 0 (both)")
         if not (self.lam_min < self.lam_max) or np.isnan(self.lam_min) or np.isnan(self.lam_max):
             raise ValueError(f"ContinuationOptions: lam_min = {self.lam_min!r}, lam_max = {self.lam_max!r}; "
                              "expected lam_min < lam_max")
-        if self.target_turn is not None and not (isinstance(self.target_turn, (int, float))
+        if self.target_turn is not None and not (is_real(self.target_turn)
                                                  and not isinstance(self.target_turn, bool)
                                                  and 0 < self.target_turn <= math.pi):
             raise ValueError(f"ContinuationOptions.target_turn = {self.target_turn!r}; expected None or an "
                              "angle in (0, pi] (radians)")
-        if self.bound_overshoot is not None and not (isinstance(self.bound_overshoot, (int, float))
+        if self.bound_overshoot is not None and not (is_real(self.bound_overshoot)
                                                      and not isinstance(self.bound_overshoot, bool)
                                                      and 1 < self.bound_overshoot < np.inf):
             raise ValueError(f"ContinuationOptions.bound_overshoot = {self.bound_overshoot!r}; expected None "
@@ -288,7 +289,7 @@ class ContinuationOptions:
             raise ValueError(f"ContinuationOptions.grow = {self.grow!r}; expected a finite number >= 1")
         if not (0 < self.shrink < 1):
             raise ValueError(f"ContinuationOptions.shrink = {self.shrink!r}; expected a number in (0, 1)")
-        if not (isinstance(self.easy_iterations, int) and self.easy_iterations >= 1):
+        if not (is_integer(self.easy_iterations) and self.easy_iterations >= 1):
             raise ValueError(f"ContinuationOptions.easy_iterations = {self.easy_iterations!r}; "
                              "expected an integer >= 1")
         if not isinstance(self.newton, NewtonOptions):

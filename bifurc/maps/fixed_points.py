@@ -35,6 +35,7 @@ from ..newton import NewtonOptions, NewtonResult, newton
 from ..angles import Winding, same_point
 from ..results import Status
 from .iterate import _check_map, map_jacobian_product
+from .._checks import is_integer
 
 __all__ = ["MapFixedPoint", "map_fixed_point", "map_multipliers", "MapFixedPointProblem",
            "map_return_map_fixed_points", "same_point"]
@@ -123,7 +124,7 @@ def map_fixed_point(model, x0, params=None, period: int = 1, winding=None,
     """
     model = load_model(model)
     _check_map(model)
-    if not (isinstance(period, (int, np.integer)) and period >= 1):
+    if not (is_integer(period) and period >= 1):
         raise ValueError(f"period = {period!r}; expected an integer >= 1")
     p = model.param_vector(params)
     x0 = np.asarray(x0, float)
@@ -189,7 +190,7 @@ class MapFixedPointProblem(spectrum.MultiplierStability, ZeroProblem):
     def __init__(self, model, param, params=None, x0=None, period: int = 1, winding=None):
         self.model = load_model(model)
         _check_map(self.model)
-        if not (isinstance(period, (int, np.integer)) and period >= 1):
+        if not (is_integer(period) and period >= 1):
             raise ValueError(f"period = {period!r}; expected an integer >= 1")
         self.period = int(period)
         self.ip = self.model.param_index(param)

@@ -12,6 +12,7 @@ import numpy as np
 
 from ..model import load_model
 from ..results import Status
+from .._checks import is_integer
 
 __all__ = ["MapOrbit", "iterate_map", "map_jacobian_product", "map_return_map"]
 
@@ -76,7 +77,7 @@ def iterate_map(model, x0=None, n=100, params=None, transient=0) -> MapOrbit:
     model = load_model(model)
     _check_map(model)
     for name, v in (("n", n), ("transient", transient)):
-        if not (isinstance(v, (int, np.integer)) and v >= 0):
+        if not (is_integer(v) and v >= 0):
             raise ValueError(f"{name} = {v!r}; expected an integer >= 0")
     p = model.param_vector(params)
     x = model.x0 if x0 is None else np.asarray(x0, float)
@@ -166,7 +167,7 @@ def map_return_map(model, coord, x0=None, n=100, params=None, transient=0, lo=No
     model = load_model(model)
     _check_map(model)
     lo = check_lo(lo)
-    if not (isinstance(n, (int, np.integer)) and n >= 1):
+    if not (is_integer(n) and n >= 1):
         raise ValueError(f"n = {n!r}; expected an integer >= 1")
     orb = iterate_map(model, x0, n - 1, params, transient=transient)
     v, u, period, lo = coordinate_values(model, coord, orb.x, params, lo)

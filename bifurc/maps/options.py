@@ -10,10 +10,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import numpy as np
 
 from ..backends.options import IntegratorOptions
 from ..backends.search import ChunkPolicy
+from .._checks import is_integer
 
 __all__ = ["IntegratorOptions", "ReturnMapOptions", "PoincareOptions", "MAX_TRAJECTORIES"]
 
@@ -80,15 +80,15 @@ class ReturnMapOptions:
     integrator: IntegratorOptions = field(default_factory=IntegratorOptions)
 
     def __post_init__(self):
-        if not (isinstance(self.trajectories, (int, np.integer)) and 1 <= self.trajectories <= MAX_TRAJECTORIES):
+        if not (is_integer(self.trajectories) and 1 <= self.trajectories <= MAX_TRAJECTORIES):
             raise ValueError(f"ReturnMapOptions.trajectories = {self.trajectories!r}; expected an integer "
                              f"from 1 to {MAX_TRAJECTORIES}")
-        if not (isinstance(self.workers, (int, np.integer)) and 1 <= self.workers <= self.trajectories):
+        if not (is_integer(self.workers) and 1 <= self.workers <= self.trajectories):
             raise ValueError(f"ReturnMapOptions.workers = {self.workers!r}; expected an integer from 1 to "
                              f"trajectories = {self.trajectories}")
         if not (self.spread > 0 and math.isfinite(self.spread)):
             raise ValueError(f"ReturnMapOptions.spread = {self.spread!r}; expected a positive finite number")
-        if not (isinstance(self.n, (int, np.integer)) and self.n >= 1):
+        if not (is_integer(self.n) and self.n >= 1):
             raise ValueError(f"ReturnMapOptions.n = {self.n!r}; expected an integer >= 1")
         if not (self.transient >= 0 and math.isfinite(self.transient)):
             raise ValueError(f"ReturnMapOptions.transient = {self.transient!r}; expected a finite number >= 0")

@@ -31,6 +31,7 @@ from .options import IntegratorOptions, PoincareOptions, ReturnMapOptions
 from .return_maps import (ReturnMap, check_lo, coordinate_function, coordinate_values, diagonal_candidates,
                           make_return_map, return_map, wrap)
 from .sections import SectionFunctions, parse_section
+from .._checks import is_integer
 
 __all__ = ["PoincareMap", "PoincareImage", "NoReturnError",
            # re-exported from their new homes
@@ -153,7 +154,7 @@ class PoincareMap:
 
     def iterate(self, x0, k=1, jacobian=False):
         """``k`` applications of ``P``: list of :class:`PoincareImage` and ``D(P^k)`` (or None)."""
-        if not (isinstance(k, (int, np.integer)) and k >= 1):
+        if not (is_integer(k) and k >= 1):
             raise ValueError(f"k = {k!r}; expected an integer >= 1")
         imgs, x = [], np.asarray(x0, float)
         D = np.eye(self.model.n_states) if jacobian else None

@@ -24,6 +24,7 @@ from ..newton import NewtonOptions, newton
 from .poincare import PoincareMap
 from .return_maps import diagonal_candidates
 from ..results import Status
+from .._checks import is_integer
 
 __all__ = ["PoincareFixedPoint", "poincare_fixed_point", "SectionChart"]
 
@@ -135,7 +136,7 @@ def poincare_fixed_point(pmap: PoincareMap, x0, period: int = 1, winding=None,
         ``status != "converged"`` with a message when Newton fails or the
         trajectory cannot be continued (no numbers from a failed run are kept).
     """
-    if not (isinstance(period, (int, np.integer)) and period >= 1):
+    if not (is_integer(period) and period >= 1):
         raise ValueError(f"period = {period!r}; expected an integer >= 1")
     model = pmap.model
     n = model.n_states

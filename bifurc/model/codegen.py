@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from .._cache import cache_dir  # its home: bifurc._cache (no numpy), for the CLI's start
+from .._checks import is_integer
 
 # sympy is imported where code is generated, not here: loading cached code needs no sympy.
 
@@ -285,7 +286,7 @@ class NumericModel:
         """
         n, m = self.model.n_states, self.model.n_params
         for i in (i1, i2):
-            if not (isinstance(i, (int, np.integer)) and 0 <= i < m):
+            if not (is_integer(i) and 0 <= i < m):
                 raise ValueError(f"parameter index {i!r}; expected an integer in [0, {m})")
         group = f"mixed_{int(i1)}_{int(i2)}"
         if group not in self._mods:
@@ -319,7 +320,7 @@ class NumericModel:
         else:
             i1, i2 = columns
             for i in (i1, i2):
-                if not (isinstance(i, (int, np.integer)) and 0 <= i < m):
+                if not (is_integer(i) and 0 <= i < m):
                     raise ValueError(f"parameter index {i!r}; expected an integer in [0, {m})")
             group = f"fused_{int(i1)}_{int(i2)}"
         if group not in self._mods:

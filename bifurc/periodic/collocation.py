@@ -29,6 +29,7 @@ from ..continuation import PALC, Branch, BranchStatus, ContinuationOptions, Poin
 from ..continuation.engine import result, start_walk, step
 from ..continuation.problem import basic_violation
 from ..errors import IntegrationError
+from .._checks import is_integer
 
 __all__ = ["CollocationMesh", "CollocationCycleProblem", "collocation_from_orbit", "solve_collocation",
            "adapt_mesh", "continue_cycle_collocation"]
@@ -58,12 +59,12 @@ class CollocationMesh:
         t = np.asarray(self.tau, float)
         if t.ndim != 1 or len(t) < 2 or t[0] != 0.0 or t[-1] != 1.0 or np.any(np.diff(t) <= 0):
             raise ValueError(f"CollocationMesh.tau = {self.tau!r}; expected increasing values from 0 to 1")
-        if not (isinstance(self.m, (int, np.integer)) and 1 <= self.m <= 7):
+        if not (is_integer(self.m) and 1 <= self.m <= 7):
             raise ValueError(f"CollocationMesh.m = {self.m!r}; expected an integer from 1 to 7")
 
     @classmethod
     def uniform(cls, N: int, m: int = 4) -> "CollocationMesh":
-        if isinstance(N, bool) or not isinstance(N, (int, np.integer)) or N < 1:
+        if not is_integer(N) or N < 1:
             raise ValueError(f"N = {N!r}; expected a whole number of intervals >= 1")
         return cls(tuple(np.linspace(0.0, 1.0, int(N) + 1)), m)
 

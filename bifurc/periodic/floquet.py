@@ -38,6 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import small_linalg
+from .._checks import is_integer
 
 __all__ = ["FloquetResult", "multipliers", "multipliers_from_monodromy", "orbit_factors"]
 
@@ -320,7 +321,7 @@ def orbit_factors(problem, x0, period, segments: int = 8, **tol):
     points : ndarray (segments + 1, n)
         States at the slice ends (``points[-1]`` should equal ``x0 + shift``).
     """
-    if not (isinstance(segments, (int, np.integer)) and segments >= 1):
+    if not (is_integer(segments) and segments >= 1):
         raise ValueError(f"segments = {segments!r}; expected an integer >= 1")
     be = problem.get_backend()
     h = float(period) / segments

@@ -42,6 +42,7 @@ import numpy as np
 from ..continuation.branch import BranchStatus
 from ..newton import NewtonOptions, newton
 from .roundoff import parameter_resolution
+from .._checks import is_integer
 
 __all__ = ["HomoclinicOptions", "HomoclinicEnd", "homoclinic_end", "mark_homoclinic_ends", "fit_period_law"]
 
@@ -68,11 +69,11 @@ class HomoclinicOptions:
     samples: int = 4001
 
     def __post_init__(self):
-        if not (isinstance(self.tail, (int, np.integer)) and self.tail >= 5):
+        if not (is_integer(self.tail) and self.tail >= 5):
             raise ValueError(f"HomoclinicOptions.tail = {self.tail!r}; expected an integer >= 5")
         if not (np.isfinite(self.growth) and self.growth > 1):
             raise ValueError(f"HomoclinicOptions.growth = {self.growth!r}; expected a number > 1")
-        if not (isinstance(self.samples, (int, np.integer)) and self.samples >= 100):
+        if not (is_integer(self.samples) and self.samples >= 100):
             raise ValueError(f"HomoclinicOptions.samples = {self.samples!r}; expected an integer >= 100")
 
 

@@ -30,6 +30,7 @@ from ..continuation.checkpoint import load_checkpoint, save_checkpoint
 from ..continuation.engine import merge_branches, result, start_walk, step
 from ..errors import IntegrationError, StartFailed
 from .cycles import PeriodicOrbit
+from .._checks import is_integer
 
 __all__ = ["SegmentPolicy", "segments_for", "remesh", "continue_cycle_adaptive"]
 
@@ -61,9 +62,9 @@ class SegmentPolicy:
         if not (np.isfinite(self.target_growth) and 1 < self.target_growth <= self.max_growth):
             raise ValueError(f"SegmentPolicy.target_growth = {self.target_growth!r}; expected a number in "
                              f"(1, max_growth = {self.max_growth}]")
-        if not (isinstance(self.max_segments, (int, np.integer)) and self.max_segments >= 1):
+        if not (is_integer(self.max_segments) and self.max_segments >= 1):
             raise ValueError(f"SegmentPolicy.max_segments = {self.max_segments!r}; expected an integer >= 1")
-        if not (isinstance(self.retries, (int, np.integer)) and self.retries >= 0):
+        if not (is_integer(self.retries) and self.retries >= 0):
             raise ValueError(f"SegmentPolicy.retries = {self.retries!r}; expected an integer >= 0")
 
 

@@ -34,6 +34,7 @@ from .cycles import CycleGuess, CycleProblem, PeriodicOrbit
 from ..results import Status
 from .floquet import multipliers as periodic_qr, orbit_factors
 from .roundoff import residual_noise
+from .._checks import is_integer
 
 __all__ = ["SingleShooting", "MultipleShooting", "ShootingOptions", "ShootingSystem", "solve_cycle"]
 
@@ -64,7 +65,7 @@ class MultipleShooting:
     segments: int = 8
 
     def __post_init__(self):
-        if not (isinstance(self.segments, (int, np.integer)) and self.segments >= 2):
+        if not (is_integer(self.segments) and self.segments >= 2):
             raise ValueError(f"MultipleShooting.segments = {self.segments!r}; expected an integer >= 2")
 
     @property
@@ -101,7 +102,7 @@ class ShootingOptions:
         if not isinstance(self.newton, NewtonOptions):
             raise ValueError(f"ShootingOptions.newton = {self.newton!r}; expected a NewtonOptions")
         object.__setattr__(self, "integrator", IntegratorOptions.coerce(self.integrator, "ShootingOptions.integrator"))
-        if not (isinstance(self.floquet_segments, (int, np.integer)) and self.floquet_segments >= 1):
+        if not (is_integer(self.floquet_segments) and self.floquet_segments >= 1):
             raise ValueError(f"ShootingOptions.floquet_segments = {self.floquet_segments!r}; "
                              "expected an integer >= 1")
         if not (self.collapse_tol > 0 and np.isfinite(self.collapse_tol)):

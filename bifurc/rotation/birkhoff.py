@@ -57,6 +57,7 @@ from ..angles import expected_angle
 from ..errors import IntegrationError
 from ..model import load_model
 from ..results import Status
+from .._checks import is_integer
 
 __all__ = ["AverageOptions", "Frequencies", "frequencies", "weight", "weight_integral",
            "weighted_average", "mean_frequencies", "section_name", "crossing_times", "ESTIMATORS"]
@@ -133,7 +134,7 @@ class AverageOptions:
             raise ValueError(f"AverageOptions.estimator = {self.estimator!r}; expected one of {ESTIMATORS}")
         if not (np.isfinite(self.tol) and self.tol > 0):
             raise ValueError(f"AverageOptions.tol = {self.tol!r}; expected a positive finite number")
-        if not (isinstance(self.max_steps, (int, np.integer)) and self.max_steps >= 1):
+        if not (is_integer(self.max_steps) and self.max_steps >= 1):
             raise ValueError(f"AverageOptions.max_steps = {self.max_steps!r}; expected an integer >= 1")
 
     @classmethod

@@ -50,6 +50,7 @@ import numpy as np
 
 from ..model import load_model
 from .birkhoff import AverageOptions, Frequencies, crossing_times, frequencies, section_name
+from .._checks import is_integer
 
 __all__ = ["RotationOptions", "RotationResult", "rotation", "simplest_fraction", "name_ratio",
            "locked_orbit", "STATUSES"]
@@ -148,7 +149,7 @@ class RotationOptions:
     def __post_init__(self):
         if not isinstance(self.average, AverageOptions):
             raise ValueError(f"RotationOptions.average = {self.average!r}; expected an AverageOptions")
-        if not (isinstance(self.max_q, (int, np.integer)) and self.max_q >= 1):
+        if not (is_integer(self.max_q) and self.max_q >= 1):
             raise ValueError(f"RotationOptions.max_q = {self.max_q!r}; expected an integer >= 1")
         for name in ("sigma", "qp_tol", "stable_tol"):
             v = getattr(self, name)

@@ -42,6 +42,7 @@ import numpy as np
 from ..model import load_model
 from ..results import Status
 from .locking import RotationOptions, RotationResult, rotation
+from .._checks import is_integer
 
 __all__ = ["StaircaseOptions", "Staircase", "Sample", "Plateau", "staircase", "rho_of", "locate_edges"]
 
@@ -86,7 +87,7 @@ class StaircaseOptions:
             raise ValueError(f"StaircaseOptions.rotation = {self.rotation!r}; expected a RotationOptions")
         for name, low in (("samples", 2), ("max_samples", 2), ("bisections", 0)):
             v = getattr(self, name)
-            if not (isinstance(v, (int, np.integer)) and v >= low):
+            if not (is_integer(v) and v >= low):
                 raise ValueError(f"StaircaseOptions.{name} = {v!r}; expected an integer >= {low}")
         for name in ("min_width", "refine_tol"):
             v = getattr(self, name)

@@ -44,6 +44,7 @@ from ..model import load_model
 from .edge_curve import FoldCurve
 from .edge_ends import cusps, end_doc, is_singular, orbit_singularity
 from .staircase import Plateau, StaircaseOptions, staircase
+from .._checks import is_integer
 
 __all__ = ["TongueOptions", "Tongue", "TongueMap", "tongues", "farey_tree", "map_fold_curve", "FoldCurve",
            "split_curve", "meet_fold_edges"]
@@ -135,9 +136,9 @@ class TongueOptions:
             raise ValueError(f"TongueOptions.staircase = {self.staircase!r}; expected a StaircaseOptions")
         if self.gradient not in ("auto", "exact", "fd"):
             raise ValueError(f"TongueOptions.gradient = {self.gradient!r}; expected 'auto', 'exact' or 'fd'")
-        if not (isinstance(self.past_cusp, (int, np.integer)) and self.past_cusp >= 1):
+        if not (is_integer(self.past_cusp) and self.past_cusp >= 1):
             raise ValueError(f"TongueOptions.past_cusp = {self.past_cusp!r}; expected an integer >= 1")
-        if not (isinstance(self.max_points, (int, np.integer)) and self.max_points >= 2):
+        if not (is_integer(self.max_points) and self.max_points >= 2):
             raise ValueError(f"TongueOptions.max_points = {self.max_points!r}; expected an integer >= 2")
         for name in ("step", "close_tol", "min_step"):
             v = getattr(self, name)

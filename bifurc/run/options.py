@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from .._checks import is_integer
 
 __all__ = ["Steps", "SecondParameter", "EquilibriumStart", "CycleStart", "options_from", "check_range",
            "EQUILIBRIUM_CURVES", "CYCLE_CURVES", "MAP_CURVES"]
@@ -118,7 +119,7 @@ class Steps:
         if self.ds is not None and self.ds_max is not None and self.ds > self.ds_max:
             raise ValueError(f"ds = {self.ds!r} (--ds) exceeds ds_max = {self.ds_max!r} (--ds-max); expected "
                              "ds <= ds_max")
-        if not (isinstance(self.max_points, (int, np.integer)) and self.max_points >= 1):
+        if not (is_integer(self.max_points) and self.max_points >= 1):
             raise ValueError(f"max_points = {self.max_points!r}: expected an integer >= 1")
         from ..continuation import UserPoint
         for field_name in ("at", "stop_at"):
@@ -271,7 +272,7 @@ class CycleStart:
         # and --segments 1000000 ended in a 29 TiB allocation's traceback
         from ..periodic.segments import SegmentPolicy
         most = SegmentPolicy().max_segments
-        if not (isinstance(self.segments, (int, np.integer)) and 1 <= self.segments <= most):
+        if not (is_integer(self.segments) and 1 <= self.segments <= most):
             raise ValueError(f"segments = {self.segments!r} (--segments): expected an integer from 1 to {most} "
                              "(SegmentPolicy.max_segments)")
         object.__setattr__(self, "guess", _vector("guess", self.guess))

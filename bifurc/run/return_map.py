@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .common import model_of, params_of, state_vector
+from .._checks import is_integer
 
 __all__ = ["ReturnMapRun", "compute_return_map", "save_return_map", "orbit_groups", "minimal_period", "map_graph"]
 
@@ -109,7 +110,7 @@ def compute_return_map(model, coord: str, *, params=None, section=None, x0=None,
     x0 = None if x0 is None else state_vector(model, x0, "--x0")
     if n < 2:
         raise ValueError(f"--n {n}: expected at least 2 crossings (one pair)")
-    if not (isinstance(period, (int, np.integer)) and period >= 1):
+    if not (is_integer(period) and period >= 1):
         raise ValueError(f"--period {period}: expected an integer >= 1")
     t0 = time.perf_counter()
     if model.kind == "map":

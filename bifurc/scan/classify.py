@@ -40,6 +40,7 @@ from ..backends import get_backend
 from ..errors import IntegrationError, ModelError
 from ..model import load_model
 from .lyapunov import LyapunovOptions, lyapunov_spectrum
+from .._checks import is_integer, is_real
 
 __all__ = ["KINDS", "ClassifyOptions", "Attractor", "Classification", "classify", "classify_one"]
 
@@ -108,11 +109,11 @@ class ClassifyOptions:
         for name in ("transient", "T", "qp_tol", "eq_tol", "lyapunov_T", "lyapunov_dt", "chaos_floor", "tol",
                      "periodic_tol"):
             v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+            if not (is_real(v) and math.isfinite(v) and v >= 0):
                 raise ValueError(f"ClassifyOptions.{name} = {v!r}; expected a finite number >= 0")
         if self.T <= 0:
             raise ValueError(f"ClassifyOptions.T = {self.T!r}; expected a positive number")
-        if not (isinstance(self.max_q, int) and self.max_q >= 1):
+        if not (is_integer(self.max_q) and self.max_q >= 1):
             raise ValueError(f"ClassifyOptions.max_q = {self.max_q!r}; expected an integer >= 1")
         if not isinstance(self.reuse, bool):
             raise ValueError(f"ClassifyOptions.reuse = {self.reuse!r}; expected True or False")

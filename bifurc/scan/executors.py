@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import logging
 import os
+from .._checks import is_integer
 
 __all__ = ["Executor", "SerialExecutor", "ProcessExecutor", "DaskExecutor", "make_executor", "EXECUTORS"]
 
@@ -111,7 +112,7 @@ class ProcessExecutor(Executor):
             n = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
         else:
             n = workers
-        if not (isinstance(n, int) and n >= 1):
+        if not (is_integer(n) and n >= 1):
             raise ValueError(f"workers = {workers!r}; expected an integer >= 1")
         self.workers = n
         self._pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn"),
@@ -161,7 +162,7 @@ class DaskExecutor(Executor):
                 raise ValueError(f"scheduler = {scheduler!r}: no dask scheduler answered there ({exc})") from None
         else:
             n = 1 if workers is None else workers
-            if not (isinstance(n, int) and n >= 1):
+            if not (is_integer(n) and n >= 1):
                 raise ValueError(f"workers = {workers!r}; expected an integer >= 1")
             self._cluster = LocalCluster(n_workers=n if processes else 1, threads_per_worker=1,
                                          processes=processes, dashboard_address=None,

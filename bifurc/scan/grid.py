@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from .._checks import is_integer
 
 __all__ = ["Lattice", "lattice_for", "coarse_points", "refine", "leaf_cells", "disagreeing_edges"]
 
@@ -70,9 +71,9 @@ def lattice_for(x_range, y_range, resolution: int, coarse: int = 5) -> Lattice:
     for name, r in (("x_range", x_range), ("y_range", y_range)):
         if not (len(r) == 2 and all(math.isfinite(float(v)) for v in r) and float(r[0]) < float(r[1])):
             raise ValueError(f"{name} = {r!r}; expected two finite numbers A < B")
-    if not (isinstance(resolution, int) and resolution >= 2):
+    if not (is_integer(resolution) and resolution >= 2):
         raise ValueError(f"resolution = {resolution!r}; expected an integer >= 2")
-    if not (isinstance(coarse, int) and 2 <= coarse <= resolution):
+    if not (is_integer(coarse) and 2 <= coarse <= resolution):
         raise ValueError(f"coarse = {coarse!r}; expected an integer with 2 <= coarse <= resolution = {resolution}")
     levels = max(0, math.ceil(math.log2((resolution - 1) / (coarse - 1)) - 1e-12))
     return Lattice((float(x_range[0]), float(x_range[1])), (float(y_range[0]), float(y_range[1])), coarse, levels)

@@ -21,6 +21,7 @@ import numpy as np
 from ..backends import get_backend
 from ..errors import IntegrationError
 from ..model import load_model
+from .._checks import is_integer, is_real
 
 __all__ = ["LyapunovOptions", "LyapunovResult", "lyapunov_spectrum", "MAX_MERGE"]
 
@@ -68,15 +69,15 @@ class LyapunovOptions:
     def __post_init__(self):
         for name in ("T", "dt", "tol"):
             v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            if not (is_real(v) and math.isfinite(v) and v > 0):
                 raise ValueError(f"LyapunovOptions.{name} = {v!r}; expected a positive finite number")
         if not (math.isfinite(self.transient) and self.transient >= 0):
             raise ValueError(f"LyapunovOptions.transient = {self.transient!r}; expected a finite number >= 0")
         if self.dt > self.T / 4:
             raise ValueError(f"LyapunovOptions.dt = {self.dt!r}; expected at most T/4 = {self.T / 4:g}")
-        if not (isinstance(self.spread, (int, float)) and math.isfinite(self.spread) and self.spread >= 1):
+        if not (is_real(self.spread) and math.isfinite(self.spread) and self.spread >= 1):
             raise ValueError(f"LyapunovOptions.spread = {self.spread!r}; expected a finite number >= 1")
-        if self.k is not None and not (isinstance(self.k, int) and self.k >= 1):
+        if self.k is not None and not (is_integer(self.k) and self.k >= 1):
             raise ValueError(f"LyapunovOptions.k = {self.k!r}; expected None or an integer >= 1")
 
     @classmethod
