@@ -1121,6 +1121,11 @@ def _merge(back: Branch, fwd: Branch, shared_start: bool = True) -> Branch:
     if nb <= 1:
         fwd.status_backward, fwd.message_backward = back.status, back.message
         fwd.warnings = back.warnings + fwd.warnings
+        # the point a backward walk ended at in its first step (a family shrinking onto its Hopf
+        # point just behind the start): at the start, before the forward walk's points
+        for sp in back.special_points:
+            sp.index = 0
+        fwd.special_points = list(back.special_points) + list(fwd.special_points)
         return fwd
     if len(fwd) == 0:
         return back

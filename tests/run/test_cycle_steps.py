@@ -99,3 +99,20 @@ def test_the_tor_family_is_not_walked_back_at_its_singular_point():
     br = _tor_cycles(run.Steps(ds_max=0.05))
     kinds = [sp.kind for sp in br.special_points]
     assert "HB" in kinds and "BP" not in kinds, kinds
+
+
+@pytest.mark.parametrize("mu0", [1e-3, 1e-6])
+def test_a_start_one_step_from_its_hopf_point_keeps_the_hopf_point(mu0):
+    """Stuart-Landau cycles started a first step (half ds_max, 0.2) from their Hopf point: the backward
+    walk ends there at once (status HOPF, naming it), and the merge of the two walks dropped its HB point
+    with the one-point backward walk. Truth in closed form: r = sqrt(mu), T = 2 pi / (omega - c mu), the
+    Hopf point at mu = 0 with omega = 1."""
+    import math
+    c = 0.5
+    res = run.continue_cycles("stuart_landau", "mu", (-0.5, 1.5), params={"mu": mu0, "c": c}, orbit_profiles=False,
+                              start=run.CycleStart(guess=[math.sqrt(mu0), 0.0, 2 * math.pi / (1 - c * mu0)]))
+    br = res.branches[-1]
+    assert br.status_backward.name == "HOPF" and br.status.name == "BOUNDARY"
+    hb, = br.points_of("HB")
+    assert abs(hb.lam) < 1e-12 and abs(hb.data["omega"] - 1.0) < 1e-10 and hb.index == 0
+    assert all(abs(T - 2 * math.pi / (1 - c * m)) < 1e-9 for T, m in zip(br.u[:, -1], br.lam))
