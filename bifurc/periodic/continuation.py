@@ -158,6 +158,13 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
     #: of 0.2 at T = 60.
     VERTICAL_STEPS = 5
     VERTICAL_PERIOD = 1e-3
+    #: ... and the walk moves the orbits, not the period: at most ``VERTICAL_TANGENT`` of the unit
+    #: tangent at both ends of the step is the period's (van der Pol's centre: 1e-12). Adler's orbits
+    #: approaching their saddle-node at nu = 1 (T -> infinity) reached T = 404 under the steps of up
+    #: to 0.4, where corrections failed and the steps fell to 1.5e-6 of arclength, all of it the
+    #: period's (a tangent 1 in T): the parameter and the period (to 4e-9 of it) did not move over 5
+    #: of them, and the family ended VERTICAL, 'such as a centre'.
+    VERTICAL_TANGENT = 0.5
 
     def flow_at_mesh(self, u, lam) -> list:
         """``f(x_k)`` (n,) at every mesh point of ``u`` at ``lam``: N read-only arrays.
@@ -360,10 +367,12 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
 
     def _vertical_end(self, previous: PointData, point: PointData):
         """``(VERTICAL, message, None)`` where the walk ends at ``previous`` (:attr:`VERTICAL_STEPS`,
-        :attr:`VERTICAL_PERIOD`); else None."""
+        :attr:`VERTICAL_PERIOD`, :attr:`VERTICAL_TANGENT`); else None."""
         n, lo, hi = self._vertical_steps(previous.lam, float(previous.u[-1]), point.lam, float(point.u[-1]))
         if n < self.VERTICAL_STEPS or not hi - lo <= self.VERTICAL_PERIOD * lo:
             return None
+        if not max(abs(float(previous.tangent[-2])), abs(float(point.tangent[-2]))) <= self.VERTICAL_TANGENT:
+            return None  # the step is the period's: a stalled family (below), not a vertical one
         msg = (f"{Status.VERTICAL.message} ({self.param_name} = {previous.lam:.10g}, to within "
                f"{parameter_resolution(previous.lam):.1g}, over the last {n - 1} steps, the period "
                f"{0.5 * (lo + hi):.10g}; a degenerate point, such as a centre where every orbit is periodic)")

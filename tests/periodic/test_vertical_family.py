@@ -84,3 +84,20 @@ def test_cli_reports_the_vertical_end():
     assert out.returncode == 0, out.stderr
     assert "the family is vertical" in out.stdout
     assert "LPC" not in out.stdout
+
+
+def test_a_family_stalled_in_its_period_is_not_vertical():
+    """Adler's psi' = nu - sin psi: the rotations' period 2 pi / sqrt(nu^2 - 1) diverges at the saddle-node
+    nu = 1. Under the cycles' default steps (up to 0.4) the walk reached T = 404 in 1160 points, where its
+    steps fell to 1.5e-6 of arclength, all of it the period's; nu and T (to 4e-9) did not move over 5 steps
+    and the family ended VERTICAL ('such as a centre'). The orbits did not move, the period did: the end is
+    the saddle-node's (HOMOCLINIC at nu* = 1, T ~ pi sqrt(2) (nu - 1)^(-1/2))."""
+    res = run.continue_cycles("adler", "nu", (0.5, 2.0), params={"nu": 1.5}, steps=run.Steps(max_points=1300),
+                              start=run.CycleStart(guess=[0.0, 5.6], winding={"psi": 1}), orbit_profiles=False)
+    br = res.branches[-1]
+    assert br.status_backward == Status.HOMOCLINIC, br.message_backward
+    np.testing.assert_allclose(br.u[:, -1], 2 * np.pi / np.sqrt(br.lam ** 2 - 1), rtol=1e-8)
+    assert br.u[:, -1].max() > 400
+    hom, = br.points_of("HOM")
+    assert abs(hom.data["lam_star"] - 1.0) < 1e-9 and hom.data["kind"] == "saddle-node"
+    assert hom.data["coefficient"] == pytest.approx(np.pi * np.sqrt(2), rel=1e-6)
