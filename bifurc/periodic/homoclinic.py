@@ -333,6 +333,10 @@ def homoclinic_end(problem, branch, end: int = 1, options: HomoclinicOptions = H
         res = float(np.max(np.abs(M @ [A, c] - T)))
         dist = float(np.min(np.linalg.norm(xs - eq, axis=1)))
         A_free, A = A, A0
+        if not (np.isfinite(A0) and A0 > 0 and 0.5 <= A_free / A0 <= 2.0):
+            # the tail does not follow the saddle-node's bottleneck law (a degenerate fold, kappa ~ 0:
+            # a circle of equilibria, Stuart-Landau at mu = omega / c, where T ~ |p - p*|^(-1))
+            return None
     if not np.isfinite(ls) or res > 0.05 * (T[-1] - T[0]) + 1e-9:
         return None
     try:

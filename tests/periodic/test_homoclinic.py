@@ -232,3 +232,22 @@ def test_restart_from_a_hopf_label_in_a_parameter_it_does_not_cross_is_a_failed_
     assert main(["continue", str(bt_toml), "--from", str(out), "--label", str(hb["label"]), "--vary", "b2",
                  "--range=-2:0", "--no-progress"]) == 1
     assert "no cycle near the Hopf point" in capsys.readouterr().err
+
+
+def test_a_circle_of_equilibria_is_no_saddle_node_on_the_cycle():
+    """Stuart-Landau with c = 0.5: the cycles r = sqrt(mu) turn at 1 - c mu, so T = 2 pi / (1 - mu / 2)
+    diverges like |mu - 2|^(-1) where the whole circle r = sqrt(2) turns into equilibria (eigenvalues 0
+    and -4 at each: a degenerate fold, kappa = 0). The end was reported as a saddle-node loop with
+    'T ~ 3.0183e+07 |mu - mu*|^(-1/2)' (1.2e8 at the last orbit, whose period is 408): the law's
+    coefficient from the normal form and the one fitted on the tail (143) disagreed. No HOM point's law
+    contradicts the closed form now."""
+    from bifurc import run
+    res = run.continue_cycles("stuart_landau", "mu", (0.1, 2.5), params={"mu": 0.5, "c": 0.5}, orbit_profiles=False,
+                              start=run.CycleStart(guess=[np.sqrt(0.5), 0.0, 2 * np.pi / 0.75]),
+                              steps=run.Steps(max_points=1000))
+    br = res.branches[-1]
+    np.testing.assert_allclose(br.u[:, -1], 2 * np.pi / (1 - br.lam / 2), rtol=1e-8)
+    assert br.u[:, -1].max() > 400
+    for hom in br.points_of("HOM"):
+        law = hom.data["coefficient"] * abs(hom.lam - hom.data["lam_star"]) ** -0.5
+        assert 0.5 < law / hom.data["period"] < 2, (law, hom.data["period"])
