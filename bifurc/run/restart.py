@@ -234,7 +234,8 @@ def continue_from(model, folder, label: int, vary: str, lam_range, *, second: Se
         winding = w2
     else:
         raise ValueError(f"label {label} is {a_an(sp.kind)} point on {a_an(old.kind)} branch: restarts so far go from HB "
-                         "(the cycles) and BP (the other branch) of equilibria, and with --second from their LP "
-                         "and HB points")
+                         "(the cycles) and BP (the other branch) of a flow's equilibria and from PD (the doubled "
+                         "cycle; maps: the doubled point), and with --second from the points that have a curve "
+                         "(equilibria: LP, HB; maps: LP, PD, NS; cycles: LPC, PD, NS, GR)")
     return ContinuationRun(diagram, model, params, vary, lam_range, second, cols, winding, start_orbit,
                            time.perf_counter() - t0)
