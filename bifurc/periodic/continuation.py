@@ -52,7 +52,7 @@ from .. import spectrum
 from ..continuation import (PALC, Branch, ContinuationOptions, PointData, SpecialPoint, ZeroProblem,
                             continuation, switch_branch)
 from ..continuation.problem import basic_violation
-from ..continuation.tests import start_crossing
+from ..continuation.tests import refine_bp, refined_data, start_crossing
 from ..errors import BifurcError, IntegrationError, StartFailed
 from ..results import Status
 from .corrector import chord_correct
@@ -539,10 +539,18 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         from .cycle_curves import CycleCurveProblem
         return CycleCurveProblem(self, sp, second, kind, first_range=first_range)
 
+    def refine_special(self, kind, point: PointData):
+        """A BP by Newton on the regular extended system, as an equilibrium's
+        (:func:`~bifurc.continuation.tests.refine_bp`): located on the step alone, the corrector's
+        Jacobian is singular there and van der Pol's crossing with its centre's vertical family at
+        mu = 0 (x = 2) came out at x = 2 + 3.3e-6 under the default steps, 7e-11 at ds_max 0.02."""
+        return refine_bp(self, kind, point)
+
     def accept_special(self, kind, point: PointData):
         mu = np.asarray(point.eigenvalues, complex)
         data = {"period": self.period(point.u), "multipliers": mu.copy(),
                 "trivial_multiplier": point.extra.get("trivial_multiplier")}
+        data.update(refined_data(self, kind, point))
         if self.N == 1:
             # Single shooting: the reported multipliers from the periodic QR on
             # slices of the orbit (accurate for tiny ones too).

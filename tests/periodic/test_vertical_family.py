@@ -101,3 +101,17 @@ def test_a_family_stalled_in_its_period_is_not_vertical():
     hom, = br.points_of("HOM")
     assert abs(hom.data["lam_star"] - 1.0) < 1e-9 and hom.data["kind"] == "saddle-node"
     assert hom.data["coefficient"] == pytest.approx(np.pi * np.sqrt(2), rel=1e-6)
+
+
+@pytest.mark.parametrize("ds_max", [None, 0.8])
+def test_the_crossing_of_the_centres_family_is_a_branch_point_to_rounding(ds_max):
+    """Van der Pol's family through mu = 0 meets the centre's vertical family of circles there, at the
+    circle of radius 2 (the limit of x'' + x = mu (1 - x^2) x' as mu -> 0: amplitude 2, period 2 pi): a
+    branch point. Located on the step alone it came out at x = 2 + 3.3e-6, mu = 6.3e-9 under the default
+    steps (ds_max 0.4), 'not located: approximate' at 0.8; refined on the extended system it is there to
+    rounding whatever the step."""
+    res = run.continue_cycles("vanderpol", "mu", (-0.5, 2.0), params={"mu": 1.0}, orbit_profiles=False,
+                              start=run.CycleStart(guess=[2.0, 0.0, 6.66]), steps=run.Steps(ds_max=ds_max))
+    bp, = res.branches[-1].points_of("BP")
+    assert abs(bp.lam) < 1e-12 and bp.data["located"]
+    assert abs(np.hypot(*bp.state) - 2.0) < 1e-10 and abs(bp.data["period"] - 2 * np.pi) < 1e-10
