@@ -1062,7 +1062,9 @@ class _Walker:
                 walk.s.append(s + sig)
                 walk.recovered.append(failed)
                 walk.specials.append(self.special("EP", E, n_rec, {"reason": "parameter bound"}))
-            msg = f"{BranchStatus.BOUNDARY.message} {out[2]} = {out[1]:.10g}"
+            # the bound to 15 digits: at 10, a range ending 1e-11 short of a fold at -0.25 'reached the
+            # parameter bound mu = -0.25' (-0.24999999999), where the fold lies and no LPC was reported
+            msg = f"{BranchStatus.BOUNDARY.message} {out[2]} = {out[1]:.15g}"
             if not at_bound:
                 msg += f" (the point on the bound did not converge; last point at {P.lam:.10g})"
             return walk.end(BranchStatus.BOUNDARY, msg)

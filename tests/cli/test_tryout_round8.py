@@ -49,3 +49,43 @@ def test_a_refused_restart_names_the_doubled_cycle_restart(tmp_path, capsys):
                "--vary", "mu", "--range", "-0.5:0.5", "--no-progress"])
     err = capsys.readouterr().err
     assert rc == 2 and "from PD (the doubled cycle" in err and "cycles: LPC, PD, NS" in err, err
+
+
+BAUTIN_MODEL = """name = "bautin"
+kind = "flow"
+[states]
+x = 1.0
+y = 0.0
+[parameters]
+mu = 0.1
+[definitions]
+R = "x**2 + y**2"
+[equations]
+x = "x*(mu + R - R**2) - (1 + 0.5*R)*y"
+y = "y*(mu + R - R**2) + (1 + 0.5*R)*x"
+"""
+
+
+@pytest.mark.parametrize("lo", ["-0.24999999999", "-0.2500000000001"])
+def test_a_range_ending_next_to_a_fold_names_its_own_bound(lo, tmp_path, capsys):
+    """r' = r (mu + r^2 - r^4): the fold of cycles (LPC) at mu = -1/4, r^2 = 1/2. ``bifurc continue bautin.toml
+    --cycle ... --range -0.24999999999:0.5`` (the fold 1e-11 outside the range) ended 'reached the parameter
+    bound mu = -0.25' (the bound to 10 digits), where the fold lies, with no LPC: the message named the fold's
+    value, not the range's end. Truth: the bound as given; the LPC only where the range holds it, and the
+    end's orbit on the fold's stable side, r^2 = (1 + sqrt(1 + 4 mu)) / 2."""
+    model = tmp_path / "bautin.toml"
+    model.write_text(BAUTIN_MODEL)
+    r0 = math.sqrt((1 + math.sqrt(1.4)) / 2)
+    assert main(["continue", str(model), "--cycle", "--set", "mu=0.1", "--vary", "mu", "--range", f"{lo}:0.5",
+                 "--guess", f"{r0},0,{2 * math.pi / (1 + 0.5 * r0 ** 2)}", "--no-progress", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    br, = doc["branches"]
+    kinds = [s["type"] for s in doc["special_points"]]
+    if float(lo) > -0.25:
+        assert br["message_backward"] == f"reached the parameter bound mu = {lo}" and "LPC" not in kinds
+        ep = [s for s in doc["special_points"] if s["type"] == "EP" and s["params"]["mu"] < 0][0]
+        x, y = ep["state"]
+        assert abs(x * x + y * y - (1 + math.sqrt(1 + 4 * float(lo))) / 2) < 1e-6  # the other side: 6.3e-6 off
+    else:
+        lpc, = [s for s in doc["special_points"] if s["type"] == "LPC"]
+        assert abs(lpc["params"]["mu"] + 0.25) < 1e-12
