@@ -165,6 +165,12 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
     #: period's (a tangent 1 in T): the parameter and the period (to 4e-9 of it) did not move over 5
     #: of them, and the family ended VERTICAL, 'such as a centre'.
     VERTICAL_TANGENT = 0.5
+    #: ... and the parameter's share of it at most ``VERTICAL_LAM_TANGENT``, rounding: van der Pol's
+    #: centre 5e-13 (2.7e-12 at ds_max 0.6). Stuart-Landau's cycles r = sqrt(mu) started at r = 1e-6
+    #: with ``--ds 1e-7`` moved mu by r h ~ 1e-13 a step, below :func:`parameter_resolution`, along a
+    #: tangent of 1.2e-6 in mu: both ends were VERTICAL ('such as a centre') after 8 points, at the
+    #: non-degenerate Hopf point mu = 0 (l1 = -1) and at mu = 7e-12 on the way to the range's end.
+    VERTICAL_LAM_TANGENT = 1e-9
 
     def flow_at_mesh(self, u, lam) -> list:
         """``f(x_k)`` (n,) at every mesh point of ``u`` at ``lam``: N read-only arrays.
@@ -321,10 +327,12 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
     def _vertical_onto_hopf(self, previous: PointData, point: PointData, hb, state: str):
         """``(VERTICAL, message, None)`` where the walk reached the Hopf point ``hb`` down a vertical
         family (the parameter unresolved over :attr:`VERTICAL_HOPF_STEPS` steps, the period within
-        :attr:`VERTICAL_PERIOD`: a degenerate Hopf point, van der Pol's centre at mu = 0, which long
-        steps reach before :attr:`VERTICAL_STEPS`); else None."""
+        :attr:`VERTICAL_PERIOD`, along :meth:`_moves_orbits_only`: a degenerate Hopf point, van der
+        Pol's centre at mu = 0, which long steps reach before :attr:`VERTICAL_STEPS`); else None."""
         n, lo, hi = self._vertical_steps(previous.lam, float(previous.u[-1]), point.lam, float(point.u[-1]))
         if n < self.VERTICAL_HOPF_STEPS or not hi - lo <= self.VERTICAL_PERIOD * lo:
+            return None
+        if not self._moves_orbits_only(previous, point):
             return None
         msg = (f"{Status.VERTICAL.message} ({self.param_name} = {previous.lam:.10g}, to within "
                f"{parameter_resolution(previous.lam):.1g}, over the last {n} steps, the period "
@@ -365,14 +373,20 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
             return v[2] + 1, min(v[3], T), max(v[4], T)
         return 1, min(T_prev, T), max(T_prev, T)
 
+    def _moves_orbits_only(self, previous: PointData, point: PointData) -> bool:
+        """Whether the step's tangents at both ends move the orbits alone: the period's share at most
+        :attr:`VERTICAL_TANGENT`, the parameter's at most :attr:`VERTICAL_LAM_TANGENT`."""
+        return all(abs(float(pt.tangent[-2])) <= self.VERTICAL_TANGENT
+                   and abs(float(pt.tangent[-1])) <= self.VERTICAL_LAM_TANGENT for pt in (previous, point))
+
     def _vertical_end(self, previous: PointData, point: PointData):
         """``(VERTICAL, message, None)`` where the walk ends at ``previous`` (:attr:`VERTICAL_STEPS`,
-        :attr:`VERTICAL_PERIOD`, :attr:`VERTICAL_TANGENT`); else None."""
+        :attr:`VERTICAL_PERIOD`, :meth:`_moves_orbits_only`); else None."""
         n, lo, hi = self._vertical_steps(previous.lam, float(previous.u[-1]), point.lam, float(point.u[-1]))
         if n < self.VERTICAL_STEPS or not hi - lo <= self.VERTICAL_PERIOD * lo:
             return None
-        if not max(abs(float(previous.tangent[-2])), abs(float(point.tangent[-2]))) <= self.VERTICAL_TANGENT:
-            return None  # the step is the period's: a stalled family (below), not a vertical one
+        if not self._moves_orbits_only(previous, point):
+            return None  # the step is the period's (a stalled family) or the parameter's: not vertical
         msg = (f"{Status.VERTICAL.message} ({self.param_name} = {previous.lam:.10g}, to within "
                f"{parameter_resolution(previous.lam):.1g}, over the last {n - 1} steps, the period "
                f"{0.5 * (lo + hi):.10g}; a degenerate point, such as a centre where every orbit is periodic)")

@@ -115,3 +115,23 @@ def test_the_crossing_of_the_centres_family_is_a_branch_point_to_rounding(ds_max
     bp, = res.branches[-1].points_of("BP")
     assert abs(bp.lam) < 1e-12 and bp.data["located"]
     assert abs(np.hypot(*bp.state) - 2.0) < 1e-10 and abs(bp.data["period"] - 2 * np.pi) < 1e-10
+
+
+def test_small_orbits_next_to_a_hopf_point_in_short_steps_are_not_vertical():
+    """Stuart-Landau's cycles r = sqrt(mu), T = 2 pi / (1 - c mu), started at r = 1e-6 with a first step of
+    1e-7: each step moved mu by ~ r h = 1e-13, below the parameter's resolution (2e-11), at one period, and
+    both ends were VERTICAL ('a degenerate point, such as a centre') after 8 points: at the Hopf point mu = 0,
+    which is not degenerate (l1 = -1), and at mu = 7e-12 on the way to the range's end. The tangent moves mu
+    (1.2e-6 of it), a vertical family's does not (van der Pol's centre: 5e-13)."""
+    c = 0.5
+    res = run.continue_cycles("stuart_landau", "mu", (-0.5, 1.5), params={"mu": 1e-12, "c": c}, orbit_profiles=False,
+                              start=run.CycleStart(guess=[1e-6, 0.0, 2 * np.pi]), steps=run.Steps(ds=1e-7))
+    br = res.branches[-1]
+    assert br.status == Status.BOUNDARY and br.status_backward == Status.HOPF, (br.message, br.message_backward)
+    hb, = br.points_of("HB")
+    assert abs(hb.lam) < 1e-12
+    np.testing.assert_allclose(br.u[:, -1], 2 * np.pi / (1 - c * br.lam), rtol=1e-9)
+    r2 = br.state[:, 0] ** 2 + br.state[:, 1] ** 2
+    big = r2 > 1e-6  # (a smaller orbit determines mu only to ~ 1e-12 / r)
+    assert big.sum() > 50
+    np.testing.assert_allclose(br.lam[big], r2[big], rtol=1e-8, atol=1e-10)
