@@ -84,3 +84,54 @@ def test_cli_reports_the_vertical_end():
     assert out.returncode == 0, out.stderr
     assert "the family is vertical" in out.stdout
     assert "LPC" not in out.stdout
+
+
+def test_a_family_stalled_in_its_period_is_not_vertical():
+    """Adler's psi' = nu - sin psi: the rotations' period 2 pi / sqrt(nu^2 - 1) diverges at the saddle-node
+    nu = 1. Under the cycles' default steps (up to 0.4) the walk reached T = 404 in 1160 points, where its
+    steps fell to 1.5e-6 of arclength, all of it the period's; nu and T (to 4e-9) did not move over 5 steps
+    and the family ended VERTICAL ('such as a centre'). The orbits did not move, the period did: the end is
+    the saddle-node's (HOMOCLINIC at nu* = 1, T ~ pi sqrt(2) (nu - 1)^(-1/2))."""
+    res = run.continue_cycles("adler", "nu", (0.5, 2.0), params={"nu": 1.5}, steps=run.Steps(max_points=1300),
+                              start=run.CycleStart(guess=[0.0, 5.6], winding={"psi": 1}), orbit_profiles=False)
+    br = res.branches[-1]
+    assert br.status_backward == Status.HOMOCLINIC, br.message_backward
+    np.testing.assert_allclose(br.u[:, -1], 2 * np.pi / np.sqrt(br.lam ** 2 - 1), rtol=1e-8)
+    assert br.u[:, -1].max() > 400
+    hom, = br.points_of("HOM")
+    assert abs(hom.data["lam_star"] - 1.0) < 1e-9 and hom.data["kind"] == "saddle-node"
+    assert hom.data["coefficient"] == pytest.approx(np.pi * np.sqrt(2), rel=1e-6)
+
+
+@pytest.mark.parametrize("ds_max", [None, 0.8])
+def test_the_crossing_of_the_centres_family_is_a_branch_point_to_rounding(ds_max):
+    """Van der Pol's family through mu = 0 meets the centre's vertical family of circles there, at the
+    circle of radius 2 (the limit of x'' + x = mu (1 - x^2) x' as mu -> 0: amplitude 2, period 2 pi): a
+    branch point. Located on the step alone it came out at x = 2 + 3.3e-6, mu = 6.3e-9 under the default
+    steps (ds_max 0.4), 'not located: approximate' at 0.8; refined on the extended system it is there to
+    rounding whatever the step."""
+    res = run.continue_cycles("vanderpol", "mu", (-0.5, 2.0), params={"mu": 1.0}, orbit_profiles=False,
+                              start=run.CycleStart(guess=[2.0, 0.0, 6.66]), steps=run.Steps(ds_max=ds_max))
+    bp, = res.branches[-1].points_of("BP")
+    assert abs(bp.lam) < 1e-12 and bp.data["located"]
+    assert abs(np.hypot(*bp.state) - 2.0) < 1e-10 and abs(bp.data["period"] - 2 * np.pi) < 1e-10
+
+
+def test_small_orbits_next_to_a_hopf_point_in_short_steps_are_not_vertical():
+    """Stuart-Landau's cycles r = sqrt(mu), T = 2 pi / (1 - c mu), started at r = 1e-6 with a first step of
+    1e-7: each step moved mu by ~ r h = 1e-13, below the parameter's resolution (2e-11), at one period, and
+    both ends were VERTICAL ('a degenerate point, such as a centre') after 8 points: at the Hopf point mu = 0,
+    which is not degenerate (l1 = -1), and at mu = 7e-12 on the way to the range's end. The tangent moves mu
+    (1.2e-6 of it), a vertical family's does not (van der Pol's centre: 5e-13)."""
+    c = 0.5
+    res = run.continue_cycles("stuart_landau", "mu", (-0.5, 1.5), params={"mu": 1e-12, "c": c}, orbit_profiles=False,
+                              start=run.CycleStart(guess=[1e-6, 0.0, 2 * np.pi]), steps=run.Steps(ds=1e-7))
+    br = res.branches[-1]
+    assert br.status == Status.BOUNDARY and br.status_backward == Status.HOPF, (br.message, br.message_backward)
+    hb, = br.points_of("HB")
+    assert abs(hb.lam) < 1e-12
+    np.testing.assert_allclose(br.u[:, -1], 2 * np.pi / (1 - c * br.lam), rtol=1e-9)
+    r2 = br.state[:, 0] ** 2 + br.state[:, 1] ** 2
+    big = r2 > 1e-6  # (a smaller orbit determines mu only to ~ 1e-12 / r)
+    assert big.sum() > 50
+    np.testing.assert_allclose(br.lam[big], r2[big], rtol=1e-8, atol=1e-10)
