@@ -64,6 +64,11 @@ def rotation_options(args, model, default_max_q=50) -> RotationOptions:
             if v != int(v) or v < low:
                 raise argparse.ArgumentTypeError(f"{flag} {v:g}: model {model.name!r} is a map, whose {flag[2:]} "
                                                  f"is a number of iterations; expected an integer >= {low}")
+        from ..maps.options import MAX_COUNT
+        if args.T + args.transient > MAX_COUNT:  # each iterate is kept in memory
+            raise argparse.ArgumentTypeError(f"--T {args.T:g} with --transient {args.transient:g}: model "
+                                             f"{model.name!r} is a map; expected at most {MAX_COUNT} iterations "
+                                             "in all (maps.options.MAX_COUNT)")
     return RotationOptions(average=AverageOptions(T=args.T, transient=args.transient, estimator=args.estimator),
                            max_q=max_q)
 

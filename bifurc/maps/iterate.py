@@ -13,6 +13,7 @@ import numpy as np
 from ..model import load_model
 from ..results import Status
 from .._checks import is_integer
+from .options import MAX_COUNT
 
 __all__ = ["MapOrbit", "iterate_map", "map_jacobian_product", "map_return_map"]
 
@@ -79,6 +80,9 @@ def iterate_map(model, x0=None, n=100, params=None, transient=0) -> MapOrbit:
     for name, v in (("n", n), ("transient", transient)):
         if not (is_integer(v) and v >= 0):
             raise ValueError(f"{name} = {v!r}; expected an integer >= 0")
+    if n + transient > MAX_COUNT:  # every iterate is kept: more would exhaust the memory
+        raise ValueError(f"n + transient = {n} + {transient}: expected at most {MAX_COUNT} iterations "
+                         "(maps.options.MAX_COUNT)")
     p = model.param_vector(params)
     x = model.x0 if x0 is None else np.asarray(x0, float)
     if x.shape != (model.n_states,):

@@ -15,7 +15,7 @@ from ..backends.options import IntegratorOptions
 from ..backends.search import ChunkPolicy
 from .._checks import is_integer
 
-__all__ = ["IntegratorOptions", "ReturnMapOptions", "PoincareOptions", "MAX_TRAJECTORIES"]
+__all__ = ["IntegratorOptions", "ReturnMapOptions", "PoincareOptions", "MAX_TRAJECTORIES", "MAX_COUNT"]
 
 
 def _locating(integrator, what) -> IntegratorOptions:
@@ -29,6 +29,14 @@ def _locating(integrator, what) -> IntegratorOptions:
 
 #: The most trajectories of one ensemble (``ReturnMapOptions.trajectories``, ``--trajectories``).
 MAX_TRAJECTORIES = 64
+
+#: The most iterates of a map (``iterate_map``'s ``n + transient``: a map's ``--T`` + ``--transient``,
+#: ``--n`` + ``--transient``) or crossings of a return map (``ReturnMapOptions.n``, ``--n``) one run
+#: computes. Every iterate or crossing is kept in memory and each costs ~2.5 us and ~200 bytes (the
+#: circle map) or ~12 us (a section crossing): 10**7 are ~25 s to minutes and ~2 GB, while a weighted
+#: Birkhoff average converges faster than any power of its window and the runs of this package use
+#: 10**3 to 10**6. Beyond it a run would exhaust the memory (``--T 1e12``) or never end.
+MAX_COUNT = 10**7
 
 
 @dataclass(frozen=True)
@@ -88,8 +96,9 @@ class ReturnMapOptions:
                              f"trajectories = {self.trajectories}")
         if not (self.spread > 0 and math.isfinite(self.spread)):
             raise ValueError(f"ReturnMapOptions.spread = {self.spread!r}; expected a positive finite number")
-        if not (is_integer(self.n) and self.n >= 1):
-            raise ValueError(f"ReturnMapOptions.n = {self.n!r}; expected an integer >= 1")
+        if not (is_integer(self.n) and 1 <= self.n <= MAX_COUNT):
+            raise ValueError(f"ReturnMapOptions.n = {self.n!r}; expected an integer from 1 to {MAX_COUNT} "
+                             "(maps.options.MAX_COUNT)")
         if not (self.transient >= 0 and math.isfinite(self.transient)):
             raise ValueError(f"ReturnMapOptions.transient = {self.transient!r}; expected a finite number >= 0")
         if self.chunk is not None and not (self.chunk > 0 and math.isfinite(self.chunk)):

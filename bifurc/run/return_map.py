@@ -107,9 +107,13 @@ def compute_return_map(model, coord: str, *, params=None, section=None, x0=None,
                         map_return_map_fixed_points, return_map, return_map_fixed_points, coordinate_values)
     model = model_of(model)
     params = params_of(model, params)
+    from ..maps.options import MAX_COUNT
     x0 = None if x0 is None else state_vector(model, x0, "--x0")
     if n < 2:
         raise ValueError(f"--n {n}: expected at least 2 crossings (one pair)")
+    if n > MAX_COUNT:
+        raise ValueError(f"--n {n}: expected at most {MAX_COUNT} {'values' if model.kind == 'map' else 'crossings'} "
+                         "(maps.options.MAX_COUNT: each is kept in memory)")
     if not (is_integer(period) and period >= 1):
         raise ValueError(f"--period {period}: expected an integer >= 1")
     t0 = time.perf_counter()
@@ -125,6 +129,9 @@ def compute_return_map(model, coord: str, *, params=None, section=None, x0=None,
                              "integrated; drop them")
         if transient != int(transient) or transient < 0:
             raise ValueError(f"--transient {transient}: a map's transient is a number of iterations")
+        if n + transient > MAX_COUNT:
+            raise ValueError(f"--n {n} with --transient {transient:g}: expected at most {MAX_COUNT} iterations "
+                             "in all (maps.options.MAX_COUNT: each is kept in memory)")
         rm = map_return_map(model, coord, x0, n, params, transient=int(transient), lo=lo)
         fps = map_return_map_fixed_points(rm, model, params, period, fixed_points) if fixed_points else []
     else:
