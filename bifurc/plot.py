@@ -398,14 +398,46 @@ def _cobweb(ax, run, steps: int = 40):
     c = run.coord
     ax.plot(u, fu, color="C2", lw=1.2, label=f"graph {c} -> f({c})")
     ax.plot([u[0], u[-1]], [u[0], u[-1]], "k--", lw=0.8, label="diagonal")
-    v = run.return_map.values[: steps + 1]
+    rm = run.return_map
+    v = (rm.lifts if rm.period else rm.values)[: steps + 1]
     if len(v) > 1:
         xs, ys = [v[0]], [v[0]]
         for a, b in zip(v[:-1], v[1:]):
             xs += [a, b]
             ys += [b, b]
+        if rm.period:  # drawn on the lifts, reduced piece by piece: broken where it wraps, not drawn across
+            xs, ys = _wrapped_path(np.array(xs), np.array(ys), rm.period, rm.lo)
         ax.plot(xs, ys, color="C0", lw=0.6, alpha=0.8, label=f"cobweb of {len(v) - 1} iterates")
     ax.set_xlim(u[0], u[-1])
     ax.set_xlabel(c)
     ax.set_ylabel(f"f({c})")
     ax.legend(fontsize=7, loc="lower right")
+
+
+def _wrapped_path(xs, ys, period, lo):
+    """The path through the lifts ``(xs, ys)`` reduced into ``[lo, lo + period)`` in both coordinates: each
+    segment cut where a coordinate crosses ``lo + k period``, each piece reduced by its own shift, and NaN
+    between pieces that do not join (so that no line is drawn across the plot at a wrap)."""
+    out_x, out_y = [], []
+    for (x0, y0), (x1, y1) in zip(zip(xs[:-1], ys[:-1]), zip(xs[1:], ys[1:])):
+        cuts = {0.0, 1.0}
+        for a, b in ((x0, x1), (y0, y1)):
+            if a != b:
+                ks = np.arange(np.ceil((min(a, b) - lo) / period), np.floor((max(a, b) - lo) / period) + 1)
+                cuts.update(float(s) for s in (lo + ks * period - a) / (b - a) if 0 < s < 1)
+        ss = sorted(cuts)
+        for s0, s1 in zip(ss[:-1], ss[1:]):
+            px = np.array([x0 + s0 * (x1 - x0), x0 + s1 * (x1 - x0)])
+            py = np.array([y0 + s0 * (y1 - y0), y0 + s1 * (y1 - y0)])
+            sm = 0.5 * (s0 + s1)  # the piece's shift: that of its middle, so that its ends land on lo, lo + period
+            px -= np.floor((x0 + sm * (x1 - x0) - lo) / period) * period
+            py -= np.floor((y0 + sm * (y1 - y0) - lo) / period) * period
+            if out_x and (out_x[-1] != px[0] or out_y[-1] != py[0]):
+                out_x.append(np.nan)
+                out_y.append(np.nan)
+            if not out_x or out_x[-1] != px[0] or out_y[-1] != py[0]:
+                out_x.append(px[0])
+                out_y.append(py[0])
+            out_x.append(px[1])
+            out_y.append(py[1])
+    return np.array(out_x), np.array(out_y)

@@ -38,3 +38,33 @@ def test_iterate_map_refuses_more_iterations_than_the_budget():
     orb = iterate_map("circle_map", [0.0], 10, {"K": 0.0, "Omega": 0.25}, transient=2)
     assert orb.ok and orb.x[-1][0] == pytest.approx(3.0)
 
+
+def test_circle_map_cobweb_is_broken_where_the_angle_wraps():
+    """``bifurc return-map circle_map --coord x --set Omega=0.3,K=0.9 --out DIR``: the cobweb beside the
+    pairs joined iterates on either side of the wrap x = 1/2 -> -1/2 by lines across the whole panel. Truth:
+    the lift ``x_{n+1} = x_n + Omega - K/(2 pi) sin(2 pi x_n)`` iterated here: the cobweb is one vertical and
+    one horizontal move of ``x_{n+1} - x_n`` a step, so its drawn length is twice the sum of the steps, and
+    every drawn point lies in the reduction interval [-1/2, 1/2]."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from bifurc.plot import return_map_axes
+    from bifurc.run import compute_return_map
+    om, K, steps = 0.3, 0.9, 40
+    run = compute_return_map("circle_map", "x", params={"Omega": om, "K": K}, n=200, fixed_points=0)
+    ax = return_map_axes(run)
+    fig = ax.figure
+    cob = next(ln for a in fig.axes for ln in a.get_lines() if "cobweb" in str(ln.get_label()))
+    x, y = np.asarray(cob.get_xdata(), float), np.asarray(cob.get_ydata(), float)
+    plt.close(fig)
+    lift = [float(run.return_map.lifts[0])]
+    for _ in range(steps):
+        lift.append(lift[-1] + om - K / (2 * np.pi) * np.sin(2 * np.pi * lift[-1]))
+    expected = 2 * np.sum(np.abs(np.diff(lift)))
+    ok = np.isfinite(x[1:]) & np.isfinite(x[:-1])
+    drawn = np.sum(np.hypot(np.diff(x), np.diff(y))[ok])
+    assert drawn == pytest.approx(expected, rel=1e-9)
+    fin = np.isfinite(x)
+    assert np.all((x[fin] >= -0.5 - 1e-12) & (x[fin] <= 0.5 + 1e-12) & (y[fin] >= -0.5 - 1e-12)
+                  & (y[fin] <= 0.5 + 1e-12))
+    assert np.isnan(x).sum() >= 2  # the orbit goes round: the path is broken at the wraps
