@@ -5,7 +5,7 @@ import argparse
 
 from ..run import load_model
 from ..run.common import state_vector
-from ..rotation.birkhoff import ESTIMATORS, AverageOptions
+from ..rotation.birkhoff import ESTIMATORS, AverageOptions, check_map_window
 from ..rotation.locking import RotationOptions, rotation
 from .common import add_model_args, nonnegative_float, parse_assignments, parse_floats, positive_float, \
     print_json
@@ -64,11 +64,7 @@ def rotation_options(args, model, default_max_q=50) -> RotationOptions:
             if v != int(v) or v < low:
                 raise argparse.ArgumentTypeError(f"{flag} {v:g}: model {model.name!r} is a map, whose {flag[2:]} "
                                                  f"is a number of iterations; expected an integer >= {low}")
-        from ..maps.options import MAX_COUNT
-        if args.T + args.transient > MAX_COUNT:  # each iterate is kept in memory
-            raise argparse.ArgumentTypeError(f"--T {args.T:g} with --transient {args.transient:g}: model "
-                                             f"{model.name!r} is a map; expected at most {MAX_COUNT} iterations "
-                                             "in all (maps.options.MAX_COUNT)")
+        check_map_window(args.T, args.transient, ("--T", "--transient"))
     return RotationOptions(average=AverageOptions(T=args.T, transient=args.transient, estimator=args.estimator),
                            max_q=max_q)
 

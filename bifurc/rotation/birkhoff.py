@@ -60,7 +60,8 @@ from ..results import Status
 from .._checks import is_integer
 
 __all__ = ["AverageOptions", "Frequencies", "frequencies", "weight", "weight_integral",
-           "weighted_average", "mean_frequencies", "section_name", "crossing_times", "ESTIMATORS"]
+           "weighted_average", "mean_frequencies", "section_name", "crossing_times", "ESTIMATORS",
+           "check_map_window"]
 
 ESTIMATORS = ("weighted", "plain")
 
@@ -239,8 +240,18 @@ def frequencies(model, params=None, x0=None, *, angles=None, sections=(),
 
 
 # ---------------------------------------------------------------------------- maps
+def check_map_window(T, transient, names=("AverageOptions.T", "AverageOptions.transient")):
+    """Refuse a map's window ``T`` and ``transient`` (iterations) beyond :data:`bifurc.maps.options.MAX_COUNT`
+    iterations in all (every iterate is kept in memory): a ``ValueError`` naming them as ``names``."""
+    from ..maps.options import MAX_COUNT
+    if T + transient > MAX_COUNT:
+        raise ValueError(f"{names[0]} {T:g} with {names[1]} {transient:g}: a map's window and transient are "
+                         f"iterations; expected at most {MAX_COUNT} in all (maps.options.MAX_COUNT)")
+
+
 def _map_frequencies(model, p, x, angles, opt):
     from ..maps.iterate import iterate_map
+    check_map_window(opt.T, opt.transient)
     N = max(2, int(opt.T) // 2 * 2)
     t0 = _time.perf_counter()
     orb = iterate_map(model, x, N, p, transient=int(opt.transient))
