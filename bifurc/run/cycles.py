@@ -94,9 +94,29 @@ def find_cycle(model, params=None, start: CycleStart = CycleStart(), *, floquet_
     x_start = None if start.x0 is None else state_vector(model, start.x0, "--x0")
     probe = CycleProblem(model, params, None)
     orbit, guess = cycle_from_integration(probe, x_start, T_tr, method, options, winding=winding)
+    orbit = _slowly_attracting(probe, orbit, guess)
     problem, orbit = _once_round(CycleProblem(model, params, guess.winding), orbit, method, options)
     return CycleRun(model, params, problem, orbit, dict(problem.winding_map) if guess.winding is not None else None,
                     time.perf_counter() - t0)
+
+
+def _slowly_attracting(problem, orbit, guess):
+    """``orbit``, status ``equilibrium`` naming the equilibrium, where no close return converged (``aperiodic``)
+    because the integration spirals onto a stable equilibrium too slowly to have reached it (a weakly stable
+    focus next to a Hopf point: the close returns are turns of the spiral); the test is
+    :func:`bifurc.scan.classify`'s, from the state after the transient."""
+    from ..results import Status
+    if orbit.status != Status.APERIODIC:
+        return orbit
+    from ..scan.classify import ClassifyOptions, _slow_equilibrium
+    eq = _slow_equilibrium(problem.model, problem.p, guess.x0, ClassifyOptions())
+    if eq is None:
+        return orbit
+    model = problem.model
+    at = ", ".join(f"{k} = {v:.10g}" for k, v in zip(model.state_names, eq.x))
+    return dataclasses.replace(orbit, status=Status.EQUILIBRIUM, message=(
+        f"the integration approaches a slowly attracting equilibrium at {at}, not a periodic orbit "
+        f"({eq.evidence['message']}); a cycle, if any, is elsewhere: try another --x0 or a --guess"))
 
 
 def _winding_hint(problem, orbit, x0, T):

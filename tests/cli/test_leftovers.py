@@ -68,3 +68,39 @@ def test_circle_map_cobweb_is_broken_where_the_angle_wraps():
     assert np.all((x[fin] >= -0.5 - 1e-12) & (x[fin] <= 0.5 + 1e-12) & (y[fin] >= -0.5 - 1e-12)
                   & (y[fin] <= 0.5 + 1e-12))
     assert np.isnan(x).sum() >= 2  # the orbit goes round: the path is broken at the wraps
+
+
+def test_cycle_next_to_a_weakly_stable_focus_names_the_equilibrium(capsys):
+    """``bifurc cycle vesicle --set eta_in=5.75,gamma=1.525`` (next to the Hopf curve of README's phase
+    diagram) said 'the motion looks aperiodic ... may be chaotic or a torus': the integration spirals onto
+    a stable focus too slowly to reach it in the transient. Now: status ``equilibrium`` (exit 1) naming it.
+    Truth: the equilibrium by scipy's fsolve on the model's right-hand side, and a finite-difference
+    Jacobian there with a complex pair of small negative real part."""
+    import json
+    import re
+
+    import numpy as np
+    from scipy.optimize import fsolve
+
+    import bifurc
+    rc = main(["cycle", "vesicle", "--set", "eta_in=5.75,gamma=1.525", "--json"])
+    doc = json.loads(capsys.readouterr().out)
+    assert rc == 1 and doc["status"] == "equilibrium", doc["message"]
+    assert "slowly attracting equilibrium" in doc["message"] and "aperiodic" not in doc["message"]
+    named = [float(v) for v in re.search(r"alpha = (\S+), theta = (\S+),", doc["message"]).groups()]
+    m = bifurc.load_model("vesicle")
+    p = m.param_dict({"eta_in": 5.75, "gamma": 1.525})
+    f = lambda x: np.asarray(m.rhs(list(x), p), float)  # noqa: E731
+    x = fsolve(f, named, xtol=1e-13)
+    assert np.max(np.abs(f(x))) < 1e-12 and np.allclose(named, x, atol=1e-8)
+    h = 1e-6
+    J = np.column_stack([(f(x + h * e) - f(x - h * e)) / (2 * h) for e in np.eye(2)])
+    ev = np.linalg.eigvals(J)
+    assert np.all(ev.imag != 0) and np.all((-1e-3 < ev.real) & (ev.real < 0))
+
+
+def test_cycle_on_a_chaotic_attractor_still_says_aperiodic(capsys):
+    """The equilibrium test above leaves a chaotic attractor alone (the Lorenz system's equilibria are
+    unstable at rho = 28)."""
+    assert main(["cycle", "lorenz"]) == 1
+    assert "no cycle: aperiodic" in capsys.readouterr().err
