@@ -79,3 +79,18 @@ class IntegrationError(BifurcError, RuntimeError):
             parts.append(f"params = {params!r}")
         super().__init__("; ".join(parts))
         self.t, self.state, self.params = t, state, params
+
+
+class TrajectoryInterrupted(KeyboardInterrupt):
+    """Ctrl-C (a KeyboardInterrupt) during a backend's ``trajectory``: still a KeyboardInterrupt to every
+    caller that stops on one, with the steps integrated so far kept.
+
+    Attributes
+    ----------
+    trajectory : Trajectory
+        From the start to the last step finished (status ``interrupted``).
+    """
+
+    def __init__(self, trajectory):
+        super().__init__(trajectory.message)
+        self.trajectory = trajectory

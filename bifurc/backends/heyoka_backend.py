@@ -26,7 +26,7 @@ import time
 import numpy as np
 
 from .._sha256 import sha256  # not hashlib: see bifurc._sha256
-from ..errors import IntegrationError, ParameterError
+from ..errors import IntegrationError, ParameterError, TrajectoryInterrupted
 from .base import Backend, EventRecord, FlowSecond, Trajectory
 from ..results import Status
 
@@ -308,15 +308,9 @@ class HeyokaBackend(Backend):
                 ts = np.array([t0] + rec.times, float)
                 xs = np.vstack([np.asarray(x0, float)[None, :]] + ([np.array(rec.states)] if rec.states else []))
             else:
-                res = ta.propagate_until(t1, max_steps=max_steps, c_output=True)
+                res = self._propagate_chunks(ta, x0, t0, t1, p, n, max_steps)
+                ts, xs = res[4]
                 outcome = self._outcome(ta, res, t1, p, n)
-                c_out = res[4]
-                if c_out is not None:
-                    ts = np.asarray(c_out.times, float).copy()
-                    xs = np.array(c_out(ts)).reshape(len(ts), -1)[:, :n]
-                    xs[0] = x0
-                else:
-                    ts, xs = np.array([t0]), np.asarray(x0, float)[None, :]
             if ts[-1] != t0:
                 self._step_rate[id(ta)] = max(1, int(res[3])) / abs(ts[-1] - t0)
             if ts[-1] != ta.time:
@@ -339,6 +333,41 @@ class HeyokaBackend(Backend):
                 k_nt += 1
         return Trajectory(ts, xs, self.model.param_dict(p), "taylor", outcome[0], outcome[1],
                           nsteps, nsteps, recs, self.model.state_names)
+
+    #: Steps of one ``propagate_until`` of :meth:`trajectory`'s continuous-output path (~0.05-0.5 s;
+    #: continuous output's fixed ~2 ms is ~1% of that): Python takes a Ctrl-C only between two calls,
+    #: and one call to the end ran on to ``max_steps`` (minutes) before it was taken, keeping nothing.
+    #: A call stopped by its step limit ends on a full step, so the steps are those of one call.
+    TRAJECTORY_CHUNK = 50_000
+
+    def _propagate_chunks(self, ta, x0, t0, t1, p, n, max_steps):
+        """``propagate_until(t1)`` with continuous output in calls of :attr:`TRAJECTORY_CHUNK` steps: the
+        last call's result, its step count ``[3]`` that of all the calls and its ``[4]`` the ``(times,
+        states)`` of every step. A Ctrl-C between (or in) the calls raises :class:`~bifurc.errors.TrajectoryInterrupted`
+        with the steps recorded so far and the state reached."""
+        ts, xs, steps = [np.array([t0], float)], [np.asarray(x0, float)[None, :n]], 0
+        try:
+            while True:
+                res = ta.propagate_until(t1, max_steps=min(self.TRAJECTORY_CHUNK, max_steps - steps),
+                                         c_output=True)
+                steps += int(res[3])
+                c_out = res[4]
+                if c_out is not None:
+                    tc = np.asarray(c_out.times, float)[1:].copy()  # [0]: the previous call's last time
+                    ts.append(tc)
+                    xs.append(np.array(c_out(tc)).reshape(len(tc), -1)[:, :n])
+                if res[0] != hy.taylor_outcome.step_limit or steps >= max_steps:
+                    break
+        except KeyboardInterrupt:
+            t, x = np.concatenate(ts), np.vstack(xs)
+            if t[-1] != ta.time and np.isfinite(ta.time):  # the state reached, where its call's output was lost
+                t, x = np.append(t, ta.time), np.vstack([x, ta.state[:n]])
+            self._count(steps, steps)
+            raise TrajectoryInterrupted(Trajectory(
+                t, x, self.model.param_dict(p), "taylor", Status.INTERRUPTED,
+                f"interrupted (KeyboardInterrupt) at t = {t[-1]:.10g} of {t1:g}, after {steps} steps", steps,
+                steps, [], self.model.state_names)) from None
+        return (res[0], res[1], res[2], steps, (np.concatenate(ts), np.vstack(xs))) + tuple(res[5:])
 
     def flow(self, x0, t_span, p, *, tol=1e-15, max_steps=10**7):
         t0, t1 = self._span(t_span)

@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from ..errors import TrajectoryInterrupted
 from .base import Backend, EventRecord, FlowSecond, Trajectory
 from ..results import Status
 
@@ -120,7 +121,7 @@ class ScipyBackend(Backend):
     # -- the stepping loop ---------------------------------------------------
     def _solve(self, fun, y0, t0, t1, p, *, method="dop853", rtol=1e-10, atol=1e-12,
                max_step=np.inf, max_steps=10**7, t_eval=None, events=(), jac=None,
-               record_steps=True, check_n=None):
+               record_steps=True, check_n=None, interruptible=False):
         method = method.lower()
         if method not in SCIPY_METHODS:
             raise ValueError(f"method = {method!r}; expected one of {sorted(SCIPY_METHODS)}")
@@ -149,61 +150,72 @@ class ScipyBackend(Backend):
         status, message, steps = Status.SUCCESS, "", 0
         y_last = y0.tolist()
         dom = self.model.numeric.raw("domain") if self.model.domain_descriptions else None
-        while True:
-            msg = solver.step()
-            steps += 1
-            if solver.status == "failed":
-                self._fail(f"{method} failed ({msg}); the right-hand side may be undefined here",
-                           solver.t, solver.y[:n_chk], p)
-            t, y = solver.t, solver.y
-            # One list conversion serves both checks (~3 us per step instead of ~12 us).
-            yl = y.tolist()
-            if not all(map(math.isfinite, yl)):
-                self._fail(f"{method} produced a non-finite state in the step after t = {solver.t_old!r} "
-                           "(the last valid state is shown)", solver.t_old, np.asarray(y_last)[:n_chk], p)
-            y_last = yl
-            if dom is not None and not all(g > 0 for g in dom(yl[:n_chk], pl)):
-                self._locate_exit(solver, p, n_chk)
-            stop_at = None
-            if ev_fns:
-                dense = solver.dense_output()
-                # Sign changes are looked for on EVENT_SUBSTEPS pieces of the step, so that two
-                # zeros inside one (long) step are not both missed, as they are by solve_ivp.
-                ss = np.linspace(solver.t_old, t, EVENT_SUBSTEPS + 1)
-                zs = [dense(si)[:n_chk].tolist() for si in ss[1:-1]] + [yl[:n_chk]]
-                for k, (fn, ev) in enumerate(zip(ev_fns, events)):
-                    ga = g_old[k]
-                    for j, z in enumerate(zs):
-                        g_new = fn(z, pl)[0]
-                        if np.sign(ga) != np.sign(g_new) and ga != 0:
-                            up = g_new > ga
-                            if ev.direction == 0 or (ev.direction > 0) == up:
-                                h = lambda s: fn(dense(s)[:n_chk].tolist(), pl)[0]
-                                te = brentq(h, ss[j], ss[j + 1], xtol=4 * np.finfo(float).eps * max(1, abs(t)),
-                                            rtol=4 * np.finfo(float).eps)
-                                ev_t[k].append(te); ev_x[k].append(dense(te)[:n_chk])
-                                if ev.terminal:
-                                    stop_at = te if stop_at is None else (min if direction > 0 else max)(stop_at, te)
-                        ga = g_new
-                    g_old[k] = ga
-            if stop_at is not None:
-                t_end = stop_at
-                status, message = Status.TERMINATED, "a terminal event was reached"
-            else:
-                t_end = t
-            if t_eval is not None:
-                dense = solver.dense_output()
-                while i_eval < len(t_eval) and (t_eval[i_eval] - t_end) * direction <= 0:
-                    ts.append(t_eval[i_eval]); ys.append(dense(t_eval[i_eval])); i_eval += 1
-            elif record_steps:
+        try:
+            while True:
+                msg = solver.step()
+                steps += 1
+                if solver.status == "failed":
+                    self._fail(f"{method} failed ({msg}); the right-hand side may be undefined here",
+                               solver.t, solver.y[:n_chk], p)
+                t, y = solver.t, solver.y
+                # One list conversion serves both checks (~3 us per step instead of ~12 us).
+                yl = y.tolist()
+                if not all(map(math.isfinite, yl)):
+                    self._fail(f"{method} produced a non-finite state in the step after t = {solver.t_old!r} "
+                               "(the last valid state is shown)", solver.t_old, np.asarray(y_last)[:n_chk], p)
+                y_last = yl
+                if dom is not None and not all(g > 0 for g in dom(yl[:n_chk], pl)):
+                    self._locate_exit(solver, p, n_chk)
+                stop_at = None
+                if ev_fns:
+                    dense = solver.dense_output()
+                    # Sign changes are looked for on EVENT_SUBSTEPS pieces of the step, so that two
+                    # zeros inside one (long) step are not both missed, as they are by solve_ivp.
+                    ss = np.linspace(solver.t_old, t, EVENT_SUBSTEPS + 1)
+                    zs = [dense(si)[:n_chk].tolist() for si in ss[1:-1]] + [yl[:n_chk]]
+                    for k, (fn, ev) in enumerate(zip(ev_fns, events)):
+                        ga = g_old[k]
+                        for j, z in enumerate(zs):
+                            g_new = fn(z, pl)[0]
+                            if np.sign(ga) != np.sign(g_new) and ga != 0:
+                                up = g_new > ga
+                                if ev.direction == 0 or (ev.direction > 0) == up:
+                                    h = lambda s: fn(dense(s)[:n_chk].tolist(), pl)[0]
+                                    te = brentq(h, ss[j], ss[j + 1], xtol=4 * np.finfo(float).eps * max(1, abs(t)),
+                                                rtol=4 * np.finfo(float).eps)
+                                    ev_t[k].append(te); ev_x[k].append(dense(te)[:n_chk])
+                                    if ev.terminal:
+                                        stop_at = te if stop_at is None else (min if direction > 0 else max)(stop_at, te)
+                            ga = g_new
+                        g_old[k] = ga
                 if stop_at is not None:
-                    ts.append(t_end); ys.append(solver.dense_output()(t_end))
+                    t_end = stop_at
+                    status, message = Status.TERMINATED, "a terminal event was reached"
                 else:
-                    ts.append(t); ys.append(y.copy())
-            if stop_at is not None or solver.status == "finished":
-                break
-            if steps >= max_steps:
-                self._fail(f"max_steps = {max_steps} reached before t = {t1}", t, y[:n_chk], p)
+                    t_end = t
+                if t_eval is not None:
+                    dense = solver.dense_output()
+                    while i_eval < len(t_eval) and (t_eval[i_eval] - t_end) * direction <= 0:
+                        ts.append(t_eval[i_eval]); ys.append(dense(t_eval[i_eval])); i_eval += 1
+                elif record_steps:
+                    if stop_at is not None:
+                        ts.append(t_end); ys.append(solver.dense_output()(t_end))
+                    else:
+                        ts.append(t); ys.append(y.copy())
+                if stop_at is not None or solver.status == "finished":
+                    break
+                if steps >= max_steps:
+                    self._fail(f"max_steps = {max_steps} reached before t = {t1}", t, y[:n_chk], p)
+        except KeyboardInterrupt:  # Ctrl-C: trajectory() keeps the steps so far (TrajectoryInterrupted)
+            if not interruptible:
+                raise
+            k = min(len(ts), len(ys))  # stopped between a time's and its state's append
+            ts, ys = ts[:k], ys[:k]
+            for a, b in zip(ev_t, ev_x):  # and an event's
+                del a[len(b):], b[len(a):]
+            t_end = ts[-1] if ts else t0
+            status, message = Status.INTERRUPTED, (f"interrupted (KeyboardInterrupt) at t = {t_end:.10g} of "
+                                                   f"{t1:g}, after {steps} steps")
         if not record_steps and t_eval is None:
             ts, ys = [t_end], [y.copy() if stop_at is None else solver.dense_output()(t_end)]
         if status == Status.TERMINATED and ev_fns:
@@ -242,10 +254,13 @@ class ScipyBackend(Backend):
         events = self._events(events)
         ts, ys, nfev, steps, recs, status, message = self._solve(
             self._rhs(p), x0, t0, t1, p, method=method, rtol=rtol, atol=atol, max_step=max_step,
-            max_steps=max_steps, t_eval=t_eval, events=events, jac=self._jac(p))
-        return Trajectory(np.array(ts), np.array(ys).reshape(-1, self.model.n_states),
-                          self.model.param_dict(p), method, status, message, nfev, steps, recs,
-                          self.model.state_names)
+            max_steps=max_steps, t_eval=t_eval, events=events, jac=self._jac(p), interruptible=True)
+        tr = Trajectory(np.array(ts), np.array(ys).reshape(-1, self.model.n_states),
+                        self.model.param_dict(p), method, status, message, nfev, steps, recs,
+                        self.model.state_names)
+        if status == Status.INTERRUPTED:
+            raise TrajectoryInterrupted(tr)
+        return tr
 
     def flow(self, x0, t_span, p, *, method="dop853", rtol=1e-10, atol=1e-12, max_steps=10**7):
         t0, t1 = self._span(t_span)

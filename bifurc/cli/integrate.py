@@ -23,6 +23,19 @@ def register(sub):
     p.set_defaults(func=run)
 
 
+def _interrupted(res, args) -> int:
+    """0, or 130 after saying on stderr what an interrupted integration kept."""
+    tr = res.trajectory
+    if tr.status != "interrupted":
+        return 0
+    import sys
+    kept = "printed" + (" and written" if args.out else "")
+    none = ("; no frequencies: it ended before the transient t = "
+            f"{res.transient:g}") if res.model.angles and not res.frequencies else ""
+    print(f"bifurc: {tr.message}: the trajectory so far is {kept}{none}", file=sys.stderr)
+    return 130
+
+
 def run(args):
     if args.out:
         runs.check_out(args.out)
@@ -35,11 +48,12 @@ def run(args):
     cut = None
     if args.out:
         doc["files"], cut = write_files(runs.save_integration, res, args.out, doc)
+    # Ctrl-C during the integration: what was integrated is printed and written as usual, exit 130
     if args.json:
         print_json(doc)
-        return write_cut(cut)
+        return write_cut(cut) or _interrupted(res, args)
     print(f"model {model.name}  " + "  ".join(f"{k}={v:g}" for k, v in params.items()))
-    print(f"integrated to T = {args.T:g} with {tr.method} in {res.wall_s:.3f} s ({tr.nsteps} steps)")
+    print(f"integrated to T = {tr.t[-1]:g} with {tr.method} in {res.wall_s:.3f} s ({tr.nsteps} steps)")
     print("final state: " + format_state(model, tr.x[-1], doc.get("final_state_reduced", tr.x[-1]), digits=12))
     if freqs:
         print(f"rotation frequencies (rotations per unit time, after t = {res.transient:g}):")
@@ -47,4 +61,4 @@ def run(args):
             print(f"  f_{k} = {abs(v):.8f}   ({'decreasing' if v < 0 else 'increasing'})")
     for f in doc.get("files", []):
         print(f"wrote {f}")
-    return write_cut(cut)
+    return write_cut(cut) or _interrupted(res, args)

@@ -53,8 +53,13 @@ class IntegrationRun:
 def integrate_model(model, T: float = 4000.0, *, params=None, x0=None, transient=None, method: str = "taylor",
                     tol=None, rtol=None, atol=None, h=None) -> IntegrationRun:
     """Integrate ``model`` over ``[0, T]`` (:func:`bifurc.integrate`) and measure the rotation frequencies of
-    its angles after ``transient`` (default ``T / 4``)."""
+    its angles after ``transient`` (default ``T / 4``).
+
+    A Ctrl-C during the integration keeps the trajectory so far (its status ``interrupted``, its
+    frequencies measured after ``transient`` where it got past it, else none)."""
+    from ..errors import TrajectoryInterrupted
     from ..integrate import integrate
+    from ..results import Status
     from ..rotation import mean_frequencies
     model = model_of(model)
     params = params_of(model, params)
@@ -64,10 +69,19 @@ def integrate_model(model, T: float = 4000.0, *, params=None, x0=None, transient
                          "measured after it)")
     check_integrator(method, tol=tol, rtol=rtol, atol=atol, h=h)
     t0 = time.perf_counter()
-    tr = integrate(model, x0, T, params, method=method, tol=tol, rtol=rtol, atol=atol, h=h)
+    try:
+        tr = integrate(model, x0, T, params, method=method, tol=tol, rtol=rtol, atol=atol, h=h)
+    except TrajectoryInterrupted as exc:
+        tr = exc.trajectory
     wall = time.perf_counter() - t0
     transient = T / 4 if transient is None else transient
-    freqs = mean_frequencies(model, tr, transient) if model.angles else {}
+    freqs = {}
+    if model.angles:
+        try:
+            freqs = mean_frequencies(model, tr, transient)
+        except ValueError:  # an interrupted run that ended before the transient: no frequency measured
+            if tr.status != Status.INTERRUPTED:
+                raise
     return IntegrationRun(model, params, tr, transient, freqs, wall)
 
 
@@ -78,6 +92,7 @@ def integration_doc(res: IntegrationRun) -> dict:
     from .common import reduced_state
     model, tr = res.model, res.trajectory
     doc = {"model": model.name, "params": res.params, "T": float(tr.t[-1]), "method": tr.method,
+           "status": str(tr.status.value), "message": tr.message,
            "final_state": dict(zip(model.state_names, tr.x[-1].tolist())),
            "frequencies": res.frequencies, "transient": res.transient, "steps": tr.nsteps, "wall_s": res.wall_s}
     if model.angles:  # the angles reduced into [-P/2, P/2) (final_state keeps the lifts)

@@ -104,3 +104,42 @@ def test_cycle_on_a_chaotic_attractor_still_says_aperiodic(capsys):
     unstable at rho = 28)."""
     assert main(["cycle", "lorenz"]) == 1
     assert "no cycle: aperiodic" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("method, atol", [("taylor", 1e-7), ("dop853", 1e-4)])
+def test_integrate_interrupted_keeps_the_trajectory_so_far(method, atol, tmp_path, capsys):
+    """``bifurc integrate lorenz --T 200000 --out DIR`` stopped by Ctrl-C kept nothing ('bifurc: interrupted',
+    exit 130, no files), and with the Taylor method took the Ctrl-C only once the whole heyoka call had
+    run to the end or to its 10**7-step budget. Now the steps so far are printed and written, exit 130,
+    with status interrupted. A real SIGINT (Python's own handler) 1.5 s in; truth: the Stuart-Landau
+    oscillator at mu = omega = 1, c = 0 from r0 = 0.1 is r(t) = (1 + 99 exp(-2t))^(-1/2) at angle t."""
+    import json
+    import os
+    import signal
+    import threading
+
+    import numpy as np
+    assert main(["integrate", "stuart_landau", "--T", "10", "--method", method]) == 0  # compiled beforehand
+    capsys.readouterr()
+    out = tmp_path / "run"
+    timer = threading.Timer(1.5, os.kill, (os.getpid(), signal.SIGINT))
+    t0 = time.perf_counter()
+    timer.start()
+    try:
+        rc = main(["integrate", "stuart_landau", "--x0", "0.1,0", "--T", "1e8", "--method", method,
+                   "--out", str(out), "--json"])
+    finally:
+        timer.cancel()
+    cap = capsys.readouterr()
+    assert rc == 130, cap.err
+    assert time.perf_counter() - t0 < 60
+    doc = json.loads(cap.out)
+    assert doc["status"] == "interrupted" and "interrupted (KeyboardInterrupt) at t = " in cap.err
+    assert "the trajectory so far is printed and written" in cap.err
+    data = np.load(out / "integrate.npz")
+    t, x = data["t"], data["x"]
+    assert len(t) > 100 and 10 < t[-1] < 1e8 and doc["T"] == t[-1] and np.all(np.diff(t) > 0)
+    assert [doc["final_state"]["x"], doc["final_state"]["y"]] == x[-1].tolist()
+    r = 1 / np.sqrt(1 + 99 * np.exp(-2 * t))
+    assert np.max(np.abs(x - np.column_stack([r * np.cos(t), r * np.sin(t)]))) < atol
+    assert json.loads((out / "integrate.json").read_text())["status"] == "interrupted"
