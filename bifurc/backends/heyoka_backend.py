@@ -359,7 +359,8 @@ class HeyokaBackend(Backend):
                 if res[0] != hy.taylor_outcome.step_limit or steps >= max_steps:
                     break
         except KeyboardInterrupt:
-            t, x = np.concatenate(ts), np.vstack(xs)
+            k = min(len(ts), len(xs))  # stopped between a call's times and its states
+            t, x = np.concatenate(ts[:k]), np.vstack(xs[:k])
             if t[-1] != ta.time and np.isfinite(ta.time):  # the state reached, where its call's output was lost
                 t, x = np.append(t, ta.time), np.vstack([x, ta.state[:n]])
             self._count(steps, steps)
