@@ -558,7 +558,16 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         (:func:`~bifurc.continuation.tests.refine_bp`): located on the step alone, the corrector's
         Jacobian is singular there and van der Pol's crossing with its centre's vertical family at
         mu = 0 (x = 2) came out at x = 2 + 3.3e-6 under the default steps, 7e-11 at ds_max 0.02."""
-        return refine_bp(self, kind, point)
+        if kind != "BP":
+            return None
+        try:
+            return refine_bp(self, kind, point)
+        except (IntegrationError, np.linalg.LinAlgError):
+            # Newton's iterates left the model's domain (the capsule's SW orbits at eta_in = 6.1: an
+            # iterate at eta_in = 3.6 with |alpha| > alpha_max): the located point stands, and the walk
+            # goes on (the error ended it at the step, 'grazing' at 6.127 instead of the range's end)
+            self._refined_bp = None
+            return None
 
     def accept_special(self, kind, point: PointData):
         mu = np.asarray(point.eigenvalues, complex)

@@ -135,3 +135,25 @@ def test_small_orbits_next_to_a_hopf_point_in_short_steps_are_not_vertical():
     big = r2 > 1e-6  # (a smaller orbit determines mu only to ~ 1e-12 / r)
     assert big.sum() > 50
     np.testing.assert_allclose(br.lam[big], r2[big], rtol=1e-8, atol=1e-10)
+
+
+def test_a_branch_point_whose_refinement_fails_stays_located_on_the_step(monkeypatch):
+    """Newton on the branch point's extended system integrates orbits of its iterates; one that leaves
+    the model's domain raised IntegrationError out of the walk (the capsule's SW orbits from eta_in =
+    6.1, tests/scan/test_capsule_boundaries.py: a BP candidate's iterate at eta_in = 3.6 with |alpha| >
+    alpha_max ended the branch 'grazing' at 6.127 instead of the range's end). Now the point located on
+    the step stands and the walk goes on: van der Pol's BP with every refinement failing is where the
+    step puts it (mu = 0, x = 2 to the step's accuracy) and the branch still reaches its range's end."""
+    from bifurc.continuation import tests as CT
+    from bifurc.errors import IntegrationError
+
+    def fails(problem, z0):
+        raise IntegrationError("model 'vanderpol': left the domain (a test's stand-in)")
+    monkeypatch.setattr(CT, "refine_branch_point", fails)
+    res = run.continue_cycles("vanderpol", "mu", (-0.5, 2.0), params={"mu": 1.0}, orbit_profiles=False,
+                              start=run.CycleStart(guess=[2.0, 0.0, 6.66]))
+    br = res.branches[-1]
+    bp, = br.points_of("BP")
+    assert abs(bp.lam) < 1e-6 and abs(np.hypot(*bp.state) - 2.0) < 1e-4
+    assert "refined" not in bp.data
+    assert br.status == Status.BOUNDARY and abs(br.lam.max() - 2.0) < 1e-12, br.message
