@@ -258,7 +258,14 @@ def locate_on_edge(model, base, pname, lo, hi, ra, rb):
                                              ds=span / 20, ds_max=span / 4, max_points=120))
         sp = _nearest_inside(br.special_points, CYCLE_KINDS, lo, hi)
         if sp is not None:
-            return CycleContinuationProblem(pr, pname, orb), sp
+            cp = CycleContinuationProblem(pr, pname, orb)
+            segments = (len(sp.u) - 1) // model.n_states
+            if segments != cp.N:
+                # the branch re-meshed on its way (its rows, sp's too, carry its most segments: the
+                # capsule's SW orbit from eta_in = 6.1 to its graze at 6.127, two): the problem on them
+                from ..periodic.segments import _problem_with
+                cp = _problem_with(cp, cp.u0, cp.lam0, segments, None)
+            return cp, sp
         why.append(f"no {', '.join(CYCLE_KINDS)} of the {ev.get('winding')} orbit at {side['params']} with "
                    f"{pname} in [{lo:.6g}, {hi:.6g}]")
     if not why:

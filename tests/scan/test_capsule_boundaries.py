@@ -88,3 +88,44 @@ def test_capsule_period_doubling_boundary_is_its_pd_curve():
                             max_points=100)
         lams = [s.lam for s in br.special_points if s.kind == "PD"]
         assert lams and min(abs(l - gam[k]) for l in lams) < 1e-6, (eta[k], gam[k], lams)
+
+
+def test_a_special_point_on_a_remeshed_branch_comes_with_a_problem_on_its_mesh(monkeypatch):
+    """A branch of :func:`continue_cycle` that re-meshes on its way carries every row on its most
+    segments, its special points' too; locate_on_edge returned them with the problem of the orbit it
+    started from (one segment), and the curve from them failed ('cannot reshape array of size 6 into
+    shape (1,3)'). Here the branch's rows are re-meshed to two segments (segments.remesh) and the
+    capsule's SW / Sync SW 0:2:1 boundary is found and followed as on one: its LPC at MODEL.md's
+    6.094, and the curve in gamma the one-segment curve (its eta_in at three gammas to 1e-5, the
+    interpolation's error between points)."""
+    import bifurc.periodic.continuation as PC
+    from bifurc.continuation import SpecialPoint
+    from bifurc.periodic.segments import remesh
+    ra, rb = _record(6.0), _record(6.1)
+    prob1, sp1 = locate_on_edge(M, BASE, "eta_in", 6.0, 6.1, ra, rb)
+    one = continue_two(prob1, sp1, "gamma", first_range=(5.4, 6.4), second_range=(1.18, 1.22), ds=0.004,
+                       ds_max=0.02)
+    real = PC.continue_cycle
+
+    def on_two_segments(problem, orbit, param, **kw):
+        br = real(problem, orbit, param, **kw)
+        cp = PC.CycleContinuationProblem(problem, param, orbit)
+        two = lambda u, lam: remesh(cp, np.asarray(u, float), float(lam), 2, fastest=False)  # noqa: E731
+        br.u = np.array([two(u, lam) for u, lam in zip(br.u, br.lam)])
+        br.special_points = [SpecialPoint(s.kind, two(s.u, s.lam), s.lam, s.state, s.params, s.index, s.data)
+                             for s in br.special_points]
+        return br
+    monkeypatch.setattr(PC, "continue_cycle", on_two_segments)
+    prob, sp = locate_on_edge(M, BASE, "eta_in", 6.0, 6.1, ra, rb)
+    assert prob.N == 2 and len(sp.u) == 2 * M.n_states + 1
+    assert sp.kind == "LPC" and abs(sp.lam - sp1.lam) < 1e-9 and abs(sp.lam - 6.094) < 6e-4
+    cur = continue_two(prob, sp, "gamma", first_range=(5.4, 6.4), second_range=(1.18, 1.22), ds=0.004,
+                       ds_max=0.02)
+
+    def eta_at(curve, g):  # the fold's eta_in at gamma = g, interpolated between the curve's points
+        gam, eta = curve.param("gamma"), curve.param("eta_in")
+        i = np.argsort(gam)
+        return np.interp(g, gam[i], eta[i])
+    assert cur.param("gamma").min() < 1.185 and cur.param("gamma").max() > 1.215
+    for g in (1.19, 1.2, 1.21):
+        assert abs(eta_at(cur, g) - eta_at(one, g)) < 1e-5, g
