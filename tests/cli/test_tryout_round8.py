@@ -8,14 +8,11 @@ import pytest
 
 from bifurc.cli.main import main
 
-#: r' = r (mu + r^2 - r^4), theta' = 1 + r^2 / 2, with a z that splits off at r^2 = 0.8 (a pitchfork of
-#: cycles, BP, at mu = r^4 - r^2 = -0.16), a fold of cycles (LPC) at mu = -1/4 and the Hopf point mu = 0
-BP_MODEL = """name = "bp"
+BAUTIN_MODEL = """name = "bautin"
 kind = "flow"
 [states]
 x = 1.0
 y = 0.0
-z = 0.0
 [parameters]
 mu = 0.1
 [definitions]
@@ -23,8 +20,12 @@ R = "x**2 + y**2"
 [equations]
 x = "x*(mu + R - R**2) - (1 + 0.5*R)*y"
 y = "y*(mu + R - R**2) + (1 + 0.5*R)*x"
-z = "(R - 0.8)*z - z**3"
 """
+
+#: r' = r (mu + r^2 - r^4), theta' = 1 + r^2 / 2, with a z that splits off at r^2 = 0.8 (a pitchfork of
+#: cycles, BP, at mu = r^4 - r^2 = -0.16), a fold of cycles (LPC) at mu = -1/4 and the Hopf point mu = 0
+BP_MODEL = (BAUTIN_MODEL.replace('name = "bautin"', 'name = "bp"').replace("y = 0.0\n", "y = 0.0\nz = 0.0\n", 1)
+            + 'z = "(R - 0.8)*z - z**3"\n')
 
 
 def test_a_refused_restart_names_the_doubled_cycle_restart(tmp_path, capsys):
@@ -51,19 +52,6 @@ def test_a_refused_restart_names_the_doubled_cycle_restart(tmp_path, capsys):
     assert rc == 2 and "from PD (the doubled cycle" in err and "cycles: LPC, PD, NS" in err, err
 
 
-BAUTIN_MODEL = """name = "bautin"
-kind = "flow"
-[states]
-x = 1.0
-y = 0.0
-[parameters]
-mu = 0.1
-[definitions]
-R = "x**2 + y**2"
-[equations]
-x = "x*(mu + R - R**2) - (1 + 0.5*R)*y"
-y = "y*(mu + R - R**2) + (1 + 0.5*R)*x"
-"""
 
 
 @pytest.mark.parametrize("lo", ["-0.24999999999", "-0.2500000000001"])
