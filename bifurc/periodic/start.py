@@ -276,6 +276,15 @@ def cycle_from_integration(problem, x0=None, transient: float = 1000.0, method=N
     first = None
     for g in guesses[:max_tries]:
         orbit = solve_cycle(CycleProblem(problem.model, problem.p, g.winding, problem.backend), g, method, options)
+        half = None if orbit.converged else _half_guess(g)
+        if half is not None:
+            # At a period doubling the attractor's returns come at twice the orbit's period, where the
+            # orbit traversed twice has the multiplier (-1)^2 = 1 twice and shooting stalls (Rossler at
+            # its PD c = 2.832445028: 30 iterations, residual 1.9e-12); the orbit itself is regular
+            once = solve_cycle(CycleProblem(problem.model, problem.p, half.winding, problem.backend), half,
+                               method, options)
+            if once.converged:
+                orbit, g = once, half
         if orbit.converged:
             if np.all(np.abs(orbit.multipliers) <= 1.0 + 1e-6):
                 return orbit, g
@@ -290,6 +299,21 @@ def cycle_from_integration(problem, x0=None, transient: float = 1000.0, method=N
            f"{periods}; the last: {orbit.status}: {orbit.message}); the attractor may be chaotic or a torus: "
            "try another start, a guess, or other parameters")
     return replace(orbit, status=Status.APERIODIC, message=msg), g
+
+
+def _half_guess(g: CycleGuess):
+    """``g`` at half its period (its mesh up to there, its winding halved), or None where a winding
+    is odd: the guess of the orbit a return at twice its period went round twice."""
+    w = g.winding or {}
+    if any(v % 2 for v in w.values()):
+        return None
+    T = 0.5 * g.period
+    mesh = times = None
+    if g.mesh is not None and g.times is not None:
+        keep = max(int(np.searchsorted(g.times, T, side="left")), 1)
+        mesh, times = g.mesh[:keep], g.times[:keep]
+    return CycleGuess(g.x0, T, mesh=mesh, times=times, winding={a: v // 2 for a, v in w.items()} if g.winding else g.winding,
+                      source=g.source)
 
 
 def hopf_data(model, x_eq, params=None):

@@ -135,3 +135,24 @@ def test_capsule_start_converges_in_one_newton_iteration():
                      floquet_segments=1)
     assert run.orbit.converged and run.orbit.iterations == 1
     assert run.orbit.residual < 1e-12
+
+
+def test_an_integration_at_a_period_doubling_converges_onto_the_orbit_itself():
+    """Rossler at its period doubling (c = 2.832445028, located from c = 2.5 below): the attractor's
+    close returns come at twice the orbit's period, where the orbit traversed twice has its multiplier
+    -1 squared (a second 1) and shooting stalls (30 iterations, residual 1.9e-12 above the 1e-12 asked),
+    so every return failed and the start was called aperiodic. Each failed return is now tried at half
+    its period: the orbit once round, with the multiplier -1 (to 1e-6) and the period half the return's.
+    Truth: the PD point of a branch started away from it, at c = 2.5."""
+    from bifurc import run
+    away = run.continue_cycles("rossler", "c", (2.5, 3.0), params={"c": 2.5}, orbit_profiles=False,
+                               start=run.CycleStart(from_integration=300)).branches[-1]
+    pd, = away.points_of("PD")
+    at = run.find_cycle("rossler", {"c": pd.lam}, run.CycleStart(from_integration=300))
+    assert at.orbit.converged, at.orbit.message
+    assert abs(at.orbit.period - pd.data["period"]) < 1e-6
+    assert np.min(np.abs(np.asarray(at.orbit.multipliers) + 1.0)) < 1e-6
+    res = run.continue_cycles("rossler", "c", (2.5, 3.0), params={"c": pd.lam}, orbit_profiles=False,
+                              start=run.CycleStart(from_integration=300))
+    pd2, = res.branches[-1].points_of("PD")
+    assert abs(pd2.lam - pd.lam) < 1e-9
