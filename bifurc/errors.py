@@ -67,7 +67,12 @@ class IntegrationError(BifurcError, RuntimeError):
         Last state known to be valid (or the offending state).
     params : dict
         Parameter values of the run.
+    trajectory : Trajectory or None
+        Where a backend's ``trajectory`` ran out of its step budget (``max_steps``): the steps it
+        took, all valid (status ``integration_error``); None otherwise.
     """
+
+    trajectory = None
 
     def __init__(self, message: str, *, t=None, state=None, params=None):
         parts = [message]

@@ -310,7 +310,17 @@ class HeyokaBackend(Backend):
             else:
                 res = self._propagate_chunks(ta, x0, t0, t1, p, n, max_steps)
                 ts, xs = res[4]
-                outcome = self._outcome(ta, res, t1, p, n)
+                try:
+                    outcome = self._outcome(ta, res, t1, p, n)
+                except IntegrationError as exc:
+                    if res[0] == hy.taylor_outcome.step_limit:  # every step so far valid: kept on the error
+                        if ts[-1] != ta.time:  # (as below: the last row is the integrator's own state)
+                            ts, xs = np.append(ts, ta.time), np.vstack([xs, ta.state[:n]])
+                        xs[-1] = ta.state[:n]
+                        exc.trajectory = Trajectory(ts, xs, self.model.param_dict(p), "taylor",
+                                                    Status.INTEGRATION_ERROR, str(exc), int(res[3]), int(res[3]),
+                                                    [], self.model.state_names)
+                    raise
             if ts[-1] != t0:
                 self._step_rate[id(ta)] = max(1, int(res[3])) / abs(ts[-1] - t0)
             if ts[-1] != ta.time:

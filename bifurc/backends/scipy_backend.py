@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from ..errors import TrajectoryInterrupted
+from ..errors import IntegrationError, TrajectoryInterrupted
 from .base import Backend, EventRecord, FlowSecond, Trajectory
 from ..results import Status
 
@@ -205,7 +205,12 @@ class ScipyBackend(Backend):
                 if stop_at is not None or solver.status == "finished":
                     break
                 if steps >= max_steps:
-                    self._fail(f"max_steps = {max_steps} reached before t = {t1}", t, y[:n_chk], p)
+                    try:
+                        self._fail(f"max_steps = {max_steps} reached before t = {t1}", t, y[:n_chk], p)
+                    except IntegrationError as exc:
+                        if interruptible:  # trajectory(): every step so far is valid, kept on the error
+                            exc.partial = (ts, ys, steps)
+                        raise
         except KeyboardInterrupt:  # Ctrl-C: trajectory() keeps the steps so far (TrajectoryInterrupted)
             if not interruptible:
                 raise
@@ -252,9 +257,17 @@ class ScipyBackend(Backend):
         t0, t1 = self._span(t_span)
         p = self._params(p)
         events = self._events(events)
-        ts, ys, nfev, steps, recs, status, message = self._solve(
-            self._rhs(p), x0, t0, t1, p, method=method, rtol=rtol, atol=atol, max_step=max_step,
-            max_steps=max_steps, t_eval=t_eval, events=events, jac=self._jac(p), interruptible=True)
+        try:
+            ts, ys, nfev, steps, recs, status, message = self._solve(
+                self._rhs(p), x0, t0, t1, p, method=method, rtol=rtol, atol=atol, max_step=max_step,
+                max_steps=max_steps, t_eval=t_eval, events=events, jac=self._jac(p), interruptible=True)
+        except IntegrationError as exc:
+            part = getattr(exc, "partial", None)
+            if part is not None:  # out of its step budget: the steps it took (IntegrationError.trajectory)
+                exc.trajectory = Trajectory(np.array(part[0]), np.array(part[1]).reshape(-1, self.model.n_states),
+                                            self.model.param_dict(p), method, Status.INTEGRATION_ERROR, str(exc),
+                                            part[2], part[2], [], self.model.state_names)
+            raise
         tr = Trajectory(np.array(ts), np.array(ys).reshape(-1, self.model.n_states),
                         self.model.param_dict(p), method, status, message, nfev, steps, recs,
                         self.model.state_names)

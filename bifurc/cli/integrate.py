@@ -39,10 +39,27 @@ def _interrupted(res, args) -> int:
 def run(args):
     if args.out:
         runs.check_out(args.out)
-    res = runs.integrate_model(args.model, args.T, params=parse_assignments(args.set),
-                               x0=None if args.x0 is None else parse_floats(args.x0, "--x0"),
-                               transient=args.transient, method=args.method, tol=args.tol, rtol=args.rtol,
-                               atol=args.atol, h=args.h)
+    from ..errors import IntegrationError
+    try:
+        res = runs.integrate_model(args.model, args.T, params=parse_assignments(args.set),
+                                   x0=None if args.x0 is None else parse_floats(args.x0, "--x0"),
+                                   transient=args.transient, method=args.method, tol=args.tol, rtol=args.rtol,
+                                   atol=args.atol, h=args.h)
+    except IntegrationError as exc:
+        part = getattr(exc, "run", None)
+        if part is None:
+            raise
+        # out of its step budget: the steps it took are printed and written, then the error (exit 2)
+        import sys
+        _report(part, args)
+        kept = "printed" + (" and written" if args.out else "")
+        print(f"bifurc: error: {exc}: the trajectory to t = {part.trajectory.t[-1]:.10g} is {kept}", file=sys.stderr)
+        return 2
+    return _report(res, args)
+
+
+def _report(res, args) -> int:
+    """Print (and with ``--out`` write) the run; its exit status (130 for an interrupted one)."""
     model, tr, params, freqs = res.model, res.trajectory, res.params, res.frequencies
     doc = runs.integration_doc(res)
     cut = None

@@ -56,8 +56,10 @@ def integrate_model(model, T: float = 4000.0, *, params=None, x0=None, transient
     its angles after ``transient`` (default ``T / 4``).
 
     A Ctrl-C during the integration keeps the trajectory so far (its status ``interrupted``, its
-    frequencies measured after ``transient`` where it got past it, else none)."""
-    from ..errors import TrajectoryInterrupted
+    frequencies measured after ``transient`` where it got past it, else none). An integration out of
+    its step budget raises :class:`~bifurc.errors.IntegrationError` as before, with the run of the
+    steps it took as its ``run`` (status ``integration_error``, no frequencies)."""
+    from ..errors import IntegrationError, TrajectoryInterrupted
     from ..integrate import integrate
     from ..results import Status
     from ..rotation import mean_frequencies
@@ -73,6 +75,11 @@ def integrate_model(model, T: float = 4000.0, *, params=None, x0=None, transient
         tr = integrate(model, x0, T, params, method=method, tol=tol, rtol=rtol, atol=atol, h=h)
     except TrajectoryInterrupted as exc:
         tr = exc.trajectory
+    except IntegrationError as exc:
+        if exc.trajectory is not None:  # out of its step budget: what it integrated, on the error
+            exc.run = IntegrationRun(model, params, exc.trajectory, T / 4 if transient is None else transient,
+                                     {}, time.perf_counter() - t0)
+        raise
     wall = time.perf_counter() - t0
     transient = T / 4 if transient is None else transient
     freqs = {}

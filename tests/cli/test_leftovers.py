@@ -143,3 +143,30 @@ def test_integrate_interrupted_keeps_the_trajectory_so_far(method, atol, tmp_pat
     r = 1 / np.sqrt(1 + 99 * np.exp(-2 * t))
     assert np.max(np.abs(x - np.column_stack([r * np.cos(t), r * np.sin(t)]))) < atol
     assert json.loads((out / "integrate.json").read_text())["status"] == "interrupted"
+
+
+@pytest.mark.parametrize("method", ["taylor", "dop853"])
+def test_integrate_out_of_its_step_budget_keeps_the_steps_it_took(method, monkeypatch, tmp_path, capsys):
+    """An integration that ran out of its step budget (``max_steps``, 10**7: 'bifurc integrate lorenz --T
+    1e6' reached it at t = 309099 after ~7 s) exited 2 keeping nothing. The error stands (exit 2, the
+    budget named); the steps taken are now printed and written too. Here the budget is 300 steps, on van
+    der Pol at mu = 0, x'' + x = 0: every kept state is the closed form (x, y) = (2 cos t, -2 sin t)."""
+    import functools
+    import json
+    import numpy as np
+    import importlib
+    mod = importlib.import_module("bifurc.integrate")  # the module (bifurc.integrate is its function)
+    monkeypatch.setattr(mod, "integrate", functools.partial(mod.integrate, max_steps=300))
+    out = tmp_path / "run"
+    rc = main(["integrate", "vanderpol", "--set", "mu=0", "--T", "1e5", "--method", method, "--out", str(out)])
+    cap = capsys.readouterr()
+    assert rc == 2 and "max_steps" in cap.err and "the trajectory to t = " in cap.err and "printed and written" in cap.err
+    doc = json.loads((out / "integrate.json").read_text())
+    assert doc["status"] == "integration_error" and doc["steps"] == 300
+    z = np.load(out / "integrate.npz")
+    t, x = z["t"], z["x"]
+    assert len(t) > 100 and t[0] == 0.0 and 0 < t[-1] < 1e5 and np.all(np.diff(t) > 0)
+    tol = 1e-12 if method == "taylor" else 1e-7
+    np.testing.assert_allclose(x[:, 0], 2 * np.cos(t), atol=tol * (1 + t[-1]))
+    np.testing.assert_allclose(x[:, 1], -2 * np.sin(t), atol=tol * (1 + t[-1]))
+    assert f"integrated to T = {t[-1]:g}" in cap.out
