@@ -70,9 +70,12 @@ class IntegrationError(BifurcError, RuntimeError):
     trajectory : Trajectory or None
         Where a backend's ``trajectory`` ran out of its step budget (``max_steps``): the steps it
         took, all valid (status ``integration_error``); None otherwise.
+    run : IntegrationRun or None
+        The same from :func:`bifurc.run.integrate_model`: the run of those steps (no frequencies).
     """
 
     trajectory = None
+    run = None
 
     def __init__(self, message: str, *, t=None, state=None, params=None):
         parts = [message]

@@ -46,7 +46,7 @@ def run(args):
                                    transient=args.transient, method=args.method, tol=args.tol, rtol=args.rtol,
                                    atol=args.atol, h=args.h)
     except IntegrationError as exc:
-        part = getattr(exc, "run", None)
+        part = exc.run
         if part is None:
             raise
         # out of its step budget: the steps it took are printed and written, then the error (exit 2)

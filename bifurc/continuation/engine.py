@@ -275,14 +275,10 @@ class ContinuationOptions:
         if not (self.lam_min < self.lam_max) or np.isnan(self.lam_min) or np.isnan(self.lam_max):
             raise ValueError(f"ContinuationOptions: lam_min = {self.lam_min!r}, lam_max = {self.lam_max!r}; "
                              "expected lam_min < lam_max")
-        if self.target_turn is not None and not (is_real(self.target_turn)
-                                                 and not isinstance(self.target_turn, bool)
-                                                 and 0 < self.target_turn <= math.pi):
+        if self.target_turn is not None and not (is_real(self.target_turn) and 0 < self.target_turn <= math.pi):
             raise ValueError(f"ContinuationOptions.target_turn = {self.target_turn!r}; expected None or an "
                              "angle in (0, pi] (radians)")
-        if self.bound_overshoot is not None and not (is_real(self.bound_overshoot)
-                                                     and not isinstance(self.bound_overshoot, bool)
-                                                     and 1 < self.bound_overshoot < np.inf):
+        if self.bound_overshoot is not None and not (is_real(self.bound_overshoot) and 1 < self.bound_overshoot < np.inf):
             raise ValueError(f"ContinuationOptions.bound_overshoot = {self.bound_overshoot!r}; expected None "
                              "or a finite number > 1")
         if not (self.grow >= 1 and np.isfinite(self.grow)):

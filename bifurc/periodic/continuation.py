@@ -315,31 +315,14 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         u = self.sys.pack(np.tile(hb.state, (self.N, 1)), 2 * np.pi / float(data.get("omega", np.nan)))
         sp = SpecialPoint("HB", u, hb.lam, np.asarray(hb.state, float), np.asarray(hb.params, float), 0, data)
         state = ", ".join(f"{v:.10g}" for v in hb.state)
-        vertical = self._vertical_onto_hopf(previous, point, hb, state)
+        vertical = self._vertical_end(previous, point, (hb, state))
         if vertical is not None:
             return vertical
         return Status.HOPF, f"{Status.HOPF.message} {self.param_name} = {hb.lam:.10g} (equilibrium {state})", sp
 
     #: Steps in a row without a resolved change of the parameter, at a constant period, after which a
-    #: family that shrinks onto its Hopf point is vertical there (:meth:`_vertical_onto_hopf`).
+    #: family that shrinks onto its Hopf point is vertical there (:meth:`_vertical_end`).
     VERTICAL_HOPF_STEPS = 3
-
-    def _vertical_onto_hopf(self, previous: PointData, point: PointData, hb, state: str):
-        """``(VERTICAL, message, None)`` where the walk reached the Hopf point ``hb`` down a vertical
-        family (the parameter unresolved over :attr:`VERTICAL_HOPF_STEPS` steps, the period within
-        :attr:`VERTICAL_PERIOD`, along :meth:`_moves_orbits_only`: a degenerate Hopf point, van der
-        Pol's centre at mu = 0, which long steps reach before :attr:`VERTICAL_STEPS`); else None."""
-        n, lo, hi = self._vertical_steps(previous.lam, float(previous.u[-1]), point.lam, float(point.u[-1]))
-        if n < self.VERTICAL_HOPF_STEPS or not hi - lo <= self.VERTICAL_PERIOD * lo:
-            return None
-        if not self._moves_orbits_only(previous, point):
-            return None
-        msg = (f"{Status.VERTICAL.message} ({self.param_name} = {previous.lam:.10g}, to within "
-               f"{parameter_resolution(previous.lam):.1g}, over the last {n} steps, the period "
-               f"{0.5 * (lo + hi):.10g}), down to the equilibrium {state} at its Hopf point "
-               f"{self.param_name} = {hb.lam:.10g}: a degenerate Hopf point, such as a centre where every "
-               "orbit is periodic")
-        return Status.VERTICAL, msg, None
 
     def _stalled(self, lam_prev: float, T_prev: float, lam: float, T: float):
         """``(steps, T0)``: the steps in a row up to ``(lam_prev, T_prev) -> (lam, T)`` in which ``lam``
@@ -379,17 +362,28 @@ class CycleContinuationProblem(MovingSectionState, spectrum.MultiplierStability,
         return all(abs(float(pt.tangent[-2])) <= self.VERTICAL_TANGENT
                    and abs(float(pt.tangent[-1])) <= self.VERTICAL_LAM_TANGENT for pt in (previous, point))
 
-    def _vertical_end(self, previous: PointData, point: PointData):
+    def _vertical_end(self, previous: PointData, point: PointData, hopf=None):
         """``(VERTICAL, message, None)`` where the walk ends at ``previous`` (:attr:`VERTICAL_STEPS`,
-        :attr:`VERTICAL_PERIOD`, :meth:`_moves_orbits_only`); else None."""
+        :attr:`VERTICAL_PERIOD`, :meth:`_moves_orbits_only`), or with ``hopf = (hb, state)`` where it
+        reached the Hopf point ``hb`` down a vertical family (:attr:`VERTICAL_HOPF_STEPS`: a degenerate
+        Hopf point, van der Pol's centre at mu = 0, which long steps reach before :attr:`VERTICAL_STEPS`);
+        else None."""
         n, lo, hi = self._vertical_steps(previous.lam, float(previous.u[-1]), point.lam, float(point.u[-1]))
-        if n < self.VERTICAL_STEPS or not hi - lo <= self.VERTICAL_PERIOD * lo:
+        least = self.VERTICAL_STEPS if hopf is None else self.VERTICAL_HOPF_STEPS
+        if n < least or not hi - lo <= self.VERTICAL_PERIOD * lo:
             return None
         if not self._moves_orbits_only(previous, point):
             return None  # the step is the period's (a stalled family) or the parameter's: not vertical
-        msg = (f"{Status.VERTICAL.message} ({self.param_name} = {previous.lam:.10g}, to within "
-               f"{parameter_resolution(previous.lam):.1g}, over the last {n - 1} steps, the period "
-               f"{0.5 * (lo + hi):.10g}; a degenerate point, such as a centre where every orbit is periodic)")
+        head = (f"{Status.VERTICAL.message} ({self.param_name} = {previous.lam:.10g}, to within "
+                f"{parameter_resolution(previous.lam):.1g}, over the last ")
+        if hopf is None:
+            msg = head + (f"{n - 1} steps, the period {0.5 * (lo + hi):.10g}; a degenerate point, such as a "
+                          "centre where every orbit is periodic)")
+        else:
+            hb, state = hopf
+            msg = head + (f"{n} steps, the period {0.5 * (lo + hi):.10g}), down to the equilibrium {state} at "
+                          f"its Hopf point {self.param_name} = {hb.lam:.10g}: a degenerate Hopf point, such as a "
+                          "centre where every orbit is periodic")
         return Status.VERTICAL, msg, None
 
     def _hopf_near(self, x, lam_a, lam_b):
