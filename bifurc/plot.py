@@ -432,10 +432,10 @@ def _wrapped_path(xs, ys, period, lo):
             sm = 0.5 * (s0 + s1)  # the piece's shift: that of its middle, so that its ends land on lo, lo + period
             px -= np.floor((x0 + sm * (x1 - x0) - lo) / period) * period
             py -= np.floor((y0 + sm * (y1 - y0) - lo) / period) * period
-            if out_x and (out_x[-1] != px[0] or out_y[-1] != py[0]):
-                out_x.append(np.nan)
-                out_y.append(np.nan)
-            if not out_x or out_x[-1] != px[0] or out_y[-1] != py[0]:
+            if not (out_x and out_x[-1] == px[0] and out_y[-1] == py[0]):  # a new piece, not joined
+                if out_x:
+                    out_x.append(np.nan)
+                    out_y.append(np.nan)
                 out_x.append(px[0])
                 out_y.append(py[0])
             out_x.append(px[1])

@@ -134,6 +134,15 @@ __all__ = ["HeyokaBackend", "HAVE_HEYOKA"]
 _MEM = {}
 
 
+def _ending_on_state(ta, ts, xs, n):
+    """``(ts, xs)`` recorded along a run of ``ta``, its last row the integrator's own time and state
+    (appended where the record stops before it)."""
+    if ts[-1] != ta.time:
+        ts, xs = np.append(ts, ta.time), np.vstack([xs, ta.state[:n]])
+    xs[-1] = ta.state[:n]
+    return ts, xs
+
+
 class _StepRecorder:
     """Step callback of ``propagate_until``: the time and state after every accepted step."""
 
@@ -314,19 +323,14 @@ class HeyokaBackend(Backend):
                     outcome = self._outcome(ta, res, t1, p, n)
                 except IntegrationError as exc:
                     if res[0] == hy.taylor_outcome.step_limit:  # every step so far valid: kept on the error
-                        if ts[-1] != ta.time:  # (as below: the last row is the integrator's own state)
-                            ts, xs = np.append(ts, ta.time), np.vstack([xs, ta.state[:n]])
-                        xs[-1] = ta.state[:n]
+                        ts, xs = _ending_on_state(ta, ts, xs, n)
                         exc.trajectory = Trajectory(ts, xs, self.model.param_dict(p), "taylor",
                                                     Status.INTEGRATION_ERROR, str(exc), int(res[3]), int(res[3]),
                                                     [], self.model.state_names)
                     raise
             if ts[-1] != t0:
                 self._step_rate[id(ta)] = max(1, int(res[3])) / abs(ts[-1] - t0)
-            if ts[-1] != ta.time:
-                ts = np.append(ts, ta.time)
-                xs = np.vstack([xs, ta.state[:n]])
-            xs[-1] = ta.state[:n]
+            ts, xs = _ending_on_state(ta, ts, xs, n)
             nsteps = int(res[3])
         self._count(nsteps, nsteps)
         recs = []

@@ -312,8 +312,8 @@ def _half_guess(g: CycleGuess):
     if g.mesh is not None and g.times is not None:
         keep = max(int(np.searchsorted(g.times, T, side="left")), 1)
         mesh, times = g.mesh[:keep], g.times[:keep]
-    return CycleGuess(g.x0, T, mesh=mesh, times=times, winding={a: v // 2 for a, v in w.items()} if g.winding else g.winding,
-                      source=g.source)
+    winding = None if g.winding is None else {a: v // 2 for a, v in w.items()}
+    return CycleGuess(g.x0, T, mesh=mesh, times=times, winding=winding, source=g.source)
 
 
 def hopf_data(model, x_eq, params=None):
